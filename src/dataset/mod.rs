@@ -1,0 +1,262 @@
+//! Procedural training data (notes §1): random spline trajectories, random objects, templated
+//! commands, and the vector-field relaxation that produces the modified trajectory. Everything
+//! is in the model frame. Samples are written as JSON Lines, the project's interchange format.
+
+pub mod field;
+pub mod spline;
+pub mod vocab;
+
+use std::collections::BTreeMap;
+use std::io::{BufRead, BufWriter, Write};
+use std::path::Path;
+
+use anyhow::{Context, Result, bail};
+use rand::seq::IndexedRandom;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use crate::metrics::{MetricsMean, sample_metrics};
+use crate::trajectory::{MODEL_WAYPOINTS, ModelFrame, Trajectory, Waypoint};
+pub use vocab::{ChangeType, Field, Label};
+
+/// Object names used for training (written for this project).
+pub fn train_names() -> &'static [&'static str] {
+    static NAMES: std::sync::OnceLock<Vec<&'static str>> = std::sync::OnceLock::new();
+    NAMES.get_or_init(|| parse_names(include_str!("../../assets/names/train.txt")))
+}
+
+/// 100 further names never used in training, for generalisation tests.
+pub fn heldout_names() -> &'static [&'static str] {
+    static NAMES: std::sync::OnceLock<Vec<&'static str>> = std::sync::OnceLock::new();
+    NAMES.get_or_init(|| parse_names(include_str!("../../assets/names/heldout.txt")))
+}
+
+fn parse_names(text: &'static str) -> Vec<&'static str> {
+    text.lines().map(str::trim).filter(|l| !l.is_empty()).collect()
+}
+
+/// Which name list objects are drawn from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum NameSet {
+    #[default]
+    Train,
+    Heldout,
+}
+
+#[derive(Clone, Debug)]
+pub struct GeneratorConfig {
+    pub min_objects: usize,
+    pub max_objects: usize,
+    pub iterations: usize,
+    pub names: NameSet,
+    /// Samples with any output value beyond this are redrawn (the reference's ±0.78 filter).
+    pub filter_limit: f64,
+}
+
+impl Default for GeneratorConfig {
+    fn default() -> Self {
+        Self { min_objects: 2, max_objects: 6, iterations: field::DEFAULT_ITERATIONS, names: NameSet::Train, filter_limit: 0.78 }
+    }
+}
+
+/// One training example, exactly the interchange format's keys.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Sample {
+    pub text: String,
+    pub change_type: ChangeType,
+    pub locality_factor: f64,
+    pub obj_names: Vec<String>,
+    pub obj_poses: Vec<[f64; 3]>,
+    pub input_traj: Vec<Waypoint>,
+    pub output_traj: Vec<Waypoint>,
+}
+
+impl Sample {
+    /// The object the command names, if any (by whole-word match of the names in the text).
+    pub fn referred_object(&self) -> Option<usize> {
+        match self.change_type {
+            ChangeType::Cartesian => None,
+            _ => vocab::referred_object(&self.text, &self.obj_names),
+        }
+    }
+}
+
+/// The base trajectory of notes §1.2: a lattice random walk, two rounds of spline fitting (an
+/// interpolating one for position, a smoothing one for speed), 40 waypoints, normalised to the
+/// model frame. A fit that cannot be made (fewer than 4 points) starts over, as the reference does.
+pub fn base_trajectory(rng: &mut impl Rng) -> Trajectory {
+    loop {
+        let steps = rng.random_range(50..100usize);
+        let mut pos = [0.0f64; 3];
+        let mut speed = 0.0f64;
+        let mut points = Vec::with_capacity(steps);
+        let mut speeds = Vec::with_capacity(steps);
+        for _ in 0..steps {
+            let r = rng.random_range(0..6usize);
+            pos[r / 2] += if r % 2 == 0 { -1.0 } else { 1.0 };
+            points.push(pos);
+            speed += match rng.random_range(0..6usize) {
+                0 => -1.0,
+                1 => 1.0,
+                _ => 0.0,
+            };
+            speeds.push(speed);
+        }
+        let n_int = rng.random_range(3..15usize);
+        let Ok(stage1) = spline::interpolate_parametric(&points, n_int) else { continue };
+        let Ok(speed1) = smooth_speed(&speeds, n_int) else { continue };
+        let Ok(stage2) = spline::interpolate_parametric(&stage1, MODEL_WAYPOINTS) else { continue };
+        let Ok(speed2) = smooth_speed(&speed1, MODEL_WAYPOINTS) else { continue };
+        let traj = Trajectory::new(stage2.iter().zip(&speed2).map(|(p, &v)| [p[0], p[1], p[2], v]).collect());
+        if traj.waypoints.iter().any(|w| w.iter().any(|c| !c.is_finite())) {
+            continue;
+        }
+        return ModelFrame::fit(&traj).to_model(&traj);
+    }
+}
+
+/// The reference's speed smoothing: a parametric smoothing spline through `(j/(m−1), v_j)` with
+/// scipy's default `s = m − √(2m)`, evaluated uniformly in the chord parameter, keeping only v.
+fn smooth_speed(v: &[f64], n_out: usize) -> Result<Vec<f64>, spline::SplineError> {
+    let m = v.len();
+    let pts: Vec<[f64; 2]> = v.iter().enumerate().map(|(j, &v)| [j as f64 / (m - 1).max(1) as f64, v]).collect();
+    let s = m as f64 - (2.0 * m as f64).sqrt();
+    Ok(spline::smooth_parametric(&pts, s, n_out)?.into_iter().map(|p| p[1]).collect())
+}
+
+/// One sample with the label it was made from.
+pub fn generate_sample(rng: &mut impl Rng, cfg: &GeneratorConfig) -> (Sample, Label) {
+    let names = match cfg.names {
+        NameSet::Train => train_names(),
+        NameSet::Heldout => heldout_names(),
+    };
+    loop {
+        let input = base_trajectory(rng);
+        let m = rng.random_range(cfg.min_objects..=cfg.max_objects);
+        let obj_names: Vec<String> = names.choose_multiple(rng, m).map(|s| s.to_string()).collect();
+        let obj_poses: Vec<[f64; 3]> =
+            (0..m).map(|_| std::array::from_fn(|_| rng.random_range(-0.3..0.3))).collect();
+        let change_type = *ChangeType::ALL.choose(rng).unwrap();
+        let labels = vocab::all_labels(change_type, &obj_names);
+        let label = labels.choose(rng).unwrap().clone();
+        let locality_factor = rng.random_range(0.3..0.9);
+        let output = field::relax(&input, &label.field, &obj_poses, locality_factor, cfg.iterations);
+        let ok = output.waypoints.iter().flatten().all(|v| v.is_finite() && v.abs() <= cfg.filter_limit);
+        if !ok {
+            continue;
+        }
+        let sample = Sample {
+            text: label.text.clone(),
+            change_type,
+            locality_factor,
+            obj_names,
+            obj_poses,
+            input_traj: input.waypoints,
+            output_traj: output.waypoints,
+        };
+        return (sample, label);
+    }
+}
+
+/// The random stream of sample `index`: the same for any thread count.
+pub fn sample_rng(seed: u64, index: u64) -> ChaCha8Rng {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    rng.set_stream(index);
+    rng
+}
+
+/// `count` samples from `seed`, in parallel; `progress` is called with the number finished.
+pub fn generate(count: usize, seed: u64, cfg: &GeneratorConfig, progress: &(dyn Fn(u64) + Sync)) -> Vec<Sample> {
+    const CHUNK: usize = 256;
+    let chunks: Vec<Vec<Sample>> = (0..count.div_ceil(CHUNK))
+        .into_par_iter()
+        .map(|c| {
+            let range = c * CHUNK..((c + 1) * CHUNK).min(count);
+            let n = range.len();
+            let out = range.map(|i| generate_sample(&mut sample_rng(seed, i as u64), cfg).0).collect();
+            progress(n as u64);
+            out
+        })
+        .collect();
+    chunks.into_iter().flatten().collect()
+}
+
+pub fn write_jsonl(path: &Path, samples: &[Sample]) -> Result<()> {
+    let tmp = path.with_extension("jsonl.tmp");
+    let file = std::fs::File::create(&tmp).with_context(|| format!("cannot create {}", tmp.display()))?;
+    let mut w = BufWriter::new(file);
+    for s in samples {
+        serde_json::to_writer(&mut w, s)?;
+        w.write_all(b"\n")?;
+    }
+    w.flush()?;
+    drop(w);
+    std::fs::rename(&tmp, path).with_context(|| format!("cannot write {}", path.display()))?;
+    Ok(())
+}
+
+/// Reads a JSON Lines dataset, checking every sample's shape; errors name file and line.
+pub fn read_jsonl(path: &Path) -> Result<Vec<Sample>> {
+    let file = std::fs::File::open(path)
+        .with_context(|| format!("cannot open dataset {} (make one with `latte dataset generate`)", path.display()))?;
+    let mut out = Vec::new();
+    for (i, line) in std::io::BufReader::new(file).lines().enumerate() {
+        let line = line.with_context(|| format!("{}:{}: cannot read line", path.display(), i + 1))?;
+        if line.trim().is_empty() {
+            continue;
+        }
+        let s: Sample = serde_json::from_str(&line)
+            .with_context(|| format!("{}:{}: not a dataset sample", path.display(), i + 1))?;
+        validate_sample(&s).with_context(|| format!("{}:{}", path.display(), i + 1))?;
+        out.push(s);
+    }
+    if out.is_empty() {
+        bail!("{}: the dataset has no samples", path.display());
+    }
+    Ok(out)
+}
+
+fn validate_sample(s: &Sample) -> Result<()> {
+    if s.obj_names.len() != s.obj_poses.len() {
+        bail!("obj_names has {} entries but obj_poses has {}", s.obj_names.len(), s.obj_poses.len());
+    }
+    if s.input_traj.len() != s.output_traj.len() || s.input_traj.len() < 2 {
+        bail!("input_traj and output_traj must have the same length ≥ 2 (got {} and {})", s.input_traj.len(), s.output_traj.len());
+    }
+    let finite = s.input_traj.iter().chain(&s.output_traj).flatten().chain(s.obj_poses.iter().flatten()).all(|v| v.is_finite());
+    if !finite || !s.locality_factor.is_finite() {
+        bail!("non-finite number in the sample");
+    }
+    Ok(())
+}
+
+/// Counts and naive-copy metrics of a dataset, overall and per change type.
+#[derive(Clone, Debug, Serialize)]
+pub struct DatasetStats {
+    pub samples: usize,
+    pub counts: BTreeMap<String, usize>,
+    pub naive: crate::metrics::Metrics,
+    pub naive_by_type: BTreeMap<String, crate::metrics::Metrics>,
+}
+
+pub fn stats(samples: &[Sample]) -> DatasetStats {
+    let mut all = MetricsMean::default();
+    let mut by_type: BTreeMap<String, MetricsMean> = BTreeMap::new();
+    for s in samples {
+        let m = sample_metrics(&s.input_traj, &s.output_traj);
+        all.add(m);
+        by_type.entry(s.change_type.name().to_string()).or_default().add(m);
+    }
+    DatasetStats {
+        samples: samples.len(),
+        counts: by_type.iter().map(|(k, v)| (k.clone(), v.count)).collect(),
+        naive: all.mean(),
+        naive_by_type: by_type.iter().map(|(k, v)| (k.clone(), v.mean())).collect(),
+    }
+}
+
+#[cfg(test)]
+mod tests;

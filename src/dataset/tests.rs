@@ -1,0 +1,172 @@
+use super::*;
+use crate::trajectory::distance3;
+
+fn relaxed(label_text: &str, field: Field, seed: u64) -> (Trajectory, Trajectory, Vec<[f64; 3]>, f64) {
+    let mut rng = sample_rng(seed, 0);
+    let input = base_trajectory(&mut rng);
+    // One object on the path's midpoint, offset a little, so locality matters.
+    let mid = input.waypoints[20];
+    let objects = vec![[mid[0] + 0.08, mid[1], mid[2]], [0.25, 0.25, 0.25]];
+    let lf = 0.4;
+    let _ = label_text;
+    let out = field::relax(&input, &field, &objects, lf, field::DEFAULT_ITERATIONS);
+    (input, out, objects, lf)
+}
+
+fn mean_channel(t: &Trajectory, c: usize) -> f64 {
+    t.waypoints.iter().map(|w| w[c]).sum::<f64>() / t.len() as f64
+}
+
+#[test]
+fn speed_commands_never_move_positions_and_others_never_change_speed() {
+    let cfg = GeneratorConfig::default();
+    for i in 0..300 {
+        let (s, _) = generate_sample(&mut sample_rng(7, i), &cfg);
+        for (a, b) in s.input_traj.iter().zip(&s.output_traj) {
+            match s.change_type {
+                ChangeType::Speed => assert_eq!(&a[..3], &b[..3], "{}", s.text),
+                _ => assert_eq!(a[3], b[3], "{}", s.text),
+            }
+        }
+        assert_eq!(s.input_traj[0], s.output_traj[0], "waypoint 0 moved: {}", s.text);
+        assert_eq!(s.input_traj.len(), 40);
+        assert!(s.output_traj.iter().flatten().all(|v| v.abs() <= 0.78));
+    }
+}
+
+#[test]
+fn cartesian_directions() {
+    for seed in 0..5 {
+        let (i, o, ..) = relaxed("left", Field::Cartesian { direction: [-1.0, 0.0, 0.0] }, seed);
+        assert!(mean_channel(&o, 0) < mean_channel(&i, 0) - 0.03);
+        let (i, o, ..) = relaxed("top", Field::Cartesian { direction: [0.0, 0.0, 1.0] }, seed);
+        assert!(mean_channel(&o, 2) > mean_channel(&i, 2) + 0.03);
+    }
+}
+
+fn mean_distance_within(input: &Trajectory, out: &Trajectory, p: [f64; 3], lf: f64) -> (f64, f64) {
+    let idx: Vec<usize> = (1..input.len())
+        .filter(|&k| {
+            let d = distance3(crate::trajectory::position(&input.waypoints[k]), p);
+            d > 0.05 && d < lf
+        })
+        .collect();
+    assert!(!idx.is_empty());
+    let mean = |t: &Trajectory| {
+        idx.iter().map(|&k| distance3(crate::trajectory::position(&t.waypoints[k]), p)).sum::<f64>() / idx.len() as f64
+    };
+    (mean(input), mean(out))
+}
+
+#[test]
+fn closer_and_further_change_distance_inside_the_locality_radius() {
+    for seed in 0..5 {
+        let (i, o, objs, lf) = relaxed("closer", Field::Repel { object: 0, sign: -1.0, weight: 1.0 }, seed);
+        let (before, after) = mean_distance_within(&i, &o, objs[0], lf);
+        assert!(after < before, "closer: {before} -> {after}");
+        let (i, o, objs, lf) = relaxed("further", Field::Repel { object: 0, sign: 1.0, weight: 1.0 }, seed);
+        let (before, after) = mean_distance_within(&i, &o, objs[0], lf);
+        assert!(after > before, "further: {before} -> {after}");
+    }
+}
+
+fn max_change(a: &Trajectory, b: &Trajectory, channels: std::ops::Range<usize>) -> f64 {
+    a.waypoints
+        .iter()
+        .zip(&b.waypoints)
+        .map(|(p, q)| channels.clone().map(|c| (p[c] - q[c]).powi(2)).sum::<f64>().sqrt())
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn intensity_words_scale_the_change() {
+    let speed = |w: f64| {
+        let (i, o, ..) = relaxed("", Field::Speed { object: Some(0), sign: 1.0, weight: w }, 3);
+        max_change(&i, &o, 3..4)
+    };
+    let base = speed(1.0);
+    assert!(base > 0.05);
+    assert!((speed(0.7) / base - 0.7).abs() < 1e-9);
+    assert!((speed(1.5) / base - 1.5).abs() < 1e-9);
+    let dist = |w: f64| {
+        let (i, o, ..) = relaxed("", Field::Repel { object: 0, sign: 1.0, weight: w }, 3);
+        max_change(&i, &o, 0..3)
+    };
+    let base = dist(1.0);
+    let (weak, strong) = (dist(0.7) / base, dist(1.5) / base);
+    assert!((weak - 0.7).abs() < 0.1, "a bit: {weak}");
+    assert!((strong - 1.5).abs() < 0.15, "a lot: {strong}");
+}
+
+#[test]
+fn global_speed_commands_do_what_they_say() {
+    let labels = vocab::speed_labels(None, "");
+    for text in ["increase the speed", "go a lot faster", "reduce the speed", "walk a bit slower"] {
+        let label = labels.iter().find(|l| l.text == text).unwrap();
+        let (i, o, ..) = relaxed(text, label.field, 1);
+        let up = mean_channel(&o, 3) > mean_channel(&i, 3) + 0.05;
+        let down = mean_channel(&o, 3) < mean_channel(&i, 3) - 0.05;
+        if text.contains("increase") || text.contains("faster") {
+            assert!(up, "{text} did not raise the speed");
+        } else {
+            assert!(down, "{text} did not lower the speed");
+        }
+    }
+}
+
+#[test]
+fn generation_is_deterministic_across_thread_counts() {
+    let cfg = GeneratorConfig::default();
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        pool.install(|| generate(600, 11, &cfg, &|_| {}))
+    };
+    let (one, two) = (run(1), run(2));
+    let bytes = |v: &[Sample]| v.iter().map(|s| serde_json::to_string(s).unwrap()).collect::<Vec<_>>().join("\n");
+    assert_eq!(bytes(&one), bytes(&two));
+    assert_ne!(bytes(&one), bytes(&run_seed(12, &cfg)));
+}
+
+fn run_seed(seed: u64, cfg: &GeneratorConfig) -> Vec<Sample> {
+    generate(600, seed, cfg, &|_| {})
+}
+
+#[test]
+fn jsonl_round_trip_and_errors_name_the_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("d.jsonl");
+    let samples = generate(5, 1, &GeneratorConfig::default(), &|_| {});
+    write_jsonl(&path, &samples).unwrap();
+    // serde_json parses floats to within one ulp (its exact mode is off in this build).
+    let back = read_jsonl(&path).unwrap();
+    assert_eq!(back.len(), samples.len());
+    for (a, b) in back.iter().zip(&samples) {
+        assert_eq!(a.text, b.text);
+        for (p, q) in a.output_traj.iter().flatten().zip(b.output_traj.iter().flatten()) {
+            assert!((p - q).abs() <= 1e-15 * q.abs().max(1e-300), "{p} vs {q}");
+        }
+    }
+    let mut text = std::fs::read_to_string(&path).unwrap();
+    text.push_str("{\"text\": 3}\n");
+    std::fs::write(&path, text).unwrap();
+    let err = format!("{:#}", read_jsonl(&path).unwrap_err());
+    assert!(err.contains("d.jsonl:6"), "{err}");
+}
+
+#[test]
+fn sample_keys_are_exactly_the_interchange_format() {
+    let s = generate(1, 3, &GeneratorConfig::default(), &|_| {}).remove(0);
+    let v: serde_json::Value = serde_json::to_value(&s).unwrap();
+    let mut keys: Vec<&str> = v.as_object().unwrap().keys().map(|k| k.as_str()).collect();
+    keys.sort();
+    assert_eq!(keys, ["change_type", "input_traj", "locality_factor", "obj_names", "obj_poses", "output_traj", "text"]);
+}
+
+#[test]
+fn name_lists_are_large_and_disjoint() {
+    assert!(train_names().len() >= 300);
+    assert_eq!(heldout_names().len(), 100);
+    for n in heldout_names() {
+        assert!(!train_names().contains(n), "{n} is in both lists");
+    }
+}
