@@ -1,0 +1,275 @@
+//! The admissible region K and the paper's post-processing: every waypoint steps from the
+//! original toward the prediction, ξ = ξ_o + α(ξ_mod − ξ_o), with the largest α ∈ [0, 1] for
+//! which its path of travel stays in K, and straight segments between consecutive waypoints
+//! never cross an (inflated) obstacle. All in scene units.
+//!
+//! K = workspace box ∩ platform limits (reach sphere, minimum altitude or the ground plane)
+//! ∩ outside every object's shape grown by the scene's clearance, with speed in the limits.
+
+use parry3d::math::{Pose, Vector};
+use parry3d::query::{Ray, intersection_test};
+use parry3d::shape::SharedShape;
+use serde::Serialize;
+
+use crate::scene::{Platform, Scene, Shape, SpeedLimits, Workspace};
+use crate::trajectory::{Trajectory, Waypoint, position};
+
+/// How far inside the boundary a clipped waypoint is placed (metres), so it stays admissible
+/// despite the f32 precision of the shape queries.
+const BOUNDARY_MARGIN: f64 = 1e-4;
+
+struct Obstacle {
+    name: String,
+    pose: Pose,
+    /// The object's shape grown by the clearance (a rounded shape: exact Minkowski sum).
+    inflated: SharedShape,
+}
+
+/// The admissible region of one scene.
+pub struct Admissible {
+    workspace: Workspace,
+    platform: Platform,
+    speed: SpeedLimits,
+    obstacles: Vec<Obstacle>,
+}
+
+fn v3(p: [f64; 3]) -> Vector {
+    Vector::new(p[0] as f32, p[1] as f32, p[2] as f32)
+}
+
+/// Result of post-processing.
+#[derive(Clone, Debug, Serialize)]
+pub struct Adjusted {
+    pub trajectory: Trajectory,
+    /// The step taken by each waypoint (1 = the prediction as is).
+    pub alphas: Vec<f64>,
+    /// Waypoints that did not reach the prediction.
+    pub adjusted: Vec<usize>,
+    pub warnings: Vec<String>,
+}
+
+impl Admissible {
+    pub fn from_scene(scene: &Scene) -> Self {
+        let c = scene.clearance.max(0.0) as f32;
+        let obstacles = scene
+            .objects
+            .iter()
+            .map(|o| {
+                let (inflated, rotation) = match o.shape {
+                    Shape::Sphere { radius } => (SharedShape::ball(radius as f32 + c), Vector::ZERO),
+                    Shape::Box { half_extents: h } => {
+                        (SharedShape::round_cuboid(h[0] as f32, h[1] as f32, h[2] as f32, c), Vector::ZERO)
+                    }
+                    // parry's cylinders stand along y; scene cylinders stand along z.
+                    Shape::Cylinder { radius, half_height } => (
+                        SharedShape::round_cylinder(half_height as f32, radius as f32, c),
+                        Vector::new(std::f32::consts::FRAC_PI_2, 0.0, 0.0),
+                    ),
+                };
+                Obstacle { name: o.name.clone(), pose: Pose::new(v3(o.position), rotation), inflated }
+            })
+            .collect();
+        Self { workspace: scene.workspace, platform: scene.platform, speed: scene.speed_limits, obstacles }
+    }
+
+    /// Why a position is outside K (empty when admissible).
+    pub fn position_violations(&self, p: [f64; 3]) -> Vec<String> {
+        let mut out = Vec::new();
+        if !self.workspace.contains(p) {
+            out.push("outside the workspace".to_string());
+        }
+        match self.platform {
+            Platform::Manipulator { base, reach } => {
+                if crate::trajectory::distance3(p, base) > reach + 1e-9 {
+                    out.push(format!("beyond the arm's reach of {reach} m"));
+                }
+            }
+            Platform::Drone { min_altitude } => {
+                if p[2] < min_altitude - 1e-9 {
+                    out.push(format!("below the minimum altitude of {min_altitude} m"));
+                }
+            }
+            Platform::Ground { height } => {
+                if (p[2] - height).abs() > 1e-6 {
+                    out.push(format!("off the ground plane z = {height}"));
+                }
+            }
+        }
+        for o in &self.obstacles {
+            if o.inflated.contains_point(&o.pose, v3(p)) {
+                out.push(format!("within the clearance of the {}", o.name));
+            }
+        }
+        out
+    }
+
+    pub fn speed_ok(&self, v: f64) -> bool {
+        v >= self.speed.min - 1e-12 && v <= self.speed.max + 1e-12
+    }
+
+    pub fn waypoint_ok(&self, w: &Waypoint) -> bool {
+        self.speed_ok(w[3]) && self.position_violations(position(w)).is_empty()
+    }
+
+    /// Whether the straight segment a–b stays clear of every inflated obstacle. (The convex
+    /// parts of K contain any segment whose ends they contain.)
+    pub fn segment_clear(&self, a: [f64; 3], b: [f64; 3]) -> bool {
+        let seg = SharedShape::segment(v3(a), v3(b));
+        self.obstacles.iter().all(|o| {
+            !intersection_test(&Pose::IDENTITY, &*seg, &o.pose, &*o.inflated).map(|i| i.intersecting).unwrap_or(true)
+        })
+    }
+
+    /// Largest t ∈ [0, 1] with o + s(m − o) admissible for every s ∈ [0, t]; `None` when the
+    /// start `o` itself is not admissible.
+    fn travel_limit(&self, o: [f64; 3], m: [f64; 3]) -> Option<f64> {
+        let d = [m[0] - o[0], m[1] - o[1], m[2] - o[2]];
+        let len = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+        if !self.position_violations(o).is_empty() {
+            return None;
+        }
+        if len == 0.0 {
+            return Some(1.0);
+        }
+        let mut t = 1.0f64;
+        // Workspace box: per-axis slab exit.
+        for c in 0..3 {
+            if d[c] > 0.0 {
+                t = t.min((self.workspace.max[c] - o[c]) / d[c]);
+            } else if d[c] < 0.0 {
+                t = t.min((self.workspace.min[c] - o[c]) / d[c]);
+            }
+        }
+        match self.platform {
+            Platform::Manipulator { base, reach } => {
+                // |o − base + t d|² = reach², the positive root.
+                let f = [o[0] - base[0], o[1] - base[1], o[2] - base[2]];
+                let a = len * len;
+                let b = 2.0 * (f[0] * d[0] + f[1] * d[1] + f[2] * d[2]);
+                let cc = f[0] * f[0] + f[1] * f[1] + f[2] * f[2] - reach * reach;
+                let disc = (b * b - 4.0 * a * cc).max(0.0);
+                t = t.min((-b + disc.sqrt()) / (2.0 * a));
+            }
+            Platform::Drone { min_altitude } => {
+                if d[2] < 0.0 {
+                    t = t.min((min_altitude - o[2]) / d[2]);
+                }
+            }
+            Platform::Ground { .. } => {}
+        }
+        let ray = Ray::new(v3(o), v3(d));
+        for ob in &self.obstacles {
+            if let Some(toi) = ob.inflated.cast_ray(&ob.pose, &ray, 1.0, true) {
+                t = t.min(toi as f64);
+            }
+        }
+        if t < 1.0 {
+            t -= BOUNDARY_MARGIN / len;
+        }
+        let mut t = t.clamp(0.0, 1.0);
+        // Ray casts against rounded shapes are iterative and can graze past a corner: confirm
+        // with the exact point and segment tests, and bisect back toward the start if needed.
+        let at = |t: f64| -> [f64; 3] { std::array::from_fn(|c| o[c] + t * d[c]) };
+        let ok = |t: f64| self.position_violations(at(t)).is_empty() && self.segment_clear(o, at(t));
+        if t > 0.0 && !ok(t) {
+            let (mut lo, mut hi) = (0.0, t);
+            for _ in 0..30 {
+                let mid = 0.5 * (lo + hi);
+                if ok(mid) { lo = mid } else { hi = mid }
+            }
+            t = lo;
+        }
+        Some(t)
+    }
+
+    /// The paper's post-processing over a whole trajectory. `original` and `predicted` have the
+    /// same length; waypoint 0 is always the original's.
+    pub fn satisfy(&self, original: &Trajectory, predicted: &Trajectory) -> Adjusted {
+        assert_eq!(original.len(), predicted.len(), "original and prediction differ in length");
+        let n = original.len();
+        let mut warnings = Vec::new();
+        let mut alphas = vec![1.0; n];
+        let mut target: Vec<Waypoint> = predicted.waypoints.clone();
+        if n == 0 {
+            return Adjusted { trajectory: original.clone(), alphas, adjusted: vec![], warnings };
+        }
+        if let Platform::Ground { height } = self.platform {
+            for w in &mut target {
+                w[2] = height;
+            }
+        }
+        alphas[0] = 0.0;
+        let mut original_bad = vec![false; n];
+        for i in 0..n {
+            let o = original.waypoints[i];
+            let v = self.position_violations(position(&o));
+            if !v.is_empty() || !self.speed_ok(o[3]) {
+                original_bad[i] = true;
+                let why = if v.is_empty() { "speed outside the limits".to_string() } else { v.join(", ") };
+                warnings.push(format!("original waypoint {i} is not admissible ({why}); kept as it is"));
+            }
+        }
+        for i in 1..n {
+            if original_bad[i] {
+                alphas[i] = 0.0;
+                continue;
+            }
+            alphas[i] = self.travel_limit(position(&original.waypoints[i]), position(&target[i])).unwrap_or(0.0);
+        }
+        let at = |i: usize, alpha: f64, target: &[Waypoint]| -> [f64; 3] {
+            let o = position(&original.waypoints[i]);
+            let m = position(&target[i]);
+            std::array::from_fn(|c| o[c] + alpha * (m[c] - o[c]))
+        };
+        // Segments: shrink both ends toward the original until the segment is clear. The
+        // original segment is clear when its ends are admissible, so this terminates.
+        for _pass in 0..64 {
+            let mut changed = false;
+            for j in 0..n - 1 {
+                let (a, b) = (at(j, alphas[j], &target), at(j + 1, alphas[j + 1], &target));
+                if self.segment_clear(a, b) {
+                    continue;
+                }
+                if alphas[j] == 0.0 && alphas[j + 1] == 0.0 {
+                    if !original_bad[j] && !original_bad[j + 1] {
+                        warnings.push(format!("original segment {j}–{} crosses an obstacle; kept as it is", j + 1));
+                    }
+                    continue;
+                }
+                for k in [j, j + 1] {
+                    if k > 0 {
+                        alphas[k] = if alphas[k] < 1e-3 { 0.0 } else { alphas[k] * 0.5 };
+                    }
+                }
+                changed = true;
+            }
+            if !changed {
+                break;
+            }
+        }
+        let mut out = Vec::with_capacity(n);
+        let mut adjusted = Vec::new();
+        for i in 0..n {
+            let o = original.waypoints[i];
+            if i == 0 {
+                out.push(o);
+                continue;
+            }
+            let p = at(i, alphas[i], &target);
+            let v = if original_bad[i] {
+                o[3]
+            } else {
+                target[i][3].clamp(self.speed.min.min(o[3]), self.speed.max.max(o[3]))
+            };
+            let w = [p[0], p[1], p[2], v];
+            if alphas[i] < 1.0 || v != target[i][3] {
+                adjusted.push(i);
+            }
+            out.push(w);
+        }
+        Adjusted { trajectory: Trajectory::new(out), alphas, adjusted, warnings }
+    }
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,160 @@
+use super::*;
+use crate::scene::{SceneObject, TrajectorySpec};
+use proptest::prelude::*;
+
+fn scene(objects: Vec<SceneObject>, platform: Platform) -> Scene {
+    Scene {
+        name: "t".into(),
+        objects,
+        trajectory: TrajectorySpec::Waypoints(vec![[0.0; 4], [1.0, 0.0, 0.0, 0.0]]),
+        workspace: Workspace { min: [-1.0, -1.0, 0.0], max: [1.0, 1.0, 1.0] },
+        platform,
+        clearance: 0.05,
+        speed_limits: SpeedLimits { min: 0.0, max: 1.0 },
+    }
+}
+
+fn object(name: &str, p: [f64; 3], shape: Shape) -> SceneObject {
+    SceneObject { name: name.into(), position: p, shape, image: None, color: None }
+}
+
+fn line(a: [f64; 3], b: [f64; 3], n: usize, v: f64) -> Trajectory {
+    Trajectory::new((0..n).map(|i| {
+        let t = i as f64 / (n - 1) as f64;
+        [a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), a[2] + t * (b[2] - a[2]), v]
+    }).collect())
+}
+
+#[test]
+fn prediction_through_an_obstacle_stops_at_its_clearance() {
+    let s = scene(vec![object("box", [0.0, 0.3, 0.5], Shape::Box { half_extents: [0.1, 0.1, 0.1] })], Platform::Drone { min_altitude: 0.0 });
+    let k = Admissible::from_scene(&s);
+    let original = line([-0.5, 0.0, 0.5], [0.5, 0.0, 0.5], 11, 0.5);
+    let mut predicted = original.clone();
+    for w in &mut predicted.waypoints[1..] {
+        w[1] += 0.3; // straight into the box
+    }
+    let out = k.satisfy(&original, &predicted);
+    assert_eq!(out.trajectory.waypoints[0], original.waypoints[0]);
+    let mid = out.trajectory.waypoints[5];
+    // Stopped in front of the box: box face at y = 0.2, clearance 0.05.
+    assert!(mid[1] < 0.15 + 1e-3 && mid[1] > 0.1, "{mid:?}");
+    assert!(out.adjusted.contains(&5));
+    for w in &out.trajectory.waypoints {
+        assert!(k.waypoint_ok(w), "{w:?}");
+    }
+}
+
+#[test]
+fn original_violations_are_kept_and_warned() {
+    let s = scene(vec![object("ball", [0.0, 0.0, 0.5], Shape::Sphere { radius: 0.1 })], Platform::Drone { min_altitude: 0.0 });
+    let k = Admissible::from_scene(&s);
+    let original = line([-0.5, 0.0, 0.5], [0.5, 0.0, 0.5], 11, 0.5);
+    let out = k.satisfy(&original, &original);
+    assert_eq!(out.trajectory.waypoints[5], original.waypoints[5]);
+    assert!(out.warnings.iter().any(|w| w.contains("waypoint 5")), "{:?}", out.warnings);
+}
+
+#[test]
+fn speed_is_clamped_to_the_limits() {
+    let s = scene(vec![], Platform::Drone { min_altitude: 0.0 });
+    let k = Admissible::from_scene(&s);
+    let original = line([-0.5, 0.0, 0.5], [0.5, 0.0, 0.5], 5, 0.5);
+    let mut predicted = original.clone();
+    predicted.waypoints[2][3] = 3.0;
+    let out = k.satisfy(&original, &predicted);
+    assert_eq!(out.trajectory.waypoints[2][3], 1.0);
+    assert_eq!(out.adjusted, vec![2]);
+}
+
+fn arb_shape() -> impl Strategy<Value = Shape> {
+    prop_oneof![
+        (0.02..0.15f64).prop_map(|radius| Shape::Sphere { radius }),
+        (0.02..0.15f64, 0.02..0.15f64, 0.02..0.15f64).prop_map(|(a, b, c)| Shape::Box { half_extents: [a, b, c] }),
+        (0.02..0.15f64, 0.02..0.15f64).prop_map(|(radius, half_height)| Shape::Cylinder { radius, half_height }),
+    ]
+}
+
+fn arb_platform() -> impl Strategy<Value = Platform> {
+    prop_oneof![
+        Just(Platform::Manipulator { base: [0.0, 0.0, 0.0], reach: 1.35 }),
+        (0.0..0.3f64).prop_map(|min_altitude| Platform::Drone { min_altitude }),
+        (0.3..0.7f64).prop_map(|height| Platform::Ground { height }),
+    ]
+}
+
+prop_compose! {
+    fn arb_case()(
+        platform in arb_platform(),
+        objs in prop::collection::vec(((-0.9..0.9f64, -0.9..0.9f64, 0.1..0.9f64), arb_shape()), 0..12),
+        a in (-0.8..0.8f64, -0.8..0.8f64, 0.35..0.65f64),
+        b in (-0.8..0.8f64, -0.8..0.8f64, 0.35..0.65f64),
+        noise in prop::collection::vec((-0.4..0.4f64, -0.4..0.4f64, -0.4..0.4f64, -0.5..1.5f64), 20),
+    ) -> (Scene, Trajectory, Trajectory) {
+        let mut original = line([a.0, a.1, a.2], [b.0, b.1, b.2], 20, 0.5);
+        if let Platform::Ground { height } = platform {
+            for w in &mut original.waypoints { w[2] = height; }
+        }
+        let objects: Vec<SceneObject> = objs.iter().enumerate().map(|(i, (p, s))| object(&format!("o{i}"), [p.0, p.1, p.2], *s)).collect();
+        let mut s = scene(objects, platform);
+        // Keep only objects the original path is clear of: post-processing assumes an admissible start.
+        let all = s.objects.clone();
+        s.objects.clear();
+        for o in all {
+            s.objects.push(o);
+            let k = Admissible::from_scene(&s);
+            let ok = original.waypoints.iter().all(|w| k.waypoint_ok(w))
+                && original.waypoints.windows(2).all(|w| k.segment_clear(position(&w[0]), position(&w[1])));
+            if !ok { s.objects.pop(); }
+        }
+        let predicted = Trajectory::new(original.waypoints.iter().zip(&noise).map(|(w, n)| [w[0] + n.0, w[1] + n.1, w[2] + n.2, n.3]).collect());
+        (s, original, predicted)
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+    #[test]
+    fn outputs_are_always_admissible((s, original, predicted) in arb_case()) {
+        let k = Admissible::from_scene(&s);
+        let out = k.satisfy(&original, &predicted);
+        prop_assert_eq!(out.trajectory.waypoints[0], original.waypoints[0]);
+        for w in &out.trajectory.waypoints {
+            prop_assert!(k.waypoint_ok(w), "waypoint {:?} not admissible: {:?}", w, k.position_violations(position(w)));
+            if let Platform::Ground { height } = s.platform {
+                prop_assert!((w[2] - height).abs() < 1e-12);
+            }
+        }
+        for w in out.trajectory.waypoints.windows(2) {
+            prop_assert!(k.segment_clear(position(&w[0]), position(&w[1])));
+        }
+    }
+
+    #[test]
+    fn admissible_predictions_are_kept((s, original, predicted) in arb_case()) {
+        let mut s = s;
+        s.objects.clear(); // K is convex: every admissible waypoint keeps alpha = 1
+        let k = Admissible::from_scene(&s);
+        let out = k.satisfy(&original, &predicted);
+        for i in 1..original.len() {
+            let mut p = predicted.waypoints[i];
+            if let Platform::Ground { height } = s.platform { p[2] = height; }
+            if k.waypoint_ok(&p) {
+                prop_assert_eq!(out.alphas[i], 1.0);
+                prop_assert_eq!(out.trajectory.waypoints[i], p);
+            }
+        }
+    }
+}
+
+#[test]
+fn fully_admissible_prediction_is_returned_unchanged() {
+    let s = scene(vec![object("ball", [0.0, 0.6, 0.5], Shape::Sphere { radius: 0.1 })], Platform::Drone { min_altitude: 0.0 });
+    let k = Admissible::from_scene(&s);
+    let original = line([-0.5, 0.0, 0.5], [0.5, 0.0, 0.5], 11, 0.5);
+    let mut predicted = original.clone();
+    for w in &mut predicted.waypoints[1..] { w[1] -= 0.1; w[3] = 0.7; }
+    let out = k.satisfy(&original, &predicted);
+    assert_eq!(out.trajectory.waypoints[1..], predicted.waypoints[1..]);
+    assert!(out.adjusted.is_empty());
+}

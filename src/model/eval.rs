@@ -1,0 +1,130 @@
+//! `latte eval`: the paper's metrics for naive copy, the no-language ablation and each model,
+//! overall and per change type, with target-identification accuracy and inference time.
+
+use std::collections::BTreeMap;
+use std::time::Instant;
+
+use anyhow::Result;
+use serde::Serialize;
+
+use super::train::{Prepared, prepare};
+use super::{LoadedModel, ModelInput};
+use crate::dataset::Sample;
+use crate::language::Grounder;
+use crate::metrics::{Metrics, MetricsMean, sample_metrics};
+use crate::trajectory::Waypoint;
+
+#[derive(Clone, Debug, Serialize)]
+pub struct EvalRow {
+    pub name: String,
+    pub overall: Metrics,
+    pub by_type: BTreeMap<String, Metrics>,
+    pub target_accuracy: Option<f64>,
+    pub ms_per_sample: f64,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct EvalReport {
+    pub samples: usize,
+    pub rows: Vec<EvalRow>,
+}
+
+fn row(name: &str, samples: &[Sample], preds: &[Vec<Waypoint>], accuracy: Option<f64>, ms: f64) -> EvalRow {
+    let mut all = MetricsMean::default();
+    let mut by: BTreeMap<String, MetricsMean> = BTreeMap::new();
+    for (s, p) in samples.iter().zip(preds) {
+        let m = sample_metrics(p, &s.output_traj);
+        all.add(m);
+        by.entry(s.change_type.name().into()).or_default().add(m);
+    }
+    EvalRow {
+        name: name.into(),
+        overall: all.mean(),
+        by_type: by.into_iter().map(|(k, v)| (k, v.mean())).collect(),
+        target_accuracy: accuracy,
+        ms_per_sample: ms,
+    }
+}
+
+/// Share of object-referring samples whose grounding argmax is the named object.
+pub fn target_accuracy(samples: &[Sample], grounder: &Grounder) -> Result<Option<f64>> {
+    let mut hits = 0usize;
+    let mut total = 0usize;
+    for s in samples {
+        let Some(truth) = s.referred_object() else { continue };
+        let g = grounder.ground_names(&s.text, &s.obj_names)?;
+        let best = g.scores.iter().enumerate().max_by(|a, b| a.1.total_cmp(b.1)).map(|(i, _)| i);
+        total += 1;
+        hits += (best == Some(truth)) as usize;
+    }
+    Ok((total > 0).then(|| hits as f64 / total as f64))
+}
+
+fn predict_all(model: &LoadedModel, inputs: &[&ModelInput]) -> Result<(Vec<Vec<Waypoint>>, f64)> {
+    let t = Instant::now();
+    let mut out = Vec::with_capacity(inputs.len());
+    for chunk in inputs.chunks(64) {
+        out.extend(model.predict(chunk)?);
+    }
+    Ok((out, t.elapsed().as_secs_f64() * 1000.0 / inputs.len().max(1) as f64))
+}
+
+pub fn evaluate(samples: &[Sample], models: &[LoadedModel], grounder: &Grounder) -> Result<EvalReport> {
+    let accuracy = target_accuracy(samples, grounder)?;
+    let mut rows = vec![row("naive", samples, &samples.iter().map(|s| s.input_traj.clone()).collect::<Vec<_>>(), None, 0.0)];
+    if models.is_empty() {
+        return Ok(EvalReport { samples: samples.len(), rows });
+    }
+    let prepared: Vec<Prepared> = prepare(samples, grounder, "evaluation set")?;
+    // No-language ablation: the first model given an empty command.
+    let empty = grounder.encoder.encode("")?;
+    let blind: Vec<ModelInput> = prepared
+        .iter()
+        .map(|p| ModelInput { text: empty.clone(), grounding: vec![1.0 / p.input.objects.len().max(1) as f32; p.input.objects.len()], ..p.input.clone() })
+        .collect();
+    let (preds, ms) = predict_all(&models[0], &blind.iter().collect::<Vec<_>>())?;
+    rows.push(row("no-language", samples, &preds, None, ms));
+    let inputs: Vec<&ModelInput> = prepared.iter().map(|p| &p.input).collect();
+    for m in models {
+        let (preds, ms) = predict_all(m, &inputs)?;
+        rows.push(row(&m.name, samples, &preds, accuracy, ms));
+    }
+    Ok(EvalReport { samples: samples.len(), rows })
+}
+
+/// The table as text, with each metric's ratio to naive.
+pub fn format_table(report: &EvalReport) -> String {
+    let naive = report.rows[0].overall;
+    let mut s = format!("{} samples\n", report.samples);
+    s += &format!(
+        "{:<16} {:>9} {:>6} {:>9} {:>6} {:>7} {:>6} {:>7} {:>6} {:>8} {:>9}\n",
+        "row", "MSE", "×", "MAE", "×", "DTW", "×", "DFD", "×", "target", "ms/sample"
+    );
+    for r in &report.rows {
+        let o = r.overall;
+        s += &format!(
+            "{:<16} {:>9.5} {:>6.2} {:>9.5} {:>6.2} {:>7.3} {:>6.2} {:>7.4} {:>6.2} {:>8} {:>9.2}\n",
+            r.name,
+            o.mse,
+            o.mse / naive.mse,
+            o.mae,
+            o.mae / naive.mae,
+            o.dtw,
+            o.dtw / naive.dtw,
+            o.dfd,
+            o.dfd / naive.dfd,
+            r.target_accuracy.map(|a| format!("{:.1}%", 100.0 * a)).unwrap_or_else(|| "-".into()),
+            r.ms_per_sample
+        );
+    }
+    s += "\nper change type (MSE / DTW):\n";
+    for r in &report.rows {
+        s += &format!("{:<16}", r.name);
+        for (k, m) in &r.by_type {
+            let nk = report.rows[0].by_type.get(k).copied().unwrap_or_default();
+            s += &format!("  {k}: {:.5} ({:.2}×) / {:.3} ({:.2}×)", m.mse, m.mse / nk.mse, m.dtw, m.dtw / nk.dtw);
+        }
+        s += "\n";
+    }
+    s
+}

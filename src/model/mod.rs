@@ -1,0 +1,179 @@
+//! The LATTE model: configuration, network, inputs, files, training and evaluation.
+
+pub mod config;
+pub mod eval;
+pub mod network;
+pub mod train;
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result, bail};
+use candle_core::{DType, Device, Tensor};
+use candle_nn::{VarBuilder, VarMap};
+use serde::{Deserialize, Serialize};
+
+pub use config::{DecoderKind, Fixes, ModelConfig};
+pub use network::{Batch, Latte};
+
+use crate::language::Embedding;
+use crate::trajectory::Waypoint;
+
+/// Everything the network sees for one command, in the model frame.
+#[derive(Clone, Debug)]
+pub struct ModelInput {
+    pub text: Embedding,
+    pub locality: f64,
+    /// Grounding probability per real object.
+    pub grounding: Vec<f32>,
+    pub objects: Vec<[f64; 3]>,
+    pub waypoints: Vec<Waypoint>,
+}
+
+impl ModelInput {
+    /// When a scene has more objects than the model has slots, the most likely referents are
+    /// kept. Returns the kept object indices, in slot order.
+    pub fn kept_objects(&self, slots: usize) -> Vec<usize> {
+        let mut idx: Vec<usize> = (0..self.objects.len()).collect();
+        if idx.len() > slots {
+            idx.sort_by(|&a, &b| self.grounding[b].total_cmp(&self.grounding[a]));
+            idx.truncate(slots);
+            idx.sort();
+        }
+        idx
+    }
+}
+
+/// Packs inputs into tensors.
+pub fn make_batch(inputs: &[&ModelInput], cfg: &ModelConfig, device: &Device) -> Result<Batch> {
+    let b = inputs.len();
+    let m = cfg.max_objects;
+    let n = inputs.first().map(|i| i.waypoints.len()).unwrap_or(0);
+    let f = cfg.feature_dim();
+    let q = cfg.query_dim();
+    let mut objects = vec![0f32; b * m * 4];
+    let mut mask = vec![0f32; b * m];
+    let mut waypoints = vec![0f32; b * n * 4];
+    let mut features = vec![0f32; b * f];
+    let mut queries = vec![0f32; b * n * q];
+    for (r, inp) in inputs.iter().enumerate() {
+        if inp.waypoints.len() != n {
+            bail!("every input in a batch needs {n} waypoints, got {}", inp.waypoints.len());
+        }
+        if inp.text.len() != cfg.text_dim {
+            bail!("sentence embedding has {} values but the model expects {}", inp.text.len(), cfg.text_dim);
+        }
+        let kept = inp.kept_objects(m);
+        let total: f32 = kept.iter().map(|&k| inp.grounding[k]).sum();
+        let mut referent = [0f64; 3];
+        for (slot, &k) in kept.iter().enumerate() {
+            let p = inp.objects[k];
+            for c in 0..3 {
+                objects[(r * m + slot) * 4 + c] = p[c] as f32;
+                referent[c] += p[c] * (inp.grounding[k] / total.max(1e-12)) as f64;
+            }
+            mask[r * m + slot] = 1.0;
+        }
+        let fr = &mut features[r * f..(r + 1) * f];
+        fr[..cfg.text_dim].copy_from_slice(&inp.text);
+        fr[cfg.text_dim] = inp.locality as f32;
+        for (slot, &k) in kept.iter().enumerate() {
+            fr[cfg.text_dim + 1 + slot] = inp.grounding[k];
+            for c in 0..3 {
+                fr[cfg.text_dim + 1 + m + 3 * slot + c] = inp.objects[k][c] as f32;
+            }
+        }
+        for (i, w) in inp.waypoints.iter().enumerate() {
+            for c in 0..4 {
+                waypoints[(r * n + i) * 4 + c] = w[c] as f32;
+            }
+            let qr = &mut queries[(r * n + i) * q..(r * n + i + 1) * q];
+            let rel: [f64; 3] = if kept.is_empty() { [0.0; 3] } else { std::array::from_fn(|c| w[c] - referent[c]) };
+            let dist = (rel[0] * rel[0] + rel[1] * rel[1] + rel[2] * rel[2]).sqrt();
+            let vals = [w[0], w[1], w[2], w[3], rel[0], rel[1], rel[2], dist, inp.locality, inp.locality - dist];
+            for (dst, v) in qr.iter_mut().zip(vals) {
+                *dst = v as f32;
+            }
+        }
+    }
+    Ok(Batch {
+        objects: Tensor::from_vec(objects, (b, m, 4), device)?,
+        object_mask: Tensor::from_vec(mask, (b, m), device)?,
+        waypoints: Tensor::from_vec(waypoints, (b, n, 4), device)?,
+        features: Tensor::from_vec(features, (b, f), device)?,
+        query_features: Tensor::from_vec(queries, (b, n, q), device)?,
+    })
+}
+
+/// What is stored beside the weights (`NAME.json` next to `NAME.safetensors`).
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct ModelCard {
+    pub config: ModelConfig,
+    pub sentence_encoder: String,
+    #[serde(default)]
+    pub training: serde_json::Value,
+}
+
+pub fn card_path(weights: &Path) -> PathBuf {
+    weights.with_extension("json")
+}
+
+/// A model ready for inference.
+pub struct LoadedModel {
+    pub name: String,
+    pub path: PathBuf,
+    pub card: ModelCard,
+    pub net: Latte,
+}
+
+impl LoadedModel {
+    pub fn load(path: &Path) -> Result<Self> {
+        let card_file = card_path(path);
+        let card: ModelCard = serde_json::from_str(
+            &std::fs::read_to_string(&card_file)
+                .with_context(|| format!("{}: missing model card (the JSON beside the weights)", card_file.display()))?,
+        )
+        .with_context(|| format!("{}: not a latte model card", card_file.display()))?;
+        if !path.exists() {
+            bail!("{}: model weights not found (train one with `latte train`, or pass --model)", path.display());
+        }
+        // SAFETY: the weights file is mapped read-only and not modified while in use.
+        let vb = unsafe { VarBuilder::from_mmaped_safetensors(&[path], DType::F32, &Device::Cpu) }
+            .with_context(|| format!("{}: cannot read the weights", path.display()))?;
+        let net = Latte::new(vb, &card.config).with_context(|| format!("{}: weights do not fit the model card", path.display()))?;
+        let name = path.file_stem().and_then(|s| s.to_str()).unwrap_or("model").to_string();
+        Ok(Self { name, path: path.into(), card, net })
+    }
+
+    /// Free-running predictions for a batch of inputs: (batch, N) waypoints, checked finite.
+    pub fn predict(&self, inputs: &[&ModelInput]) -> Result<Vec<Vec<Waypoint>>> {
+        let batch = make_batch(inputs, &self.card.config, &Device::Cpu)?;
+        let out = self.net.generate(&batch, true)?.to_dtype(DType::F64)?.to_vec3::<f64>()?;
+        let out: Vec<Vec<Waypoint>> = out.into_iter().map(|s| s.into_iter().map(|w| [w[0], w[1], w[2], w[3]]).collect()).collect();
+        if out.iter().flatten().flatten().any(|v| !v.is_finite()) {
+            bail!("{}: the model produced non-finite waypoints", self.name);
+        }
+        Ok(out)
+    }
+}
+
+/// Saves weights and card atomically.
+pub fn save(varmap: &VarMap, card: &ModelCard, path: &Path) -> Result<()> {
+    if let Some(dir) = path.parent() {
+        std::fs::create_dir_all(dir)?;
+    }
+    let tmp = path.with_extension("safetensors.tmp");
+    varmap.save(&tmp).with_context(|| format!("cannot write {}", tmp.display()))?;
+    let card_tmp = path.with_extension("json.tmp");
+    std::fs::write(&card_tmp, serde_json::to_string_pretty(card)?)?;
+    std::fs::rename(&tmp, path)?;
+    std::fs::rename(&card_tmp, card_path(path))?;
+    Ok(())
+}
+
+/// The shipped default model.
+pub fn default_model_path() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("assets/models/latte-small.safetensors")
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,398 @@
+//! Scene files (`scenes/*.ron`, or JSON by extension): objects, the original trajectory, the
+//! workspace, the platform and its limits. Loading validates every field and reports errors with
+//! file, line:column and the field path; saving is atomic and round-trips exactly.
+
+use std::path::{Path, PathBuf};
+
+use serde::de::Error as _;
+use serde::{Deserialize, Deserializer, Serialize};
+
+use crate::trajectory::{MODEL_WAYPOINTS, Trajectory, Waypoint};
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scene {
+    pub name: String,
+    #[serde(default, deserialize_with = "objects_with_unique_names")]
+    pub objects: Vec<SceneObject>,
+    pub trajectory: TrajectorySpec,
+    pub workspace: Workspace,
+    pub platform: Platform,
+    /// Minimum distance kept from every object's surface (metres).
+    #[serde(default = "default_clearance", deserialize_with = "non_negative")]
+    pub clearance: f64,
+    #[serde(default)]
+    pub speed_limits: SpeedLimits,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SceneObject {
+    pub name: String,
+    #[serde(deserialize_with = "finite3")]
+    pub position: [f64; 3],
+    pub shape: Shape,
+    /// Picture of the object for CLIP grounding, relative to the scene file.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub image: Option<PathBuf>,
+    /// Display colour, sRGB in [0, 1].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub color: Option<[f32; 3]>,
+}
+
+/// Collision shape, centred on the object's position.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum Shape {
+    Sphere {
+        #[serde(deserialize_with = "non_negative")]
+        radius: f64,
+    },
+    Box {
+        #[serde(deserialize_with = "non_negative3")]
+        half_extents: [f64; 3],
+    },
+    /// Upright cylinder (axis along z).
+    Cylinder {
+        #[serde(deserialize_with = "non_negative")]
+        radius: f64,
+        #[serde(deserialize_with = "non_negative")]
+        half_height: f64,
+    },
+}
+
+impl Shape {
+    /// Radius of a sphere that contains the shape.
+    pub fn bounding_radius(&self) -> f64 {
+        match *self {
+            Shape::Sphere { radius } => radius,
+            Shape::Box { half_extents: h } => (h[0] * h[0] + h[1] * h[1] + h[2] * h[2]).sqrt(),
+            Shape::Cylinder { radius, half_height } => (radius * radius + half_height * half_height).sqrt(),
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum TrajectorySpec {
+    /// Explicit `(x, y, z, v)` waypoints.
+    Waypoints(#[serde(deserialize_with = "waypoint_list")] Vec<Waypoint>),
+    /// Via points joined by a smooth spline, followed at a constant speed.
+    Via {
+        #[serde(deserialize_with = "via_points")]
+        points: Vec<[f64; 3]>,
+        #[serde(deserialize_with = "non_negative")]
+        speed: f64,
+    },
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Workspace {
+    #[serde(deserialize_with = "finite3")]
+    pub min: [f64; 3],
+    #[serde(deserialize_with = "finite3")]
+    pub max: [f64; 3],
+}
+
+impl Workspace {
+    pub fn contains(&self, p: [f64; 3]) -> bool {
+        (0..3).all(|c| p[c] >= self.min[c] - 1e-12 && p[c] <= self.max[c] + 1e-12)
+    }
+
+    pub fn center(&self) -> [f64; 3] {
+        std::array::from_fn(|c| 0.5 * (self.min[c] + self.max[c]))
+    }
+}
+
+/// What carries the tool point, and the limits that follow from it.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum Platform {
+    /// An arm: every waypoint within `reach` of `base`.
+    Manipulator {
+        #[serde(deserialize_with = "finite3")]
+        base: [f64; 3],
+        #[serde(deserialize_with = "non_negative")]
+        reach: f64,
+    },
+    /// A flying robot: never below `min_altitude`.
+    Drone {
+        #[serde(deserialize_with = "finite")]
+        min_altitude: f64,
+    },
+    /// A ground robot: moves in the plane z = `height`.
+    Ground {
+        #[serde(deserialize_with = "finite")]
+        height: f64,
+    },
+}
+
+impl Platform {
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Platform::Manipulator { .. } => "manipulator",
+            Platform::Drone { .. } => "drone",
+            Platform::Ground { .. } => "ground",
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SpeedLimits {
+    #[serde(deserialize_with = "non_negative")]
+    pub min: f64,
+    #[serde(deserialize_with = "non_negative")]
+    pub max: f64,
+}
+
+impl Default for SpeedLimits {
+    fn default() -> Self {
+        Self { min: 0.0, max: 1.0 }
+    }
+}
+
+fn default_clearance() -> f64 {
+    0.02
+}
+
+fn finite<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    let v = f64::deserialize(d)?;
+    if !v.is_finite() {
+        return Err(D::Error::custom(format!("expected a finite number, got {v}")));
+    }
+    Ok(v)
+}
+
+fn non_negative<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    let v = finite(d)?;
+    if v < 0.0 {
+        return Err(D::Error::custom(format!("must be zero or positive, got {v}")));
+    }
+    Ok(v)
+}
+
+fn check_finite<E: serde::de::Error>(values: &[f64]) -> Result<(), E> {
+    match values.iter().find(|v| !v.is_finite()) {
+        Some(v) => Err(E::custom(format!("expected finite numbers, got {v}"))),
+        None => Ok(()),
+    }
+}
+
+fn finite3<'de, D: Deserializer<'de>>(d: D) -> Result<[f64; 3], D::Error> {
+    let v = <[f64; 3]>::deserialize(d)?;
+    check_finite(&v)?;
+    Ok(v)
+}
+
+fn non_negative3<'de, D: Deserializer<'de>>(d: D) -> Result<[f64; 3], D::Error> {
+    let v = finite3(d)?;
+    if let Some(x) = v.iter().find(|x| **x < 0.0) {
+        return Err(D::Error::custom(format!("sizes must be zero or positive, got {x}")));
+    }
+    Ok(v)
+}
+
+fn waypoint_list<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<Waypoint>, D::Error> {
+    let v = Vec::<Waypoint>::deserialize(d)?;
+    if v.len() < 2 {
+        return Err(D::Error::custom(format!("a trajectory needs at least 2 waypoints, got {}", v.len())));
+    }
+    for (i, w) in v.iter().enumerate() {
+        if w.iter().any(|c| !c.is_finite()) {
+            return Err(D::Error::custom(format!("waypoint {i} has a non-finite number: {w:?}")));
+        }
+        if w[3] < 0.0 {
+            return Err(D::Error::custom(format!("waypoint {i} has a negative speed {}", w[3])));
+        }
+    }
+    Ok(v)
+}
+
+fn via_points<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<[f64; 3]>, D::Error> {
+    let v = Vec::<[f64; 3]>::deserialize(d)?;
+    if v.len() < 2 {
+        return Err(D::Error::custom(format!("a trajectory needs at least 2 via points, got {}", v.len())));
+    }
+    for (i, p) in v.iter().enumerate() {
+        if p.iter().any(|c| !c.is_finite()) {
+            return Err(D::Error::custom(format!("via point {i} has a non-finite number: {p:?}")));
+        }
+    }
+    Ok(v)
+}
+
+fn objects_with_unique_names<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<SceneObject>, D::Error> {
+    let v = Vec::<SceneObject>::deserialize(d)?;
+    for (i, o) in v.iter().enumerate() {
+        if o.name.trim().is_empty() {
+            return Err(D::Error::custom(format!("object {i} has an empty name")));
+        }
+        if let Some(j) = v[..i].iter().position(|p| p.name == o.name) {
+            return Err(D::Error::custom(format!(
+                "duplicate object name \"{}\" (objects {j} and {i}); give each object its own name",
+                o.name
+            )));
+        }
+    }
+    Ok(v)
+}
+
+/// A scene problem, located in its file.
+#[derive(Debug, thiserror::Error)]
+pub enum SceneError {
+    #[error("{file}: cannot read the scene: {source}")]
+    Io { file: PathBuf, source: std::io::Error },
+    #[error("{file}:{line}:{column}: {path}: {message}")]
+    Invalid { file: PathBuf, line: usize, column: usize, path: String, message: String },
+    #[error("{file}: {message}")]
+    Semantic { file: PathBuf, message: String },
+}
+
+/// A loaded scene and what is worth telling the user about it.
+#[derive(Clone, Debug)]
+pub struct LoadedScene {
+    pub scene: Scene,
+    pub path: PathBuf,
+    pub warnings: Vec<String>,
+}
+
+fn is_json(path: &Path) -> bool {
+    path.extension().is_some_and(|e| e.eq_ignore_ascii_case("json"))
+}
+
+impl Scene {
+    pub fn load(path: &Path) -> Result<LoadedScene, SceneError> {
+        let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io { file: path.into(), source })?;
+        let scene = Self::parse(&text, path)?;
+        let mut warnings = Vec::new();
+        for o in &scene.objects {
+            if let Some(img) = &o.image {
+                let full = path.parent().unwrap_or(Path::new(".")).join(img);
+                if !full.exists() {
+                    warnings.push(format!(
+                        "{}: objects[\"{}\"].image: {} does not exist; grounding uses the object's name instead",
+                        path.display(),
+                        o.name,
+                        full.display()
+                    ));
+                }
+            }
+        }
+        Ok(LoadedScene { scene, path: path.into(), warnings })
+    }
+
+    /// Parses scene text; `path` names the file in errors and picks RON or JSON.
+    pub fn parse(text: &str, path: &Path) -> Result<Scene, SceneError> {
+        let invalid = |line, column, p: String, message: String| SceneError::Invalid {
+            file: path.into(),
+            line,
+            column,
+            path: if p.is_empty() || p == "." { "(scene)".into() } else { p },
+            message,
+        };
+        let scene: Scene = if is_json(path) {
+            let mut de = serde_json::Deserializer::from_str(text);
+            let scene = serde_path_to_error::deserialize(&mut de).map_err(|e| {
+                let (line, column) = (e.inner().line(), e.inner().column());
+                invalid(line, column, e.path().to_string(), e.inner().to_string())
+            })?;
+            de.end().map_err(|e| invalid(e.line(), e.column(), String::new(), e.to_string()))?;
+            scene
+        } else {
+            let mut de = ron::Deserializer::from_str(text)
+                .map_err(|e| invalid(e.span.start.line, e.span.start.col, String::new(), e.code.to_string()))?;
+            let scene = serde_path_to_error::deserialize(&mut de).map_err(|e| {
+                let path = e.path().to_string();
+                let spanned = de.span_error(e.into_inner());
+                invalid(spanned.span.start.line, spanned.span.start.col, path, spanned.code.to_string())
+            })?;
+            de.end().map_err(|code| {
+                let s = de.span_error(code);
+                invalid(s.span.start.line, s.span.start.col, String::new(), s.code.to_string())
+            })?;
+            scene
+        };
+        scene.check(path)?;
+        Ok(scene)
+    }
+
+    /// Checks that need more than one field.
+    fn check(&self, path: &Path) -> Result<(), SceneError> {
+        let err = |message: String| Err(SceneError::Semantic { file: path.into(), message });
+        let w = &self.workspace;
+        if (0..3).any(|c| w.min[c] >= w.max[c]) {
+            return err(format!("workspace: min {:?} must be below max {:?} on every axis", w.min, w.max));
+        }
+        if self.speed_limits.min > self.speed_limits.max {
+            return err(format!(
+                "speed_limits: min {} is above max {}",
+                self.speed_limits.min, self.speed_limits.max
+            ));
+        }
+        Ok(())
+    }
+
+    pub fn to_text(&self, path: &Path) -> String {
+        if is_json(path) {
+            serde_json::to_string_pretty(self).expect("scenes serialise")
+        } else {
+            let cfg = ron::ser::PrettyConfig::new().depth_limit(3).struct_names(false);
+            ron::ser::to_string_pretty(self, cfg).expect("scenes serialise")
+        }
+    }
+
+    /// Writes the scene atomically: a temporary file next to the target, then a rename, so a
+    /// failure never leaves a half-written scene.
+    pub fn save(&self, path: &Path) -> std::io::Result<()> {
+        let text = self.to_text(path);
+        let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+        let tmp = dir.join(format!(
+            ".{}.tmp-{}",
+            path.file_name().and_then(|n| n.to_str()).unwrap_or("scene"),
+            std::process::id()
+        ));
+        {
+            use std::io::Write;
+            let mut f = std::fs::File::create(&tmp)?;
+            f.write_all(text.as_bytes())?;
+            f.sync_all()?;
+        }
+        std::fs::rename(&tmp, path).inspect_err(|_| {
+            let _ = std::fs::remove_file(&tmp);
+        })
+    }
+
+    /// The original trajectory as waypoints (via points become a smooth path of
+    /// `MODEL_WAYPOINTS` waypoints at their speed).
+    pub fn trajectory(&self) -> Trajectory {
+        match &self.trajectory {
+            TrajectorySpec::Waypoints(w) => Trajectory::new(w.clone()),
+            TrajectorySpec::Via { points, speed } => {
+                let smooth = if points.len() >= 4 {
+                    crate::dataset::spline::interpolate_parametric(points, 400).ok()
+                } else {
+                    None
+                };
+                let pts = smooth.unwrap_or_else(|| points.clone());
+                Trajectory::new(pts.iter().map(|p| [p[0], p[1], p[2], *speed]).collect()).resample(MODEL_WAYPOINTS)
+            }
+        }
+    }
+
+    pub fn object_positions(&self) -> Vec<[f64; 3]> {
+        self.objects.iter().map(|o| o.position).collect()
+    }
+
+    pub fn object_names(&self) -> Vec<String> {
+        self.objects.iter().map(|o| o.name.clone()).collect()
+    }
+
+    /// The scene the editor opens when none is given.
+    pub fn default_path() -> PathBuf {
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("scenes").join("tabletop.ron")
+    }
+}
+
+#[cfg(test)]
+mod tests;
