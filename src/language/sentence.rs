@@ -108,7 +108,7 @@ impl SentenceEncoder {
         todo.dedup_by(|a, b| a.1 == b.1);
         for chunk in todo.chunks(32) {
             let batch: Vec<&str> = chunk.iter().map(|(_, t)| *t).collect();
-            let embs = self.run(&batch)?;
+            let embs = self.encode_uncached(&batch)?;
             let mut mem = self.memory.lock().unwrap();
             let mut disk = self.disk.as_ref().map(|d| d.lock().unwrap());
             for ((_, t), e) in chunk.iter().zip(embs) {
@@ -132,8 +132,8 @@ impl SentenceEncoder {
             .collect())
     }
 
-    /// One forward pass over a batch, padded to its longest text.
-    fn run(&self, texts: &[&str]) -> Result<Vec<Vec<f32>>> {
+    /// One forward pass over a batch, padded to its longest text (no caches).
+    pub fn encode_uncached(&self, texts: &[&str]) -> Result<Vec<Vec<f32>>> {
         let enc = self.tokenizer.encode_batch(texts.to_vec(), true).map_err(|e| anyhow::anyhow!("tokenizer: {e}"))?;
         let len = enc.iter().map(|e| e.get_ids().len()).max().unwrap_or(1).max(1);
         let b = texts.len();

@@ -217,6 +217,8 @@ pub struct Latte {
     query_lift: Option<Linear>,
     dec_pos: Tensor,
     decoder: Vec<DecoderLayer>,
+    /// Final LayerNorm of a pre-norm decoder's residual stream.
+    ln_out: Option<LayerNorm>,
     head: Vec<Linear>,
     out: Linear,
     device: Device,
@@ -248,8 +250,13 @@ impl Latte {
             },
             dec_pos,
             decoder: (0..cfg.dec_layers).map(|i| DecoderLayer::new(vb.pp(format!("dec{i}")), cfg)).collect::<Result<_>>()?,
+            ln_out: if cfg.pre_norm { Some(layer_norm(d, 1e-6, vb.pp("ln_out"))?) } else { None },
             head,
-            out: linear(width, 4, vb.pp("out"))?,
+            // Zero-initialised output: an untrained parallel model starts as the naive copy.
+            out: Linear::new(
+                vb.pp("out").get_with_hints((4, width), "weight", candle_nn::Init::Const(0.0))?,
+                Some(vb.pp("out").get_with_hints(4, "bias", candle_nn::Init::Const(0.0))?),
+            ),
             cfg: cfg.clone(),
             device: vb.device().clone(),
         })
@@ -300,7 +307,10 @@ impl Latte {
     }
 
     fn head(&self, x: &Tensor) -> Result<Tensor> {
-        let mut h = x.clone();
+        let mut h = match &self.ln_out {
+            Some(ln) => ln.forward(x)?,
+            None => x.clone(),
+        };
         for l in &self.head {
             h = l.forward(&h)?.relu()?;
         }
@@ -331,7 +341,7 @@ impl Latte {
         let residual = self.head(&x)?;
         let keep: Vec<f32> = (0..n).map(|i| if i == 0 { 0.0 } else { 1.0 }).collect();
         let keep = Tensor::from_vec(keep, (1, n, 1), &self.device)?;
-        batch.waypoints + residual.broadcast_mul(&keep)?
+        &batch.waypoints + residual.broadcast_mul(&keep)?
     }
 
     /// Autoregressive decoder with teacher forcing: predicts waypoints 1..N from the given

@@ -288,7 +288,7 @@ pub fn train(opts: &TrainOptions, encoder: std::sync::Arc<SentenceEncoder>) -> R
                         state.evals_since_best = 0;
                     }
                 }
-                pb.println(format!(
+                pb.suspend(|| eprintln!(
                     "step {:6}  epoch {:3}  loss {:.3e}  val mse {:.3e}  best {:.3e}  lr {:.1e}",
                     state.step,
                     state.epoch,

@@ -1,0 +1,148 @@
+//! `latte bench`: the speed of each stage on this machine, against the project's targets.
+
+use std::path::Path;
+use std::sync::Arc;
+use std::time::Instant;
+
+use anyhow::Result;
+use candle_core::{DType, Device};
+use candle_nn::{VarBuilder, VarMap};
+use serde::Serialize;
+
+use crate::constraints::Admissible;
+use crate::dataset::{self, GeneratorConfig};
+use crate::model::{DecoderKind, Latte, LoadedModel, ModelConfig, ModelInput, make_batch};
+use crate::pipeline::{Engine, Pipeline};
+use crate::scene::Scene;
+
+#[derive(Clone, Debug, Serialize)]
+pub struct BenchResult {
+    pub name: String,
+    pub value: f64,
+    pub unit: String,
+    pub comparison: String,
+    pub target: f64,
+    pub met: bool,
+}
+
+fn result(name: &str, value: f64, unit: &str, at_most: bool, target: f64) -> BenchResult {
+    BenchResult {
+        name: name.into(),
+        value,
+        unit: unit.into(),
+        comparison: if at_most { "≤".into() } else { "≥".into() },
+        target,
+        met: if at_most { value <= target } else { value >= target },
+    }
+}
+
+/// Mean milliseconds of `f` over `n` runs after two warm-up runs.
+fn time_ms(n: usize, mut f: impl FnMut() -> Result<()>) -> Result<f64> {
+    f()?;
+    f()?;
+    let t = Instant::now();
+    for _ in 0..n {
+        f()?;
+    }
+    Ok(t.elapsed().as_secs_f64() * 1000.0 / n as f64)
+}
+
+pub fn run(models_dir: &Path) -> Result<Vec<BenchResult>> {
+    let mut out = Vec::new();
+    let t = Instant::now();
+    let n = 4000;
+    dataset::generate(n, 1, &GeneratorConfig::default(), &|_| {});
+    out.push(result("dataset generation (all cores)", n as f64 / t.elapsed().as_secs_f64(), "samples/s", false, 2000.0));
+
+    let kitchen = Scene::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/kitchen.ron"))?.scene;
+    let original = kitchen.trajectory().resample(40);
+    let mut predicted = original.clone();
+    for (i, w) in predicted.waypoints.iter_mut().enumerate() {
+        w[2] -= 0.15 * (i as f64 / 39.0 * std::f64::consts::PI).sin();
+        w[3] *= 1.5;
+    }
+    let region = Admissible::from_scene(&kitchen);
+    out.push(result(
+        "post-processing, 40 waypoints, 14 objects",
+        time_ms(200, || {
+            region.satisfy(&original, &predicted);
+            Ok(())
+        })?,
+        "ms",
+        true,
+        1.0,
+    ));
+
+    let encoder = crate::language::load_sentence_encoder(models_dir)?;
+    let command = "please go a little slower when passing close to the glass";
+    let mut k = 0;
+    out.push(result(
+        "sentence encoder, one 12-token command",
+        time_ms(20, || {
+            k += 1;
+            let text = format!("{command} {}", ["now", "then", "too", "here"][k % 4]);
+            encoder.encode_uncached(&[&text])?;
+            Ok(())
+        })?,
+        "ms",
+        true,
+        10.0,
+    ));
+    let batch: Vec<String> = (0..64).map(|i| format!("stay further away from object number {i}")).collect();
+    let refs: Vec<&str> = batch.iter().map(|s| s.as_str()).collect();
+    let ms = time_ms(3, || {
+        encoder.encode_uncached(&refs)?;
+        Ok(())
+    })?;
+    out.push(result("sentence encoder, batched", 64.0 * 1000.0 / ms, "texts/s", false, 100.0));
+
+    let shipped = LoadedModel::load(&crate::model::default_model_path()).ok().map(Arc::new);
+    if let Some(model) = &shipped {
+        let pipeline = Pipeline::new(encoder.clone(), Some(model.clone()))?;
+        pipeline.apply(&kitchen, command, 0.5, Engine::Model)?;
+        out.push(result(
+            &format!("command → trajectory, {} ({:?})", model.name, model.card.config.decoder),
+            time_ms(20, || {
+                pipeline.apply(&kitchen, command, 0.5, Engine::Model)?;
+                Ok(())
+            })?,
+            "ms",
+            true,
+            if model.card.config.decoder == DecoderKind::Parallel { 5.0 } else { 40.0 },
+        ));
+    }
+    let pipeline = Pipeline::new(encoder.clone(), None)?;
+    out.push(result(
+        "command → trajectory, field engine",
+        time_ms(10, || {
+            pipeline.apply(&kitchen, command, 0.5, Engine::Field)?;
+            Ok(())
+        })?,
+        "ms",
+        true,
+        40.0,
+    ));
+    // The paper's decoder at the `light` size, untrained: speed does not depend on the weights.
+    let cfg = ModelConfig::light();
+    let vm = VarMap::new();
+    let net = Latte::new(VarBuilder::from_varmap(&vm, DType::F32, &Device::Cpu), &cfg)?;
+    let input = ModelInput {
+        text: encoder.encode(command)?,
+        locality: 0.5,
+        grounding: vec![1.0 / 14.0; 14],
+        objects: vec![[0.0; 3]; 14],
+        waypoints: original.waypoints.clone(),
+    };
+    let b = make_batch(&[&input], &cfg, &Device::Cpu)?;
+    out.push(result(
+        "autoregressive decoder (light, KV cache), 39 steps",
+        time_ms(5, || {
+            net.generate(&b, true)?;
+            Ok(())
+        })?,
+        "ms",
+        true,
+        40.0,
+    ));
+    Ok(out)
+}

@@ -1,0 +1,229 @@
+//! The command line, as its man page would read.
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand};
+
+use crate::dataset::NameSet;
+use crate::model::DecoderKind;
+use crate::pipeline::Engine;
+
+/// Reshape a robot trajectory by saying what you want, and see the result in 3D.
+///
+/// With no subcommand, opens the editor on SCENE (default: the tabletop scene). With --scene,
+/// --command and --record, records the edit to a Rerun file without opening a window.
+#[derive(Parser, Debug)]
+#[command(name = "latte", version, args_conflicts_with_subcommands = true)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Option<Command>,
+    /// Scene file to open in the editor (.ron or .json).
+    pub scene: Option<PathBuf>,
+    /// Scene for --record.
+    #[arg(long = "scene", value_name = "FILE")]
+    pub scene_flag: Option<PathBuf>,
+    /// Command(s) for --record, applied in order.
+    #[arg(long = "command", value_name = "TEXT")]
+    pub commands: Vec<String>,
+    /// Record to this .rrd file instead of opening the editor (same as `latte record`).
+    #[arg(long, value_name = "FILE.rrd")]
+    pub record: Option<PathBuf>,
+    #[arg(long, default_value_t = 0.5)]
+    pub locality: f64,
+    #[arg(long, value_enum, default_value_t = Engine::Model)]
+    pub engine: Engine,
+    /// Trained LATTE model (default: the shipped assets/models/latte-small.safetensors).
+    #[arg(long, value_name = "PATH")]
+    pub model: Option<PathBuf>,
+    #[command(flatten)]
+    pub global: GlobalArgs,
+}
+
+#[derive(Args, Debug, Clone)]
+pub struct GlobalArgs {
+    /// Directory holding model files (default: $LATTE_MODELS, else $LATTE_HOME/models,
+    /// else ~/.cache/latte/models).
+    #[arg(long, global = true, value_name = "DIR")]
+    pub models_dir: Option<PathBuf>,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Apply a command to a scene and write the result as JSON.
+    Apply(ApplyArgs),
+    /// Record one or more commands to a Rerun .rrd file (no window needed).
+    Record(RecordArgs),
+    /// Generate or inspect training data.
+    #[command(subcommand)]
+    Dataset(DatasetCommand),
+    /// Train a LATTE model on generated data.
+    Train(TrainArgs),
+    /// Evaluate naive copy, the no-language ablation and models on a dataset.
+    Eval(EvalArgs),
+    /// Fetch or list model files.
+    #[command(subcommand)]
+    Models(ModelsCommand),
+    /// Measure the speed of each stage against its target.
+    Bench(BenchArgs),
+}
+
+#[derive(Args, Debug)]
+pub struct ApplyArgs {
+    #[arg(long, value_name = "FILE")]
+    pub scene: PathBuf,
+    #[arg(long, value_name = "TEXT")]
+    pub command: String,
+    /// How far along the path the change reaches (model-frame radius, 0.3–0.9 trained).
+    #[arg(long, default_value_t = 0.5)]
+    pub locality: f64,
+    #[arg(long, value_enum, default_value_t = Engine::Model)]
+    pub engine: Engine,
+    /// Trained LATTE model (default: the shipped assets/models/latte-small.safetensors).
+    #[arg(long, value_name = "PATH")]
+    pub model: Option<PathBuf>,
+    /// Write the JSON here instead of standard output.
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
+    /// Also write the final trajectory with time stamps (t, x, y, z, v) as .csv or .json.
+    #[arg(long, value_name = "FILE")]
+    pub export: Option<PathBuf>,
+}
+
+#[derive(Args, Debug)]
+pub struct RecordArgs {
+    #[arg(long, value_name = "FILE")]
+    pub scene: PathBuf,
+    /// Commands applied in sequence, each result accepted as the next original.
+    #[arg(long = "command", value_name = "TEXT", required = true)]
+    pub commands: Vec<String>,
+    #[arg(long, default_value_t = 0.5)]
+    pub locality: f64,
+    #[arg(long, value_enum, default_value_t = Engine::Model)]
+    pub engine: Engine,
+    /// Trained LATTE model (default: the shipped assets/models/latte-small.safetensors).
+    #[arg(long, value_name = "PATH")]
+    pub model: Option<PathBuf>,
+    #[arg(long, value_name = "FILE.rrd")]
+    pub out: PathBuf,
+    /// Also write the rendered 3D view of the last step as PNG.
+    #[arg(long, value_name = "FILE.png")]
+    pub screenshot: Option<PathBuf>,
+    /// Skip the rendered images (no GPU or software Vulkan needed).
+    #[arg(long)]
+    pub no_render: bool,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum DatasetCommand {
+    /// Generate samples as JSON Lines.
+    Generate {
+        #[arg(long)]
+        samples: usize,
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        #[arg(long, value_name = "FILE.jsonl")]
+        out: PathBuf,
+        /// Worker threads (default: all cores). The output does not depend on it.
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Object names to draw from.
+        #[arg(long, value_enum, default_value_t = NameSet::Train)]
+        names: NameSet,
+        #[arg(long, default_value_t = 6)]
+        max_objects: usize,
+        /// Relaxation iterations (1000 reproduces the paper's distribution).
+        #[arg(long, default_value_t = 1000)]
+        iterations: usize,
+    },
+    /// Counts per change type and the naive-copy metrics.
+    Stats {
+        file: PathBuf,
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+#[derive(Args, Debug)]
+pub struct TrainArgs {
+    #[arg(long, value_name = "TRAIN.jsonl")]
+    pub data: PathBuf,
+    #[arg(long, value_name = "VAL.jsonl")]
+    pub val: PathBuf,
+    /// small | light | paper
+    #[arg(long, default_value = "small")]
+    pub preset: String,
+    #[arg(long, value_enum)]
+    pub decoder: Option<DecoderKind>,
+    #[arg(long, value_name = "FILE.safetensors")]
+    pub out: PathBuf,
+    /// Continue from the last checkpoint beside --out.
+    #[arg(long)]
+    pub resume: bool,
+    #[arg(long, default_value_t = 32)]
+    pub batch_size: usize,
+    #[arg(long, default_value_t = 1e-3)]
+    pub lr: f64,
+    #[arg(long, default_value_t = 300)]
+    pub warmup_steps: usize,
+    #[arg(long, default_value_t = 0.1)]
+    pub huber_delta: f64,
+    #[arg(long, default_value_t = 0.01)]
+    pub weight_decay: f64,
+    /// Stop after this many minutes.
+    #[arg(long, default_value_t = 60.0)]
+    pub minutes: f64,
+    #[arg(long, default_value_t = 1000)]
+    pub epochs: usize,
+    #[arg(long, default_value_t = 42)]
+    pub seed: u64,
+    /// Augmentation: uniform xyz shift of up to ±SHIFT.
+    #[arg(long, default_value_t = 0.1)]
+    pub shift: f64,
+    /// Augmentation: xyz scale by 1 ± SCALE about the path's centre.
+    #[arg(long, default_value_t = 0.05)]
+    pub scale: f64,
+    #[arg(long, default_value_t = 250)]
+    pub eval_every: usize,
+    #[arg(long, default_value_t = 500)]
+    pub val_samples: usize,
+    #[arg(long, default_value_t = 5.0)]
+    pub checkpoint_minutes: f64,
+    /// Log loss curves to this Rerun file.
+    #[arg(long, value_name = "FILE.rrd")]
+    pub log_rrd: Option<PathBuf>,
+    /// Turn off the fixes of the reference's defects (for comparison).
+    #[arg(long)]
+    pub reference_defects: bool,
+}
+
+#[derive(Args, Debug)]
+pub struct EvalArgs {
+    #[arg(long, value_name = "FILE.jsonl")]
+    pub data: PathBuf,
+    /// Models to evaluate (default: the shipped model).
+    #[arg(long = "model", value_name = "PATH")]
+    pub models: Vec<PathBuf>,
+    #[arg(long)]
+    pub json: bool,
+    /// Evaluate only the first N samples.
+    #[arg(long)]
+    pub limit: Option<usize>,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum ModelsCommand {
+    /// Download the model files into the models directory.
+    Fetch {
+        /// Also try CLIP ViT-B/32 (needs the Hugging Face hub).
+        #[arg(long)]
+        clip: bool,
+    },
+    /// Show which model files are present and where.
+    List,
+}
+
+#[derive(Args, Debug)]
+pub struct BenchArgs {
+    #[arg(long)]
+    pub json: bool,
+}

@@ -1,0 +1,156 @@
+//! Inference off the main thread: the UI sends jobs, a worker runs the pipeline, the UI shows the
+//! newest finished result. Stale jobs queued behind a newer one are skipped.
+
+use std::path::PathBuf;
+use std::sync::Mutex;
+use std::sync::mpsc::{Receiver, Sender, channel};
+
+use bevy::prelude::*;
+
+use super::Editor;
+use crate::pipeline::{ApplyResult, Engine, Pipeline};
+use crate::scene::Scene;
+
+pub struct Job {
+    pub id: u64,
+    pub scene: Scene,
+    pub command: String,
+    pub locality: f64,
+    pub engine: Engine,
+}
+
+pub enum Reply {
+    Ready { model: Option<String> },
+    Failed(String),
+    Done { id: u64, command: String, result: Result<ApplyResult, String> },
+}
+
+#[derive(Resource)]
+pub struct Inference {
+    tx: Sender<Job>,
+    rx: Mutex<Receiver<Reply>>,
+    next_id: u64,
+    pub latest_sent: u64,
+    pub latest_shown: u64,
+    pub ready: bool,
+    pub model_name: Option<String>,
+}
+
+impl Inference {
+    pub fn busy(&self) -> bool {
+        self.latest_shown < self.latest_sent
+    }
+
+    pub fn submit(&mut self, scene: &Scene, command: &str, locality: f64, engine: Engine) {
+        self.next_id += 1;
+        self.latest_sent = self.next_id;
+        let _ = self.tx.send(Job { id: self.next_id, scene: scene.clone(), command: command.into(), locality, engine });
+    }
+}
+
+pub struct InferencePlugin {
+    pub models_dir: PathBuf,
+    pub model: Option<PathBuf>,
+}
+
+impl Plugin for InferencePlugin {
+    fn build(&self, app: &mut App) {
+        let (job_tx, job_rx) = channel::<Job>();
+        let (reply_tx, reply_rx) = channel::<Reply>();
+        let (models_dir, model) = (self.models_dir.clone(), self.model.clone());
+        std::thread::spawn(move || worker(models_dir, model, job_rx, reply_tx));
+        app.insert_resource(Inference {
+            tx: job_tx,
+            rx: Mutex::new(reply_rx),
+            next_id: 0,
+            latest_sent: 0,
+            latest_shown: 0,
+            ready: false,
+            model_name: None,
+        })
+        .add_systems(Update, (receive, rerun_preview).chain());
+    }
+}
+
+fn worker(models_dir: PathBuf, model: Option<PathBuf>, jobs: Receiver<Job>, replies: Sender<Reply>) {
+    // The field engine needs only the encoder, so a missing model is not fatal here.
+    let pipeline = match Pipeline::load(&models_dir, model, Engine::Field) {
+        Ok(p) => {
+            let _ = replies.send(Reply::Ready { model: p.model.as_ref().map(|m| m.name.clone()) });
+            p
+        }
+        Err(e) => {
+            let _ = replies.send(Reply::Failed(format!("{e:#}")));
+            return;
+        }
+    };
+    while let Ok(mut job) = jobs.recv() {
+        while let Ok(newer) = jobs.try_recv() {
+            job = newer;
+        }
+        let result = pipeline.apply(&job.scene, &job.command, job.locality, job.engine).map_err(|e| format!("{e:#}"));
+        if replies.send(Reply::Done { id: job.id, command: job.command, result }).is_err() {
+            return;
+        }
+    }
+}
+
+fn receive(mut inf: ResMut<Inference>, mut editor: ResMut<Editor>) {
+    let replies: Vec<Reply> = inf.rx.lock().unwrap().try_iter().collect();
+    for reply in replies {
+        match reply {
+            Reply::Ready { model } => {
+                inf.ready = true;
+                editor.status = match &model {
+                    Some(m) => format!("ready: model {m} and the field engine"),
+                    None => {
+                        editor.engine = Engine::Field;
+                        "ready: no trained model found, using the field engine".into()
+                    }
+                };
+                inf.model_name = model;
+            }
+            Reply::Failed(e) => {
+                eprintln!("latte: error: {e}");
+                editor.error = Some(e);
+            }
+            Reply::Done { id, command, result } => {
+                if id < inf.latest_shown {
+                    continue;
+                }
+                inf.latest_shown = id;
+                match result {
+                    Ok(r) => {
+                        let outcome = match (&r.understood, r.adjusted.len()) {
+                            (Some(u), n) => format!("{u}; {n} adjusted"),
+                            (None, n) => format!("{} · {n} adjusted", r.referred.as_deref().unwrap_or("no object")),
+                        };
+                        if editor.log.last().map(|(c, _)| c != &command).unwrap_or(true) {
+                            editor.log.push((command.clone(), outcome));
+                        } else if let Some(last) = editor.log.last_mut() {
+                            last.1 = outcome;
+                        }
+                        editor.status = if r.warnings.is_empty() { "applied".into() } else { r.warnings.join("; ") };
+                        editor.error = None;
+                        editor.result = Some(r);
+                    }
+                    // The command text and the scene stay as they were.
+                    Err(e) => editor.error = Some(e),
+                }
+            }
+        }
+    }
+}
+
+/// Re-runs the active command when its inputs change (locality dragged, object moved).
+fn rerun_preview(mut inf: ResMut<Inference>, editor: Res<Editor>, mut last: Local<Option<(u64, u64, u8)>>) {
+    let Some(cmd) = editor.active.clone() else {
+        *last = None;
+        return;
+    };
+    let key = (editor.locality.to_bits(), editor.revision, editor.engine as u8);
+    if *last != Some(key) && inf.ready {
+        *last = Some(key);
+        inf.submit(&editor.scene, &cmd, editor.locality, editor.engine);
+    }
+}

@@ -1,0 +1,233 @@
+//! `latte record`: the whole pipeline logged to a Rerun recording — scene, trajectories, speed
+//! profiles, command, grounding, what the field engine understood, warnings — with a rendered
+//! image of the 3D view for each step (Bevy, offscreen, no window or display needed).
+
+use std::path::Path;
+use std::sync::mpsc;
+
+use anyhow::{Context, Result};
+use bevy::camera::RenderTarget;
+use bevy::prelude::*;
+use bevy::render::render_resource::TextureFormat;
+use bevy::render::view::screenshot::{Screenshot, ScreenshotCaptured};
+
+use crate::cli::{GlobalArgs, RecordArgs};
+use crate::language::models;
+use crate::pipeline::{ApplyResult, Pipeline};
+use crate::scene::{Scene, Shape, TrajectorySpec};
+use crate::view3d::{SceneViewPlugin, ViewState, default_camera};
+
+pub const WIDTH: u32 = 960;
+pub const HEIGHT: u32 = 540;
+
+fn rgb(c: [f32; 3]) -> rerun::Color {
+    rerun::Color::from_rgb((c[0] * 255.0) as u8, (c[1] * 255.0) as u8, (c[2] * 255.0) as u8)
+}
+
+fn p32(w: &[f64; 4]) -> [f32; 3] {
+    [w[0] as f32, w[1] as f32, w[2] as f32]
+}
+
+/// Static scene content: objects by shape, with labels and colours, and the workspace box.
+pub fn log_scene(rec: &rerun::RecordingStream, scene: &Scene) -> Result<()> {
+    rec.log_static("world", &rerun::ViewCoordinates::RIGHT_HAND_Z_UP())?;
+    let w = &scene.workspace;
+    let c = w.center();
+    let half: [f32; 3] = std::array::from_fn(|i| ((w.max[i] - w.min[i]) / 2.0) as f32);
+    rec.log_static(
+        "world/workspace",
+        &rerun::Boxes3D::from_centers_and_half_sizes([[c[0] as f32, c[1] as f32, c[2] as f32]], [half])
+            .with_colors([rerun::Color::from_unmultiplied_rgba(120, 120, 130, 255)]),
+    )?;
+    for o in &scene.objects {
+        let path = format!("world/objects/{}", o.name.replace(['/', ' '], "_"));
+        let color = rgb(o.color.unwrap_or([0.7, 0.7, 0.72]));
+        let p = [o.position[0] as f32, o.position[1] as f32, o.position[2] as f32];
+        match o.shape {
+            Shape::Sphere { radius } => rec.log_static(
+                path,
+                &rerun::Ellipsoids3D::from_centers_and_radii([p], [radius as f32])
+                    .with_colors([color])
+                    .with_labels([o.name.as_str()])
+                    .with_fill_mode(rerun::FillMode::Solid),
+            )?,
+            Shape::Box { half_extents: h } => rec.log_static(
+                path,
+                &rerun::Boxes3D::from_centers_and_half_sizes([p], [[h[0] as f32, h[1] as f32, h[2] as f32]])
+                    .with_colors([color])
+                    .with_labels([o.name.as_str()])
+                    .with_fill_mode(rerun::FillMode::Solid),
+            )?,
+            Shape::Cylinder { radius, half_height } => rec.log_static(
+                path,
+                &rerun::Cylinders3D::from_lengths_and_radii([2.0 * half_height as f32], [radius as f32])
+                    .with_centers([p])
+                    .with_colors([color])
+                    .with_labels([o.name.as_str()])
+                    .with_fill_mode(rerun::FillMode::Solid),
+            )?,
+        }
+    }
+    Ok(())
+}
+
+/// One step's trajectories, speed profiles and texts (the "step" time must already be set).
+pub fn log_result(rec: &rerun::RecordingStream, r: &ApplyResult, step: i64) -> Result<()> {
+    let speed_range = r.original.iter().chain(&r.modified).fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), w| (a.min(w[3]), b.max(w[3])));
+    let size = r.original.iter().map(|w| w[0]).fold(f64::NEG_INFINITY, f64::max) - r.original.iter().map(|w| w[0]).fold(f64::INFINITY, f64::min);
+    let radius = |v: f64| -> f32 {
+        let t = if speed_range.1 > speed_range.0 { (v - speed_range.0) / (speed_range.1 - speed_range.0) } else { 0.5 };
+        ((0.004 + 0.01 * t) * size.max(0.1)) as f32
+    };
+    for (name, wps, color) in [
+        ("original", &r.original, rerun::Color::from_rgb(230, 25, 25)),
+        ("modified", &r.modified, rerun::Color::from_rgb(25, 90, 255)),
+    ] {
+        let pts: Vec<[f32; 3]> = wps.iter().map(p32).collect();
+        rec.log(format!("world/trajectory/{name}"), &rerun::LineStrips3D::new([pts.clone()]).with_colors([color]))?;
+        rec.log(
+            format!("world/trajectory/{name}/waypoints"),
+            &rerun::Points3D::new(pts).with_colors([color]).with_radii(wps.iter().map(|w| radius(w[3]))),
+        )?;
+    }
+    let adjusted: Vec<[f32; 3]> = r.adjusted.iter().filter_map(|&i| r.modified.get(i)).map(p32).collect();
+    rec.log(
+        "world/trajectory/adjusted",
+        &rerun::Points3D::new(adjusted).with_colors([rerun::Color::from_rgb(255, 200, 0)]).with_radii([(0.02 * size.max(0.1)) as f32]),
+    )?;
+    let mut text = format!("**{}** (engine: {}, locality {:.2})\n\n", r.command, r.engine.name(), r.locality);
+    text += &format!("referred object: {}\n\n", r.referred.as_deref().unwrap_or("none"));
+    for g in &r.grounding {
+        text += &format!("- {}: {:.3}\n", g.object, g.score);
+    }
+    if let Some(u) = &r.understood {
+        text += &format!("\nunderstood: {u}\n");
+    }
+    for w in &r.warnings {
+        text += &format!("\nwarning: {w}\n");
+    }
+    rec.log("command", &rerun::TextDocument::from_markdown(text))?;
+    rec.log("grounding", &rerun::BarChart::new(r.grounding.iter().map(|g| g.score as f64).collect::<Vec<_>>()))?;
+    for w in &r.warnings {
+        rec.log("log", &rerun::TextLog::new(w.as_str()).with_level(rerun::TextLogLevel::WARN))?;
+    }
+    for (j, (o, m)) in r.original.iter().zip(&r.modified).enumerate() {
+        rec.set_time_sequence("waypoint", j as i64);
+        rec.log("speed/original", &rerun::Scalars::single(o[3]))?;
+        rec.log("speed/modified", &rerun::Scalars::single(m[3]))?;
+    }
+    rec.disable_timeline("waypoint");
+    rec.set_time_sequence("step", step);
+    Ok(())
+}
+
+/// An offscreen Bevy app that renders the shared 3D view into an image.
+pub struct OffscreenRenderer {
+    app: App,
+    target: Handle<Image>,
+    rx: mpsc::Receiver<Image>,
+    tx: mpsc::Sender<Image>,
+}
+
+impl OffscreenRenderer {
+    pub fn new(scene: &Scene) -> Result<Self> {
+        let mut app = App::new();
+        app.add_plugins(
+            DefaultPlugins
+                .set(WindowPlugin { primary_window: None, exit_condition: bevy::window::ExitCondition::DontExit, close_when_requested: false, ..default() })
+                .disable::<bevy::winit::WinitPlugin>()
+                .disable::<bevy::log::LogPlugin>(),
+        )
+        .add_plugins(SceneViewPlugin);
+        let mut image = Image::new_target_texture(WIDTH, HEIGHT, TextureFormat::Rgba8UnormSrgb, None);
+        image.texture_descriptor.usage |= bevy::render::render_resource::TextureUsages::COPY_SRC;
+        let target = app.world_mut().resource_mut::<Assets<Image>>().add(image);
+        let (eye, look) = default_camera(scene);
+        app.world_mut().spawn((
+            Camera3d::default(),
+            RenderTarget::Image(target.clone().into()),
+            Transform::from_translation(eye).looking_at(look, Vec3::Y),
+        ));
+        app.finish();
+        app.cleanup();
+        let (tx, rx) = mpsc::channel();
+        Ok(Self { app, target, rx, tx })
+    }
+
+    pub fn state_mut(&mut self) -> Mut<'_, ViewState> {
+        self.app.world_mut().resource_mut::<ViewState>()
+    }
+
+    /// Renders the current view state and returns the picture.
+    pub fn render(&mut self) -> Result<image::RgbaImage> {
+        for _ in 0..3 {
+            self.app.update();
+        }
+        let tx = self.tx.clone();
+        self.app.world_mut().spawn(Screenshot::image(self.target.clone())).observe(move |ev: On<ScreenshotCaptured>| {
+            let _ = tx.send(ev.image.clone());
+        });
+        for _ in 0..30 {
+            self.app.update();
+            if let Ok(img) = self.rx.try_recv() {
+                let dynamic = img.try_into_dynamic().map_err(|e| anyhow::anyhow!("cannot read the rendered image: {e:?}"))?;
+                return Ok(dynamic.to_rgba8());
+            }
+        }
+        anyhow::bail!("the offscreen render produced no image (is a Vulkan driver such as mesa-vulkan-drivers installed?)")
+    }
+}
+
+pub fn run(args: &RecordArgs, global: &GlobalArgs) -> Result<()> {
+    let start = std::time::Instant::now();
+    let loaded = Scene::load(&args.scene)?;
+    for w in &loaded.warnings {
+        eprintln!("latte: warning: {w}");
+    }
+    let mut scene = loaded.scene;
+    let pipeline = Pipeline::load(&models::models_dir(global.models_dir.as_deref()), args.model.clone(), args.engine)?;
+    let rec = rerun::RecordingStreamBuilder::new("latte").save(&args.out).with_context(|| format!("cannot write {}", args.out.display()))?;
+    log_scene(&rec, &scene)?;
+    let mut renderer = if args.no_render { None } else { Some(OffscreenRenderer::new(&scene)?) };
+    let mut last_image = None;
+    for (step, command) in args.commands.iter().enumerate() {
+        rec.set_time_sequence("step", step as i64);
+        let result = pipeline.apply(&scene, command, args.locality, args.engine)?;
+        log_result(&rec, &result, step as i64)?;
+        if let Some(r) = renderer.as_mut() {
+            {
+                let mut state = r.state_mut();
+                state.scene = Some(scene.clone());
+                state.original = result.original.clone();
+                state.modified = Some(result.modified.clone());
+                state.adjusted = result.adjusted.clone();
+                state.highlight = result.grounding_detail.as_ref().and_then(|g| g.referred);
+                state.revision = step as u64 + 1;
+            }
+            let img = r.render()?;
+            rec.log("view", &rerun::Image::from_rgba32(img.as_raw().clone(), [img.width(), img.height()]))?;
+            last_image = Some(img);
+        }
+        eprintln!(
+            "latte: step {step}: \"{}\" → {} waypoint(s) adjusted{}",
+            result.command,
+            result.adjusted.len(),
+            result.understood.as_ref().map(|u| format!("; understood: {u}")).unwrap_or_default()
+        );
+        // Accept: the modified trajectory is the next command's original.
+        scene.trajectory = TrajectorySpec::Waypoints(result.modified.clone());
+    }
+    rec.flush_blocking()?;
+    if let (Some(path), Some(img)) = (&args.screenshot, &last_image) {
+        save_png(path, img)?;
+    }
+    eprintln!("latte: recorded {} step(s) in {:.2} s → {}", args.commands.len(), start.elapsed().as_secs_f64(), args.out.display());
+    Ok(())
+}
+
+pub fn save_png(path: &Path, img: &image::RgbaImage) -> Result<()> {
+    if let Some(d) = path.parent() {
+        std::fs::create_dir_all(d).ok();
+    }
+    img.save(path).with_context(|| format!("cannot write {}", path.display()))
+}
