@@ -100,8 +100,8 @@ fn lexical_polarity(kind: TemplateKind, command: &str) -> Option<f64> {
     let has = |ws: &[&str]| ws.iter().any(|w| c.contains(&format!(" {w} ")) || c.contains(&format!(" {w}")));
     match kind {
         TemplateKind::Repel(_) => {
-            let near = has(&["closer", "nearer", "near", "approach", "toward", "towards", "hug", "tighter", "tight", "brush", "smaller distance", "less distance", "shorter distance", "less room", "less space"]);
-            let far = has(&["further", "farther", "away", "clear", "avoid", "berth", "bigger distance", "larger distance", "more distance", "greater distance", "wider", "keep off", "back off", "more room", "more space"]);
+            let near = has(&["closer", "nearer", "near", "approach", "toward", "towards", "hug", "tighter", "tight", "brush", "close", "in tight", "smaller distance", "less distance", "shorter distance", "less room", "less space"]);
+            let far = has(&["further", "farther", "away", "clear", "avoid", "berth", "bigger distance", "larger distance", "more distance", "greater distance", "your distance", "wide", "wider", "keep off", "back off", "more room", "more space"]);
             match (near, far) {
                 (true, false) => Some(-1.0),
                 (false, true) => Some(1.0),
@@ -109,8 +109,12 @@ fn lexical_polarity(kind: TemplateKind, command: &str) -> Option<f64> {
             }
         }
         TemplateKind::SpeedNear(_) | TemplateKind::SpeedGlobal(_) => {
-            let fast = has(&["faster", "quicker", "quickly", "speed up", "hurry", "rush", "accelerate", "increase", "zip", "fast", "quick", "pick up"]);
-            let slow = has(&["slower", "slowly", "slow", "careful", "carefully", "gently", "decelerate", "reduce", "crawl", "ease off", "decrease", "calm", "lower"]);
+            let w = words(command);
+            if w.iter().any(|x| x == "speed") && w.iter().any(|x| x == "up") {
+                return Some(1.0);
+            }
+            let fast = has(&["faster", "quicker", "quickly", "speed up", "hurry", "rush", "accelerate", "increase", "zip", "fast", "quick", "pick up", "sprint", "pace"]);
+            let slow = has(&["slower", "slowly", "slow", "careful", "carefully", "gently", "decelerate", "reduce", "crawl", "ease off", "decrease", "calm", "lower", "easy", "gentle", "care", "creep", "tiptoe"]);
             match (fast, slow) {
                 (true, false) => Some(1.0),
                 (false, true) => Some(-1.0),
@@ -136,6 +140,51 @@ fn lexical_direction(command: &str) -> Option<[f64; 3]> {
     (hits.len() == 1).then(|| hits[0])
 }
 
+const SPEED_WORDS: &[&str] = &[
+    "fast", "faster", "quick", "quicker", "quickly", "hurry", "rush", "sprint", "zip", "accelerate", "pace", "speed",
+    "slow", "slower", "slowly", "careful", "carefully", "care", "gentle", "gently", "easy", "decelerate", "crawl",
+    "creep", "tiptoe",
+];
+const DIRECTION_WORDS: &[&str] = &[
+    "left", "leftward", "right", "rightward", "front", "forward", "ahead", "back", "backward", "behind", "up", "upward",
+    "higher", "top", "upper", "above", "raise", "lift", "down", "downward", "lower", "bottom", "below", "descend", "drop",
+];
+
+#[derive(Clone, Copy, PartialEq, Debug)]
+enum Kind {
+    Dist,
+    Speed,
+    Cartesian,
+}
+
+fn words(command: &str) -> Vec<String> {
+    command.to_lowercase().split(|c: char| !c.is_alphanumeric()).filter(|w| !w.is_empty()).map(String::from).collect()
+}
+
+/// The change type a command's own words announce, when they do: speed words win, then
+/// direction words (for commands that name no object), then distance words.
+fn lexical_kind(command: &str, refers: bool) -> Option<Kind> {
+    let w = words(command);
+    let any = |list: &[&str]| w.iter().any(|x| list.contains(&x.as_str()));
+    if any(SPEED_WORDS) {
+        Some(Kind::Speed)
+    } else if any(DIRECTION_WORDS) && !refers {
+        Some(Kind::Cartesian)
+    } else if refers {
+        Some(Kind::Dist)
+    } else {
+        None
+    }
+}
+
+fn kind_of(t: TemplateKind) -> Kind {
+    match t {
+        TemplateKind::Repel(_) => Kind::Dist,
+        TemplateKind::SpeedNear(_) | TemplateKind::SpeedGlobal(_) => Kind::Speed,
+        TemplateKind::Cartesian(_) => Kind::Cartesian,
+    }
+}
+
 pub struct FieldEngine {
     templates: Vec<Template>,
     embeddings: Vec<crate::language::Embedding>,
@@ -159,10 +208,11 @@ impl FieldEngine {
         }
         let e = encoder.encode(&normalized)?;
         let refers = grounding.referred.is_some() && normalized.contains("object");
+        let kind = lexical_kind(command, refers);
         let mut best: Option<(usize, f32)> = None;
         for (i, (t, te)) in self.templates.iter().zip(&self.embeddings).enumerate() {
             let needs_object = matches!(t.kind, TemplateKind::Repel(_) | TemplateKind::SpeedNear(_));
-            if needs_object && !refers {
+            if (needs_object && !refers) || kind.is_some_and(|k| k != kind_of(t.kind)) {
                 continue;
             }
             let s = cosine(&e, te);

@@ -151,7 +151,8 @@ impl Pipeline {
                 }
             },
         };
-        let predicted = frame.from_model(&predicted_model);
+        // Unchanged means unchanged: no round trip through the model frame.
+        let predicted = if reading.is_none() && engine == Engine::Field { original.clone() } else { frame.from_model(&predicted_model) };
         if predicted.waypoints.iter().flatten().any(|v| !v.is_finite()) {
             bail!("the {} engine produced non-finite waypoints; nothing was changed", engine.name());
         }

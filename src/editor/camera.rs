@@ -66,14 +66,16 @@ fn pick_and_drag(
     mut contexts: EguiContexts,
     buttons: Res<ButtonInput<MouseButton>>,
     window: Single<&Window, With<PrimaryWindow>>,
-    camera: Single<(&Camera, &GlobalTransform)>,
+    camera: Single<(&Camera, &GlobalTransform), With<Camera3d>>,
     objects: Query<&ObjectMesh>,
     mut editor: ResMut<Editor>,
     mut drag: ResMut<Drag>,
 ) {
     let (cam, cam_tf) = *camera;
     let Some(cursor) = window.cursor_position() else { return };
-    let Ok(ray) = cam.viewport_to_world(cam_tf, cursor) else { return };
+    // Rays are cast from viewport coordinates; the 3D viewport starts right of the panels.
+    let offset = cam.viewport.as_ref().map(|v| v.physical_position.as_vec2() / window.scale_factor()).unwrap_or(Vec2::ZERO);
+    let Ok(ray) = cam.viewport_to_world(cam_tf, cursor - offset) else { return };
     if buttons.just_pressed(MouseButton::Left) && !pointer_over_ui(&mut contexts) {
         let hit = objects
             .iter()

@@ -200,9 +200,30 @@ impl Plugin for EditorPlugin {
             .add_plugins(inference::InferencePlugin { models_dir: self.models_dir.clone(), model: self.model.clone() })
             .add_plugins(camera::CameraPlugin)
             .add_plugins(script::ScriptPlugin)
+            .add_systems(Startup, spawn_ui_camera)
             .add_systems(EguiPrimaryContextPass, ui::panels)
             .add_systems(Update, (sync_view, playback, handle_close));
     }
+}
+
+/// egui gets a camera of its own, so narrowing the 3D camera's viewport to the space the
+/// panels leave does not move the panels.
+fn spawn_ui_camera(mut commands: Commands, mut settings: ResMut<bevy_egui::EguiGlobalSettings>) {
+    settings.auto_create_primary_context = false;
+    commands.spawn((
+        bevy_egui::PrimaryEguiContext,
+        Camera2d,
+        bevy::camera::visibility::RenderLayers::none(),
+        Camera {
+            order: 1,
+            output_mode: bevy::camera::CameraOutputMode::Write {
+                blend_state: Some(bevy::render::render_resource::BlendState::ALPHA_BLENDING),
+                clear_color: ClearColorConfig::None,
+            },
+            clear_color: ClearColorConfig::Custom(Color::NONE),
+            ..default()
+        },
+    ));
 }
 
 fn sync_view(editor: Res<Editor>, mut view: ResMut<ViewState>) {

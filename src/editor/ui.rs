@@ -18,7 +18,7 @@ pub fn panels(
     mut contexts: EguiContexts,
     mut editor: ResMut<Editor>,
     mut inf: ResMut<Inference>,
-    mut camera: Single<&mut Camera>,
+    mut camera: Single<&mut Camera, With<Camera3d>>,
     window: Single<&Window, With<PrimaryWindow>>,
     mut exit: MessageWriter<AppExit>,
 ) -> Result {
@@ -114,7 +114,7 @@ fn command_panel(ui: &mut egui::Ui, editor: &mut Editor, inf: &mut Inference) {
     ui.heading(&editor.scene.name);
     ui.label(format!("{} objects · {} platform", editor.scene.objects.len(), editor.scene.platform.kind()));
     ui.separator();
-    ui.label("Command (Enter applies, ↑/↓ history)");
+    ui.label("Command (Enter applies, Up/Down: history)");
     let resp = ui.add(egui::TextEdit::singleline(&mut editor.command).desired_width(f32::INFINITY).hint_text("go slower near the glass"));
     let enter = resp.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
     if resp.has_focus() && !editor.history.is_empty() {

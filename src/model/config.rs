@@ -50,6 +50,10 @@ pub struct ModelConfig {
     pub fixes: Fixes,
     /// LayerNorm before each sub-layer (trains more easily) instead of after (the reference).
     pub pre_norm: bool,
+    /// Tile the feature vector onto every decoder output before the head (the authors'
+    /// `concat_emb` variant), so each waypoint's head sees the command directly.
+    #[serde(default)]
+    pub concat_features: bool,
 }
 
 /// Per-waypoint query inputs of the parallel decoder: waypoint (4), offset to the referred
@@ -81,6 +85,7 @@ impl ModelConfig {
             decoder: DecoderKind::Autoregressive,
             fixes: Fixes::ALL,
             pre_norm: true,
+            concat_features: false,
         }
     }
 
@@ -96,7 +101,14 @@ impl ModelConfig {
 
     /// Sized for training on a laptop CPU in well under an hour.
     pub fn small() -> Self {
-        Self { dff: 256, head_hidden: 256, head_layers: 2, decoder: DecoderKind::Parallel, ..Self::base(128, 4, 1, 3) }
+        Self {
+            dff: 256,
+            head_hidden: 256,
+            head_layers: 2,
+            decoder: DecoderKind::Parallel,
+            concat_features: true,
+            ..Self::base(128, 4, 1, 3)
+        }
     }
 
     /// The authors' exact layer inventory (DistilBERT's 768-d [CLS], shared decoder LayerNorm,

@@ -231,7 +231,7 @@ impl Latte {
         let enc_pos = vb.get_with_hints((cfg.position_table, d), "enc_pos", pos_init)?;
         let dec_pos = vb.get_with_hints((cfg.position_table, d), "dec_pos", pos_init)?;
         let mut head = Vec::new();
-        let mut width = d;
+        let mut width = if cfg.concat_features { d + cfg.feature_dim() } else { d };
         for i in 0..cfg.head_layers {
             head.push(linear(width, cfg.head_hidden, vb.pp(format!("head{i}")))?);
             width = cfg.head_hidden;
@@ -306,11 +306,16 @@ impl Latte {
         Ok((mem, bias_for(m + n + self.cfg.feature_tokens)?))
     }
 
-    fn head(&self, x: &Tensor) -> Result<Tensor> {
+    fn head(&self, x: &Tensor, features: &Tensor) -> Result<Tensor> {
         let mut h = match &self.ln_out {
             Some(ln) => ln.forward(x)?,
             None => x.clone(),
         };
+        if self.cfg.concat_features {
+            let (b, t, _) = h.dims3()?;
+            let f = features.unsqueeze(1)?.broadcast_as((b, t, self.cfg.feature_dim()))?;
+            h = Tensor::cat(&[&h, &f.contiguous()?], 2)?;
+        }
         for l in &self.head {
             h = l.forward(&h)?.relu()?;
         }
@@ -338,7 +343,7 @@ impl Latte {
         for layer in &self.decoder {
             x = layer.forward(&x, None, &mem, mem_bias.as_ref())?;
         }
-        let residual = self.head(&x)?;
+        let residual = self.head(&x, &batch.features)?;
         let keep: Vec<f32> = (0..n).map(|i| if i == 0 { 0.0 } else { 1.0 }).collect();
         let keep = Tensor::from_vec(keep, (1, n, 1), &self.device)?;
         &batch.waypoints + residual.broadcast_mul(&keep)?
@@ -348,17 +353,17 @@ impl Latte {
     /// previous ones `prefix` (B, T, 4) = ground truth 0..T−1. Returns (B, T, 4).
     pub fn forward_teacher(&self, batch: &Batch, prefix: &Tensor) -> Result<Tensor> {
         let (mem, mem_bias) = self.memory(batch)?;
-        self.decode_full(prefix, &mem, mem_bias.as_ref())
+        self.decode_full(prefix, &mem, mem_bias.as_ref(), &batch.features)
     }
 
-    fn decode_full(&self, prefix: &Tensor, mem: &Tensor, mem_bias: Option<&Tensor>) -> Result<Tensor> {
+    fn decode_full(&self, prefix: &Tensor, mem: &Tensor, mem_bias: Option<&Tensor>, features: &Tensor) -> Result<Tensor> {
         let t = prefix.dim(1)?;
         let causal = self.causal_bias(t)?;
         let mut x = self.embed_targets(prefix, 0)?;
         for layer in &self.decoder {
             x = layer.forward(&x, Some(&causal), mem, mem_bias)?;
         }
-        self.head(&x)?.tanh()
+        self.head(&x, features)?.tanh()
     }
 
     /// Free-running generation: (B, N, 4) including the start waypoint. Autoregressive models
@@ -375,7 +380,7 @@ impl Latte {
         if !use_cache {
             let mut prefix = start;
             for _ in 1..n {
-                let y = self.decode_full(&prefix, &mem, mem_bias.as_ref())?;
+                let y = self.decode_full(&prefix, &mem, mem_bias.as_ref(), &batch.features)?;
                 let last = y.narrow(1, y.dim(1)? - 1, 1)?;
                 prefix = Tensor::cat(&[&prefix, &last], 1)?;
             }
@@ -392,7 +397,7 @@ impl Latte {
             for (layer, cache) in self.decoder.iter().zip(caches.iter_mut()) {
                 x = layer.step(&x, cache, mem_bias.as_ref())?;
             }
-            last = self.head(&x)?.tanh()?;
+            last = self.head(&x, &batch.features)?.tanh()?;
             out.push(last.clone());
         }
         Tensor::cat(&out, 1)

@@ -1,0 +1,138 @@
+//! Shared test fixtures: the sentence encoder and hand-written paraphrases over the example scenes.
+#![allow(dead_code)]
+
+use std::path::PathBuf;
+use std::sync::{Arc, OnceLock};
+
+use latte::language::{SentenceEncoder, load_sentence_encoder, models};
+
+pub fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+pub fn out_dir(name: &str) -> PathBuf {
+    let d = root().join("target").join("test-output").join(name);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// The sentence encoder; a missing one fails with the command that fetches it.
+pub fn encoder() -> Arc<SentenceEncoder> {
+    static ENC: OnceLock<Arc<SentenceEncoder>> = OnceLock::new();
+    ENC.get_or_init(|| {
+        load_sentence_encoder(&models::models_dir(None)).unwrap_or_else(|e| panic!("{e:#}\n(run `latte models fetch` before the tests)"))
+    })
+    .clone()
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Effect {
+    Closer,
+    Further,
+    Faster,
+    Slower,
+    Left,
+    Right,
+    Front,
+    Back,
+    Up,
+    Down,
+}
+
+/// (scene, command, referred object, effect): written for this project, using no template words.
+pub const PARAPHRASES: &[(&str, &str, Option<&str>, Effect)] = &[
+    ("tabletop", "get nearer to the cup", Some("cup"), Effect::Closer),
+    ("tabletop", "hug the glass more tightly", Some("glass"), Effect::Closer),
+    ("tabletop", "approach the bottle", Some("bottle"), Effect::Closer),
+    ("tabletop", "keep clear of the laptop", Some("laptop"), Effect::Further),
+    ("tabletop", "give the phone a wide berth", Some("phone"), Effect::Further),
+    ("tabletop", "avoid the glass", Some("glass"), Effect::Further),
+    ("tabletop", "steer clear of the bottle", Some("bottle"), Effect::Further),
+    ("tabletop", "move in tighter around the cup", Some("cup"), Effect::Closer),
+    ("tabletop", "slow down around the glass", Some("glass"), Effect::Slower),
+    ("tabletop", "take it easy near the laptop", Some("laptop"), Effect::Slower),
+    ("tabletop", "speed up next to the phone", Some("phone"), Effect::Faster),
+    ("tabletop", "hurry past the cup", Some("cup"), Effect::Faster),
+    ("tabletop", "be careful around the bottle", Some("bottle"), Effect::Slower),
+    ("tabletop", "rush by the laptop", Some("laptop"), Effect::Faster),
+    ("tabletop", "shift the whole path leftward", None, Effect::Left),
+    ("tabletop", "move everything higher", None, Effect::Up),
+    ("tabletop", "lower the path", None, Effect::Down),
+    ("tabletop", "shift toward the right side", None, Effect::Right),
+    ("tabletop", "push the route forward", None, Effect::Front),
+    ("tabletop", "pull the path backward", None, Effect::Back),
+    ("room", "fly nearer to the lamp", Some("lamp"), Effect::Closer),
+    ("room", "keep your distance from the television", Some("television"), Effect::Further),
+    ("room", "stay well clear of the plant", Some("plant"), Effect::Further),
+    ("room", "swing wide around the sofa", Some("sofa"), Effect::Further),
+    ("room", "come in close to the bookcase", Some("bookcase"), Effect::Closer),
+    ("room", "brush past the chair", Some("chair"), Effect::Closer),
+    ("room", "decelerate near the table", Some("table"), Effect::Slower),
+    ("room", "zip quickly past the lamp", Some("lamp"), Effect::Faster),
+    ("room", "move gently around the television", Some("television"), Effect::Slower),
+    ("room", "pick up the pace near the sofa", Some("sofa"), Effect::Faster),
+    ("room", "fly higher", None, Effect::Up),
+    ("room", "descend a little", None, Effect::Down),
+    ("room", "drift rightward", None, Effect::Right),
+    ("room", "veer leftward", None, Effect::Left),
+    ("room", "move ahead", None, Effect::Front),
+    ("room", "retreat backward", None, Effect::Back),
+    ("floor", "get close to the crate", Some("crate"), Effect::Closer),
+    ("floor", "give the bucket more room", Some("bucket"), Effect::Further),
+    ("floor", "circle wide of the traffic cone", Some("traffic cone"), Effect::Further),
+    ("floor", "hug the ball", Some("ball"), Effect::Closer),
+    ("floor", "creep past the toolbox slowly", Some("toolbox"), Effect::Slower),
+    ("floor", "sprint past the crate", Some("crate"), Effect::Faster),
+    ("floor", "crawl near the bucket", Some("bucket"), Effect::Slower),
+    ("floor", "shift leftward", None, Effect::Left),
+    ("floor", "move rightward a bit", None, Effect::Right),
+    ("floor", "edge forward", None, Effect::Front),
+    ("kitchen", "get nearer to the kettle", Some("kettle"), Effect::Closer),
+    ("kitchen", "keep clear of the knife", Some("knife"), Effect::Further),
+    ("kitchen", "avoid the toaster", Some("toaster"), Effect::Further),
+    ("kitchen", "approach the mug", Some("mug"), Effect::Closer),
+    ("kitchen", "slow down around the kettle", Some("kettle"), Effect::Slower),
+    ("kitchen", "speed up near the plate", Some("plate"), Effect::Faster),
+    ("kitchen", "be gentle near the teapot", Some("teapot"), Effect::Slower),
+    ("kitchen", "hurry past the jar", Some("jar"), Effect::Faster),
+    ("kitchen", "move toward the bowl", Some("bowl"), Effect::Closer),
+    ("kitchen", "stay well clear of the phone", Some("phone"), Effect::Further),
+    ("kitchen", "lift the path higher", None, Effect::Up),
+    ("kitchen", "drop lower", None, Effect::Down),
+    ("kitchen", "slide leftward", None, Effect::Left),
+    ("kitchen", "shift rightward", None, Effect::Right),
+    ("kitchen", "take more care near the spoon", Some("spoon"), Effect::Slower),
+    ("kitchen", "press in tight to the laptop", Some("laptop"), Effect::Closer),
+    ("kitchen", "rush past the bottle", Some("bottle"), Effect::Faster),
+    ("kitchen", "keep far from the glass", Some("glass"), Effect::Further),
+    ("tabletop", "speed everything up", None, Effect::Faster),
+    ("room", "take it slowly overall", None, Effect::Slower),
+];
+
+pub fn scene(name: &str) -> latte::scene::Scene {
+    latte::scene::Scene::load(&root().join("scenes").join(format!("{name}.ron"))).unwrap().scene
+}
+
+fn mean(v: impl Iterator<Item = f64>) -> f64 {
+    let v: Vec<f64> = v.collect();
+    v.iter().sum::<f64>() / v.len().max(1) as f64
+}
+
+/// Whether `modified` moved from `original` in the direction `effect` names.
+pub fn moved_as_asked(effect: Effect, original: &[[f64; 4]], modified: &[[f64; 4]], object: Option<[f64; 3]>) -> bool {
+    let d = |w: &[f64; 4], p: [f64; 3]| ((w[0] - p[0]).powi(2) + (w[1] - p[1]).powi(2) + (w[2] - p[2]).powi(2)).sqrt();
+    let delta = |f: &dyn Fn(&[f64; 4]) -> f64| mean(modified.iter().map(f)) - mean(original.iter().map(f));
+    let eps = 1e-4;
+    match effect {
+        Effect::Closer => object.is_some_and(|p| delta(&|w| d(w, p)) < -eps),
+        Effect::Further => object.is_some_and(|p| delta(&|w| d(w, p)) > eps),
+        Effect::Faster => delta(&|w| w[3]) > eps,
+        Effect::Slower => delta(&|w| w[3]) < -eps,
+        Effect::Left => delta(&|w| w[0]) < -eps,
+        Effect::Right => delta(&|w| w[0]) > eps,
+        Effect::Front => delta(&|w| w[1]) > eps,
+        Effect::Back => delta(&|w| w[1]) < -eps,
+        Effect::Up => delta(&|w| w[2]) > eps,
+        Effect::Down => delta(&|w| w[2]) < -eps,
+    }
+}

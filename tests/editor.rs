@@ -1,0 +1,61 @@
+//! The real editor under Xvfb with a scripted session: type a command, set the locality, apply,
+//! screenshot through Bevy, exit. The picture must show the 3D view with red and blue
+//! trajectories and the panels.
+
+mod common;
+
+use std::process::Command;
+
+use common::*;
+
+fn reddish(p: &image::Rgba<u8>) -> bool {
+    p[0] > 170 && p[1] < 80 && p[2] < 80
+}
+
+fn bluish(p: &image::Rgba<u8>) -> bool {
+    p[2] > 170 && p[0] < 90 && p[1] < 140
+}
+
+#[test]
+fn scripted_editor_session_renders_trajectories_and_panels() {
+    if Command::new("xvfb-run").arg("--help").output().is_err() {
+        panic!("xvfb-run is not installed (apt-get install xvfb xauth)");
+    }
+    let shot = out_dir("editor").join("editor.png");
+    let script = serde_json::json!({
+        "command": "stay further away from the laptop",
+        "locality": 0.6,
+        "engine": "field",
+        "screenshot": shot,
+        "fps_frames": 30,
+    });
+    let out = Command::new("xvfb-run")
+        .args(["-a", "-s", "-screen 0 1280x720x24"])
+        .arg(env!("CARGO_BIN_EXE_latte"))
+        .arg(root().join("scenes/tabletop.ron"))
+        .env("LATTE_EDITOR_SCRIPT", script.to_string())
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{stdout}\n{}", String::from_utf8_lossy(&out.stderr));
+    println!("{stdout}");
+    let img = image::open(&shot).unwrap().to_rgba8();
+    assert_eq!((img.width(), img.height()), (1280, 720));
+    // The 3D area: right of the 330-px command panel, above the 220-px profile and status panels.
+    let (mut red, mut blue) = (0, 0);
+    for y in 40..480 {
+        for x in 340..1280 {
+            let p = img.get_pixel(x, y);
+            red += reddish(p) as usize;
+            blue += bluish(p) as usize;
+        }
+    }
+    assert!(red > 100 && blue > 100, "trajectory pixels: red {red}, blue {blue}");
+    // Panels: the command panel is dark, the 3D background light.
+    let dark = |x: u32, y: u32| {
+        let p = img.get_pixel(x, y);
+        (p[0] as u32 + p[1] as u32 + p[2] as u32) < 200
+    };
+    assert!(dark(150, 600) && dark(20, 400), "panels missing");
+    assert!(!dark(900, 100), "3D view missing");
+}

@@ -1,0 +1,156 @@
+//! The sentence encoder, grounding and CLIP, on the real all-MiniLM-L6-v2 weights.
+
+mod common;
+
+use common::*;
+use latte::dataset::{GeneratorConfig, NameSet, generate};
+use latte::language::{Grounder, clip, sentence::cosine};
+
+fn sim(a: &str, b: &str) -> f32 {
+    let e = encoder();
+    let v = e.encode_batch(&[a, b]).unwrap();
+    cosine(&v[0], &v[1])
+}
+
+#[test]
+fn fixed_similarities_match_an_independent_computation() {
+    // Published sentence-transformers quick-start values and a float64 numpy re-implementation.
+    let cases = [
+        ("The weather is lovely today.", "It's so sunny outside!", 0.6660),
+        ("The weather is lovely today.", "He drove to the stadium.", 0.1046),
+        ("It's so sunny outside!", "He drove to the stadium.", 0.1411),
+        ("walk closer to the cup", "cup", 0.640),
+        ("walk closer to the cup", "laptop", 0.141),
+        ("cup", "bottle", 0.491),
+        ("cup", "laptop", 0.307),
+    ];
+    for (a, b, want) in cases {
+        let got = sim(a, b);
+        assert!((got - want).abs() < 1.5e-3, "cos({a:?}, {b:?}) = {got}, expected {want}");
+    }
+    assert!(sim("cup", "mug") > sim("cup", "laptop") + 0.2);
+}
+
+#[test]
+fn embeddings_are_unit_length_and_cached() {
+    let e = encoder();
+    let a = e.encode("go slower near the glass").unwrap();
+    let n: f32 = a.iter().map(|x| x * x).sum::<f32>().sqrt();
+    assert!((n - 1.0).abs() < 1e-5);
+    assert_eq!(a.len(), 384);
+    let b = e.encode("go slower near the glass").unwrap();
+    assert!(std::sync::Arc::ptr_eq(&a, &b), "the second lookup should come from the cache");
+    // Batched and single encodings agree (padding must not leak into the mean).
+    let batch = e.encode_uncached(&["go slower near the glass", "a much longer sentence about keeping away from the laptop on the desk"]).unwrap();
+    let d: f32 = batch[0].iter().zip(a.iter()).map(|(x, y)| (x - y).abs()).fold(0.0, f32::max);
+    assert!(d < 1e-5, "batched differs by {d}");
+}
+
+fn accuracy(names: NameSet, n: usize) -> (f64, usize) {
+    let grounder = Grounder::new(encoder());
+    let cfg = GeneratorConfig { names, ..Default::default() };
+    let samples = generate(n, 77, &cfg, &|_| {});
+    let (mut hits, mut total) = (0, 0);
+    for s in &samples {
+        let Some(truth) = s.referred_object() else { continue };
+        let g = grounder.ground_names(&s.text, &s.obj_names).unwrap();
+        total += 1;
+        hits += (g.referred == Some(truth)) as usize;
+    }
+    (hits as f64 / total as f64, total)
+}
+
+#[test]
+fn grounding_finds_the_named_object_in_generated_commands() {
+    let (acc, n) = accuracy(NameSet::Train, 600);
+    println!("target accuracy, training names: {:.1}% of {n}", 100.0 * acc);
+    assert!(acc >= 0.97, "{acc}");
+    let (acc, n) = accuracy(NameSet::Heldout, 600);
+    println!("target accuracy, held-out names: {:.1}% of {n}", 100.0 * acc);
+    assert!(acc >= 0.95, "{acc}");
+}
+
+#[test]
+fn grounding_understands_paraphrases_and_object_free_commands() {
+    let grounder = Grounder::new(encoder());
+    let (mut hits, mut total, mut free_ok, mut free) = (0, 0, 0, 0);
+    for (scene, command, object, _) in PARAPHRASES {
+        let s = scene_named(scene);
+        let g = grounder.ground_names(command, &s.object_names()).unwrap();
+        let got = g.referred.map(|i| s.objects[i].name.as_str());
+        match object {
+            Some(o) => {
+                total += 1;
+                hits += (got == Some(*o)) as usize;
+                if got != Some(*o) {
+                    println!("miss: {command:?} → {got:?} (scores {:?})", g.scores);
+                }
+            }
+            None => {
+                free += 1;
+                free_ok += got.is_none() as usize;
+            }
+        }
+    }
+    println!("paraphrase grounding: {hits}/{total}; object-free commands left unassigned: {free_ok}/{free}");
+    assert!(total >= 45 && hits as f64 >= 0.9 * total as f64);
+    assert!(free_ok as f64 >= 0.8 * free as f64);
+}
+
+fn scene_named(name: &str) -> latte::scene::Scene {
+    scene(name)
+}
+
+#[test]
+fn clip_full_path_on_a_tiny_model() {
+    use candle_core::{DType, Device, Tensor};
+    use candle_nn::{VarBuilder, VarMap};
+    use candle_transformers::models::clip::ClipModel;
+
+    let dir = out_dir("tiny-clip");
+    // A word-level tokenizer whose end-of-text id is the highest, as CLIP's pooling expects.
+    let words = ["<|startoftext|>", "a", "red", "cup", "blue", "laptop", "photo", "of", "the", "[UNK]", "<|endoftext|>"];
+    let vocab: serde_json::Map<String, serde_json::Value> = words.iter().enumerate().map(|(i, w)| (w.to_string(), serde_json::json!(i))).collect();
+    let tok = serde_json::json!({
+        "version": "1.0", "truncation": null, "padding": null, "added_tokens": [], "normalizer": null,
+        "pre_tokenizer": {"type": "Whitespace"}, "post_processor": null, "decoder": null,
+        "model": {"type": "WordLevel", "vocab": vocab, "unk_token": "[UNK]"}
+    });
+    std::fs::write(dir.join("tokenizer.json"), tok.to_string()).unwrap();
+    let cfg = clip::tiny_config(words.len());
+    let vm = VarMap::new();
+    ClipModel::new(VarBuilder::from_varmap(&vm, DType::F32, &Device::Cpu), &cfg).unwrap();
+    // Deterministic weights.
+    {
+        let data = vm.data().lock().unwrap();
+        let mut names: Vec<&String> = data.keys().collect();
+        names.sort();
+        for (k, name) in names.into_iter().enumerate() {
+            let var = &data[name];
+            let n = var.elem_count();
+            let v: Vec<f32> = (0..n).map(|i| (((i * 7919 + k * 104729) % 2001) as f32 / 1000.0 - 1.0) * 0.05).collect();
+            var.set(&Tensor::from_vec(v, var.shape(), &Device::Cpu).unwrap()).unwrap();
+        }
+    }
+    vm.save(dir.join("model.safetensors")).unwrap();
+    let model = clip::Clip::load(&dir, cfg.clone()).unwrap();
+    let img = image::DynamicImage::ImageRgb8(image::RgbImage::from_fn(64, 48, |x, y| image::Rgb([(x * 4) as u8, (y * 5) as u8, 128])));
+    let pixels = model.preprocess(&img).unwrap();
+    assert_eq!(pixels.dims(), &[3, 32, 32]);
+    let sims = model.similarity(&["a red cup", "the blue laptop"], &[pixels.clone(), pixels]).unwrap();
+    assert_eq!((sims.len(), sims[0].len()), (2, 2));
+    for row in &sims {
+        for s in row {
+            assert!(s.is_finite() && (-1.0..=1.0).contains(s));
+        }
+        assert!((row[0] - row[1]).abs() < 1e-6, "same image, same score");
+    }
+    assert!((sims[0][0] - sims[1][0]).abs() > 1e-6, "different texts should differ");
+    // Save / load round trip gives the same embeddings.
+    let again = clip::Clip::load(&dir, cfg).unwrap();
+    let a = model.embed_texts(&["a photo of the cup"]).unwrap().flatten_all().unwrap().to_vec1::<f32>().unwrap();
+    let b = again.embed_texts(&["a photo of the cup"]).unwrap().flatten_all().unwrap().to_vec1::<f32>().unwrap();
+    assert_eq!(a, b);
+    let norm: f32 = a.iter().map(|x| x * x).sum::<f32>().sqrt();
+    assert!((norm - 1.0).abs() < 1e-4);
+}
