@@ -46,7 +46,8 @@ fn spawn_camera(mut commands: Commands, editor: Res<Editor>) {
         pitch: (off.y / off.length()).asin(),
         distance: off.length(),
     };
-    commands.spawn((Camera3d::default(), orbit.transform(), orbit));
+    // MSAA off: the software renderer keeps its frame rate; gizmo lines stay legible.
+    commands.spawn((Camera3d::default(), Msaa::Off, orbit.transform(), orbit));
 }
 
 fn pointer_over_ui(contexts: &mut EguiContexts) -> bool {

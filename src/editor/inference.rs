@@ -20,6 +20,7 @@ pub struct Job {
 }
 
 pub enum Reply {
+    Fetching,
     Ready { model: Option<String> },
     Failed(String),
     Done { id: u64, command: String, result: Result<ApplyResult, String> },
@@ -73,6 +74,14 @@ impl Plugin for InferencePlugin {
 }
 
 fn worker(models_dir: PathBuf, model: Option<PathBuf>, jobs: Receiver<Job>, replies: Sender<Reply>) {
+    // First start on a new machine: fetch the sentence encoder (the UI shows the wait).
+    if !crate::language::models::is_present(&crate::language::models::SENTENCE_ENCODER, &models_dir) {
+        let _ = replies.send(Reply::Fetching);
+        if let Err(e) = crate::language::models::fetch(&models_dir, false) {
+            let _ = replies.send(Reply::Failed(format!("{e:#}")));
+            return;
+        }
+    }
     // The field engine needs only the encoder, so a missing model is not fatal here.
     let pipeline = match Pipeline::load(&models_dir, model, Engine::Field) {
         Ok(p) => {
@@ -110,6 +119,7 @@ fn receive(mut inf: ResMut<Inference>, mut editor: ResMut<Editor>) {
                 };
                 inf.model_name = model;
             }
+            Reply::Fetching => editor.status = "fetching the sentence encoder (first start)…".into(),
             Reply::Failed(e) => {
                 eprintln!("latte: error: {e}");
                 editor.error = Some(e);

@@ -18,7 +18,7 @@ pub fn panels(
     mut contexts: EguiContexts,
     mut editor: ResMut<Editor>,
     mut inf: ResMut<Inference>,
-    mut camera: Single<&mut Camera, With<Camera3d>>,
+    mut camera: Single<(&mut Camera, &GlobalTransform), With<Camera3d>>,
     window: Single<&Window, With<PrimaryWindow>>,
     mut exit: MessageWriter<AppExit>,
 ) -> Result {
@@ -56,6 +56,8 @@ pub fn panels(
         .rect
         .width();
     dialogs(&ctx, &mut editor, &mut exit);
+    let (camera, cam_tf) = &mut *camera;
+    labels(&ctx, &editor, camera, cam_tf);
 
     // The 3D view takes what the panels leave.
     let scale = window.scale_factor();
@@ -66,6 +68,20 @@ pub fn panels(
         camera.viewport = Some(Viewport { physical_position: pos, physical_size: full - used, ..default() });
     }
     Ok(())
+}
+
+/// Object names drawn over the 3D view at each object's top.
+fn labels(ctx: &egui::Context, editor: &Editor, camera: &Camera, cam_tf: &GlobalTransform) {
+    let painter = ctx.layer_painter(egui::LayerId::new(egui::Order::Middle, egui::Id::new("object-labels")));
+    let referred = editor.result.as_ref().and_then(|r| r.grounding_detail.as_ref()).and_then(|g| g.referred);
+    for (i, o) in editor.scene.objects.iter().enumerate() {
+        let mut p = o.position;
+        p[2] += o.shape.bounding_radius();
+        let Ok(v) = camera.world_to_viewport(cam_tf, crate::view3d::to_bevy(p)) else { continue };
+        let pos = egui::pos2(v.x, v.y);
+        let color = if referred == Some(i) { egui::Color32::from_rgb(170, 110, 0) } else { egui::Color32::from_gray(40) };
+        painter.text(pos, egui::Align2::CENTER_BOTTOM, &o.name, egui::FontId::proportional(14.0), color);
+    }
 }
 
 fn toolbar(ui: &mut egui::Ui, editor: &mut Editor) {
@@ -222,7 +238,8 @@ fn speed_profiles(ui: &mut egui::Ui, editor: &mut Editor) {
                 p.line(Line::new("modified", PlotPoints::from(m.clone())).color(BLUE));
             }
         });
-        Plot::new("speed-difference").link_axis("speed", [true, false]).width(width).height(height).x_axis_label(xlabel).legend(Legend::default()).show(ui, |p| {
+        let vmax = orig.iter().map(|p| p[1].abs()).fold(0.0, f64::max).max(1e-3);
+        Plot::new("speed-difference").link_axis("speed", [true, false]).width(width).height(height).x_axis_label(xlabel).include_y(-0.1 * vmax).include_y(0.1 * vmax).legend(Legend::default()).show(ui, |p| {
             if let (Some(r), Some(m)) = (&editor.result, &modi) {
                 let diff: Vec<[f64; 2]> = m.iter().zip(&r.original).zip(&r.modified).map(|((xy, o), n)| [xy[0], n[3] - o[3]]).collect();
                 p.line(Line::new("modified − original", PlotPoints::from(diff)).color(egui::Color32::from_rgb(120, 60, 200)));

@@ -20,7 +20,11 @@ pub fn out_dir(name: &str) -> PathBuf {
 pub fn encoder() -> Arc<SentenceEncoder> {
     static ENC: OnceLock<Arc<SentenceEncoder>> = OnceLock::new();
     ENC.get_or_init(|| {
-        load_sentence_encoder(&models::models_dir(None)).unwrap_or_else(|e| panic!("{e:#}\n(run `latte models fetch` before the tests)"))
+        let dir = models::models_dir(None);
+        if !models::is_present(&models::SENTENCE_ENCODER, &dir) {
+            models::fetch(&dir, false).unwrap_or_else(|e| panic!("cannot fetch the sentence encoder: {e:#}"));
+        }
+        load_sentence_encoder(&dir).unwrap_or_else(|e| panic!("{e:#}"))
     })
     .clone()
 }
