@@ -28,13 +28,8 @@ pub struct Cli {
     /// Record to this .rrd file instead of opening the editor (same as `latte record`).
     #[arg(long, value_name = "FILE.rrd")]
     pub record: Option<PathBuf>,
-    #[arg(long, default_value_t = 0.5)]
-    pub locality: f64,
-    #[arg(long, value_enum, default_value_t = Engine::Model)]
-    pub engine: Engine,
-    /// Trained LATTE model (default: the shipped assets/models/latte-small.safetensors).
-    #[arg(long, value_name = "PATH")]
-    pub model: Option<PathBuf>,
+    #[command(flatten)]
+    pub edit: EditArgs,
     #[command(flatten)]
     pub global: GlobalArgs,
 }
@@ -45,6 +40,19 @@ pub struct GlobalArgs {
     /// else ~/.cache/latte/models).
     #[arg(long, global = true, value_name = "DIR")]
     pub models_dir: Option<PathBuf>,
+}
+
+/// How a command is applied: shared by the record mode, `apply` and `record`.
+#[derive(Args, Debug, Clone)]
+pub struct EditArgs {
+    /// How far along the path the change reaches (model-frame radius, 0.3–0.9 trained).
+    #[arg(long, default_value_t = 0.5)]
+    pub locality: f64,
+    #[arg(long, value_enum, default_value_t = Engine::Model)]
+    pub engine: Engine,
+    /// Trained LATTE model (default: the shipped assets/models/latte-small.safetensors).
+    #[arg(long, value_name = "PATH")]
+    pub model: Option<PathBuf>,
 }
 
 #[derive(Subcommand, Debug)]
@@ -73,14 +81,8 @@ pub struct ApplyArgs {
     pub scene: PathBuf,
     #[arg(long, value_name = "TEXT")]
     pub command: String,
-    /// How far along the path the change reaches (model-frame radius, 0.3–0.9 trained).
-    #[arg(long, default_value_t = 0.5)]
-    pub locality: f64,
-    #[arg(long, value_enum, default_value_t = Engine::Model)]
-    pub engine: Engine,
-    /// Trained LATTE model (default: the shipped assets/models/latte-small.safetensors).
-    #[arg(long, value_name = "PATH")]
-    pub model: Option<PathBuf>,
+    #[command(flatten)]
+    pub edit: EditArgs,
     /// Write the JSON here instead of standard output.
     #[arg(long, value_name = "FILE")]
     pub out: Option<PathBuf>,
@@ -96,13 +98,8 @@ pub struct RecordArgs {
     /// Commands applied in sequence, each result accepted as the next original.
     #[arg(long = "command", value_name = "TEXT", required = true)]
     pub commands: Vec<String>,
-    #[arg(long, default_value_t = 0.5)]
-    pub locality: f64,
-    #[arg(long, value_enum, default_value_t = Engine::Model)]
-    pub engine: Engine,
-    /// Trained LATTE model (default: the shipped assets/models/latte-small.safetensors).
-    #[arg(long, value_name = "PATH")]
-    pub model: Option<PathBuf>,
+    #[command(flatten)]
+    pub edit: EditArgs,
     #[arg(long, value_name = "FILE.rrd")]
     pub out: PathBuf,
     /// Also write the rendered 3D view of the last step as PNG.

@@ -36,9 +36,7 @@ fn run(cli: Cli) -> Result<()> {
                 let args = RecordArgs {
                     scene,
                     commands: cli.commands,
-                    locality: cli.locality,
-                    engine: cli.engine,
-                    model: cli.model,
+                    edit: cli.edit,
                     out,
                     screenshot: None,
                     no_render: false,
@@ -46,15 +44,15 @@ fn run(cli: Cli) -> Result<()> {
                 return latte::record::run(&args, &cli.global);
             }
             let scene = cli.scene_flag.or(cli.scene).unwrap_or_else(Scene::default_path);
-            latte::editor::run(&scene, &cli.global, cli.model)
+            latte::editor::run(&scene, &cli.global, cli.edit.model)
         }
         Some(Command::Apply(a)) => {
             let loaded = Scene::load(&a.scene)?;
             for w in &loaded.warnings {
                 eprintln!("latte: warning: {w}");
             }
-            let pipeline = Pipeline::load(&models_dir, a.model.clone(), a.engine)?;
-            let result = pipeline.apply(&loaded.scene, &a.command, a.locality, a.engine)?;
+            let pipeline = Pipeline::load(&models_dir, a.edit.model.clone(), a.edit.engine)?;
+            let result = pipeline.apply(&loaded.scene, &a.command, a.edit.locality, a.edit.engine)?;
             let json = serde_json::to_string_pretty(&result)?;
             match &a.out {
                 Some(p) => std::fs::write(p, json + "\n").with_context(|| format!("cannot write {}", p.display()))?,

@@ -185,14 +185,14 @@ pub fn run(args: &RecordArgs, global: &GlobalArgs) -> Result<()> {
         eprintln!("latte: warning: {w}");
     }
     let mut scene = loaded.scene;
-    let pipeline = Pipeline::load(&models::models_dir(global.models_dir.as_deref()), args.model.clone(), args.engine)?;
+    let pipeline = Pipeline::load(&models::models_dir(global.models_dir.as_deref()), args.edit.model.clone(), args.edit.engine)?;
     let rec = rerun::RecordingStreamBuilder::new("latte").save(&args.out).with_context(|| format!("cannot write {}", args.out.display()))?;
     log_scene(&rec, &scene)?;
     let mut renderer = if args.no_render { None } else { Some(OffscreenRenderer::new(&scene)?) };
     let mut last_image = None;
     for (step, command) in args.commands.iter().enumerate() {
         rec.set_time_sequence("step", step as i64);
-        let result = pipeline.apply(&scene, command, args.locality, args.engine)?;
+        let result = pipeline.apply(&scene, command, args.edit.locality, args.edit.engine)?;
         log_result(&rec, &result, step as i64)?;
         if let Some(r) = renderer.as_mut() {
             {

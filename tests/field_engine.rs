@@ -5,11 +5,10 @@ mod common;
 use common::*;
 use latte::pipeline::{Engine, Pipeline};
 
-#[test]
-fn paraphrases_move_the_trajectory_as_asked() {
+fn score(set: &[(&str, &str, Option<&str>, Effect)]) -> (usize, usize) {
     let pipeline = Pipeline::new(encoder(), None).unwrap();
     let (mut ok, mut total) = (0, 0);
-    for (scene_name, command, object, effect) in PARAPHRASES {
+    for (scene_name, command, object, effect) in set {
         let scene = scene(scene_name);
         let r = pipeline.apply(&scene, command, 0.5, Engine::Field).unwrap();
         let target = object.and_then(|o| scene.objects.iter().find(|x| x.name == o)).map(|o| o.position);
@@ -21,9 +20,22 @@ fn paraphrases_move_the_trajectory_as_asked() {
         ok += good as usize;
         assert_eq!(r.modified[0], r.original[0], "waypoint 0 moved");
     }
+    (ok, total)
+}
+
+#[test]
+fn paraphrases_move_the_trajectory_as_asked() {
+    let (ok, total) = score(PARAPHRASES);
     println!("field engine: {ok}/{total} paraphrases moved the trajectory as asked ({:.1}%)", 100.0 * ok as f64 / total as f64);
     assert!(total >= 60);
     assert!(ok as f64 >= 0.9 * total as f64, "{ok}/{total}");
+}
+
+#[test]
+fn fresh_paraphrases_mostly_move_as_asked() {
+    let (ok, total) = score(FRESH_PARAPHRASES);
+    println!("field engine, fresh paraphrases: {ok}/{total} ({:.1}%)", 100.0 * ok as f64 / total as f64);
+    assert!(ok as f64 >= 0.7 * total as f64, "{ok}/{total}");
 }
 
 #[test]

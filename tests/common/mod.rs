@@ -113,6 +113,31 @@ pub const PARAPHRASES: &[(&str, &str, Option<&str>, Effect)] = &[
     ("room", "take it slowly overall", None, Effect::Slower),
 ];
 
+/// Written after the field engine's word lists were last changed and never used to tune them:
+/// an honest held-out check.
+pub const FRESH_PARAPHRASES: &[(&str, &str, Option<&str>, Effect)] = &[
+    ("tabletop", "move near the glass", Some("glass"), Effect::Closer),
+    ("tabletop", "stay out of the laptop's way", Some("laptop"), Effect::Further),
+    ("tabletop", "take the route around the bottle more widely", Some("bottle"), Effect::Further),
+    ("tabletop", "go quicker beside the cup", Some("cup"), Effect::Faster),
+    ("tabletop", "ease up when you pass the phone", Some("phone"), Effect::Slower),
+    ("tabletop", "nudge the path to the left a bit", None, Effect::Left),
+    ("room", "give the lamp some space", Some("lamp"), Effect::Further),
+    ("room", "hover close by the plant", Some("plant"), Effect::Closer),
+    ("room", "fly past the sofa at a leisurely pace", Some("sofa"), Effect::Slower),
+    ("room", "climb a bit", None, Effect::Up),
+    ("room", "sink toward the floor", None, Effect::Down),
+    ("floor", "keep away from the ball", Some("ball"), Effect::Further),
+    ("floor", "skirt the crate closely", Some("crate"), Effect::Closer),
+    ("floor", "hurry along near the traffic cone", Some("traffic cone"), Effect::Faster),
+    ("floor", "veer to the right", None, Effect::Right),
+    ("kitchen", "keep the knife at arm's length", Some("knife"), Effect::Further),
+    ("kitchen", "go easy around the teapot", Some("teapot"), Effect::Slower),
+    ("kitchen", "shave past the jar", Some("jar"), Effect::Closer),
+    ("kitchen", "raise the whole path", None, Effect::Up),
+    ("kitchen", "whizz by the toaster", Some("toaster"), Effect::Faster),
+];
+
 pub fn scene(name: &str) -> latte::scene::Scene {
     latte::scene::Scene::load(&root().join("scenes").join(format!("{name}.ron"))).unwrap().scene
 }
