@@ -52,7 +52,7 @@ fn run(cli: Cli) -> Result<()> {
                 eprintln!("latte: warning: {w}");
             }
             let pipeline = Pipeline::load(&models_dir, a.edit.model.clone(), a.edit.engine)?;
-            let result = pipeline.apply(&loaded.scene, &a.command, a.edit.locality, a.edit.engine)?;
+            let result = pipeline.apply_in(&loaded.scene, loaded.path.parent(), &a.command, a.edit.locality, a.edit.engine)?;
             let json = serde_json::to_string_pretty(&result)?;
             match &a.out {
                 Some(p) => std::fs::write(p, json + "\n").with_context(|| format!("cannot write {}", p.display()))?,

@@ -88,6 +88,36 @@ impl Pipeline {
         Ok(Self { grounder: Grounder::new(encoder), model, field })
     }
 
+    /// Uses CLIP for grounding by object images from now on.
+    pub fn with_clip(mut self, clip: Arc<crate::language::clip::Clip>) -> Self {
+        self.grounder.clip = Some(clip);
+        self
+    }
+
+    /// Image-mode grounding when CLIP is loaded and every object has a readable image
+    /// (paths relative to `images_dir`); otherwise text mode on the names.
+    fn ground(&self, scene: &Scene, images_dir: Option<&std::path::Path>, command: &str, warnings: &mut Vec<String>) -> Result<Grounding> {
+        let names = scene.object_names();
+        if let (Some(clip), Some(dir)) = (&self.grounder.clip, images_dir) {
+            if !scene.objects.is_empty() && scene.objects.iter().all(|o| o.image.is_some()) {
+                let images: Result<Vec<_>> = scene
+                    .objects
+                    .iter()
+                    .map(|o| {
+                        let p = dir.join(o.image.as_ref().unwrap());
+                        let img = image::open(&p).with_context(|| format!("{}: cannot read the image", p.display()))?;
+                        clip.preprocess(&img)
+                    })
+                    .collect();
+                match images {
+                    Ok(images) => return self.grounder.ground_images(command, &images, &names),
+                    Err(e) => warnings.push(format!("{e:#}; grounding by object names instead")),
+                }
+            }
+        }
+        self.grounder.ground_names(command, &names)
+    }
+
     /// Loads the encoder from `models_dir` and the model at `model_path` (default: the shipped
     /// one); a missing model is only an error when `engine` needs it.
     pub fn load(models_dir: &std::path::Path, model_path: Option<PathBuf>, engine: Engine) -> Result<Self> {
@@ -98,10 +128,30 @@ impl Pipeline {
             Err(e) if engine == Engine::Model => return Err(e),
             Err(_) => None,
         };
-        Self::new(encoder, model)
+        let pipeline = Self::new(encoder, model)?;
+        let clip_spec = &crate::language::models::CLIP;
+        if crate::language::models::is_present(clip_spec, models_dir) {
+            let dir = crate::language::models::model_path(clip_spec, models_dir);
+            let config = candle_transformers::models::clip::ClipConfig::vit_base_patch32();
+            let clip = crate::language::clip::Clip::load(&dir, config)?;
+            return Ok(pipeline.with_clip(Arc::new(clip)));
+        }
+        Ok(pipeline)
     }
 
     pub fn apply(&self, scene: &Scene, command: &str, locality: f64, engine: Engine) -> Result<ApplyResult> {
+        self.apply_in(scene, None, command, locality, engine)
+    }
+
+    /// `images_dir` is where the scene's object image paths are relative to (its file's folder).
+    pub fn apply_in(
+        &self,
+        scene: &Scene,
+        images_dir: Option<&std::path::Path>,
+        command: &str,
+        locality: f64,
+        engine: Engine,
+    ) -> Result<ApplyResult> {
         let command = check_command(command)?;
         if !(0.0..=1.5).contains(&locality) || !locality.is_finite() {
             bail!("--locality {locality} is outside [0, 1.5]; 0.3–0.9 is the trained range");
@@ -118,7 +168,7 @@ impl Pipeline {
         let input = frame.to_model(&original);
         let objects: Vec<[f64; 3]> = scene.objects.iter().map(|o| frame.point_to_model(o.position)).collect();
         let names = scene.object_names();
-        let grounding = self.grounder.ground_names(command, &names)?;
+        let grounding = self.ground(scene, images_dir, command, &mut warnings)?;
         let mut reading = None;
         let predicted_model: Trajectory = match engine {
             Engine::Model => {

@@ -192,7 +192,7 @@ pub fn run(args: &RecordArgs, global: &GlobalArgs) -> Result<()> {
     let mut last_image = None;
     for (step, command) in args.commands.iter().enumerate() {
         rec.set_time_sequence("step", step as i64);
-        let result = pipeline.apply(&scene, command, args.edit.locality, args.edit.engine)?;
+        let result = pipeline.apply_in(&scene, args.scene.parent(), command, args.edit.locality, args.edit.engine)?;
         log_result(&rec, &result, step as i64)?;
         if let Some(r) = renderer.as_mut() {
             {

@@ -153,4 +153,58 @@ fn clip_full_path_on_a_tiny_model() {
     assert_eq!(a, b);
     let norm: f32 = a.iter().map(|x| x * x).sum::<f32>().sqrt();
     assert!((norm - 1.0).abs() < 1e-4);
+
+    // Image-mode grounding through the pipeline: a scene whose objects have pictures.
+    image::RgbImage::from_pixel(40, 40, image::Rgb([220, 20, 20])).save(dir.join("red.png")).unwrap();
+    image::RgbImage::from_pixel(40, 40, image::Rgb([20, 20, 220])).save(dir.join("blue.png")).unwrap();
+    let mut scene = scene_named("tabletop");
+    scene.objects.truncate(2);
+    scene.objects[0].image = Some("red.png".into());
+    scene.objects[1].image = Some("blue.png".into());
+    let pipeline = latte::pipeline::Pipeline::new(encoder(), None).unwrap().with_clip(std::sync::Arc::new(again));
+    let r = pipeline.apply_in(&scene, Some(&dir), "a red cup", 0.5, latte::pipeline::Engine::Field).unwrap();
+    let g = r.grounding_detail.unwrap();
+    assert_eq!(g.mode, latte::language::GroundingMode::Image);
+    assert_eq!(g.scores.len(), 2);
+    assert!((g.probs.iter().sum::<f32>() - 1.0).abs() < 1e-5);
+    // Without images the same pipeline falls back to the names.
+    scene.objects[1].image = None;
+    let r = pipeline.apply_in(&scene, Some(&dir), "a red cup", 0.5, latte::pipeline::Engine::Field).unwrap();
+    assert_eq!(r.grounding_detail.unwrap().mode, latte::language::GroundingMode::Text);
+}
+
+/// The softmax temperature is calibrated: at TEXT_TEMPERATURE the mean confidence of the argmax
+/// matches the accuracy on generated commands (within 1 point), while four times as soft would
+/// be clearly under-confident; so it sits near the softest calibrated value (about 0.1 here),
+/// keeping some signal about runner-up objects for the model.
+#[test]
+fn grounding_temperature_is_calibrated() {
+    let grounder = Grounder::new(encoder());
+    let samples = generate(400, 91, &GeneratorConfig::default(), &|_| {});
+    let mut rows = Vec::new();
+    for s in &samples {
+        let Some(truth) = s.referred_object() else { continue };
+        rows.push((grounder.ground_names(&s.text, &s.obj_names).unwrap().scores, truth));
+    }
+    let stats = |t: f32| {
+        let (mut conf, mut hits, mut nll) = (0.0, 0.0, 0.0);
+        for (scores, truth) in &rows {
+            let p = latte::language::grounding::softmax(scores, t);
+            let best = p.iter().enumerate().max_by(|a, b| a.1.total_cmp(b.1)).unwrap().0;
+            conf += p[best] as f64;
+            hits += (best == *truth) as u8 as f64;
+            nll -= (p[*truth].max(1e-12) as f64).ln();
+        }
+        let n = rows.len() as f64;
+        (conf / n, hits / n, nll / n)
+    };
+    for t in [0.01, 0.02, 0.03, 0.05, 0.08, 0.12, 0.2] {
+        let (c, a, l) = stats(t);
+        println!("T = {t:.2}: mean confidence {c:.3}, accuracy {a:.3}, NLL {l:.3}");
+    }
+    let t = latte::language::grounding::TEXT_TEMPERATURE;
+    let (c, a, _) = stats(t);
+    assert!((c - a).abs() <= 0.01, "T {t}: confidence {c} vs accuracy {a}");
+    let (c4, a4, _) = stats(4.0 * t);
+    assert!(a4 - c4 > 0.05, "a much softer temperature would still be calibrated ({c4} vs {a4})");
 }

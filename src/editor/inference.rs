@@ -14,6 +14,7 @@ use crate::scene::Scene;
 pub struct Job {
     pub id: u64,
     pub scene: Scene,
+    pub scene_dir: Option<PathBuf>,
     pub command: String,
     pub locality: f64,
     pub engine: Engine,
@@ -42,10 +43,17 @@ impl Inference {
         self.latest_shown < self.latest_sent
     }
 
-    pub fn submit(&mut self, scene: &Scene, command: &str, locality: f64, engine: Engine) {
+    pub fn submit(&mut self, editor: &Editor, command: &str) {
         self.next_id += 1;
         self.latest_sent = self.next_id;
-        let _ = self.tx.send(Job { id: self.next_id, scene: scene.clone(), command: command.into(), locality, engine });
+        let _ = self.tx.send(Job {
+            id: self.next_id,
+            scene: editor.scene.clone(),
+            scene_dir: editor.scene_path.parent().map(PathBuf::from),
+            command: command.into(),
+            locality: editor.locality,
+            engine: editor.engine,
+        });
     }
 }
 
@@ -97,7 +105,9 @@ fn worker(models_dir: PathBuf, model: Option<PathBuf>, jobs: Receiver<Job>, repl
         while let Ok(newer) = jobs.try_recv() {
             job = newer;
         }
-        let result = pipeline.apply(&job.scene, &job.command, job.locality, job.engine).map_err(|e| format!("{e:#}"));
+        let result = pipeline
+            .apply_in(&job.scene, job.scene_dir.as_deref(), &job.command, job.locality, job.engine)
+            .map_err(|e| format!("{e:#}"));
         if replies.send(Reply::Done { id: job.id, command: job.command, result }).is_err() {
             return;
         }
@@ -161,6 +171,6 @@ fn rerun_preview(mut inf: ResMut<Inference>, editor: Res<Editor>, mut last: Loca
     let key = (editor.locality.to_bits(), editor.revision, editor.engine as u8);
     if *last != Some(key) && inf.ready {
         *last = Some(key);
-        inf.submit(&editor.scene, &cmd, editor.locality, editor.engine);
+        inf.submit(&editor, &cmd);
     }
 }

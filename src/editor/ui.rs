@@ -202,7 +202,7 @@ pub fn apply_command(editor: &mut Editor, inf: &mut Inference) {
             editor.history_pos = None;
             editor.active = Some(c.clone());
             editor.status = format!("applying \"{c}\"…");
-            inf.submit(&editor.scene, &c, editor.locality, editor.engine);
+            inf.submit(editor, &c);
         }
         Err(e) => editor.error = Some(format!("{e:#}")),
     }
