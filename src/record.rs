@@ -203,6 +203,7 @@ pub fn run(args: &RecordArgs, global: &GlobalArgs) -> Result<()> {
                 state.adjusted = result.adjusted.clone();
                 state.highlight = result.grounding_detail.as_ref().and_then(|g| g.referred);
                 state.revision = step as u64 + 1;
+                state.scene_dir = args.scene.parent().map(std::path::PathBuf::from);
             }
             let img = r.render()?;
             rec.log("view", &rerun::Image::from_rgba32(img.as_raw().clone(), [img.width(), img.height()]))?;

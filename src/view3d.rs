@@ -35,6 +35,8 @@ pub struct ViewState {
     /// Playback position in seconds along each path (None: no tip markers).
     pub playback: Option<f64>,
     pub revision: u64,
+    /// Folder the scene's object image paths are relative to.
+    pub scene_dir: Option<std::path::PathBuf>,
 }
 
 impl ViewState {
@@ -54,6 +56,10 @@ impl ViewState {
 #[derive(Component)]
 pub struct ObjectMesh(pub usize);
 
+/// An object's picture, kept facing the camera.
+#[derive(Component)]
+pub struct Billboard;
+
 #[derive(Resource, Default)]
 struct BuiltRevision(Option<u64>);
 
@@ -65,7 +71,7 @@ impl Plugin for SceneViewPlugin {
             .init_resource::<BuiltRevision>()
             .insert_resource(ClearColor(Color::srgb(0.96, 0.96, 0.97)))
             .add_systems(Startup, (setup_lights, configure_gizmos))
-            .add_systems(Update, (rebuild_objects, draw_overlays).chain());
+            .add_systems(Update, (rebuild_objects, face_camera, draw_overlays).chain());
     }
 }
 
@@ -94,9 +100,10 @@ fn rebuild_objects(
     mut commands: Commands,
     state: Res<ViewState>,
     mut built: ResMut<BuiltRevision>,
-    existing: Query<Entity, With<ObjectMesh>>,
+    existing: Query<Entity, Or<(With<ObjectMesh>, With<Billboard>)>>,
     mut meshes: ResMut<Assets<Mesh>>,
     mut materials: ResMut<Assets<StandardMaterial>>,
+    mut images: ResMut<Assets<Image>>,
 ) {
     if built.0 == Some(state.revision) {
         return;
@@ -118,6 +125,29 @@ fn rebuild_objects(
             Transform::from_translation(to_bevy(o.position)),
             ObjectMesh(i),
         ));
+        // The object's picture as a small billboard above it (a missing file was already
+        // reported when the scene loaded).
+        let Some(path) = &o.image else { continue };
+        let full = state.scene_dir.as_ref().map(|d| d.join(path)).unwrap_or_else(|| path.clone());
+        let Ok(picture) = image::open(&full) else { continue };
+        let texture = images.add(Image::from_dynamic(picture, true, bevy::asset::RenderAssetUsages::RENDER_WORLD));
+        let size = (2.0 * o.shape.bounding_radius() as f32).max(0.04 * state.scale());
+        let mut above = o.position;
+        above[2] += o.shape.bounding_radius() + 0.6 * size as f64;
+        commands.spawn((
+            Mesh3d(meshes.add(Rectangle::new(size, size))),
+            MeshMaterial3d(materials.add(StandardMaterial { base_color_texture: Some(texture), unlit: true, ..default() })),
+            Transform::from_translation(to_bevy(above)),
+            Billboard,
+        ));
+    }
+}
+
+fn face_camera(camera: Query<&GlobalTransform, With<Camera3d>>, mut boards: Query<&mut Transform, With<Billboard>>) {
+    let Some(cam) = camera.iter().next() else { return };
+    for mut t in &mut boards {
+        let to_camera = cam.translation() - t.translation;
+        t.look_to(-to_camera, Vec3::Y);
     }
 }
 

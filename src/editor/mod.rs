@@ -229,6 +229,7 @@ fn spawn_ui_camera(mut commands: Commands, mut settings: ResMut<bevy_egui::EguiG
 fn sync_view(editor: Res<Editor>, mut view: ResMut<ViewState>) {
     if view.revision != editor.revision || view.scene.is_none() {
         view.scene = Some(editor.scene.clone());
+        view.scene_dir = editor.scene_path.parent().map(std::path::PathBuf::from);
         view.revision = editor.revision;
     }
     view.original = editor.scene.trajectory().waypoints;

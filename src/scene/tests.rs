@@ -94,8 +94,12 @@ fn shipped_scenes_load() {
     let mut n = 0;
     for entry in std::fs::read_dir(dir).unwrap() {
         let path = entry.unwrap().path();
+        if !path.extension().is_some_and(|e| e == "ron" || e == "json") {
+            continue;
+        }
         let loaded = Scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
         assert!(loaded.scene.trajectory().len() >= 2);
+        assert!(loaded.warnings.is_empty(), "{:?}", loaded.warnings);
         n += 1;
     }
     assert!(n >= 4);
