@@ -188,12 +188,10 @@ fn draw_overlays(mut gizmos: Gizmos, state: Res<ViewState>, objects: Query<(&Obj
         Vec2::new(size.x / cells as f32, size.z / cells as f32),
         Color::srgba(0.5, 0.5, 0.55, 0.35),
     );
-    // Axis cues: right (+x), front (+y), up (+z) from the workspace's low corner.
-    let origin = Vec3::new(lo.x, lo.y, hi.z.max(lo.z));
-    let len = 0.15 * s;
-    gizmos.arrow(origin, origin + Vec3::X * len, Color::srgb(0.85, 0.2, 0.2));
-    gizmos.arrow(origin, origin + Vec3::NEG_Z * len, Color::srgb(0.2, 0.7, 0.2));
-    gizmos.arrow(origin, origin + Vec3::Y * len, Color::srgb(0.2, 0.3, 0.9));
+    let (origin, cues) = axis_cues(scene);
+    for (tip, _, color) in cues {
+        gizmos.arrow(origin, tip, color);
+    }
 
     let marker = 0.006 * s;
     let (vlo, vhi) = state
@@ -231,6 +229,24 @@ fn draw_overlays(mut gizmos: Gizmos, state: Res<ViewState>, objects: Query<(&Obj
             gizmos.sphere(Isometry3d::from_translation(tf.translation), r * 1.1, Color::srgb(0.1, 0.8, 0.3));
         }
     }
+}
+
+/// Axis arrows from the workspace's low corner, in the words the cartesian commands use:
+/// (origin, [(tip, label, colour)]), in Bevy coordinates.
+pub fn axis_cues(scene: &Scene) -> (Vec3, [(Vec3, &'static str, Color); 3]) {
+    let w = &scene.workspace;
+    let (lo, hi) = (to_bevy(w.min), to_bevy(w.max));
+    let size = (0..3).map(|c| w.max[c] - w.min[c]).fold(0.0, f64::max) as f32;
+    let origin = Vec3::new(lo.x, lo.y, hi.z.max(lo.z));
+    let len = 0.15 * size;
+    (
+        origin,
+        [
+            (origin + Vec3::X * len, "right (+x)", Color::srgb(0.85, 0.2, 0.2)),
+            (origin + Vec3::NEG_Z * len, "front (+y)", Color::srgb(0.2, 0.7, 0.2)),
+            (origin + Vec3::Y * len, "up (+z)", Color::srgb(0.2, 0.3, 0.9)),
+        ],
+    )
 }
 
 /// A camera placement that frames the scene, looking toward +y (front) from above and behind.

@@ -82,6 +82,11 @@ fn labels(ctx: &egui::Context, editor: &Editor, camera: &Camera, cam_tf: &Global
         let color = if referred == Some(i) { egui::Color32::from_rgb(170, 110, 0) } else { egui::Color32::from_gray(40) };
         painter.text(pos, egui::Align2::CENTER_BOTTOM, &o.name, egui::FontId::proportional(14.0), color);
     }
+    for (tip, label, _) in crate::view3d::axis_cues(&editor.scene).1 {
+        if let Ok(v) = camera.world_to_viewport(cam_tf, tip) {
+            painter.text(egui::pos2(v.x, v.y), egui::Align2::LEFT_BOTTOM, label, egui::FontId::proportional(12.0), egui::Color32::from_gray(70));
+        }
+    }
 }
 
 fn toolbar(ui: &mut egui::Ui, editor: &mut Editor) {
