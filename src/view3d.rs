@@ -168,7 +168,8 @@ fn draw_path(gizmos: &mut Gizmos, wps: &[[f64; 4]], color: Color, by_speed: Opti
         None => gizmos.linestrip(pts.iter().copied(), color),
     }
     for p in &pts {
-        gizmos.sphere(Isometry3d::from_translation(*p), marker, color);
+        // Few segments: 80 markers stay cheap on a software renderer.
+        gizmos.sphere(Isometry3d::from_translation(*p), marker, color).resolution(8);
     }
 }
 

@@ -103,6 +103,17 @@ fn shipped_scenes_load() {
         n += 1;
     }
     assert!(n >= 4);
+    for name in ["tabletop", "room", "floor", "kitchen"] {
+        let s = Scene::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("scenes/{name}.ron"))).unwrap().scene;
+        let k = crate::constraints::Admissible::from_scene(&s);
+        let t = s.trajectory();
+        for (i, w) in t.waypoints.iter().enumerate() {
+            assert!(k.waypoint_ok(w), "{name}: original waypoint {i} {w:?}: {:?}", k.position_violations(crate::trajectory::position(w)));
+        }
+        for w in t.waypoints.windows(2) {
+            assert!(k.segment_clear(crate::trajectory::position(&w[0]), crate::trajectory::position(&w[1])), "{name}: segment crosses an obstacle");
+        }
+    }
     let kitchen = Scene::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/kitchen.ron")).unwrap();
     assert!(kitchen.scene.objects.len() >= 12);
 }
