@@ -59,3 +59,29 @@ fn scripted_editor_session_renders_trajectories_and_panels() {
     assert!(dark(150, 600) && dark(20, 400), "panels missing");
     assert!(!dark(900, 100), "3D view missing");
 }
+
+#[test]
+fn a_broken_scene_is_shown_and_the_editor_keeps_running() {
+    let dir = out_dir("editor-broken");
+    let scene = dir.join("broken.ron");
+    std::fs::write(&scene, "(name: \"x\", objects: [(name: \"cup\", position: (0.0, 0.0), shape: Sphere(radius: 0.1))]").unwrap();
+    let shot = dir.join("broken.png");
+    let script = serde_json::json!({"screenshot": shot, "fps_frames": 5});
+    let out = Command::new("xvfb-run")
+        .args(["-a", "-s", "-screen 0 1280x720x24"])
+        .arg(env!("CARGO_BIN_EXE_latte"))
+        .arg(&scene)
+        .env("LATTE_EDITOR_SCRIPT", script.to_string())
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    assert!(stderr.contains("broken.ron:1:") && stderr.contains("objects[0].position"), "{stderr}");
+    // The status line shows the error in red.
+    let img = image::open(&shot).unwrap().to_rgba8();
+    let red = (700..720).flat_map(|y| (0..600).map(move |x| (x, y))).filter(|&(x, y)| {
+        let p = img.get_pixel(x, y);
+        p[0] > 150 && p[1] < 90 && p[2] < 90
+    });
+    assert!(red.count() > 20, "no error shown in the status line");
+}

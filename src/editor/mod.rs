@@ -54,6 +54,8 @@ pub struct Editor {
     pub plot_over_time: bool,
     pub revision: u64,
     pub selected: Option<usize>,
+    /// The file at `scene_path` failed to load: never overwrite it with the placeholder scene.
+    pub protect_path: bool,
 }
 
 impl Editor {
@@ -67,9 +69,10 @@ impl Editor {
             }
             Err(e) => {
                 eprintln!("latte: error: {e}");
-                (empty_scene(), None, Some(e.to_string()))
+                (empty_scene(), Some(empty_scene()), Some(e.to_string()))
             }
         };
+        let protect = error.is_some();
         Self {
             scene_path: path.into(),
             scene,
@@ -95,6 +98,7 @@ impl Editor {
             plot_over_time: false,
             revision: 1,
             selected: None,
+            protect_path: protect,
         }
     }
 
@@ -148,6 +152,7 @@ impl Editor {
                 self.scene = l.scene.clone();
                 self.saved = Some(l.scene);
                 self.scene_path = path.into();
+                self.protect_path = false;
                 self.result = None;
                 self.active = None;
                 self.error = None;
@@ -165,6 +170,13 @@ impl Editor {
     }
 
     pub fn save(&mut self) {
+        if self.protect_path {
+            self.error = Some(format!(
+                "{} did not load, so it is not overwritten; fix it and Open it again",
+                self.scene_path.display()
+            ));
+            return;
+        }
         match self.scene.save(&self.scene_path) {
             Ok(()) => {
                 self.saved = Some(self.scene.clone());

@@ -65,9 +65,6 @@ fn step(mut commands: Commands, mut run: ResMut<Run>, mut editor: ResMut<Editor>
     }
     match run.stage {
         Stage::WaitReady => {
-            if editor.error.is_some() && !inf.ready {
-                exit.write(AppExit::error());
-            }
             if inf.ready {
                 if let Some(l) = run.script.locality {
                     editor.locality = l;
