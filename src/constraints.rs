@@ -20,6 +20,9 @@ const BOUNDARY_MARGIN: f64 = 1e-4;
 
 struct Obstacle {
     name: String,
+    /// Bounding sphere of the inflated shape: queries far outside it are skipped.
+    center: [f64; 3],
+    reach: f64,
     pose: Pose,
     /// The object's shape grown by the clearance (a rounded shape: exact Minkowski sum).
     inflated: SharedShape,
@@ -31,6 +34,14 @@ pub struct Admissible {
     platform: Platform,
     speed: SpeedLimits,
     obstacles: Vec<Obstacle>,
+}
+
+/// Distance from `p` to the segment a–b.
+fn segment_distance(p: [f64; 3], a: [f64; 3], b: [f64; 3]) -> f64 {
+    let d: [f64; 3] = std::array::from_fn(|c| b[c] - a[c]);
+    let len2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+    let t = if len2 > 0.0 { (((p[0] - a[0]) * d[0] + (p[1] - a[1]) * d[1] + (p[2] - a[2]) * d[2]) / len2).clamp(0.0, 1.0) } else { 0.0 };
+    crate::trajectory::distance3(p, std::array::from_fn(|c| a[c] + t * d[c]))
 }
 
 fn v3(p: [f64; 3]) -> Vector {
@@ -66,7 +77,13 @@ impl Admissible {
                         Vector::new(std::f32::consts::FRAC_PI_2, 0.0, 0.0),
                     ),
                 };
-                Obstacle { name: o.name.clone(), pose: Pose::new(v3(o.position), rotation), inflated }
+                Obstacle {
+                    name: o.name.clone(),
+                    center: o.position,
+                    reach: o.shape.bounding_radius() + scene.clearance.max(0.0) + 1e-3,
+                    pose: Pose::new(v3(o.position), rotation),
+                    inflated,
+                }
             })
             .collect();
         Self { workspace: scene.workspace, platform: scene.platform, speed: scene.speed_limits, obstacles }
@@ -96,7 +113,7 @@ impl Admissible {
             }
         }
         for o in &self.obstacles {
-            if o.inflated.contains_point(&o.pose, v3(p)) {
+            if crate::trajectory::distance3(p, o.center) <= o.reach && o.inflated.contains_point(&o.pose, v3(p)) {
                 out.push(format!("within the clearance of the {}", o.name));
             }
         }
@@ -114,8 +131,12 @@ impl Admissible {
     /// Whether the straight segment a–b stays clear of every inflated obstacle. (The convex
     /// parts of K contain any segment whose ends they contain.)
     pub fn segment_clear(&self, a: [f64; 3], b: [f64; 3]) -> bool {
+        let near: Vec<&Obstacle> = self.obstacles.iter().filter(|o| segment_distance(o.center, a, b) <= o.reach).collect();
+        if near.is_empty() {
+            return true;
+        }
         let seg = SharedShape::segment(v3(a), v3(b));
-        self.obstacles.iter().all(|o| {
+        near.iter().all(|o| {
             !intersection_test(&Pose::IDENTITY, &*seg, &o.pose, &*o.inflated).map(|i| i.intersecting).unwrap_or(true)
         })
     }
@@ -158,7 +179,7 @@ impl Admissible {
             Platform::Ground { .. } => {}
         }
         let ray = Ray::new(v3(o), v3(d));
-        for ob in &self.obstacles {
+        for ob in self.obstacles.iter().filter(|ob| segment_distance(ob.center, o, m) <= ob.reach) {
             if let Some(toi) = ob.inflated.cast_ray(&ob.pose, &ray, 1.0, true) {
                 t = t.min(toi as f64);
             }
