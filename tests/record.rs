@@ -21,6 +21,7 @@ fn not_blank(img: &image::RgbaImage) -> bool {
 
 #[test]
 fn recording_holds_scene_trajectories_and_a_rendered_view() {
+    let _ = encoder(); // fetches the sentence encoder when missing
     let dir = out_dir("record");
     let rrd = dir.join("tabletop.rrd");
     let png = dir.join("tabletop.png");
