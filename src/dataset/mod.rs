@@ -140,8 +140,10 @@ pub fn generate_sample(rng: &mut impl Rng, cfg: &GeneratorConfig) -> (Sample, La
         let obj_poses: Vec<[f64; 3]> =
             (0..m).map(|_| std::array::from_fn(|_| rng.random_range(-0.3..0.3))).collect();
         let change_type = *ChangeType::ALL.choose(rng).unwrap();
-        let labels = vocab::all_labels(change_type, &obj_names);
-        let label = labels.choose(rng).unwrap().clone();
+        // A uniform draw over every label of the type, drawn exactly as `slice::choose` would
+        // (so datasets stay byte-identical) but building only the chosen object's labels.
+        let count = vocab::label_count(change_type, obj_names.len());
+        let label = vocab::label_at(change_type, &obj_names, rng.random_range(0..count as u32) as usize);
         let locality_factor = rng.random_range(0.3..0.9);
         let output = field::relax(&input, &label.field, &obj_poses, locality_factor, cfg.iterations);
         let ok = output.waypoints.iter().flatten().all(|v| v.is_finite() && v.abs() <= cfg.filter_limit);

@@ -170,3 +170,18 @@ fn name_lists_are_large_and_disjoint() {
         assert!(!train_names().contains(n), "{n} is in both lists");
     }
 }
+
+#[test]
+fn label_draw_matches_choosing_from_the_full_list() {
+    use rand::seq::IndexedRandom;
+    let names: Vec<String> = vec!["cup".into(), "mug".into(), "kettle".into(), "jar".into()];
+    for seed in 0..200 {
+        for ct in ChangeType::ALL {
+            let mut a = sample_rng(seed, 1);
+            let mut b = a.clone();
+            let expected = vocab::all_labels(ct, &names).choose(&mut a).unwrap().clone();
+            let got = vocab::label_at(ct, &names, b.random_range(0..vocab::label_count(ct, names.len()) as u32) as usize);
+            assert_eq!(got, expected);
+        }
+    }
+}

@@ -170,6 +170,33 @@ pub fn all_labels(change_type: ChangeType, names: &[String]) -> Vec<Label> {
     }
 }
 
+/// How many labels `all_labels` enumerates, without building them.
+pub fn label_count(change_type: ChangeType, objects: usize) -> usize {
+    match change_type {
+        ChangeType::Dist => 50 * objects,
+        ChangeType::Speed => 38 * (14 * objects + 1),
+        ChangeType::Cartesian => 26,
+    }
+}
+
+/// `all_labels(change_type, names)[index]`, building only the labels of one object.
+pub fn label_at(change_type: ChangeType, names: &[String], index: usize) -> Label {
+    match change_type {
+        ChangeType::Dist => dist_labels(index / 50, &names[index / 50]).swap_remove(index % 50),
+        ChangeType::Speed => {
+            let dep = index / 38;
+            let (object, text) = if dep < 14 * names.len() {
+                let o = dep / 14;
+                speed_dependencies(o, &names[o]).swap_remove(dep % 14)
+            } else {
+                (None, String::new())
+            };
+            speed_labels(object, &text).swap_remove(index % 38)
+        }
+        ChangeType::Cartesian => cartesian_labels().swap_remove(index),
+    }
+}
+
 /// The object a command names, found the way a reader would: the longest object name that
 /// appears in the text as whole words. Used to score grounding on any dataset file.
 pub fn referred_object(text: &str, names: &[String]) -> Option<usize> {
@@ -202,6 +229,18 @@ mod tests {
         assert_eq!(all_labels(ChangeType::Dist, &names).len(), 100);
         assert_eq!(all_labels(ChangeType::Speed, &names).len(), 1102);
         assert_eq!(all_labels(ChangeType::Cartesian, &names).len(), 26);
+    }
+
+    #[test]
+    fn label_at_matches_the_enumeration() {
+        let names: Vec<String> = vec!["cup".into(), "laptop".into(), "pencil case".into()];
+        for ct in ChangeType::ALL {
+            let all = all_labels(ct, &names);
+            assert_eq!(all.len(), label_count(ct, names.len()));
+            for (i, l) in all.iter().enumerate() {
+                assert_eq!(&label_at(ct, &names, i), l);
+            }
+        }
     }
 
     #[test]
