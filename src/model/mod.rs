@@ -147,13 +147,21 @@ impl LoadedModel {
     /// Free-running predictions for a batch of inputs: (batch, N) waypoints, checked finite.
     pub fn predict(&self, inputs: &[&ModelInput]) -> Result<Vec<Vec<Waypoint>>> {
         let batch = make_batch(inputs, &self.card.config, &Device::Cpu)?;
-        let out = self.net.generate(&batch, true)?.to_dtype(DType::F64)?.to_vec3::<f64>()?;
+        // One command's tensors are tiny: splitting each matmul across threads costs more than
+        // it saves (6.5 ms vs 3.7 ms here), so small batches run on a single-thread pool.
+        let run = || self.net.generate(&batch, true)?.to_dtype(DType::F64)?.to_vec3::<f64>();
+        let out = if inputs.len() <= 4 { single_thread_pool().install(run)? } else { run()? };
         let out: Vec<Vec<Waypoint>> = out.into_iter().map(|s| s.into_iter().map(|w| [w[0], w[1], w[2], w[3]]).collect()).collect();
         if out.iter().flatten().flatten().any(|v| !v.is_finite()) {
             bail!("{}: the model produced non-finite waypoints", self.name);
         }
         Ok(out)
     }
+}
+
+fn single_thread_pool() -> &'static rayon::ThreadPool {
+    static POOL: std::sync::OnceLock<rayon::ThreadPool> = std::sync::OnceLock::new();
+    POOL.get_or_init(|| rayon::ThreadPoolBuilder::new().num_threads(1).build().expect("a one-thread pool"))
 }
 
 /// Saves weights and card atomically.
