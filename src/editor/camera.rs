@@ -110,9 +110,7 @@ fn pick_and_drag(
             }
         } else {
             if &editor.scene != before {
-                let before = before.clone();
-                editor.undo.push(before);
-                editor.redo.clear();
+                editor.push_undo(before.clone());
                 editor.status = format!("moved the {}", editor.scene.objects[i].name);
             }
             drag.0 = None;

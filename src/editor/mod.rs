@@ -108,7 +108,12 @@ impl Editor {
 
     /// Records the current scene for undo before an edit.
     pub fn checkpoint(&mut self) {
-        self.undo.push(self.scene.clone());
+        self.push_undo(self.scene.clone());
+    }
+
+    /// Records `before` as the state an edit started from.
+    pub fn push_undo(&mut self, before: Scene) {
+        self.undo.push(before);
         self.redo.clear();
     }
 
@@ -118,20 +123,24 @@ impl Editor {
 
     pub fn undo(&mut self) {
         if let Some(s) = self.undo.pop() {
-            self.redo.push(std::mem::replace(&mut self.scene, s));
-            self.result = None;
-            self.active = None;
-            self.touched();
+            let current = self.restore(s);
+            self.redo.push(current);
         }
     }
 
     pub fn redo(&mut self) {
         if let Some(s) = self.redo.pop() {
-            self.undo.push(std::mem::replace(&mut self.scene, s));
-            self.result = None;
-            self.active = None;
-            self.touched();
+            let current = self.restore(s);
+            self.undo.push(current);
         }
+    }
+
+    /// Puts `scene` back as the current one and returns the scene it replaces.
+    fn restore(&mut self, scene: Scene) -> Scene {
+        self.result = None;
+        self.active = None;
+        self.touched();
+        std::mem::replace(&mut self.scene, scene)
     }
 
     /// The modified trajectory becomes the original, so commands chain.

@@ -324,13 +324,8 @@ pub fn train(opts: &TrainOptions, encoder: std::sync::Arc<SentenceEncoder>) -> R
         state.best_step = state.step;
         save(&varmap, &card(&state), &opts.out)?;
     } else {
-        // Keep the best weights but record how long training ran.
-        let best = super::LoadedModel::load(&opts.out)?;
-        let mut c = best.card.clone();
-        let mut info = card(&state).training;
-        info["best_val_mse"] = serde_json::json!(state.best_val_mse);
-        c.training = info;
-        std::fs::write(super::card_path(&opts.out), serde_json::to_string_pretty(&c)?)?;
+        // The best weights stay; the card records how long training ran (same config).
+        std::fs::write(super::card_path(&opts.out), serde_json::to_string_pretty(&card(&state))?)?;
     }
     eprintln!(
         "latte: {} steps, {} samples in {:.0} s; best free-running val MSE {:.4e} at step {} → {}",
