@@ -32,7 +32,11 @@ fn result(name: &str, value: f64, unit: &str, at_most: bool, target: f64) -> Ben
         unit: unit.into(),
         comparison: if at_most { "≤".into() } else { "≥".into() },
         target,
-        met: if at_most { value <= target } else { value >= target },
+        met: if at_most {
+            value <= target
+        } else {
+            value >= target
+        },
     }
 }
 
@@ -52,9 +56,16 @@ pub fn run(models_dir: &Path) -> Result<Vec<BenchResult>> {
     let t = Instant::now();
     let n = 4000;
     dataset::generate(n, 1, &GeneratorConfig::default(), &|_| {});
-    out.push(result("dataset generation (all cores)", n as f64 / t.elapsed().as_secs_f64(), "samples/s", false, 2000.0));
+    out.push(result(
+        "dataset generation (all cores)",
+        n as f64 / t.elapsed().as_secs_f64(),
+        "samples/s",
+        false,
+        2000.0,
+    ));
 
-    let kitchen = Scene::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/kitchen.ron"))?.scene;
+    let kitchen =
+        Scene::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/kitchen.ron"))?.scene;
     let original = kitchen.trajectory().resample(40);
     let mut predicted = original.clone();
     for (i, w) in predicted.waypoints.iter_mut().enumerate() {
@@ -88,27 +99,44 @@ pub fn run(models_dir: &Path) -> Result<Vec<BenchResult>> {
         true,
         10.0,
     ));
-    let batch: Vec<String> = (0..64).map(|i| format!("stay further away from object number {i}")).collect();
+    let batch: Vec<String> = (0..64)
+        .map(|i| format!("stay further away from object number {i}"))
+        .collect();
     let refs: Vec<&str> = batch.iter().map(|s| s.as_str()).collect();
     let ms = time_ms(3, || {
         encoder.encode_uncached(&refs)?;
         Ok(())
     })?;
-    out.push(result("sentence encoder, batched", 64.0 * 1000.0 / ms, "texts/s", false, 100.0));
+    out.push(result(
+        "sentence encoder, batched",
+        64.0 * 1000.0 / ms,
+        "texts/s",
+        false,
+        100.0,
+    ));
 
-    let shipped = LoadedModel::load(&crate::model::default_model_path()).ok().map(Arc::new);
+    let shipped = LoadedModel::load(&crate::model::default_model_path())
+        .ok()
+        .map(Arc::new);
     if let Some(model) = &shipped {
         let pipeline = Pipeline::new(encoder.clone(), Some(model.clone()))?;
         pipeline.apply(&kitchen, command, 0.5, Engine::Model)?;
         out.push(result(
-            &format!("command → trajectory, {} ({:?})", model.name, model.card.config.decoder),
+            &format!(
+                "command → trajectory, {} ({:?})",
+                model.name, model.card.config.decoder
+            ),
             time_ms(20, || {
                 pipeline.apply(&kitchen, command, 0.5, Engine::Model)?;
                 Ok(())
             })?,
             "ms",
             true,
-            if model.card.config.decoder == DecoderKind::Parallel { 5.0 } else { 40.0 },
+            if model.card.config.decoder == DecoderKind::Parallel {
+                5.0
+            } else {
+                40.0
+            },
         ));
     }
     let pipeline = Pipeline::new(encoder.clone(), None)?;

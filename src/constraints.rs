@@ -40,7 +40,12 @@ pub struct Admissible {
 fn segment_distance(p: [f64; 3], a: [f64; 3], b: [f64; 3]) -> f64 {
     let d: [f64; 3] = std::array::from_fn(|c| b[c] - a[c]);
     let len2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-    let t = if len2 > 0.0 { (((p[0] - a[0]) * d[0] + (p[1] - a[1]) * d[1] + (p[2] - a[2]) * d[2]) / len2).clamp(0.0, 1.0) } else { 0.0 };
+    let t = if len2 > 0.0 {
+        (((p[0] - a[0]) * d[0] + (p[1] - a[1]) * d[1] + (p[2] - a[2]) * d[2]) / len2)
+            .clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
     crate::trajectory::distance3(p, std::array::from_fn(|c| a[c] + t * d[c]))
 }
 
@@ -67,12 +72,18 @@ impl Admissible {
             .iter()
             .map(|o| {
                 let (inflated, rotation) = match o.shape {
-                    Shape::Sphere { radius } => (SharedShape::ball(radius as f32 + c), Vector::ZERO),
-                    Shape::Box { half_extents: h } => {
-                        (SharedShape::round_cuboid(h[0] as f32, h[1] as f32, h[2] as f32, c), Vector::ZERO)
+                    Shape::Sphere { radius } => {
+                        (SharedShape::ball(radius as f32 + c), Vector::ZERO)
                     }
+                    Shape::Box { half_extents: h } => (
+                        SharedShape::round_cuboid(h[0] as f32, h[1] as f32, h[2] as f32, c),
+                        Vector::ZERO,
+                    ),
                     // parry's cylinders stand along y; scene cylinders stand along z.
-                    Shape::Cylinder { radius, half_height } => (
+                    Shape::Cylinder {
+                        radius,
+                        half_height,
+                    } => (
                         SharedShape::round_cylinder(half_height as f32, radius as f32, c),
                         Vector::new(std::f32::consts::FRAC_PI_2, 0.0, 0.0),
                     ),
@@ -86,7 +97,12 @@ impl Admissible {
                 }
             })
             .collect();
-        Self { workspace: scene.workspace, platform: scene.platform, speed: scene.speed_limits, obstacles }
+        Self {
+            workspace: scene.workspace,
+            platform: scene.platform,
+            speed: scene.speed_limits,
+            obstacles,
+        }
     }
 
     /// Why a position is outside K (empty when admissible).
@@ -113,7 +129,9 @@ impl Admissible {
             }
         }
         for o in &self.obstacles {
-            if crate::trajectory::distance3(p, o.center) <= o.reach && o.inflated.contains_point(&o.pose, v3(p)) {
+            if crate::trajectory::distance3(p, o.center) <= o.reach
+                && o.inflated.contains_point(&o.pose, v3(p))
+            {
                 out.push(format!("within the clearance of the {}", o.name));
             }
         }
@@ -131,13 +149,19 @@ impl Admissible {
     /// Whether the straight segment a–b stays clear of every inflated obstacle. (The convex
     /// parts of K contain any segment whose ends they contain.)
     pub fn segment_clear(&self, a: [f64; 3], b: [f64; 3]) -> bool {
-        let near: Vec<&Obstacle> = self.obstacles.iter().filter(|o| segment_distance(o.center, a, b) <= o.reach).collect();
+        let near: Vec<&Obstacle> = self
+            .obstacles
+            .iter()
+            .filter(|o| segment_distance(o.center, a, b) <= o.reach)
+            .collect();
         if near.is_empty() {
             return true;
         }
         let seg = SharedShape::segment(v3(a), v3(b));
         near.iter().all(|o| {
-            !intersection_test(&Pose::IDENTITY, &*seg, &o.pose, &*o.inflated).map(|i| i.intersecting).unwrap_or(true)
+            !intersection_test(&Pose::IDENTITY, &*seg, &o.pose, &*o.inflated)
+                .map(|i| i.intersecting)
+                .unwrap_or(true)
         })
     }
 
@@ -179,7 +203,11 @@ impl Admissible {
             Platform::Ground { .. } => {}
         }
         let ray = Ray::new(v3(o), v3(d));
-        for ob in self.obstacles.iter().filter(|ob| segment_distance(ob.center, o, m) <= ob.reach) {
+        for ob in self
+            .obstacles
+            .iter()
+            .filter(|ob| segment_distance(ob.center, o, m) <= ob.reach)
+        {
             if let Some(toi) = ob.inflated.cast_ray(&ob.pose, &ray, 1.0, true) {
                 t = t.min(toi as f64);
             }
@@ -191,7 +219,8 @@ impl Admissible {
         // Ray casts against rounded shapes are iterative and can graze past a corner: confirm
         // with the exact point and segment tests, and bisect back toward the start if needed.
         let at = |t: f64| -> [f64; 3] { std::array::from_fn(|c| o[c] + t * d[c]) };
-        let ok = |t: f64| self.position_violations(at(t)).is_empty() && self.segment_clear(o, at(t));
+        let ok =
+            |t: f64| self.position_violations(at(t)).is_empty() && self.segment_clear(o, at(t));
         if t > 0.0 && !ok(t) {
             let (mut lo, mut hi) = (0.0, t);
             for _ in 0..30 {
@@ -206,13 +235,22 @@ impl Admissible {
     /// The paper's post-processing over a whole trajectory. `original` and `predicted` have the
     /// same length; waypoint 0 is always the original's.
     pub fn satisfy(&self, original: &Trajectory, predicted: &Trajectory) -> Adjusted {
-        assert_eq!(original.len(), predicted.len(), "original and prediction differ in length");
+        assert_eq!(
+            original.len(),
+            predicted.len(),
+            "original and prediction differ in length"
+        );
         let n = original.len();
         let mut warnings = Vec::new();
         let mut alphas = vec![1.0; n];
         let mut target: Vec<Waypoint> = predicted.waypoints.clone();
         if n == 0 {
-            return Adjusted { trajectory: original.clone(), alphas, adjusted: vec![], warnings };
+            return Adjusted {
+                trajectory: original.clone(),
+                alphas,
+                adjusted: vec![],
+                warnings,
+            };
         }
         if let Platform::Ground { height } = self.platform {
             for w in &mut target {
@@ -226,8 +264,14 @@ impl Admissible {
             let v = self.position_violations(position(&o));
             if !v.is_empty() || !self.speed_ok(o[3]) {
                 original_bad[i] = true;
-                let why = if v.is_empty() { "speed outside the limits".to_string() } else { v.join(", ") };
-                warnings.push(format!("original waypoint {i} is not admissible ({why}); kept as it is"));
+                let why = if v.is_empty() {
+                    "speed outside the limits".to_string()
+                } else {
+                    v.join(", ")
+                };
+                warnings.push(format!(
+                    "original waypoint {i} is not admissible ({why}); kept as it is"
+                ));
             }
         }
         for i in 1..n {
@@ -235,7 +279,9 @@ impl Admissible {
                 alphas[i] = 0.0;
                 continue;
             }
-            alphas[i] = self.travel_limit(position(&original.waypoints[i]), position(&target[i])).unwrap_or(0.0);
+            alphas[i] = self
+                .travel_limit(position(&original.waypoints[i]), position(&target[i]))
+                .unwrap_or(0.0);
         }
         let at = |i: usize, alpha: f64, target: &[Waypoint]| -> [f64; 3] {
             let o = position(&original.waypoints[i]);
@@ -253,13 +299,20 @@ impl Admissible {
                 }
                 if alphas[j] == 0.0 && alphas[j + 1] == 0.0 {
                     if !original_bad[j] && !original_bad[j + 1] {
-                        warnings.push(format!("original segment {j}–{} crosses an obstacle; kept as it is", j + 1));
+                        warnings.push(format!(
+                            "original segment {j}–{} crosses an obstacle; kept as it is",
+                            j + 1
+                        ));
                     }
                     continue;
                 }
                 for k in [j, j + 1] {
                     if k > 0 {
-                        alphas[k] = if alphas[k] < 1e-3 { 0.0 } else { alphas[k] * 0.5 };
+                        alphas[k] = if alphas[k] < 1e-3 {
+                            0.0
+                        } else {
+                            alphas[k] * 0.5
+                        };
                     }
                 }
                 changed = true;
@@ -288,7 +341,12 @@ impl Admissible {
             }
             out.push(w);
         }
-        Adjusted { trajectory: Trajectory::new(out), alphas, adjusted, warnings }
+        Adjusted {
+            trajectory: Trajectory::new(out),
+            alphas,
+            adjusted,
+            warnings,
+        }
     }
 }
 

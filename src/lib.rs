@@ -22,7 +22,9 @@ pub mod view3d;
 /// /proc/cpuinfo unless RAYON_NUM_THREADS is set: set it once, before any thread starts.
 pub fn init_threads() {
     if std::env::var_os("RAYON_NUM_THREADS").is_none() {
-        let n = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
+        let n = std::thread::available_parallelism()
+            .map(|n| n.get())
+            .unwrap_or(1);
         // SAFETY: called at the top of main, before any other thread exists.
         unsafe { std::env::set_var("RAYON_NUM_THREADS", n.to_string()) };
     }

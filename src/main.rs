@@ -29,7 +29,10 @@ fn run(cli: Cli) -> Result<()> {
     match cli.command {
         None => {
             if let Some(out) = cli.record {
-                let scene = cli.scene_flag.or(cli.scene).context("--record needs --scene FILE")?;
+                let scene = cli
+                    .scene_flag
+                    .or(cli.scene)
+                    .context("--record needs --scene FILE")?;
                 if cli.commands.is_empty() {
                     bail!("--record needs at least one --command TEXT");
                 }
@@ -43,7 +46,10 @@ fn run(cli: Cli) -> Result<()> {
                 };
                 return latte::record::run(&args, &cli.global);
             }
-            let scene = cli.scene_flag.or(cli.scene).unwrap_or_else(Scene::default_path);
+            let scene = cli
+                .scene_flag
+                .or(cli.scene)
+                .unwrap_or_else(Scene::default_path);
             latte::editor::run(&scene, &cli.global, cli.edit.model)
         }
         Some(Command::Apply(a)) => {
@@ -52,10 +58,17 @@ fn run(cli: Cli) -> Result<()> {
                 eprintln!("latte: warning: {w}");
             }
             let pipeline = Pipeline::load(&models_dir, a.edit.model.clone(), a.edit.engine)?;
-            let result = pipeline.apply_in(&loaded.scene, loaded.path.parent(), &a.command, a.edit.locality, a.edit.engine)?;
+            let result = pipeline.apply_in(
+                &loaded.scene,
+                loaded.path.parent(),
+                &a.command,
+                a.edit.locality,
+                a.edit.engine,
+            )?;
             let json = serde_json::to_string_pretty(&result)?;
             match &a.out {
-                Some(p) => std::fs::write(p, json + "\n").with_context(|| format!("cannot write {}", p.display()))?,
+                Some(p) => std::fs::write(p, json + "\n")
+                    .with_context(|| format!("cannot write {}", p.display()))?,
                 None => println!("{json}"),
             }
             if let Some(p) = &a.export {
@@ -64,20 +77,44 @@ fn run(cli: Cli) -> Result<()> {
             Ok(())
         }
         Some(Command::Record(r)) => latte::record::run(&r, &cli.global),
-        Some(Command::Dataset(DatasetCommand::Generate { samples, seed, out, threads, names, max_objects, iterations })) => {
+        Some(Command::Dataset(DatasetCommand::Generate {
+            samples,
+            seed,
+            out,
+            threads,
+            names,
+            max_objects,
+            iterations,
+        })) => {
             if max_objects < 2 {
                 bail!("--max-objects must be at least 2");
             }
-            let cfg = GeneratorConfig { max_objects, iterations, names, ..Default::default() };
+            let cfg = GeneratorConfig {
+                max_objects,
+                iterations,
+                names,
+                ..Default::default()
+            };
             let pb = ProgressBar::new(samples as u64);
-            pb.set_style(ProgressStyle::with_template("generating [{bar:30}] {pos}/{len} samples ({per_sec}, ETA {eta})").unwrap());
+            pb.set_style(
+                ProgressStyle::with_template(
+                    "generating [{bar:30}] {pos}/{len} samples ({per_sec}, ETA {eta})",
+                )
+                .unwrap(),
+            );
             let start = std::time::Instant::now();
-            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads.unwrap_or(0)).build()?;
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads.unwrap_or(0))
+                .build()?;
             let data = pool.install(|| dataset::generate(samples, seed, &cfg, &|n| pb.inc(n)));
             pb.finish_and_clear();
             let secs = start.elapsed().as_secs_f64();
             dataset::write_jsonl(&out, &data)?;
-            eprintln!("latte: {samples} samples in {secs:.2} s ({:.0} samples/s) → {}", samples as f64 / secs, out.display());
+            eprintln!(
+                "latte: {samples} samples in {secs:.2} s ({:.0} samples/s) → {}",
+                samples as f64 / secs,
+                out.display()
+            );
             Ok(())
         }
         Some(Command::Dataset(DatasetCommand::Stats { file, json })) => {
@@ -91,7 +128,10 @@ fn run(cli: Cli) -> Result<()> {
                     println!("  {k:10} {v}");
                 }
                 let row = |name: &str, m: &latte::metrics::Metrics| {
-                    println!("  {name:10} MSE {:.5}  MAE {:.4}  DTW {:.3}  DFD {:.4}", m.mse, m.mae, m.dtw, m.dfd)
+                    println!(
+                        "  {name:10} MSE {:.5}  MAE {:.4}  DTW {:.3}  DFD {:.4}",
+                        m.mse, m.mae, m.dtw, m.dfd
+                    )
                 };
                 println!("naive copy:");
                 row("overall", &stats.naive);
@@ -102,8 +142,13 @@ fn run(cli: Cli) -> Result<()> {
             Ok(())
         }
         Some(Command::Train(t)) => {
-            let mut config = ModelConfig::preset(&t.preset)
-                .with_context(|| format!("unknown preset {}; choose one of {}", t.preset, ModelConfig::PRESETS.join(", ")))?;
+            let mut config = ModelConfig::preset(&t.preset).with_context(|| {
+                format!(
+                    "unknown preset {}; choose one of {}",
+                    t.preset,
+                    ModelConfig::PRESETS.join(", ")
+                )
+            })?;
             if let Some(d) = t.decoder {
                 config.decoder = d;
             }
@@ -144,8 +189,15 @@ fn run(cli: Cli) -> Result<()> {
             }
             let encoder = language::load_sentence_encoder(&models_dir)?;
             let grounder = language::Grounder::new(encoder);
-            let paths = if e.models.is_empty() { vec![model::default_model_path()] } else { e.models };
-            let models: Vec<LoadedModel> = paths.iter().map(|p| LoadedModel::load(p)).collect::<Result<_>>()?;
+            let paths = if e.models.is_empty() {
+                vec![model::default_model_path()]
+            } else {
+                e.models
+            };
+            let models: Vec<LoadedModel> = paths
+                .iter()
+                .map(|p| LoadedModel::load(p))
+                .collect::<Result<_>>()?;
             let report = model::eval::evaluate(&data, &models, &grounder)?;
             if e.json {
                 println!("{}", serde_json::to_string_pretty(&report)?);
@@ -174,7 +226,16 @@ fn run(cli: Cli) -> Result<()> {
             } else {
                 let mut out = std::io::stdout().lock();
                 for r in &report {
-                    writeln!(out, "{:48} {:>10.3} {:<10} target {} {:<10} {}", r.name, r.value, r.unit, r.comparison, r.target, if r.met { "ok" } else { "MISSED" })?;
+                    writeln!(
+                        out,
+                        "{:48} {:>10.3} {:<10} target {} {:<10} {}",
+                        r.name,
+                        r.value,
+                        r.unit,
+                        r.comparison,
+                        r.target,
+                        if r.met { "ok" } else { "MISSED" }
+                    )?;
                 }
             }
             Ok(())

@@ -14,18 +14,27 @@ pub struct Metrics {
 }
 
 fn dist4(a: &Waypoint, b: &Waypoint) -> f64 {
-    ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2) + (a[3] - b[3]).powi(2)).sqrt()
+    ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2) + (a[3] - b[3]).powi(2))
+        .sqrt()
 }
 
 /// Mean of squared element differences.
 pub fn mse(pred: &[Waypoint], truth: &[Waypoint]) -> f64 {
-    let s: f64 = pred.iter().zip(truth).map(|(p, t)| (0..4).map(|c| (p[c] - t[c]).powi(2)).sum::<f64>()).sum();
+    let s: f64 = pred
+        .iter()
+        .zip(truth)
+        .map(|(p, t)| (0..4).map(|c| (p[c] - t[c]).powi(2)).sum::<f64>())
+        .sum();
     s / (4 * pred.len()) as f64
 }
 
 /// Mean of absolute element differences.
 pub fn mae(pred: &[Waypoint], truth: &[Waypoint]) -> f64 {
-    let s: f64 = pred.iter().zip(truth).map(|(p, t)| (0..4).map(|c| (p[c] - t[c]).abs()).sum::<f64>()).sum();
+    let s: f64 = pred
+        .iter()
+        .zip(truth)
+        .map(|(p, t)| (0..4).map(|c| (p[c] - t[c]).abs()).sum::<f64>())
+        .sum();
     s / (4 * pred.len()) as f64
 }
 
@@ -75,7 +84,12 @@ fn warp(a: &[Waypoint], b: &[Waypoint], combine: impl Fn(f64, f64) -> f64) -> f6
 /// All four metrics for one sample, on waypoints 1.. (the shared start is excluded).
 pub fn sample_metrics(pred: &[Waypoint], truth: &[Waypoint]) -> Metrics {
     let (p, t) = (&pred[1.min(pred.len())..], &truth[1.min(truth.len())..]);
-    Metrics { mse: mse(p, t), mae: mae(p, t), dtw: dtw(p, t), dfd: dfd(p, t) }
+    Metrics {
+        mse: mse(p, t),
+        mae: mae(p, t),
+        dtw: dtw(p, t),
+        dfd: dfd(p, t),
+    }
 }
 
 /// Running mean of per-sample metrics.
@@ -96,7 +110,12 @@ impl MetricsMean {
 
     pub fn mean(&self) -> Metrics {
         let n = self.count.max(1) as f64;
-        Metrics { mse: self.sum.mse / n, mae: self.sum.mae / n, dtw: self.sum.dtw / n, dfd: self.sum.dfd / n }
+        Metrics {
+            mse: self.sum.mse / n,
+            mae: self.sum.mae / n,
+            dtw: self.sum.dtw / n,
+            dfd: self.sum.dfd / n,
+        }
     }
 }
 

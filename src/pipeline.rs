@@ -65,13 +65,20 @@ pub struct ApplyResult {
 pub fn check_command(command: &str) -> Result<&str> {
     let c = command.trim();
     if c.is_empty() {
-        bail!("the command is empty: type what should change, e.g. \"stay further away from the laptop\"");
+        bail!(
+            "the command is empty: type what should change, e.g. \"stay further away from the laptop\""
+        );
     }
     if c.chars().count() > 300 {
-        bail!("the command is {} characters long; keep it to one instruction under 300 characters", c.chars().count());
+        bail!(
+            "the command is {} characters long; keep it to one instruction under 300 characters",
+            c.chars().count()
+        );
     }
     if !c.chars().any(|ch| ch.is_alphabetic()) {
-        bail!("the command \"{c}\" has no words; say what should change, e.g. \"go slower near the glass\"");
+        bail!(
+            "the command \"{c}\" has no words; say what should change, e.g. \"go slower near the glass\""
+        );
     }
     Ok(c)
 }
@@ -85,7 +92,11 @@ pub struct Pipeline {
 impl Pipeline {
     pub fn new(encoder: Arc<SentenceEncoder>, model: Option<Arc<LoadedModel>>) -> Result<Self> {
         let field = FieldEngine::new(&encoder)?;
-        Ok(Self { grounder: Grounder::new(encoder), model, field })
+        Ok(Self {
+            grounder: Grounder::new(encoder),
+            model,
+            field,
+        })
     }
 
     /// Uses CLIP for grounding by object images from now on.
@@ -96,7 +107,13 @@ impl Pipeline {
 
     /// Image-mode grounding when CLIP is loaded and every object has a readable image
     /// (paths relative to `images_dir`); otherwise text mode on the names.
-    fn ground(&self, scene: &Scene, images_dir: Option<&std::path::Path>, command: &str, warnings: &mut Vec<String>) -> Result<Grounding> {
+    fn ground(
+        &self,
+        scene: &Scene,
+        images_dir: Option<&std::path::Path>,
+        command: &str,
+        warnings: &mut Vec<String>,
+    ) -> Result<Grounding> {
         let names = scene.object_names();
         if let (Some(clip), Some(dir)) = (&self.grounder.clip, images_dir) {
             if !scene.objects.is_empty() && scene.objects.iter().all(|o| o.image.is_some()) {
@@ -105,7 +122,8 @@ impl Pipeline {
                     .iter()
                     .map(|o| {
                         let p = dir.join(o.image.as_ref().unwrap());
-                        let img = image::open(&p).with_context(|| format!("{}: cannot read the image", p.display()))?;
+                        let img = image::open(&p)
+                            .with_context(|| format!("{}: cannot read the image", p.display()))?;
                         clip.preprocess(&img)
                     })
                     .collect();
@@ -120,7 +138,11 @@ impl Pipeline {
 
     /// Loads the encoder from `models_dir` and the model at `model_path` (default: the shipped
     /// one); a missing model is only an error when `engine` needs it.
-    pub fn load(models_dir: &std::path::Path, model_path: Option<PathBuf>, engine: Engine) -> Result<Self> {
+    pub fn load(
+        models_dir: &std::path::Path,
+        model_path: Option<PathBuf>,
+        engine: Engine,
+    ) -> Result<Self> {
         let encoder = crate::language::load_sentence_encoder(models_dir)?;
         let path = model_path.unwrap_or_else(crate::model::default_model_path);
         let model = match LoadedModel::load(&path) {
@@ -139,7 +161,13 @@ impl Pipeline {
         Ok(pipeline)
     }
 
-    pub fn apply(&self, scene: &Scene, command: &str, locality: f64, engine: Engine) -> Result<ApplyResult> {
+    pub fn apply(
+        &self,
+        scene: &Scene,
+        command: &str,
+        locality: f64,
+        engine: Engine,
+    ) -> Result<ApplyResult> {
         self.apply_in(scene, None, command, locality, engine)
     }
 
@@ -161,18 +189,28 @@ impl Pipeline {
         let original = if scene_traj.len() == MODEL_WAYPOINTS {
             scene_traj
         } else {
-            warnings.push(format!("the trajectory was resampled from {} to {MODEL_WAYPOINTS} waypoints", scene_traj.len()));
+            warnings.push(format!(
+                "the trajectory was resampled from {} to {MODEL_WAYPOINTS} waypoints",
+                scene_traj.len()
+            ));
             scene_traj.resample(MODEL_WAYPOINTS)
         };
         let frame = ModelFrame::fit(&original);
         let input = frame.to_model(&original);
-        let objects: Vec<[f64; 3]> = scene.objects.iter().map(|o| frame.point_to_model(o.position)).collect();
+        let objects: Vec<[f64; 3]> = scene
+            .objects
+            .iter()
+            .map(|o| frame.point_to_model(o.position))
+            .collect();
         let names = scene.object_names();
         let grounding = self.ground(scene, images_dir, command, &mut warnings)?;
         let mut reading = None;
         let predicted_model: Trajectory = match engine {
             Engine::Model => {
-                let model = self.model.as_ref().context("no trained model is loaded (pass --model, or use --engine field)")?;
+                let model = self
+                    .model
+                    .as_ref()
+                    .context("no trained model is loaded (pass --model, or use --engine field)")?;
                 if names.len() > model.card.config.max_objects {
                     warnings.push(format!(
                         "the scene has {} objects; the model sees the {} most likely referents",
@@ -189,34 +227,56 @@ impl Pipeline {
                 };
                 Trajectory::new(model.predict(&[&inp])?.remove(0))
             }
-            Engine::Field => match self.field.read(&self.grounder.encoder, command, &names, &grounding)? {
-                Some(r) => {
-                    let out = self.field.apply(&r, &input, &objects, locality);
-                    reading = Some(r);
-                    out
+            Engine::Field => {
+                match self
+                    .field
+                    .read(&self.grounder.encoder, command, &names, &grounding)?
+                {
+                    Some(r) => {
+                        let out = self.field.apply(&r, &input, &objects, locality);
+                        reading = Some(r);
+                        out
+                    }
+                    None => {
+                        warnings.push(format!("the field engine did not understand \"{command}\"; the trajectory is unchanged"));
+                        input.clone()
+                    }
                 }
-                None => {
-                    warnings.push(format!("the field engine did not understand \"{command}\"; the trajectory is unchanged"));
-                    input.clone()
-                }
-            },
+            }
         };
         // Unchanged means unchanged: no round trip through the model frame.
-        let predicted = if reading.is_none() && engine == Engine::Field { original.clone() } else { frame.from_model(&predicted_model) };
+        let predicted = if reading.is_none() && engine == Engine::Field {
+            original.clone()
+        } else {
+            frame.from_model(&predicted_model)
+        };
         if predicted.waypoints.iter().flatten().any(|v| !v.is_finite()) {
-            bail!("the {} engine produced non-finite waypoints; nothing was changed", engine.name());
+            bail!(
+                "the {} engine produced non-finite waypoints; nothing was changed",
+                engine.name()
+            );
         }
         let region = Admissible::from_scene(scene);
         let adjusted = region.satisfy(&original, &predicted);
         warnings.extend(adjusted.warnings.iter().cloned());
         if !adjusted.adjusted.is_empty() {
-            warnings.push(format!("{} waypoint(s) were held back by the constraints", adjusted.adjusted.len()));
+            warnings.push(format!(
+                "{} waypoint(s) were held back by the constraints",
+                adjusted.adjusted.len()
+            ));
         }
         Ok(ApplyResult {
             command: command.to_string(),
             locality,
             engine,
-            grounding: names.iter().zip(&grounding.scores).map(|(n, s)| ObjectScore { object: n.clone(), score: *s }).collect(),
+            grounding: names
+                .iter()
+                .zip(&grounding.scores)
+                .map(|(n, s)| ObjectScore {
+                    object: n.clone(),
+                    score: *s,
+                })
+                .collect(),
             referred: grounding.referred.map(|i| names[i].clone()),
             original: original.waypoints.clone(),
             predicted: predicted.waypoints,
@@ -234,7 +294,11 @@ impl Pipeline {
 pub fn export_rows(waypoints: &[[f64; 4]], min_speed: f64) -> Vec<[f64; 5]> {
     let t = Trajectory::new(waypoints.to_vec());
     let times = t.timestamps(min_speed);
-    waypoints.iter().zip(times).map(|(w, t)| [t, w[0], w[1], w[2], w[3]]).collect()
+    waypoints
+        .iter()
+        .zip(times)
+        .map(|(w, t)| [t, w[0], w[1], w[2], w[3]])
+        .collect()
 }
 
 /// Writes the export as CSV or JSON, by extension.
@@ -249,7 +313,10 @@ pub fn write_export(path: &std::path::Path, waypoints: &[[f64; 4]]) -> Result<()
             s
         }
         Some("json") => serde_json::to_string_pretty(
-            &rows.iter().map(|r| serde_json::json!({"t": r[0], "x": r[1], "y": r[2], "z": r[3], "v": r[4]})).collect::<Vec<_>>(),
+            &rows
+                .iter()
+                .map(|r| serde_json::json!({"t": r[0], "x": r[1], "y": r[2], "z": r[3], "v": r[4]}))
+                .collect::<Vec<_>>(),
         )?,
         _ => bail!("{}: export as .csv or .json", path.display()),
     };

@@ -21,7 +21,11 @@ pub const WIDTH: u32 = 960;
 pub const HEIGHT: u32 = 540;
 
 fn rgb(c: [f32; 3]) -> rerun::Color {
-    rerun::Color::from_rgb((c[0] * 255.0) as u8, (c[1] * 255.0) as u8, (c[2] * 255.0) as u8)
+    rerun::Color::from_rgb(
+        (c[0] * 255.0) as u8,
+        (c[1] * 255.0) as u8,
+        (c[2] * 255.0) as u8,
+    )
 }
 
 fn p32(w: &[f64; 4]) -> [f32; 3] {
@@ -36,13 +40,20 @@ pub fn log_scene(rec: &rerun::RecordingStream, scene: &Scene) -> Result<()> {
     let half: [f32; 3] = std::array::from_fn(|i| ((w.max[i] - w.min[i]) / 2.0) as f32);
     rec.log_static(
         "world/workspace",
-        &rerun::Boxes3D::from_centers_and_half_sizes([[c[0] as f32, c[1] as f32, c[2] as f32]], [half])
-            .with_colors([rerun::Color::from_unmultiplied_rgba(120, 120, 130, 255)]),
+        &rerun::Boxes3D::from_centers_and_half_sizes(
+            [[c[0] as f32, c[1] as f32, c[2] as f32]],
+            [half],
+        )
+        .with_colors([rerun::Color::from_unmultiplied_rgba(120, 120, 130, 255)]),
     )?;
     for o in &scene.objects {
         let path = format!("world/objects/{}", o.name.replace(['/', ' '], "_"));
         let color = rgb(o.color.unwrap_or([0.7, 0.7, 0.72]));
-        let p = [o.position[0] as f32, o.position[1] as f32, o.position[2] as f32];
+        let p = [
+            o.position[0] as f32,
+            o.position[1] as f32,
+            o.position[2] as f32,
+        ];
         match o.shape {
             Shape::Sphere { radius } => rec.log_static(
                 path,
@@ -53,18 +64,27 @@ pub fn log_scene(rec: &rerun::RecordingStream, scene: &Scene) -> Result<()> {
             )?,
             Shape::Box { half_extents: h } => rec.log_static(
                 path,
-                &rerun::Boxes3D::from_centers_and_half_sizes([p], [[h[0] as f32, h[1] as f32, h[2] as f32]])
-                    .with_colors([color])
-                    .with_labels([o.name.as_str()])
-                    .with_fill_mode(rerun::FillMode::Solid),
+                &rerun::Boxes3D::from_centers_and_half_sizes(
+                    [p],
+                    [[h[0] as f32, h[1] as f32, h[2] as f32]],
+                )
+                .with_colors([color])
+                .with_labels([o.name.as_str()])
+                .with_fill_mode(rerun::FillMode::Solid),
             )?,
-            Shape::Cylinder { radius, half_height } => rec.log_static(
+            Shape::Cylinder {
+                radius,
+                half_height,
+            } => rec.log_static(
                 path,
-                &rerun::Cylinders3D::from_lengths_and_radii([2.0 * half_height as f32], [radius as f32])
-                    .with_centers([p])
-                    .with_colors([color])
-                    .with_labels([o.name.as_str()])
-                    .with_fill_mode(rerun::FillMode::Solid),
+                &rerun::Cylinders3D::from_lengths_and_radii(
+                    [2.0 * half_height as f32],
+                    [radius as f32],
+                )
+                .with_centers([p])
+                .with_colors([color])
+                .with_labels([o.name.as_str()])
+                .with_fill_mode(rerun::FillMode::Solid),
             )?,
         }
     }
@@ -73,10 +93,28 @@ pub fn log_scene(rec: &rerun::RecordingStream, scene: &Scene) -> Result<()> {
 
 /// One step's trajectories, speed profiles and texts (the "step" time must already be set).
 pub fn log_result(rec: &rerun::RecordingStream, r: &ApplyResult, step: i64) -> Result<()> {
-    let speed_range = r.original.iter().chain(&r.modified).fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), w| (a.min(w[3]), b.max(w[3])));
-    let size = r.original.iter().map(|w| w[0]).fold(f64::NEG_INFINITY, f64::max) - r.original.iter().map(|w| w[0]).fold(f64::INFINITY, f64::min);
+    let speed_range = r
+        .original
+        .iter()
+        .chain(&r.modified)
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), w| {
+            (a.min(w[3]), b.max(w[3]))
+        });
+    let size = r
+        .original
+        .iter()
+        .map(|w| w[0])
+        .fold(f64::NEG_INFINITY, f64::max)
+        - r.original
+            .iter()
+            .map(|w| w[0])
+            .fold(f64::INFINITY, f64::min);
     let radius = |v: f64| -> f32 {
-        let t = if speed_range.1 > speed_range.0 { (v - speed_range.0) / (speed_range.1 - speed_range.0) } else { 0.5 };
+        let t = if speed_range.1 > speed_range.0 {
+            (v - speed_range.0) / (speed_range.1 - speed_range.0)
+        } else {
+            0.5
+        };
         ((0.004 + 0.01 * t) * size.max(0.1)) as f32
     };
     for (name, wps, color) in [
@@ -84,19 +122,39 @@ pub fn log_result(rec: &rerun::RecordingStream, r: &ApplyResult, step: i64) -> R
         ("modified", &r.modified, rerun::Color::from_rgb(25, 90, 255)),
     ] {
         let pts: Vec<[f32; 3]> = wps.iter().map(p32).collect();
-        rec.log(format!("world/trajectory/{name}"), &rerun::LineStrips3D::new([pts.clone()]).with_colors([color]))?;
+        rec.log(
+            format!("world/trajectory/{name}"),
+            &rerun::LineStrips3D::new([pts.clone()]).with_colors([color]),
+        )?;
         rec.log(
             format!("world/trajectory/{name}/waypoints"),
-            &rerun::Points3D::new(pts).with_colors([color]).with_radii(wps.iter().map(|w| radius(w[3]))),
+            &rerun::Points3D::new(pts)
+                .with_colors([color])
+                .with_radii(wps.iter().map(|w| radius(w[3]))),
         )?;
     }
-    let adjusted: Vec<[f32; 3]> = r.adjusted.iter().filter_map(|&i| r.modified.get(i)).map(p32).collect();
+    let adjusted: Vec<[f32; 3]> = r
+        .adjusted
+        .iter()
+        .filter_map(|&i| r.modified.get(i))
+        .map(p32)
+        .collect();
     rec.log(
         "world/trajectory/adjusted",
-        &rerun::Points3D::new(adjusted).with_colors([rerun::Color::from_rgb(255, 200, 0)]).with_radii([(0.02 * size.max(0.1)) as f32]),
+        &rerun::Points3D::new(adjusted)
+            .with_colors([rerun::Color::from_rgb(255, 200, 0)])
+            .with_radii([(0.02 * size.max(0.1)) as f32]),
     )?;
-    let mut text = format!("**{}** (engine: {}, locality {:.2})\n\n", r.command, r.engine.name(), r.locality);
-    text += &format!("referred object: {}\n\n", r.referred.as_deref().unwrap_or("none"));
+    let mut text = format!(
+        "**{}** (engine: {}, locality {:.2})\n\n",
+        r.command,
+        r.engine.name(),
+        r.locality
+    );
+    text += &format!(
+        "referred object: {}\n\n",
+        r.referred.as_deref().unwrap_or("none")
+    );
     for g in &r.grounding {
         text += &format!("- {}: {:.3}\n", g.object, g.score);
     }
@@ -107,9 +165,20 @@ pub fn log_result(rec: &rerun::RecordingStream, r: &ApplyResult, step: i64) -> R
         text += &format!("\nwarning: {w}\n");
     }
     rec.log("command", &rerun::TextDocument::from_markdown(text))?;
-    rec.log("grounding", &rerun::BarChart::new(r.grounding.iter().map(|g| g.score as f64).collect::<Vec<_>>()))?;
+    rec.log(
+        "grounding",
+        &rerun::BarChart::new(
+            r.grounding
+                .iter()
+                .map(|g| g.score as f64)
+                .collect::<Vec<_>>(),
+        ),
+    )?;
     for w in &r.warnings {
-        rec.log("log", &rerun::TextLog::new(w.as_str()).with_level(rerun::TextLogLevel::WARN))?;
+        rec.log(
+            "log",
+            &rerun::TextLog::new(w.as_str()).with_level(rerun::TextLogLevel::WARN),
+        )?;
     }
     for (j, (o, m)) in r.original.iter().zip(&r.modified).enumerate() {
         rec.set_time_sequence("waypoint", j as i64);
@@ -134,12 +203,18 @@ impl OffscreenRenderer {
         let mut app = App::new();
         app.add_plugins(
             DefaultPlugins
-                .set(WindowPlugin { primary_window: None, exit_condition: bevy::window::ExitCondition::DontExit, close_when_requested: false, ..default() })
+                .set(WindowPlugin {
+                    primary_window: None,
+                    exit_condition: bevy::window::ExitCondition::DontExit,
+                    close_when_requested: false,
+                    ..default()
+                })
                 .disable::<bevy::winit::WinitPlugin>()
                 .disable::<bevy::log::LogPlugin>(),
         )
         .add_plugins(SceneViewPlugin);
-        let mut image = Image::new_target_texture(WIDTH, HEIGHT, TextureFormat::Rgba8UnormSrgb, None);
+        let mut image =
+            Image::new_target_texture(WIDTH, HEIGHT, TextureFormat::Rgba8UnormSrgb, None);
         image.texture_descriptor.usage |= bevy::render::render_resource::TextureUsages::COPY_SRC;
         let target = app.world_mut().resource_mut::<Assets<Image>>().add(image);
         let (eye, look) = default_camera(scene);
@@ -151,7 +226,12 @@ impl OffscreenRenderer {
         app.finish();
         app.cleanup();
         let (tx, rx) = mpsc::channel();
-        Ok(Self { app, target, rx, tx })
+        Ok(Self {
+            app,
+            target,
+            rx,
+            tx,
+        })
     }
 
     pub fn state_mut(&mut self) -> Mut<'_, ViewState> {
@@ -164,17 +244,24 @@ impl OffscreenRenderer {
             self.app.update();
         }
         let tx = self.tx.clone();
-        self.app.world_mut().spawn(Screenshot::image(self.target.clone())).observe(move |ev: On<ScreenshotCaptured>| {
-            let _ = tx.send(ev.image.clone());
-        });
+        self.app
+            .world_mut()
+            .spawn(Screenshot::image(self.target.clone()))
+            .observe(move |ev: On<ScreenshotCaptured>| {
+                let _ = tx.send(ev.image.clone());
+            });
         for _ in 0..30 {
             self.app.update();
             if let Ok(img) = self.rx.try_recv() {
-                let dynamic = img.try_into_dynamic().map_err(|e| anyhow::anyhow!("cannot read the rendered image: {e:?}"))?;
+                let dynamic = img
+                    .try_into_dynamic()
+                    .map_err(|e| anyhow::anyhow!("cannot read the rendered image: {e:?}"))?;
                 return Ok(dynamic.to_rgba8());
             }
         }
-        anyhow::bail!("the offscreen render produced no image (is a Vulkan driver such as mesa-vulkan-drivers installed?)")
+        anyhow::bail!(
+            "the offscreen render produced no image (is a Vulkan driver such as mesa-vulkan-drivers installed?)"
+        )
     }
 }
 
@@ -185,14 +272,30 @@ pub fn run(args: &RecordArgs, global: &GlobalArgs) -> Result<()> {
         eprintln!("latte: warning: {w}");
     }
     let mut scene = loaded.scene;
-    let pipeline = Pipeline::load(&models::models_dir(global.models_dir.as_deref()), args.edit.model.clone(), args.edit.engine)?;
-    let rec = rerun::RecordingStreamBuilder::new("latte").save(&args.out).with_context(|| format!("cannot write {}", args.out.display()))?;
+    let pipeline = Pipeline::load(
+        &models::models_dir(global.models_dir.as_deref()),
+        args.edit.model.clone(),
+        args.edit.engine,
+    )?;
+    let rec = rerun::RecordingStreamBuilder::new("latte")
+        .save(&args.out)
+        .with_context(|| format!("cannot write {}", args.out.display()))?;
     log_scene(&rec, &scene)?;
-    let mut renderer = if args.no_render { None } else { Some(OffscreenRenderer::new(&scene)?) };
+    let mut renderer = if args.no_render {
+        None
+    } else {
+        Some(OffscreenRenderer::new(&scene)?)
+    };
     let mut last_image = None;
     for (step, command) in args.commands.iter().enumerate() {
         rec.set_time_sequence("step", step as i64);
-        let result = pipeline.apply_in(&scene, args.scene.parent(), command, args.edit.locality, args.edit.engine)?;
+        let result = pipeline.apply_in(
+            &scene,
+            args.scene.parent(),
+            command,
+            args.edit.locality,
+            args.edit.engine,
+        )?;
         log_result(&rec, &result, step as i64)?;
         if let Some(r) = renderer.as_mut() {
             {
@@ -206,14 +309,21 @@ pub fn run(args: &RecordArgs, global: &GlobalArgs) -> Result<()> {
                 state.scene_dir = args.scene.parent().map(std::path::PathBuf::from);
             }
             let img = r.render()?;
-            rec.log("view", &rerun::Image::from_rgba32(img.as_raw().clone(), [img.width(), img.height()]))?;
+            rec.log(
+                "view",
+                &rerun::Image::from_rgba32(img.as_raw().clone(), [img.width(), img.height()]),
+            )?;
             last_image = Some(img);
         }
         eprintln!(
             "latte: step {step}: \"{}\" → {} waypoint(s) adjusted{}",
             result.command,
             result.adjusted.len(),
-            result.understood.as_ref().map(|u| format!("; understood: {u}")).unwrap_or_default()
+            result
+                .understood
+                .as_ref()
+                .map(|u| format!("; understood: {u}"))
+                .unwrap_or_default()
         );
         // Accept: the modified trajectory is the next command's original.
         scene.trajectory = TrajectorySpec::Waypoints(result.modified.clone());
@@ -222,7 +332,12 @@ pub fn run(args: &RecordArgs, global: &GlobalArgs) -> Result<()> {
     if let (Some(path), Some(img)) = (&args.screenshot, &last_image) {
         save_png(path, img)?;
     }
-    eprintln!("latte: recorded {} step(s) in {:.2} s → {}", args.commands.len(), start.elapsed().as_secs_f64(), args.out.display());
+    eprintln!(
+        "latte: recorded {} step(s) in {:.2} s → {}",
+        args.commands.len(),
+        start.elapsed().as_secs_f64(),
+        args.out.display()
+    );
     Ok(())
 }
 
@@ -230,5 +345,6 @@ pub fn save_png(path: &Path, img: &image::RgbaImage) -> Result<()> {
     if let Some(d) = path.parent() {
         std::fs::create_dir_all(d).ok();
     }
-    img.save(path).with_context(|| format!("cannot write {}", path.display()))
+    img.save(path)
+        .with_context(|| format!("cannot write {}", path.display()))
 }

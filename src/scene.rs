@@ -67,7 +67,10 @@ impl Shape {
         match *self {
             Shape::Sphere { radius } => radius,
             Shape::Box { half_extents: h } => (h[0] * h[0] + h[1] * h[1] + h[2] * h[2]).sqrt(),
-            Shape::Cylinder { radius, half_height } => (radius * radius + half_height * half_height).sqrt(),
+            Shape::Cylinder {
+                radius,
+                half_height,
+            } => (radius * radius + half_height * half_height).sqrt(),
         }
     }
 }
@@ -159,7 +162,9 @@ fn default_clearance() -> f64 {
 fn finite<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
     let v = f64::deserialize(d)?;
     if !v.is_finite() {
-        return Err(D::Error::custom(format!("expected a finite number, got {v}")));
+        return Err(D::Error::custom(format!(
+            "expected a finite number, got {v}"
+        )));
     }
     Ok(v)
 }
@@ -167,7 +172,9 @@ fn finite<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
 fn non_negative<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
     let v = finite(d)?;
     if v < 0.0 {
-        return Err(D::Error::custom(format!("must be zero or positive, got {v}")));
+        return Err(D::Error::custom(format!(
+            "must be zero or positive, got {v}"
+        )));
     }
     Ok(v)
 }
@@ -188,7 +195,9 @@ fn finite3<'de, D: Deserializer<'de>>(d: D) -> Result<[f64; 3], D::Error> {
 fn non_negative3<'de, D: Deserializer<'de>>(d: D) -> Result<[f64; 3], D::Error> {
     let v = finite3(d)?;
     if let Some(x) = v.iter().find(|x| **x < 0.0) {
-        return Err(D::Error::custom(format!("sizes must be zero or positive, got {x}")));
+        return Err(D::Error::custom(format!(
+            "sizes must be zero or positive, got {x}"
+        )));
     }
     Ok(v)
 }
@@ -196,14 +205,22 @@ fn non_negative3<'de, D: Deserializer<'de>>(d: D) -> Result<[f64; 3], D::Error> 
 fn waypoint_list<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<Waypoint>, D::Error> {
     let v = Vec::<Waypoint>::deserialize(d)?;
     if v.len() < 2 {
-        return Err(D::Error::custom(format!("a trajectory needs at least 2 waypoints, got {}", v.len())));
+        return Err(D::Error::custom(format!(
+            "a trajectory needs at least 2 waypoints, got {}",
+            v.len()
+        )));
     }
     for (i, w) in v.iter().enumerate() {
         if w.iter().any(|c| !c.is_finite()) {
-            return Err(D::Error::custom(format!("waypoint {i} has a non-finite number: {w:?}")));
+            return Err(D::Error::custom(format!(
+                "waypoint {i} has a non-finite number: {w:?}"
+            )));
         }
         if w[3] < 0.0 {
-            return Err(D::Error::custom(format!("waypoint {i} has a negative speed {}", w[3])));
+            return Err(D::Error::custom(format!(
+                "waypoint {i} has a negative speed {}",
+                w[3]
+            )));
         }
     }
     Ok(v)
@@ -212,17 +229,24 @@ fn waypoint_list<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<Waypoint>, D::Er
 fn via_points<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<[f64; 3]>, D::Error> {
     let v = Vec::<[f64; 3]>::deserialize(d)?;
     if v.len() < 2 {
-        return Err(D::Error::custom(format!("a trajectory needs at least 2 via points, got {}", v.len())));
+        return Err(D::Error::custom(format!(
+            "a trajectory needs at least 2 via points, got {}",
+            v.len()
+        )));
     }
     for (i, p) in v.iter().enumerate() {
         if p.iter().any(|c| !c.is_finite()) {
-            return Err(D::Error::custom(format!("via point {i} has a non-finite number: {p:?}")));
+            return Err(D::Error::custom(format!(
+                "via point {i} has a non-finite number: {p:?}"
+            )));
         }
     }
     Ok(v)
 }
 
-fn objects_with_unique_names<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<SceneObject>, D::Error> {
+fn objects_with_unique_names<'de, D: Deserializer<'de>>(
+    d: D,
+) -> Result<Vec<SceneObject>, D::Error> {
     let v = Vec::<SceneObject>::deserialize(d)?;
     for (i, o) in v.iter().enumerate() {
         if o.name.trim().is_empty() {
@@ -242,9 +266,18 @@ fn objects_with_unique_names<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<Scen
 #[derive(Debug, thiserror::Error)]
 pub enum SceneError {
     #[error("{file}: cannot read the scene: {source}")]
-    Io { file: PathBuf, source: std::io::Error },
+    Io {
+        file: PathBuf,
+        source: std::io::Error,
+    },
     #[error("{file}:{line}:{column}: {path}: {message}")]
-    Invalid { file: PathBuf, line: usize, column: usize, path: String, message: String },
+    Invalid {
+        file: PathBuf,
+        line: usize,
+        column: usize,
+        path: String,
+        message: String,
+    },
     #[error("{file}: {message}")]
     Semantic { file: PathBuf, message: String },
 }
@@ -258,12 +291,16 @@ pub struct LoadedScene {
 }
 
 fn is_json(path: &Path) -> bool {
-    path.extension().is_some_and(|e| e.eq_ignore_ascii_case("json"))
+    path.extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("json"))
 }
 
 impl Scene {
     pub fn load(path: &Path) -> Result<LoadedScene, SceneError> {
-        let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io { file: path.into(), source })?;
+        let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io {
+            file: path.into(),
+            source,
+        })?;
         let scene = Self::parse(&text, path)?;
         let mut warnings = Vec::new();
         for o in &scene.objects {
@@ -279,7 +316,11 @@ impl Scene {
                 }
             }
         }
-        Ok(LoadedScene { scene, path: path.into(), warnings })
+        Ok(LoadedScene {
+            scene,
+            path: path.into(),
+            warnings,
+        })
     }
 
     /// Parses scene text; `path` names the file in errors and picks RON or JSON.
@@ -288,7 +329,11 @@ impl Scene {
             file: path.into(),
             line,
             column,
-            path: if p.is_empty() || p == "." { "(scene)".into() } else { p },
+            path: if p.is_empty() || p == "." {
+                "(scene)".into()
+            } else {
+                p
+            },
             message,
         };
         let scene: Scene = if is_json(path) {
@@ -297,19 +342,36 @@ impl Scene {
                 let (line, column) = (e.inner().line(), e.inner().column());
                 invalid(line, column, e.path().to_string(), e.inner().to_string())
             })?;
-            de.end().map_err(|e| invalid(e.line(), e.column(), String::new(), e.to_string()))?;
+            de.end()
+                .map_err(|e| invalid(e.line(), e.column(), String::new(), e.to_string()))?;
             scene
         } else {
-            let mut de = ron::Deserializer::from_str(text)
-                .map_err(|e| invalid(e.span.start.line, e.span.start.col, String::new(), e.code.to_string()))?;
+            let mut de = ron::Deserializer::from_str(text).map_err(|e| {
+                invalid(
+                    e.span.start.line,
+                    e.span.start.col,
+                    String::new(),
+                    e.code.to_string(),
+                )
+            })?;
             let scene = serde_path_to_error::deserialize(&mut de).map_err(|e| {
                 let path = e.path().to_string();
                 let spanned = de.span_error(e.into_inner());
-                invalid(spanned.span.start.line, spanned.span.start.col, path, spanned.code.to_string())
+                invalid(
+                    spanned.span.start.line,
+                    spanned.span.start.col,
+                    path,
+                    spanned.code.to_string(),
+                )
             })?;
             de.end().map_err(|code| {
                 let s = de.span_error(code);
-                invalid(s.span.start.line, s.span.start.col, String::new(), s.code.to_string())
+                invalid(
+                    s.span.start.line,
+                    s.span.start.col,
+                    String::new(),
+                    s.code.to_string(),
+                )
             })?;
             scene
         };
@@ -319,10 +381,18 @@ impl Scene {
 
     /// Checks that need more than one field.
     fn check(&self, path: &Path) -> Result<(), SceneError> {
-        let err = |message: String| Err(SceneError::Semantic { file: path.into(), message });
+        let err = |message: String| {
+            Err(SceneError::Semantic {
+                file: path.into(),
+                message,
+            })
+        };
         let w = &self.workspace;
         if (0..3).any(|c| w.min[c] >= w.max[c]) {
-            return err(format!("workspace: min {:?} must be below max {:?} on every axis", w.min, w.max));
+            return err(format!(
+                "workspace: min {:?} must be below max {:?} on every axis",
+                w.min, w.max
+            ));
         }
         if self.speed_limits.min > self.speed_limits.max {
             return err(format!(
@@ -337,7 +407,9 @@ impl Scene {
         if is_json(path) {
             serde_json::to_string_pretty(self).expect("scenes serialise")
         } else {
-            let cfg = ron::ser::PrettyConfig::new().depth_limit(3).struct_names(false);
+            let cfg = ron::ser::PrettyConfig::new()
+                .depth_limit(3)
+                .struct_names(false);
             ron::ser::to_string_pretty(self, cfg).expect("scenes serialise")
         }
     }
@@ -346,7 +418,10 @@ impl Scene {
     /// failure never leaves a half-written scene.
     pub fn save(&self, path: &Path) -> std::io::Result<()> {
         let text = self.to_text(path);
-        let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+        let dir = path
+            .parent()
+            .filter(|p| !p.as_os_str().is_empty())
+            .unwrap_or(Path::new("."));
         let tmp = dir.join(format!(
             ".{}.tmp-{}",
             path.file_name().and_then(|n| n.to_str()).unwrap_or("scene"),
@@ -375,7 +450,8 @@ impl Scene {
                     None
                 };
                 let pts = smooth.unwrap_or_else(|| points.clone());
-                Trajectory::new(pts.iter().map(|p| [p[0], p[1], p[2], *speed]).collect()).resample(MODEL_WAYPOINTS)
+                Trajectory::new(pts.iter().map(|p| [p[0], p[1], p[2], *speed]).collect())
+                    .resample(MODEL_WAYPOINTS)
             }
         }
     }
@@ -390,7 +466,9 @@ impl Scene {
 
     /// The scene the editor opens when none is given.
     pub fn default_path() -> PathBuf {
-        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("scenes").join("tabletop.ron")
+        PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+            .join("scenes")
+            .join("tabletop.ron")
     }
 }
 

@@ -86,7 +86,11 @@ impl Trajectory {
                 seg += 1;
             }
             let (a, b) = (key(seg), key(seg + 1));
-            let t = if b - a > 0.0 { ((target - a) / (b - a)).clamp(0.0, 1.0) } else { 0.0 };
+            let t = if b - a > 0.0 {
+                ((target - a) / (b - a)).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
             let (p, q) = (wps[seg], wps[seg + 1]);
             out.push(std::array::from_fn(|c| p[c] + t * (q[c] - p[c])));
         }
@@ -122,7 +126,11 @@ impl Trajectory {
             return *wps.last().unwrap();
         }
         let (t0, t1) = (times[i - 1], times[i]);
-        let a = if t1 > t0 { (time - t0) / (t1 - t0) } else { 1.0 };
+        let a = if t1 > t0 {
+            (time - t0) / (t1 - t0)
+        } else {
+            1.0
+        };
         std::array::from_fn(|c| wps[i - 1][c] + a * (wps[i][c] - wps[i - 1][c]))
     }
 
@@ -167,7 +175,12 @@ impl ModelFrame {
             vhi = vhi.max(w[3]);
         }
         if traj.is_empty() {
-            return Self { origin: [0.0; 3], scale: 1.0, speed_min: 0.0, speed_range: 1.0 };
+            return Self {
+                origin: [0.0; 3],
+                scale: 1.0,
+                speed_min: 0.0,
+                speed_range: 1.0,
+            };
         }
         let mut scale = (0..3).map(|c| hi[c] - lo[c]).fold(0.0, f64::max);
         if scale <= 1e-12 {
@@ -180,7 +193,12 @@ impl ModelFrame {
             speed_min = vlo - half;
             speed_range = 2.0 * half;
         }
-        Self { origin: lo, scale, speed_min, speed_range }
+        Self {
+            origin: lo,
+            scale,
+            speed_min,
+            speed_range,
+        }
     }
 
     pub fn point_to_model(&self, p: [f64; 3]) -> [f64; 3] {
@@ -219,11 +237,21 @@ impl ModelFrame {
     }
 
     pub fn to_model(&self, traj: &Trajectory) -> Trajectory {
-        Trajectory::new(traj.waypoints.iter().map(|w| self.waypoint_to_model(w)).collect())
+        Trajectory::new(
+            traj.waypoints
+                .iter()
+                .map(|w| self.waypoint_to_model(w))
+                .collect(),
+        )
     }
 
     pub fn from_model(&self, traj: &Trajectory) -> Trajectory {
-        Trajectory::new(traj.waypoints.iter().map(|w| self.waypoint_from_model(w)).collect())
+        Trajectory::new(
+            traj.waypoints
+                .iter()
+                .map(|w| self.waypoint_from_model(w))
+                .collect(),
+        )
     }
 }
 
@@ -307,7 +335,11 @@ mod tests {
 
     #[test]
     fn timestamps_follow_speed() {
-        let t = Trajectory::new(vec![[0.0, 0.0, 0.0, 1.0], [1.0, 0.0, 0.0, 1.0], [3.0, 0.0, 0.0, 1.0]]);
+        let t = Trajectory::new(vec![
+            [0.0, 0.0, 0.0, 1.0],
+            [1.0, 0.0, 0.0, 1.0],
+            [3.0, 0.0, 0.0, 1.0],
+        ]);
         assert_eq!(t.timestamps(1e-3), vec![0.0, 1.0, 3.0]);
         let w = t.sample_at_time(&t.timestamps(1e-3), 2.0);
         assert!((w[0] - 2.0).abs() < 1e-12);

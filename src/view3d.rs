@@ -71,7 +71,10 @@ impl Plugin for SceneViewPlugin {
             .init_resource::<BuiltRevision>()
             .insert_resource(ClearColor(Color::srgb(0.96, 0.96, 0.97)))
             .add_systems(Startup, (setup_lights, configure_gizmos))
-            .add_systems(Update, (rebuild_objects, face_camera, draw_overlays).chain());
+            .add_systems(
+                Update,
+                (rebuild_objects, face_camera, draw_overlays).chain(),
+            );
     }
 }
 
@@ -81,9 +84,16 @@ fn configure_gizmos(mut store: ResMut<GizmoConfigStore>) {
 }
 
 fn setup_lights(mut commands: Commands) {
-    commands.insert_resource(GlobalAmbientLight { brightness: 600.0, ..default() });
+    commands.insert_resource(GlobalAmbientLight {
+        brightness: 600.0,
+        ..default()
+    });
     commands.spawn((
-        DirectionalLight { illuminance: 6000.0, shadow_maps_enabled: false, ..default() },
+        DirectionalLight {
+            illuminance: 6000.0,
+            shadow_maps_enabled: false,
+            ..default()
+        },
         Transform::from_xyz(3.0, 8.0, 5.0).looking_at(Vec3::ZERO, Vec3::Y),
     ));
 }
@@ -91,8 +101,13 @@ fn setup_lights(mut commands: Commands) {
 pub fn object_mesh(shape: &Shape) -> Mesh {
     match *shape {
         Shape::Sphere { radius } => Sphere::new(radius as f32).mesh().uv(24, 16),
-        Shape::Box { half_extents: h } => Cuboid::new(2.0 * h[0] as f32, 2.0 * h[2] as f32, 2.0 * h[1] as f32).into(),
-        Shape::Cylinder { radius, half_height } => Cylinder::new(radius as f32, 2.0 * half_height as f32).into(),
+        Shape::Box { half_extents: h } => {
+            Cuboid::new(2.0 * h[0] as f32, 2.0 * h[2] as f32, 2.0 * h[1] as f32).into()
+        }
+        Shape::Cylinder {
+            radius,
+            half_height,
+        } => Cylinder::new(radius as f32, 2.0 * half_height as f32).into(),
     }
 }
 
@@ -128,23 +143,42 @@ fn rebuild_objects(
         // The object's picture as a small billboard above it (a missing file was already
         // reported when the scene loaded).
         let Some(path) = &o.image else { continue };
-        let full = state.scene_dir.as_ref().map(|d| d.join(path)).unwrap_or_else(|| path.clone());
-        let Ok(picture) = image::open(&full) else { continue };
-        let texture = images.add(Image::from_dynamic(picture, true, bevy::asset::RenderAssetUsages::RENDER_WORLD));
+        let full = state
+            .scene_dir
+            .as_ref()
+            .map(|d| d.join(path))
+            .unwrap_or_else(|| path.clone());
+        let Ok(picture) = image::open(&full) else {
+            continue;
+        };
+        let texture = images.add(Image::from_dynamic(
+            picture,
+            true,
+            bevy::asset::RenderAssetUsages::RENDER_WORLD,
+        ));
         let size = (2.0 * o.shape.bounding_radius() as f32).max(0.04 * state.scale());
         let mut above = o.position;
         above[2] += o.shape.bounding_radius() + 0.6 * size as f64;
         commands.spawn((
             Mesh3d(meshes.add(Rectangle::new(size, size))),
-            MeshMaterial3d(materials.add(StandardMaterial { base_color_texture: Some(texture), unlit: true, ..default() })),
+            MeshMaterial3d(materials.add(StandardMaterial {
+                base_color_texture: Some(texture),
+                unlit: true,
+                ..default()
+            })),
             Transform::from_translation(to_bevy(above)),
             Billboard,
         ));
     }
 }
 
-fn face_camera(camera: Query<&GlobalTransform, With<Camera3d>>, mut boards: Query<&mut Transform, With<Billboard>>) {
-    let Some(cam) = camera.iter().next() else { return };
+fn face_camera(
+    camera: Query<&GlobalTransform, With<Camera3d>>,
+    mut boards: Query<&mut Transform, With<Billboard>>,
+) {
+    let Some(cam) = camera.iter().next() else {
+        return;
+    };
     for mut t in &mut boards {
         let to_camera = cam.translation() - t.translation;
         t.look_to(-to_camera, Vec3::Y);
@@ -153,27 +187,51 @@ fn face_camera(camera: Query<&GlobalTransform, With<Camera3d>>, mut boards: Quer
 
 /// Blue→red by speed within `[lo, hi]`.
 pub fn speed_color(v: f64, lo: f64, hi: f64) -> Color {
-    let t = if hi > lo { ((v - lo) / (hi - lo)).clamp(0.0, 1.0) as f32 } else { 0.5 };
-    Color::srgb(0.15 + 0.8 * t, 0.3 + 0.4 * (1.0 - (2.0 * t - 1.0).abs()), 0.95 - 0.8 * t)
+    let t = if hi > lo {
+        ((v - lo) / (hi - lo)).clamp(0.0, 1.0) as f32
+    } else {
+        0.5
+    };
+    Color::srgb(
+        0.15 + 0.8 * t,
+        0.3 + 0.4 * (1.0 - (2.0 * t - 1.0).abs()),
+        0.95 - 0.8 * t,
+    )
 }
 
-fn draw_path(gizmos: &mut Gizmos, wps: &[[f64; 4]], color: Color, by_speed: Option<(f64, f64)>, marker: f32) {
+fn draw_path(
+    gizmos: &mut Gizmos,
+    wps: &[[f64; 4]],
+    color: Color,
+    by_speed: Option<(f64, f64)>,
+    marker: f32,
+) {
     let pts: Vec<Vec3> = wps.iter().map(|w| to_bevy([w[0], w[1], w[2]])).collect();
     match by_speed {
         Some((lo, hi)) => {
             for (k, seg) in pts.windows(2).enumerate() {
-                gizmos.line(seg[0], seg[1], speed_color(0.5 * (wps[k][3] + wps[k + 1][3]), lo, hi));
+                gizmos.line(
+                    seg[0],
+                    seg[1],
+                    speed_color(0.5 * (wps[k][3] + wps[k + 1][3]), lo, hi),
+                );
             }
         }
         None => gizmos.linestrip(pts.iter().copied(), color),
     }
     for p in &pts {
         // Few segments: 80 markers stay cheap on a software renderer.
-        gizmos.sphere(Isometry3d::from_translation(*p), marker, color).resolution(8);
+        gizmos
+            .sphere(Isometry3d::from_translation(*p), marker, color)
+            .resolution(8);
     }
 }
 
-fn draw_overlays(mut gizmos: Gizmos, state: Res<ViewState>, objects: Query<(&ObjectMesh, &Transform)>) {
+fn draw_overlays(
+    mut gizmos: Gizmos,
+    state: Res<ViewState>,
+    objects: Query<(&ObjectMesh, &Transform)>,
+) {
     let Some(scene) = &state.scene else { return };
     let s = state.scale();
     let w = &scene.workspace;
@@ -181,10 +239,16 @@ fn draw_overlays(mut gizmos: Gizmos, state: Res<ViewState>, objects: Query<(&Obj
     let (lo, hi) = (to_bevy(w.min), to_bevy(w.max));
     let center = (lo + hi) / 2.0;
     let size = (hi - lo).abs();
-    gizmos.cube(Transform::from_translation(center).with_scale(size), Color::srgba(0.3, 0.3, 0.35, 0.35));
+    gizmos.cube(
+        Transform::from_translation(center).with_scale(size),
+        Color::srgba(0.3, 0.3, 0.35, 0.35),
+    );
     let cells = 10u32;
     gizmos.grid(
-        Isometry3d::new(Vec3::new(center.x, lo.y, center.z), Quat::from_rotation_x(std::f32::consts::FRAC_PI_2)),
+        Isometry3d::new(
+            Vec3::new(center.x, lo.y, center.z),
+            Quat::from_rotation_x(std::f32::consts::FRAC_PI_2),
+        ),
         UVec2::splat(cells),
         Vec2::new(size.x / cells as f32, size.z / cells as f32),
         Color::srgba(0.5, 0.5, 0.55, 0.35),
@@ -199,35 +263,64 @@ fn draw_overlays(mut gizmos: Gizmos, state: Res<ViewState>, objects: Query<(&Obj
         .original
         .iter()
         .chain(state.modified.iter().flatten())
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), w| (a.min(w[3]), b.max(w[3])));
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), w| {
+            (a.min(w[3]), b.max(w[3]))
+        });
     let by_speed = state.color_by_speed.then_some((vlo, vhi));
-    draw_path(&mut gizmos, &state.original, ORIGINAL_COLOR, by_speed, marker);
+    draw_path(
+        &mut gizmos,
+        &state.original,
+        ORIGINAL_COLOR,
+        by_speed,
+        marker,
+    );
     if let Some(m) = &state.modified {
         draw_path(&mut gizmos, m, MODIFIED_COLOR, by_speed, marker);
         for &i in &state.adjusted {
             if let Some(wp) = m.get(i) {
-                gizmos.sphere(Isometry3d::from_translation(to_bevy([wp[0], wp[1], wp[2]])), 2.5 * marker, ADJUSTED_COLOR);
+                gizmos.sphere(
+                    Isometry3d::from_translation(to_bevy([wp[0], wp[1], wp[2]])),
+                    2.5 * marker,
+                    ADJUSTED_COLOR,
+                );
             }
         }
     }
     if let Some(t) = state.playback {
-        for (wps, color) in [(Some(&state.original), ORIGINAL_COLOR), (state.modified.as_ref(), MODIFIED_COLOR)] {
+        for (wps, color) in [
+            (Some(&state.original), ORIGINAL_COLOR),
+            (state.modified.as_ref(), MODIFIED_COLOR),
+        ] {
             let Some(wps) = wps else { continue };
             let traj = crate::trajectory::Trajectory::new(wps.clone());
             let times = traj.timestamps(1e-3);
             let total = times.last().copied().unwrap_or(0.0).max(1e-6);
             let p = traj.sample_at_time(&times, t % total);
-            gizmos.sphere(Isometry3d::from_translation(to_bevy([p[0], p[1], p[2]])), 3.0 * marker, color);
+            gizmos.sphere(
+                Isometry3d::from_translation(to_bevy([p[0], p[1], p[2]])),
+                3.0 * marker,
+                color,
+            );
         }
     }
     for (obj, tf) in &objects {
-        let Some(o) = scene.objects.get(obj.0) else { continue };
+        let Some(o) = scene.objects.get(obj.0) else {
+            continue;
+        };
         let r = o.shape.bounding_radius() as f32 * 1.15 + 0.01 * s;
         if state.highlight == Some(obj.0) {
-            gizmos.sphere(Isometry3d::from_translation(tf.translation), r, HIGHLIGHT_COLOR);
+            gizmos.sphere(
+                Isometry3d::from_translation(tf.translation),
+                r,
+                HIGHLIGHT_COLOR,
+            );
         }
         if state.selected == Some(obj.0) {
-            gizmos.sphere(Isometry3d::from_translation(tf.translation), r * 1.1, Color::srgb(0.1, 0.8, 0.3));
+            gizmos.sphere(
+                Isometry3d::from_translation(tf.translation),
+                r * 1.1,
+                Color::srgb(0.1, 0.8, 0.3),
+            );
         }
     }
 }
@@ -243,9 +336,21 @@ pub fn axis_cues(scene: &Scene) -> (Vec3, [(Vec3, &'static str, Color); 3]) {
     (
         origin,
         [
-            (origin + Vec3::X * len, "right (+x)", Color::srgb(0.85, 0.2, 0.2)),
-            (origin + Vec3::NEG_Z * len, "front (+y)", Color::srgb(0.2, 0.7, 0.2)),
-            (origin + Vec3::Y * len, "up (+z)", Color::srgb(0.2, 0.3, 0.9)),
+            (
+                origin + Vec3::X * len,
+                "right (+x)",
+                Color::srgb(0.85, 0.2, 0.2),
+            ),
+            (
+                origin + Vec3::NEG_Z * len,
+                "front (+y)",
+                Color::srgb(0.2, 0.7, 0.2),
+            ),
+            (
+                origin + Vec3::Y * len,
+                "up (+z)",
+                Color::srgb(0.2, 0.3, 0.9),
+            ),
         ],
     )
 }

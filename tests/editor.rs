@@ -37,7 +37,11 @@ fn scripted_editor_session_renders_trajectories_and_panels() {
         .output()
         .unwrap();
     let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(out.status.success(), "{stdout}\n{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{stdout}\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     println!("{stdout}");
     let img = image::open(&shot).unwrap().to_rgba8();
     assert_eq!((img.width(), img.height()), (1280, 720));
@@ -50,7 +54,10 @@ fn scripted_editor_session_renders_trajectories_and_panels() {
             blue += bluish(p) as usize;
         }
     }
-    assert!(red > 100 && blue > 100, "trajectory pixels: red {red}, blue {blue}");
+    assert!(
+        red > 100 && blue > 100,
+        "trajectory pixels: red {red}, blue {blue}"
+    );
     // Panels: the command panel is dark, the 3D background light.
     let dark = |x: u32, y: u32| {
         let p = img.get_pixel(x, y);
@@ -76,12 +83,17 @@ fn a_broken_scene_is_shown_and_the_editor_keeps_running() {
         .unwrap();
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success(), "{stderr}");
-    assert!(stderr.contains("broken.ron:1:") && stderr.contains("objects[0].position"), "{stderr}");
+    assert!(
+        stderr.contains("broken.ron:1:") && stderr.contains("objects[0].position"),
+        "{stderr}"
+    );
     // The status line shows the error in red.
     let img = image::open(&shot).unwrap().to_rgba8();
-    let red = (700..720).flat_map(|y| (0..600).map(move |x| (x, y))).filter(|&(x, y)| {
-        let p = img.get_pixel(x, y);
-        p[0] > 150 && p[1] < 90 && p[2] < 90
-    });
+    let red = (700..720)
+        .flat_map(|y| (0..600).map(move |x| (x, y)))
+        .filter(|&(x, y)| {
+            let p = img.get_pixel(x, y);
+            p[0] > 150 && p[1] < 90 && p[2] < 90
+        });
     assert!(red.count() > 20, "no error shown in the status line");
 }

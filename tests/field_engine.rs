@@ -11,10 +11,15 @@ fn score(set: &[(&str, &str, Option<&str>, Effect)]) -> (usize, usize) {
     for (scene_name, command, object, effect) in set {
         let scene = scene(scene_name);
         let r = pipeline.apply(&scene, command, 0.5, Engine::Field).unwrap();
-        let target = object.and_then(|o| scene.objects.iter().find(|x| x.name == o)).map(|o| o.position);
+        let target = object
+            .and_then(|o| scene.objects.iter().find(|x| x.name == o))
+            .map(|o| o.position);
         let good = moved_as_asked(*effect, &r.original, &r.modified, target);
         if !good {
-            println!("not as asked: {scene_name}: {command:?} ({effect:?}) understood {:?}", r.understood);
+            println!(
+                "not as asked: {scene_name}: {command:?} ({effect:?}) understood {:?}",
+                r.understood
+            );
         }
         total += 1;
         ok += good as usize;
@@ -26,7 +31,10 @@ fn score(set: &[(&str, &str, Option<&str>, Effect)]) -> (usize, usize) {
 #[test]
 fn paraphrases_move_the_trajectory_as_asked() {
     let (ok, total) = score(PARAPHRASES);
-    println!("field engine: {ok}/{total} paraphrases moved the trajectory as asked ({:.1}%)", 100.0 * ok as f64 / total as f64);
+    println!(
+        "field engine: {ok}/{total} paraphrases moved the trajectory as asked ({:.1}%)",
+        100.0 * ok as f64 / total as f64
+    );
     assert!(total >= 60);
     assert!(ok as f64 >= 0.9 * total as f64, "{ok}/{total}");
 }
@@ -34,7 +42,10 @@ fn paraphrases_move_the_trajectory_as_asked() {
 #[test]
 fn fresh_paraphrases_mostly_move_as_asked() {
     let (ok, total) = score(FRESH_PARAPHRASES);
-    println!("field engine, fresh paraphrases: {ok}/{total} ({:.1}%)", 100.0 * ok as f64 / total as f64);
+    println!(
+        "field engine, fresh paraphrases: {ok}/{total} ({:.1}%)",
+        100.0 * ok as f64 / total as f64
+    );
     assert!(ok as f64 >= 0.7 * total as f64, "{ok}/{total}");
 }
 
@@ -43,8 +54,14 @@ fn nonsense_is_reported_not_forced() {
     let pipeline = Pipeline::new(encoder(), None).unwrap();
     let scene = scene("tabletop");
     assert!(pipeline.apply(&scene, "   ", 0.5, Engine::Field).is_err());
-    assert!(pipeline.apply(&scene, "1234 !!", 0.5, Engine::Field).is_err());
-    let r = pipeline.apply(&scene, "purple monkey dishwasher", 0.5, Engine::Field).unwrap();
+    assert!(
+        pipeline
+            .apply(&scene, "1234 !!", 0.5, Engine::Field)
+            .is_err()
+    );
+    let r = pipeline
+        .apply(&scene, "purple monkey dishwasher", 0.5, Engine::Field)
+        .unwrap();
     if r.understood.is_none() {
         assert_eq!(r.modified, r.original);
         assert!(r.warnings.iter().any(|w| w.contains("did not understand")));
@@ -55,12 +72,21 @@ fn nonsense_is_reported_not_forced() {
 fn exports_have_time_stamps() {
     let pipeline = Pipeline::new(encoder(), None).unwrap();
     let scene = scene("tabletop");
-    let r = pipeline.apply(&scene, "go to the left", 0.5, Engine::Field).unwrap();
+    let r = pipeline
+        .apply(&scene, "go to the left", 0.5, Engine::Field)
+        .unwrap();
     let dir = out_dir("export");
     latte::pipeline::write_export(&dir.join("t.csv"), &r.modified).unwrap();
     let text = std::fs::read_to_string(dir.join("t.csv")).unwrap();
-    let rows: Vec<Vec<f64>> = text.lines().skip(1).map(|l| l.split(',').map(|v| v.parse().unwrap()).collect()).collect();
+    let rows: Vec<Vec<f64>> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
     assert_eq!(rows.len(), 40);
     assert_eq!(rows[0][0], 0.0);
-    assert!(rows.windows(2).all(|w| w[1][0] > w[0][0]), "time must increase");
+    assert!(
+        rows.windows(2).all(|w| w[1][0] > w[0][0]),
+        "time must increase"
+    );
 }

@@ -16,8 +16,16 @@ fn sim(a: &str, b: &str) -> f32 {
 fn fixed_similarities_match_an_independent_computation() {
     // Published sentence-transformers quick-start values and a float64 numpy re-implementation.
     let cases = [
-        ("The weather is lovely today.", "It's so sunny outside!", 0.6660),
-        ("The weather is lovely today.", "He drove to the stadium.", 0.1046),
+        (
+            "The weather is lovely today.",
+            "It's so sunny outside!",
+            0.6660,
+        ),
+        (
+            "The weather is lovely today.",
+            "He drove to the stadium.",
+            0.1046,
+        ),
         ("It's so sunny outside!", "He drove to the stadium.", 0.1411),
         ("walk closer to the cup", "cup", 0.640),
         ("walk closer to the cup", "laptop", 0.141),
@@ -26,7 +34,10 @@ fn fixed_similarities_match_an_independent_computation() {
     ];
     for (a, b, want) in cases {
         let got = sim(a, b);
-        assert!((got - want).abs() < 1.5e-3, "cos({a:?}, {b:?}) = {got}, expected {want}");
+        assert!(
+            (got - want).abs() < 1.5e-3,
+            "cos({a:?}, {b:?}) = {got}, expected {want}"
+        );
     }
     assert!(sim("cup", "mug") > sim("cup", "laptop") + 0.2);
 }
@@ -39,20 +50,37 @@ fn embeddings_are_unit_length_and_cached() {
     assert!((n - 1.0).abs() < 1e-5);
     assert_eq!(a.len(), 384);
     let b = e.encode("go slower near the glass").unwrap();
-    assert!(std::sync::Arc::ptr_eq(&a, &b), "the second lookup should come from the cache");
+    assert!(
+        std::sync::Arc::ptr_eq(&a, &b),
+        "the second lookup should come from the cache"
+    );
     // Batched and single encodings agree (padding must not leak into the mean).
-    let batch = e.encode_uncached(&["go slower near the glass", "a much longer sentence about keeping away from the laptop on the desk"]).unwrap();
-    let d: f32 = batch[0].iter().zip(a.iter()).map(|(x, y)| (x - y).abs()).fold(0.0, f32::max);
+    let batch = e
+        .encode_uncached(&[
+            "go slower near the glass",
+            "a much longer sentence about keeping away from the laptop on the desk",
+        ])
+        .unwrap();
+    let d: f32 = batch[0]
+        .iter()
+        .zip(a.iter())
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f32::max);
     assert!(d < 1e-5, "batched differs by {d}");
 }
 
 fn accuracy(names: NameSet, n: usize) -> (f64, usize) {
     let grounder = Grounder::new(encoder());
-    let cfg = GeneratorConfig { names, ..Default::default() };
+    let cfg = GeneratorConfig {
+        names,
+        ..Default::default()
+    };
     let samples = generate(n, 77, &cfg, &|_| {});
     let (mut hits, mut total) = (0, 0);
     for s in &samples {
-        let Some(truth) = s.referred_object() else { continue };
+        let Some(truth) = s.referred_object() else {
+            continue;
+        };
         let g = grounder.ground_names(&s.text, &s.obj_names).unwrap();
         total += 1;
         hits += (g.referred == Some(truth)) as usize;
@@ -63,10 +91,16 @@ fn accuracy(names: NameSet, n: usize) -> (f64, usize) {
 #[test]
 fn grounding_finds_the_named_object_in_generated_commands() {
     let (acc, n) = accuracy(NameSet::Train, 600);
-    println!("target accuracy, training names: {:.1}% of {n}", 100.0 * acc);
+    println!(
+        "target accuracy, training names: {:.1}% of {n}",
+        100.0 * acc
+    );
     assert!(acc >= 0.97, "{acc}");
     let (acc, n) = accuracy(NameSet::Heldout, 600);
-    println!("target accuracy, held-out names: {:.1}% of {n}", 100.0 * acc);
+    println!(
+        "target accuracy, held-out names: {:.1}% of {n}",
+        100.0 * acc
+    );
     assert!(acc >= 0.95, "{acc}");
 }
 
@@ -92,7 +126,9 @@ fn grounding_understands_paraphrases_and_object_free_commands() {
             }
         }
     }
-    println!("paraphrase grounding: {hits}/{total}; object-free commands left unassigned: {free_ok}/{free}");
+    println!(
+        "paraphrase grounding: {hits}/{total}; object-free commands left unassigned: {free_ok}/{free}"
+    );
     assert!(total >= 45 && hits as f64 >= 0.9 * total as f64);
     assert!(free_ok as f64 >= 0.8 * free as f64);
 }
@@ -109,8 +145,24 @@ fn clip_full_path_on_a_tiny_model() {
 
     let dir = out_dir("tiny-clip");
     // A word-level tokenizer whose end-of-text id is the highest, as CLIP's pooling expects.
-    let words = ["<|startoftext|>", "a", "red", "cup", "blue", "laptop", "photo", "of", "the", "[UNK]", "<|endoftext|>"];
-    let vocab: serde_json::Map<String, serde_json::Value> = words.iter().enumerate().map(|(i, w)| (w.to_string(), serde_json::json!(i))).collect();
+    let words = [
+        "<|startoftext|>",
+        "a",
+        "red",
+        "cup",
+        "blue",
+        "laptop",
+        "photo",
+        "of",
+        "the",
+        "[UNK]",
+        "<|endoftext|>",
+    ];
+    let vocab: serde_json::Map<String, serde_json::Value> = words
+        .iter()
+        .enumerate()
+        .map(|(i, w)| (w.to_string(), serde_json::json!(i)))
+        .collect();
     let tok = serde_json::json!({
         "version": "1.0", "truncation": null, "padding": null, "added_tokens": [], "normalizer": null,
         "pre_tokenizer": {"type": "Whitespace"}, "post_processor": null, "decoder": null,
@@ -128,16 +180,23 @@ fn clip_full_path_on_a_tiny_model() {
         for (k, name) in names.into_iter().enumerate() {
             let var = &data[name];
             let n = var.elem_count();
-            let v: Vec<f32> = (0..n).map(|i| (((i * 7919 + k * 104729) % 2001) as f32 / 1000.0 - 1.0) * 0.05).collect();
-            var.set(&Tensor::from_vec(v, var.shape(), &Device::Cpu).unwrap()).unwrap();
+            let v: Vec<f32> = (0..n)
+                .map(|i| (((i * 7919 + k * 104729) % 2001) as f32 / 1000.0 - 1.0) * 0.05)
+                .collect();
+            var.set(&Tensor::from_vec(v, var.shape(), &Device::Cpu).unwrap())
+                .unwrap();
         }
     }
     vm.save(dir.join("model.safetensors")).unwrap();
     let model = clip::Clip::load(&dir, cfg.clone()).unwrap();
-    let img = image::DynamicImage::ImageRgb8(image::RgbImage::from_fn(64, 48, |x, y| image::Rgb([(x * 4) as u8, (y * 5) as u8, 128])));
+    let img = image::DynamicImage::ImageRgb8(image::RgbImage::from_fn(64, 48, |x, y| {
+        image::Rgb([(x * 4) as u8, (y * 5) as u8, 128])
+    }));
     let pixels = model.preprocess(&img).unwrap();
     assert_eq!(pixels.dims(), &[3, 32, 32]);
-    let sims = model.similarity(&["a red cup", "the blue laptop"], &[pixels.clone(), pixels]).unwrap();
+    let sims = model
+        .similarity(&["a red cup", "the blue laptop"], &[pixels.clone(), pixels])
+        .unwrap();
     assert_eq!((sims.len(), sims[0].len()), (2, 2));
     for row in &sims {
         for s in row {
@@ -145,32 +204,72 @@ fn clip_full_path_on_a_tiny_model() {
         }
         assert!((row[0] - row[1]).abs() < 1e-6, "same image, same score");
     }
-    assert!((sims[0][0] - sims[1][0]).abs() > 1e-6, "different texts should differ");
+    assert!(
+        (sims[0][0] - sims[1][0]).abs() > 1e-6,
+        "different texts should differ"
+    );
     // Save / load round trip gives the same embeddings.
     let again = clip::Clip::load(&dir, cfg).unwrap();
-    let a = model.embed_texts(&["a photo of the cup"]).unwrap().flatten_all().unwrap().to_vec1::<f32>().unwrap();
-    let b = again.embed_texts(&["a photo of the cup"]).unwrap().flatten_all().unwrap().to_vec1::<f32>().unwrap();
+    let a = model
+        .embed_texts(&["a photo of the cup"])
+        .unwrap()
+        .flatten_all()
+        .unwrap()
+        .to_vec1::<f32>()
+        .unwrap();
+    let b = again
+        .embed_texts(&["a photo of the cup"])
+        .unwrap()
+        .flatten_all()
+        .unwrap()
+        .to_vec1::<f32>()
+        .unwrap();
     assert_eq!(a, b);
     let norm: f32 = a.iter().map(|x| x * x).sum::<f32>().sqrt();
     assert!((norm - 1.0).abs() < 1e-4);
 
     // Image-mode grounding through the pipeline: a scene whose objects have pictures.
-    image::RgbImage::from_pixel(40, 40, image::Rgb([220, 20, 20])).save(dir.join("red.png")).unwrap();
-    image::RgbImage::from_pixel(40, 40, image::Rgb([20, 20, 220])).save(dir.join("blue.png")).unwrap();
+    image::RgbImage::from_pixel(40, 40, image::Rgb([220, 20, 20]))
+        .save(dir.join("red.png"))
+        .unwrap();
+    image::RgbImage::from_pixel(40, 40, image::Rgb([20, 20, 220]))
+        .save(dir.join("blue.png"))
+        .unwrap();
     let mut scene = scene_named("tabletop");
     scene.objects.truncate(2);
     scene.objects[0].image = Some("red.png".into());
     scene.objects[1].image = Some("blue.png".into());
-    let pipeline = latte::pipeline::Pipeline::new(encoder(), None).unwrap().with_clip(std::sync::Arc::new(again));
-    let r = pipeline.apply_in(&scene, Some(&dir), "a red cup", 0.5, latte::pipeline::Engine::Field).unwrap();
+    let pipeline = latte::pipeline::Pipeline::new(encoder(), None)
+        .unwrap()
+        .with_clip(std::sync::Arc::new(again));
+    let r = pipeline
+        .apply_in(
+            &scene,
+            Some(&dir),
+            "a red cup",
+            0.5,
+            latte::pipeline::Engine::Field,
+        )
+        .unwrap();
     let g = r.grounding_detail.unwrap();
     assert_eq!(g.mode, latte::language::GroundingMode::Image);
     assert_eq!(g.scores.len(), 2);
     assert!((g.probs.iter().sum::<f32>() - 1.0).abs() < 1e-5);
     // Without images the same pipeline falls back to the names.
     scene.objects[1].image = None;
-    let r = pipeline.apply_in(&scene, Some(&dir), "a red cup", 0.5, latte::pipeline::Engine::Field).unwrap();
-    assert_eq!(r.grounding_detail.unwrap().mode, latte::language::GroundingMode::Text);
+    let r = pipeline
+        .apply_in(
+            &scene,
+            Some(&dir),
+            "a red cup",
+            0.5,
+            latte::pipeline::Engine::Field,
+        )
+        .unwrap();
+    assert_eq!(
+        r.grounding_detail.unwrap().mode,
+        latte::language::GroundingMode::Text
+    );
 }
 
 /// The softmax temperature is calibrated: at TEXT_TEMPERATURE the mean confidence of the argmax
@@ -183,14 +282,24 @@ fn grounding_temperature_is_calibrated() {
     let samples = generate(400, 91, &GeneratorConfig::default(), &|_| {});
     let mut rows = Vec::new();
     for s in &samples {
-        let Some(truth) = s.referred_object() else { continue };
-        rows.push((grounder.ground_names(&s.text, &s.obj_names).unwrap().scores, truth));
+        let Some(truth) = s.referred_object() else {
+            continue;
+        };
+        rows.push((
+            grounder.ground_names(&s.text, &s.obj_names).unwrap().scores,
+            truth,
+        ));
     }
     let stats = |t: f32| {
         let (mut conf, mut hits, mut nll) = (0.0, 0.0, 0.0);
         for (scores, truth) in &rows {
             let p = latte::language::grounding::softmax(scores, t);
-            let best = p.iter().enumerate().max_by(|a, b| a.1.total_cmp(b.1)).unwrap().0;
+            let best = p
+                .iter()
+                .enumerate()
+                .max_by(|a, b| a.1.total_cmp(b.1))
+                .unwrap()
+                .0;
             conf += p[best] as f64;
             hits += (best == *truth) as u8 as f64;
             nll -= (p[*truth].max(1e-12) as f64).ln();
@@ -204,7 +313,13 @@ fn grounding_temperature_is_calibrated() {
     }
     let t = latte::language::grounding::TEXT_TEMPERATURE;
     let (c, a, _) = stats(t);
-    assert!((c - a).abs() <= 0.01, "T {t}: confidence {c} vs accuracy {a}");
+    assert!(
+        (c - a).abs() <= 0.01,
+        "T {t}: confidence {c} vs accuracy {a}"
+    );
     let (c4, a4, _) = stats(4.0 * t);
-    assert!(a4 - c4 > 0.05, "a much softer temperature would still be calibrated ({c4} vs {a4})");
+    assert!(
+        a4 - c4 > 0.05,
+        "a much softer temperature would still be calibrated ({c4} vs {a4})"
+    );
 }

@@ -12,7 +12,19 @@ fn latte() -> Command {
 }
 
 fn generate(path: &std::path::Path, n: usize, seed: u64) {
-    let st = latte().args(["dataset", "generate", "--samples", &n.to_string(), "--seed", &seed.to_string(), "--out"]).arg(path).status().unwrap();
+    let st = latte()
+        .args([
+            "dataset",
+            "generate",
+            "--samples",
+            &n.to_string(),
+            "--seed",
+            &seed.to_string(),
+            "--out",
+        ])
+        .arg(path)
+        .status()
+        .unwrap();
     assert!(st.success());
 }
 
@@ -25,7 +37,20 @@ fn train_then_eval_a_tiny_model() {
     let model = dir.join("tiny.safetensors");
     let _ = std::fs::remove_file(&model);
     let out = latte()
-        .args(["train", "--preset", "small", "--minutes", "0.15", "--eval-every", "4", "--batch-size", "16", "--val-samples", "32", "--data"])
+        .args([
+            "train",
+            "--preset",
+            "small",
+            "--minutes",
+            "0.15",
+            "--eval-every",
+            "4",
+            "--batch-size",
+            "16",
+            "--val-samples",
+            "32",
+            "--data",
+        ])
         .arg(&train)
         .arg("--val")
         .arg(&val)
@@ -33,14 +58,33 @@ fn train_then_eval_a_tiny_model() {
         .arg(&model)
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     assert!(model.exists() && model.with_extension("json").exists());
-    let card: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(model.with_extension("json")).unwrap()).unwrap();
+    let card: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(model.with_extension("json")).unwrap())
+            .unwrap();
     assert!(card["training"]["steps"].as_u64().unwrap() > 0);
-    assert_eq!(card["sentence_encoder"], "sentence-transformers/all-MiniLM-L6-v2");
+    assert_eq!(
+        card["sentence_encoder"],
+        "sentence-transformers/all-MiniLM-L6-v2"
+    );
 
-    let out = latte().args(["eval", "--json", "--data"]).arg(&val).arg("--model").arg(&model).output().unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = latte()
+        .args(["eval", "--json", "--data"])
+        .arg(&val)
+        .arg("--model")
+        .arg(&model)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let rows = report["rows"].as_array().unwrap();
     let names: Vec<&str> = rows.iter().map(|r| r["name"].as_str().unwrap()).collect();
@@ -59,15 +103,29 @@ fn train_then_eval_a_tiny_model() {
 fn shipped_model_applies_to_every_scene_within_the_constraints() {
     for name in ["tabletop", "room", "floor", "kitchen"] {
         let out = latte()
-            .args(["apply", "--engine", "model", "--command", "go slower near the bottle", "--scene"])
+            .args([
+                "apply",
+                "--engine",
+                "model",
+                "--command",
+                "go slower near the bottle",
+                "--scene",
+            ])
             .arg(root().join(format!("scenes/{name}.ron")))
             .output()
             .unwrap();
-        assert!(out.status.success(), "{name}: {}", String::from_utf8_lossy(&out.stderr));
+        assert!(
+            out.status.success(),
+            "{name}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
         let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
         let modified = v["modified"].as_array().unwrap();
         assert_eq!(modified.len(), 40);
-        assert_eq!(v["modified"][0], v["original"][0], "{name}: waypoint 0 moved");
+        assert_eq!(
+            v["modified"][0], v["original"][0],
+            "{name}: waypoint 0 moved"
+        );
         let scene = scene(name);
         let region = latte::constraints::Admissible::from_scene(&scene);
         for w in modified {

@@ -30,7 +30,16 @@ fn recording_holds_scene_trajectories_and_a_rendered_view() {
     let out = latte()
         .env_remove("DISPLAY")
         .env_remove("WAYLAND_DISPLAY")
-        .args(["record", "--engine", "field", "--command", command, "--command", "go to the left", "--out"])
+        .args([
+            "record",
+            "--engine",
+            "field",
+            "--command",
+            command,
+            "--command",
+            "go to the left",
+            "--out",
+        ])
         .arg(&rrd)
         .arg("--screenshot")
         .arg(&png)
@@ -38,10 +47,25 @@ fn recording_holds_scene_trajectories_and_a_rendered_view() {
         .arg(&scene)
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
 
     // The same first step through `latte apply`.
-    let applied = latte().args(["apply", "--engine", "field", "--command", command, "--scene"]).arg(&scene).output().unwrap();
+    let applied = latte()
+        .args([
+            "apply",
+            "--engine",
+            "field",
+            "--command",
+            command,
+            "--scene",
+        ])
+        .arg(&scene)
+        .output()
+        .unwrap();
     assert!(applied.status.success());
     let applied: serde_json::Value = serde_json::from_slice(&applied.stdout).unwrap();
     let expected: Vec<[f32; 3]> = applied["modified"]
@@ -56,17 +80,23 @@ fn recording_holds_scene_trajectories_and_a_rendered_view() {
     let mut modified_rows: Vec<Vec<[f32; 3]>> = Vec::new();
     let mut image_bytes = 0usize;
     for msg in DecoderApp::decode_eager(file).unwrap() {
-        let LogMsg::ArrowMsg(_, arrow) = msg.unwrap() else { continue };
+        let LogMsg::ArrowMsg(_, arrow) = msg.unwrap() else {
+            continue;
+        };
         let chunk = rerun::log::Chunk::from_arrow_msg(&arrow).unwrap();
         let path = chunk.entity_path().to_string();
         *entities.entry(path.clone()).or_default() += chunk.num_rows();
         if path == "/world/trajectory/modified/waypoints" {
-            for row in chunk.iter_component::<rerun::components::Position3D>(rerun::Points3D::descriptor_positions().component) {
+            for row in chunk.iter_component::<rerun::components::Position3D>(
+                rerun::Points3D::descriptor_positions().component,
+            ) {
                 modified_rows.push(row.iter().map(|p| [p.x(), p.y(), p.z()]).collect());
             }
         }
         if path == "/view" {
-            for row in chunk.iter_component::<rerun::components::ImageBuffer>(rerun::Image::descriptor_buffer().component) {
+            for row in chunk.iter_component::<rerun::components::ImageBuffer>(
+                rerun::Image::descriptor_buffer().component,
+            ) {
                 image_bytes += row.iter().map(|b| b.0.len()).sum::<usize>();
             }
         }
@@ -85,7 +115,11 @@ fn recording_holds_scene_trajectories_and_a_rendered_view() {
         "/grounding",
         "/view",
     ] {
-        assert!(entities.contains_key(e), "missing entity {e}; have {:?}", entities.keys().collect::<Vec<_>>());
+        assert!(
+            entities.contains_key(e),
+            "missing entity {e}; have {:?}",
+            entities.keys().collect::<Vec<_>>()
+        );
     }
     assert_eq!(modified_rows.len(), 2, "one modified strip per command");
     assert_eq!(modified_rows[0].len(), 40);

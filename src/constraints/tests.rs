@@ -7,7 +7,10 @@ fn scene(objects: Vec<SceneObject>, platform: Platform) -> Scene {
         name: "t".into(),
         objects,
         trajectory: TrajectorySpec::Waypoints(vec![[0.0; 4], [1.0, 0.0, 0.0, 0.0]]),
-        workspace: Workspace { min: [-1.0, -1.0, 0.0], max: [1.0, 1.0, 1.0] },
+        workspace: Workspace {
+            min: [-1.0, -1.0, 0.0],
+            max: [1.0, 1.0, 1.0],
+        },
         platform,
         clearance: 0.05,
         speed_limits: SpeedLimits { min: 0.0, max: 1.0 },
@@ -15,19 +18,43 @@ fn scene(objects: Vec<SceneObject>, platform: Platform) -> Scene {
 }
 
 fn object(name: &str, p: [f64; 3], shape: Shape) -> SceneObject {
-    SceneObject { name: name.into(), position: p, shape, image: None, color: None }
+    SceneObject {
+        name: name.into(),
+        position: p,
+        shape,
+        image: None,
+        color: None,
+    }
 }
 
 fn line(a: [f64; 3], b: [f64; 3], n: usize, v: f64) -> Trajectory {
-    Trajectory::new((0..n).map(|i| {
-        let t = i as f64 / (n - 1) as f64;
-        [a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), a[2] + t * (b[2] - a[2]), v]
-    }).collect())
+    Trajectory::new(
+        (0..n)
+            .map(|i| {
+                let t = i as f64 / (n - 1) as f64;
+                [
+                    a[0] + t * (b[0] - a[0]),
+                    a[1] + t * (b[1] - a[1]),
+                    a[2] + t * (b[2] - a[2]),
+                    v,
+                ]
+            })
+            .collect(),
+    )
 }
 
 #[test]
 fn prediction_through_an_obstacle_stops_at_its_clearance() {
-    let s = scene(vec![object("box", [0.0, 0.3, 0.5], Shape::Box { half_extents: [0.1, 0.1, 0.1] })], Platform::Drone { min_altitude: 0.0 });
+    let s = scene(
+        vec![object(
+            "box",
+            [0.0, 0.3, 0.5],
+            Shape::Box {
+                half_extents: [0.1, 0.1, 0.1],
+            },
+        )],
+        Platform::Drone { min_altitude: 0.0 },
+    );
     let k = Admissible::from_scene(&s);
     let original = line([-0.5, 0.0, 0.5], [0.5, 0.0, 0.5], 11, 0.5);
     let mut predicted = original.clone();
@@ -47,12 +74,23 @@ fn prediction_through_an_obstacle_stops_at_its_clearance() {
 
 #[test]
 fn original_violations_are_kept_and_warned() {
-    let s = scene(vec![object("ball", [0.0, 0.0, 0.5], Shape::Sphere { radius: 0.1 })], Platform::Drone { min_altitude: 0.0 });
+    let s = scene(
+        vec![object(
+            "ball",
+            [0.0, 0.0, 0.5],
+            Shape::Sphere { radius: 0.1 },
+        )],
+        Platform::Drone { min_altitude: 0.0 },
+    );
     let k = Admissible::from_scene(&s);
     let original = line([-0.5, 0.0, 0.5], [0.5, 0.0, 0.5], 11, 0.5);
     let out = k.satisfy(&original, &original);
     assert_eq!(out.trajectory.waypoints[5], original.waypoints[5]);
-    assert!(out.warnings.iter().any(|w| w.contains("waypoint 5")), "{:?}", out.warnings);
+    assert!(
+        out.warnings.iter().any(|w| w.contains("waypoint 5")),
+        "{:?}",
+        out.warnings
+    );
 }
 
 #[test]
@@ -70,14 +108,22 @@ fn speed_is_clamped_to_the_limits() {
 fn arb_shape() -> impl Strategy<Value = Shape> {
     prop_oneof![
         (0.02..0.15f64).prop_map(|radius| Shape::Sphere { radius }),
-        (0.02..0.15f64, 0.02..0.15f64, 0.02..0.15f64).prop_map(|(a, b, c)| Shape::Box { half_extents: [a, b, c] }),
-        (0.02..0.15f64, 0.02..0.15f64).prop_map(|(radius, half_height)| Shape::Cylinder { radius, half_height }),
+        (0.02..0.15f64, 0.02..0.15f64, 0.02..0.15f64).prop_map(|(a, b, c)| Shape::Box {
+            half_extents: [a, b, c]
+        }),
+        (0.02..0.15f64, 0.02..0.15f64).prop_map(|(radius, half_height)| Shape::Cylinder {
+            radius,
+            half_height
+        }),
     ]
 }
 
 fn arb_platform() -> impl Strategy<Value = Platform> {
     prop_oneof![
-        Just(Platform::Manipulator { base: [0.0, 0.0, 0.0], reach: 1.35 }),
+        Just(Platform::Manipulator {
+            base: [0.0, 0.0, 0.0],
+            reach: 1.35
+        }),
         (0.0..0.3f64).prop_map(|min_altitude| Platform::Drone { min_altitude }),
         (0.3..0.7f64).prop_map(|height| Platform::Ground { height }),
     ]
@@ -149,11 +195,21 @@ proptest! {
 
 #[test]
 fn fully_admissible_prediction_is_returned_unchanged() {
-    let s = scene(vec![object("ball", [0.0, 0.6, 0.5], Shape::Sphere { radius: 0.1 })], Platform::Drone { min_altitude: 0.0 });
+    let s = scene(
+        vec![object(
+            "ball",
+            [0.0, 0.6, 0.5],
+            Shape::Sphere { radius: 0.1 },
+        )],
+        Platform::Drone { min_altitude: 0.0 },
+    );
     let k = Admissible::from_scene(&s);
     let original = line([-0.5, 0.0, 0.5], [0.5, 0.0, 0.5], 11, 0.5);
     let mut predicted = original.clone();
-    for w in &mut predicted.waypoints[1..] { w[1] -= 0.1; w[3] = 0.7; }
+    for w in &mut predicted.waypoints[1..] {
+        w[1] -= 0.1;
+        w[3] = 0.7;
+    }
     let out = k.satisfy(&original, &predicted);
     assert_eq!(out.trajectory.waypoints[1..], predicted.waypoints[1..]);
     assert!(out.adjusted.is_empty());

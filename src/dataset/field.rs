@@ -18,7 +18,11 @@ pub const DEFAULT_ITERATIONS: usize = 1000;
 #[inline]
 pub fn external_force(field: &Field, x: [f64; 3], objects: &[[f64; 3]], locality: f64) -> Waypoint {
     match *field {
-        Field::Repel { object, sign, weight } => {
+        Field::Repel {
+            object,
+            sign,
+            weight,
+        } => {
             let p = objects[object];
             let d = [x[0] - p[0], x[1] - p[1], x[2] - p[2]];
             let dist = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
@@ -29,34 +33,53 @@ pub fn external_force(field: &Field, x: [f64; 3], objects: &[[f64; 3]], locality
                 [0.0; 4]
             }
         }
-        Field::Speed { object, sign, weight } => {
+        Field::Speed {
+            object,
+            sign,
+            weight,
+        } => {
             let falloff = match object {
                 Some(o) => {
                     let p = objects[o];
-                    let dist = ((x[0] - p[0]).powi(2) + (x[1] - p[1]).powi(2) + (x[2] - p[2]).powi(2)).sqrt();
+                    let dist =
+                        ((x[0] - p[0]).powi(2) + (x[1] - p[1]).powi(2) + (x[2] - p[2]).powi(2))
+                            .sqrt();
                     (1.0 - dist / locality).max(0.0)
                 }
                 None => 1.0,
             };
             [0.0, 0.0, 0.0, SPEED_GAIN * sign * weight * falloff]
         }
-        Field::Cartesian { direction } => {
-            [CARTESIAN_GAIN * direction[0], CARTESIAN_GAIN * direction[1], CARTESIAN_GAIN * direction[2], 0.0]
-        }
+        Field::Cartesian { direction } => [
+            CARTESIAN_GAIN * direction[0],
+            CARTESIAN_GAIN * direction[1],
+            CARTESIAN_GAIN * direction[2],
+            0.0,
+        ],
     }
 }
 
 /// Deforms `input` under `field` by `iterations` steps of the reference relaxation: segment
 /// springs, bending restoration, an anchor to the original and the external field, each step
 /// scaled by the mean segment length. Waypoint 0 never moves.
-pub fn relax(input: &Trajectory, field: &Field, objects: &[[f64; 3]], locality: f64, iterations: usize) -> Trajectory {
+pub fn relax(
+    input: &Trajectory,
+    field: &Field,
+    objects: &[[f64; 3]],
+    locality: f64,
+    iterations: usize,
+) -> Trajectory {
     let n = input.len();
     let mut x: Vec<Waypoint> = input.waypoints.clone();
     if n < 2 {
         return input.clone();
     }
     let seg_len = |x: &[Waypoint], j: usize| -> ([f64; 3], f64) {
-        let d = [x[j + 1][0] - x[j][0], x[j + 1][1] - x[j][1], x[j + 1][2] - x[j][2]];
+        let d = [
+            x[j + 1][0] - x[j][0],
+            x[j + 1][1] - x[j][1],
+            x[j + 1][2] - x[j][2],
+        ];
         (d, (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt())
     };
     let bend = |x: &[Waypoint], i: usize| -> [f64; 3] {
@@ -86,7 +109,11 @@ pub fn relax(input: &Trajectory, field: &Field, objects: &[[f64; 3]], locality: 
     let mut kb = vec![0.0; n.saturating_sub(2)];
     let mut f: [Vec<f64>; 3] = std::array::from_fn(|_| vec![0.0; n]);
     let repel = match *field {
-        Field::Repel { object, sign, weight } => Some((objects[object], REPEL_GAIN * sign * weight)),
+        Field::Repel {
+            object,
+            sign,
+            weight,
+        } => Some((objects[object], REPEL_GAIN * sign * weight)),
         _ => None,
     };
     let constant = match *field {
@@ -101,7 +128,13 @@ pub fn relax(input: &Trajectory, field: &Field, objects: &[[f64; 3]], locality: 
                 dc[j] = pc[j + 1] - pc[j];
             }
         }
-        for ((((k, &dx), &dy), &dz), &rest) in ks.iter_mut().zip(&d[0]).zip(&d[1]).zip(&d[2]).zip(&rest_len) {
+        for ((((k, &dx), &dy), &dz), &rest) in ks
+            .iter_mut()
+            .zip(&d[0])
+            .zip(&d[1])
+            .zip(&d[2])
+            .zip(&rest_len)
+        {
             let len = (dx * dx + dy * dy + dz * dz).sqrt().max(1e-300);
             *k = SPRING_K * (len - rest) / len;
         }
@@ -112,7 +145,13 @@ pub fn relax(input: &Trajectory, field: &Field, objects: &[[f64; 3]], locality: 
                 bc[i] = 0.5 * (dc[i + 1] - dc[i]);
             }
         }
-        for ((((k, &bx), &by), &bz), &rest) in kb.iter_mut().zip(&b[0]).zip(&b[1]).zip(&b[2]).zip(&rest_bend) {
+        for ((((k, &bx), &by), &bz), &rest) in kb
+            .iter_mut()
+            .zip(&b[0])
+            .zip(&b[1])
+            .zip(&b[2])
+            .zip(&rest_bend)
+        {
             let len = (bx * bx + by * by + bz * bz).sqrt().max(1e-300);
             *k = BEND_K * (len - rest) / len;
         }
@@ -122,7 +161,11 @@ pub fn relax(input: &Trajectory, field: &Field, objects: &[[f64; 3]], locality: 
                 for i in 0..n {
                     let r = [p[0][i] - o[0], p[1][i] - o[1], p[2][i] - o[2]];
                     let dist = (r[0] * r[0] + r[1] * r[1] + r[2] * r[2]).sqrt();
-                    let k = if dist > REPEL_INNER_RADIUS && dist < locality { gain / dist } else { 0.0 };
+                    let k = if dist > REPEL_INNER_RADIUS && dist < locality {
+                        gain / dist
+                    } else {
+                        0.0
+                    };
                     for c in 0..3 {
                         f[c][i] = k * r[c] + ANCHOR_K * (p[c][i] - p0[c][i]);
                     }

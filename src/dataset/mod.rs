@@ -34,7 +34,10 @@ pub fn heldout_names() -> &'static [&'static str] {
 }
 
 fn parse_names(text: &'static str) -> Vec<&'static str> {
-    text.lines().map(str::trim).filter(|l| !l.is_empty()).collect()
+    text.lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty())
+        .collect()
 }
 
 /// Which name list objects are drawn from.
@@ -57,7 +60,13 @@ pub struct GeneratorConfig {
 
 impl Default for GeneratorConfig {
     fn default() -> Self {
-        Self { min_objects: 2, max_objects: 6, iterations: field::DEFAULT_ITERATIONS, names: NameSet::Train, filter_limit: 0.78 }
+        Self {
+            min_objects: 2,
+            max_objects: 6,
+            iterations: field::DEFAULT_ITERATIONS,
+            names: NameSet::Train,
+            filter_limit: 0.78,
+        }
     }
 }
 
@@ -106,12 +115,30 @@ pub fn base_trajectory(rng: &mut impl Rng) -> Trajectory {
             speeds.push(speed);
         }
         let n_int = rng.random_range(3..15usize);
-        let Ok(stage1) = spline::interpolate_parametric(&points, n_int) else { continue };
-        let Ok(speed1) = smooth_speed(&speeds, n_int) else { continue };
-        let Ok(stage2) = spline::interpolate_parametric(&stage1, MODEL_WAYPOINTS) else { continue };
-        let Ok(speed2) = smooth_speed(&speed1, MODEL_WAYPOINTS) else { continue };
-        let traj = Trajectory::new(stage2.iter().zip(&speed2).map(|(p, &v)| [p[0], p[1], p[2], v]).collect());
-        if traj.waypoints.iter().any(|w| w.iter().any(|c| !c.is_finite())) {
+        let Ok(stage1) = spline::interpolate_parametric(&points, n_int) else {
+            continue;
+        };
+        let Ok(speed1) = smooth_speed(&speeds, n_int) else {
+            continue;
+        };
+        let Ok(stage2) = spline::interpolate_parametric(&stage1, MODEL_WAYPOINTS) else {
+            continue;
+        };
+        let Ok(speed2) = smooth_speed(&speed1, MODEL_WAYPOINTS) else {
+            continue;
+        };
+        let traj = Trajectory::new(
+            stage2
+                .iter()
+                .zip(&speed2)
+                .map(|(p, &v)| [p[0], p[1], p[2], v])
+                .collect(),
+        );
+        if traj
+            .waypoints
+            .iter()
+            .any(|w| w.iter().any(|c| !c.is_finite()))
+        {
             continue;
         }
         return ModelFrame::fit(&traj).to_model(&traj);
@@ -122,9 +149,16 @@ pub fn base_trajectory(rng: &mut impl Rng) -> Trajectory {
 /// scipy's default `s = m − √(2m)`, evaluated uniformly in the chord parameter, keeping only v.
 fn smooth_speed(v: &[f64], n_out: usize) -> Result<Vec<f64>, spline::SplineError> {
     let m = v.len();
-    let pts: Vec<[f64; 2]> = v.iter().enumerate().map(|(j, &v)| [j as f64 / (m - 1).max(1) as f64, v]).collect();
+    let pts: Vec<[f64; 2]> = v
+        .iter()
+        .enumerate()
+        .map(|(j, &v)| [j as f64 / (m - 1).max(1) as f64, v])
+        .collect();
     let s = m as f64 - (2.0 * m as f64).sqrt();
-    Ok(spline::smooth_parametric(&pts, s, n_out)?.into_iter().map(|p| p[1]).collect())
+    Ok(spline::smooth_parametric(&pts, s, n_out)?
+        .into_iter()
+        .map(|p| p[1])
+        .collect())
 }
 
 /// One sample with the label it was made from.
@@ -136,17 +170,35 @@ pub fn generate_sample(rng: &mut impl Rng, cfg: &GeneratorConfig) -> (Sample, La
     loop {
         let input = base_trajectory(rng);
         let m = rng.random_range(cfg.min_objects..=cfg.max_objects);
-        let obj_names: Vec<String> = names.choose_multiple(rng, m).map(|s| s.to_string()).collect();
-        let obj_poses: Vec<[f64; 3]> =
-            (0..m).map(|_| std::array::from_fn(|_| rng.random_range(-0.3..0.3))).collect();
+        let obj_names: Vec<String> = names
+            .choose_multiple(rng, m)
+            .map(|s| s.to_string())
+            .collect();
+        let obj_poses: Vec<[f64; 3]> = (0..m)
+            .map(|_| std::array::from_fn(|_| rng.random_range(-0.3..0.3)))
+            .collect();
         let change_type = *ChangeType::ALL.choose(rng).unwrap();
         // A uniform draw over every label of the type, drawn exactly as `slice::choose` would
         // (so datasets stay byte-identical) but building only the chosen object's labels.
         let count = vocab::label_count(change_type, obj_names.len());
-        let label = vocab::label_at(change_type, &obj_names, rng.random_range(0..count as u32) as usize);
+        let label = vocab::label_at(
+            change_type,
+            &obj_names,
+            rng.random_range(0..count as u32) as usize,
+        );
         let locality_factor = rng.random_range(0.3..0.9);
-        let output = field::relax(&input, &label.field, &obj_poses, locality_factor, cfg.iterations);
-        let ok = output.waypoints.iter().flatten().all(|v| v.is_finite() && v.abs() <= cfg.filter_limit);
+        let output = field::relax(
+            &input,
+            &label.field,
+            &obj_poses,
+            locality_factor,
+            cfg.iterations,
+        );
+        let ok = output
+            .waypoints
+            .iter()
+            .flatten()
+            .all(|v| v.is_finite() && v.abs() <= cfg.filter_limit);
         if !ok {
             continue;
         }
@@ -171,14 +223,21 @@ pub fn sample_rng(seed: u64, index: u64) -> ChaCha8Rng {
 }
 
 /// `count` samples from `seed`, in parallel; `progress` is called with the number finished.
-pub fn generate(count: usize, seed: u64, cfg: &GeneratorConfig, progress: &(dyn Fn(u64) + Sync)) -> Vec<Sample> {
+pub fn generate(
+    count: usize,
+    seed: u64,
+    cfg: &GeneratorConfig,
+    progress: &(dyn Fn(u64) + Sync),
+) -> Vec<Sample> {
     const CHUNK: usize = 256;
     let chunks: Vec<Vec<Sample>> = (0..count.div_ceil(CHUNK))
         .into_par_iter()
         .map(|c| {
             let range = c * CHUNK..((c + 1) * CHUNK).min(count);
             let n = range.len();
-            let out = range.map(|i| generate_sample(&mut sample_rng(seed, i as u64), cfg).0).collect();
+            let out = range
+                .map(|i| generate_sample(&mut sample_rng(seed, i as u64), cfg).0)
+                .collect();
             progress(n as u64);
             out
         })
@@ -188,7 +247,8 @@ pub fn generate(count: usize, seed: u64, cfg: &GeneratorConfig, progress: &(dyn 
 
 pub fn write_jsonl(path: &Path, samples: &[Sample]) -> Result<()> {
     let tmp = path.with_extension("jsonl.tmp");
-    let file = std::fs::File::create(&tmp).with_context(|| format!("cannot create {}", tmp.display()))?;
+    let file =
+        std::fs::File::create(&tmp).with_context(|| format!("cannot create {}", tmp.display()))?;
     let mut w = BufWriter::new(file);
     for s in samples {
         serde_json::to_writer(&mut w, s)?;
@@ -202,11 +262,16 @@ pub fn write_jsonl(path: &Path, samples: &[Sample]) -> Result<()> {
 
 /// Reads a JSON Lines dataset, checking every sample's shape; errors name file and line.
 pub fn read_jsonl(path: &Path) -> Result<Vec<Sample>> {
-    let file = std::fs::File::open(path)
-        .with_context(|| format!("cannot open dataset {} (make one with `latte dataset generate`)", path.display()))?;
+    let file = std::fs::File::open(path).with_context(|| {
+        format!(
+            "cannot open dataset {} (make one with `latte dataset generate`)",
+            path.display()
+        )
+    })?;
     let mut out = Vec::new();
     for (i, line) in std::io::BufReader::new(file).lines().enumerate() {
-        let line = line.with_context(|| format!("{}:{}: cannot read line", path.display(), i + 1))?;
+        let line =
+            line.with_context(|| format!("{}:{}: cannot read line", path.display(), i + 1))?;
         if line.trim().is_empty() {
             continue;
         }
@@ -223,12 +288,26 @@ pub fn read_jsonl(path: &Path) -> Result<Vec<Sample>> {
 
 fn validate_sample(s: &Sample) -> Result<()> {
     if s.obj_names.len() != s.obj_poses.len() {
-        bail!("obj_names has {} entries but obj_poses has {}", s.obj_names.len(), s.obj_poses.len());
+        bail!(
+            "obj_names has {} entries but obj_poses has {}",
+            s.obj_names.len(),
+            s.obj_poses.len()
+        );
     }
     if s.input_traj.len() != s.output_traj.len() || s.input_traj.len() < 2 {
-        bail!("input_traj and output_traj must have the same length ≥ 2 (got {} and {})", s.input_traj.len(), s.output_traj.len());
+        bail!(
+            "input_traj and output_traj must have the same length ≥ 2 (got {} and {})",
+            s.input_traj.len(),
+            s.output_traj.len()
+        );
     }
-    let finite = s.input_traj.iter().chain(&s.output_traj).flatten().chain(s.obj_poses.iter().flatten()).all(|v| v.is_finite());
+    let finite = s
+        .input_traj
+        .iter()
+        .chain(&s.output_traj)
+        .flatten()
+        .chain(s.obj_poses.iter().flatten())
+        .all(|v| v.is_finite());
     if !finite || !s.locality_factor.is_finite() {
         bail!("non-finite number in the sample");
     }
@@ -250,7 +329,10 @@ pub fn stats(samples: &[Sample]) -> DatasetStats {
     for s in samples {
         let m = sample_metrics(&s.input_traj, &s.output_traj);
         all.add(m);
-        by_type.entry(s.change_type.name().to_string()).or_default().add(m);
+        by_type
+            .entry(s.change_type.name().to_string())
+            .or_default()
+            .add(m);
     }
     DatasetStats {
         samples: samples.len(),

@@ -92,7 +92,11 @@ impl CubicSpline {
         m[1..n - 1].copy_from_slice(&inner);
         m[0] = ((h0 + h1) * m[1] - h0 * m[2]) / h1;
         m[n - 1] = ((ha + hb) * m[n - 2] - ha * m[n - 3]) / hb;
-        Ok(Self { x: x.to_vec(), y: y.to_vec(), m })
+        Ok(Self {
+            x: x.to_vec(),
+            y: y.to_vec(),
+            m,
+        })
     }
 }
 
@@ -130,7 +134,9 @@ pub fn interpolate_parametric<const D: usize>(
     let splines: Vec<CubicSpline> = (0..D)
         .map(|c| CubicSpline::not_a_knot(&u, &points.iter().map(|p| p[c]).collect::<Vec<_>>()))
         .collect::<Result<_, _>>()?;
-    Ok(uniform(n_out).map(|t| std::array::from_fn(|c| splines[c].eval(t))).collect())
+    Ok(uniform(n_out)
+        .map(|t| std::array::from_fn(|c| splines[c].eval(t)))
+        .collect())
 }
 
 fn uniform(n: usize) -> impl Iterator<Item = f64> {
@@ -150,7 +156,9 @@ pub fn smooth_parametric<const D: usize>(
         return Err(SplineError("a cubic spline needs at least 4 points"));
     }
     let u = chord_parameter(points)?;
-    let cols: Vec<Vec<f64>> = (0..D).map(|c| points.iter().map(|p| p[c]).collect()).collect();
+    let cols: Vec<Vec<f64>> = (0..D)
+        .map(|c| points.iter().map(|p| p[c]).collect())
+        .collect();
     let system = SmoothingSystem::new(&u);
     let ssr = |lambda: f64| -> f64 { cols.iter().map(|y| system.residual(y, lambda)).sum() };
     // The residual grows monotonically with lambda: bisect in log space.
@@ -175,10 +183,16 @@ pub fn smooth_parametric<const D: usize>(
         .iter()
         .map(|y| {
             let (m, _, f) = system.solve(y, lambda);
-            CubicSpline { x: u.clone(), y: f, m }
+            CubicSpline {
+                x: u.clone(),
+                y: f,
+                m,
+            }
         })
         .collect();
-    Ok(uniform(n_out).map(|t| std::array::from_fn(|c| splines[c].eval(t))).collect())
+    Ok(uniform(n_out)
+        .map(|t| std::array::from_fn(|c| splines[c].eval(t)))
+        .collect())
 }
 
 /// The Reinsch system `(R + λ QᵀQ) γ = Qᵀ y`, fitted values `f = y − λ Q γ`.
@@ -188,7 +202,9 @@ struct SmoothingSystem {
 
 impl SmoothingSystem {
     fn new(x: &[f64]) -> Self {
-        Self { h: x.windows(2).map(|w| w[1] - w[0]).collect() }
+        Self {
+            h: x.windows(2).map(|w| w[1] - w[0]).collect(),
+        }
     }
 
     /// (second derivatives at all sites, residual sum of squares, fitted values)
@@ -209,7 +225,8 @@ impl SmoothingSystem {
         for j in 0..k {
             let i = j + 1;
             let qj = q(j);
-            a0[j] = (h[i - 1] + h[i]) / 3.0 + lambda * (qj[0] * qj[0] + qj[1] * qj[1] + qj[2] * qj[2]);
+            a0[j] =
+                (h[i - 1] + h[i]) / 3.0 + lambda * (qj[0] * qj[0] + qj[1] * qj[1] + qj[2] * qj[2]);
             if j + 1 < k {
                 let qn = q(j + 1);
                 a1[j] = h[i] / 6.0 + lambda * (qj[1] * qn[0] + qj[2] * qn[1]);
@@ -310,7 +327,8 @@ mod tests {
     fn interpolation_passes_through_points() {
         let pts = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [2.0, 1.0], [2.0, 3.0]];
         let u = chord_parameter(&pts).unwrap();
-        let sx = CubicSpline::not_a_knot(&u, &pts.iter().map(|p| p[0]).collect::<Vec<_>>()).unwrap();
+        let sx =
+            CubicSpline::not_a_knot(&u, &pts.iter().map(|p| p[0]).collect::<Vec<_>>()).unwrap();
         for (i, p) in pts.iter().enumerate() {
             assert!((sx.eval(u[i]) - p[0]).abs() < 1e-12);
         }
@@ -321,25 +339,41 @@ mod tests {
     #[test]
     fn three_points_cannot_be_fitted() {
         assert!(interpolate_parametric(&[[0.0], [1.0], [2.0]], 5).is_err());
-        assert!(interpolate_parametric(&[[0.0, 0.0], [0.0, 0.0], [1.0, 0.0], [2.0, 1.0]], 5).is_err());
+        assert!(
+            interpolate_parametric(&[[0.0, 0.0], [0.0, 0.0], [1.0, 0.0], [2.0, 1.0]], 5).is_err()
+        );
     }
 
     #[test]
     fn smoothing_meets_the_residual_target() {
-        let pts: Vec<[f64; 2]> =
-            (0..30).map(|i| [i as f64 / 29.0, if i % 3 == 0 { 1.0 } else { 0.0 } + i as f64 * 0.1]).collect();
+        let pts: Vec<[f64; 2]> = (0..30)
+            .map(|i| {
+                [
+                    i as f64 / 29.0,
+                    if i % 3 == 0 { 1.0 } else { 0.0 } + i as f64 * 0.1,
+                ]
+            })
+            .collect();
         let u = chord_parameter(&pts).unwrap();
         let sys = SmoothingSystem::new(&u);
         let s = 2.0;
         let out = smooth_parametric(&pts, s, 30).unwrap();
         assert_eq!(out.len(), 30);
         // Residual of the chosen lambda matches s.
-        let total = |l: f64| -> f64 { (0..2).map(|c| sys.residual(&pts.iter().map(|p| p[c]).collect::<Vec<_>>(), l)).sum() };
+        let total = |l: f64| -> f64 {
+            (0..2)
+                .map(|c| sys.residual(&pts.iter().map(|p| p[c]).collect::<Vec<_>>(), l))
+                .sum()
+        };
         let mut lo = -12.0f64;
         let mut hi = 12.0f64;
         for _ in 0..60 {
             let mid = 0.5 * (lo + hi);
-            if total(10f64.powf(mid)) < s { lo = mid } else { hi = mid }
+            if total(10f64.powf(mid)) < s {
+                lo = mid
+            } else {
+                hi = mid
+            }
         }
         assert!((total(10f64.powf(lo)) - s).abs() < 1e-6);
         // Tiny lambda interpolates.

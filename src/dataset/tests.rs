@@ -1,7 +1,11 @@
 use super::*;
 use crate::trajectory::distance3;
 
-fn relaxed(label_text: &str, field: Field, seed: u64) -> (Trajectory, Trajectory, Vec<[f64; 3]>, f64) {
+fn relaxed(
+    label_text: &str,
+    field: Field,
+    seed: u64,
+) -> (Trajectory, Trajectory, Vec<[f64; 3]>, f64) {
     let mut rng = sample_rng(seed, 0);
     let input = base_trajectory(&mut rng);
     // One object on the path's midpoint, offset a little, so locality matters.
@@ -28,7 +32,11 @@ fn speed_commands_never_move_positions_and_others_never_change_speed() {
                 _ => assert_eq!(a[3], b[3], "{}", s.text),
             }
         }
-        assert_eq!(s.input_traj[0], s.output_traj[0], "waypoint 0 moved: {}", s.text);
+        assert_eq!(
+            s.input_traj[0], s.output_traj[0],
+            "waypoint 0 moved: {}",
+            s.text
+        );
         assert_eq!(s.input_traj.len(), 40);
         assert!(s.output_traj.iter().flatten().all(|v| v.abs() <= 0.78));
     }
@@ -37,9 +45,21 @@ fn speed_commands_never_move_positions_and_others_never_change_speed() {
 #[test]
 fn cartesian_directions() {
     for seed in 0..5 {
-        let (i, o, ..) = relaxed("left", Field::Cartesian { direction: [-1.0, 0.0, 0.0] }, seed);
+        let (i, o, ..) = relaxed(
+            "left",
+            Field::Cartesian {
+                direction: [-1.0, 0.0, 0.0],
+            },
+            seed,
+        );
         assert!(mean_channel(&o, 0) < mean_channel(&i, 0) - 0.03);
-        let (i, o, ..) = relaxed("top", Field::Cartesian { direction: [0.0, 0.0, 1.0] }, seed);
+        let (i, o, ..) = relaxed(
+            "top",
+            Field::Cartesian {
+                direction: [0.0, 0.0, 1.0],
+            },
+            seed,
+        );
         assert!(mean_channel(&o, 2) > mean_channel(&i, 2) + 0.03);
     }
 }
@@ -53,7 +73,10 @@ fn mean_distance_within(input: &Trajectory, out: &Trajectory, p: [f64; 3], lf: f
         .collect();
     assert!(!idx.is_empty());
     let mean = |t: &Trajectory| {
-        idx.iter().map(|&k| distance3(crate::trajectory::position(&t.waypoints[k]), p)).sum::<f64>() / idx.len() as f64
+        idx.iter()
+            .map(|&k| distance3(crate::trajectory::position(&t.waypoints[k]), p))
+            .sum::<f64>()
+            / idx.len() as f64
     };
     (mean(input), mean(out))
 }
@@ -61,10 +84,26 @@ fn mean_distance_within(input: &Trajectory, out: &Trajectory, p: [f64; 3], lf: f
 #[test]
 fn closer_and_further_change_distance_inside_the_locality_radius() {
     for seed in 0..5 {
-        let (i, o, objs, lf) = relaxed("closer", Field::Repel { object: 0, sign: -1.0, weight: 1.0 }, seed);
+        let (i, o, objs, lf) = relaxed(
+            "closer",
+            Field::Repel {
+                object: 0,
+                sign: -1.0,
+                weight: 1.0,
+            },
+            seed,
+        );
         let (before, after) = mean_distance_within(&i, &o, objs[0], lf);
         assert!(after < before, "closer: {before} -> {after}");
-        let (i, o, objs, lf) = relaxed("further", Field::Repel { object: 0, sign: 1.0, weight: 1.0 }, seed);
+        let (i, o, objs, lf) = relaxed(
+            "further",
+            Field::Repel {
+                object: 0,
+                sign: 1.0,
+                weight: 1.0,
+            },
+            seed,
+        );
         let (before, after) = mean_distance_within(&i, &o, objs[0], lf);
         assert!(after > before, "further: {before} -> {after}");
     }
@@ -74,14 +113,28 @@ fn max_change(a: &Trajectory, b: &Trajectory, channels: std::ops::Range<usize>) 
     a.waypoints
         .iter()
         .zip(&b.waypoints)
-        .map(|(p, q)| channels.clone().map(|c| (p[c] - q[c]).powi(2)).sum::<f64>().sqrt())
+        .map(|(p, q)| {
+            channels
+                .clone()
+                .map(|c| (p[c] - q[c]).powi(2))
+                .sum::<f64>()
+                .sqrt()
+        })
         .fold(0.0, f64::max)
 }
 
 #[test]
 fn intensity_words_scale_the_change() {
     let speed = |w: f64| {
-        let (i, o, ..) = relaxed("", Field::Speed { object: Some(0), sign: 1.0, weight: w }, 3);
+        let (i, o, ..) = relaxed(
+            "",
+            Field::Speed {
+                object: Some(0),
+                sign: 1.0,
+                weight: w,
+            },
+            3,
+        );
         max_change(&i, &o, 3..4)
     };
     let base = speed(1.0);
@@ -89,7 +142,15 @@ fn intensity_words_scale_the_change() {
     assert!((speed(0.7) / base - 0.7).abs() < 1e-9);
     assert!((speed(1.5) / base - 1.5).abs() < 1e-9);
     let dist = |w: f64| {
-        let (i, o, ..) = relaxed("", Field::Repel { object: 0, sign: 1.0, weight: w }, 3);
+        let (i, o, ..) = relaxed(
+            "",
+            Field::Repel {
+                object: 0,
+                sign: 1.0,
+                weight: w,
+            },
+            3,
+        );
         max_change(&i, &o, 0..3)
     };
     let base = dist(1.0);
@@ -101,7 +162,12 @@ fn intensity_words_scale_the_change() {
 #[test]
 fn global_speed_commands_do_what_they_say() {
     let labels = vocab::speed_labels(None, "");
-    for text in ["increase the speed", "go a lot faster", "reduce the speed", "walk a bit slower"] {
+    for text in [
+        "increase the speed",
+        "go a lot faster",
+        "reduce the speed",
+        "walk a bit slower",
+    ] {
         let label = labels.iter().find(|l| l.text == text).unwrap();
         let (i, o, ..) = relaxed(text, label.field, 1);
         let up = mean_channel(&o, 3) > mean_channel(&i, 3) + 0.05;
@@ -118,11 +184,19 @@ fn global_speed_commands_do_what_they_say() {
 fn generation_is_deterministic_across_thread_counts() {
     let cfg = GeneratorConfig::default();
     let run = |threads: usize| {
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
         pool.install(|| generate(600, 11, &cfg, &|_| {}))
     };
     let (one, two) = (run(1), run(2));
-    let bytes = |v: &[Sample]| v.iter().map(|s| serde_json::to_string(s).unwrap()).collect::<Vec<_>>().join("\n");
+    let bytes = |v: &[Sample]| {
+        v.iter()
+            .map(|s| serde_json::to_string(s).unwrap())
+            .collect::<Vec<_>>()
+            .join("\n")
+    };
     assert_eq!(bytes(&one), bytes(&two));
     assert_ne!(bytes(&one), bytes(&run_seed(12, &cfg)));
 }
@@ -142,7 +216,12 @@ fn jsonl_round_trip_and_errors_name_the_line() {
     assert_eq!(back.len(), samples.len());
     for (a, b) in back.iter().zip(&samples) {
         assert_eq!(a.text, b.text);
-        for (p, q) in a.output_traj.iter().flatten().zip(b.output_traj.iter().flatten()) {
+        for (p, q) in a
+            .output_traj
+            .iter()
+            .flatten()
+            .zip(b.output_traj.iter().flatten())
+        {
             assert!((p - q).abs() <= 1e-15 * q.abs().max(1e-300), "{p} vs {q}");
         }
     }
@@ -159,7 +238,18 @@ fn sample_keys_are_exactly_the_interchange_format() {
     let v: serde_json::Value = serde_json::to_value(&s).unwrap();
     let mut keys: Vec<&str> = v.as_object().unwrap().keys().map(|k| k.as_str()).collect();
     keys.sort();
-    assert_eq!(keys, ["change_type", "input_traj", "locality_factor", "obj_names", "obj_poses", "output_traj", "text"]);
+    assert_eq!(
+        keys,
+        [
+            "change_type",
+            "input_traj",
+            "locality_factor",
+            "obj_names",
+            "obj_poses",
+            "output_traj",
+            "text"
+        ]
+    );
 }
 
 #[test]
@@ -179,8 +269,15 @@ fn label_draw_matches_choosing_from_the_full_list() {
         for ct in ChangeType::ALL {
             let mut a = sample_rng(seed, 1);
             let mut b = a.clone();
-            let expected = vocab::all_labels(ct, &names).choose(&mut a).unwrap().clone();
-            let got = vocab::label_at(ct, &names, b.random_range(0..vocab::label_count(ct, names.len()) as u32) as usize);
+            let expected = vocab::all_labels(ct, &names)
+                .choose(&mut a)
+                .unwrap()
+                .clone();
+            let got = vocab::label_at(
+                ct,
+                &names,
+                b.random_range(0..vocab::label_count(ct, names.len()) as u32) as usize,
+            );
             assert_eq!(got, expected);
         }
     }

@@ -29,9 +29,17 @@ impl ChangeType {
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub enum Field {
     /// Push away from (sign +1) or pull towards (sign −1) an object.
-    Repel { object: usize, sign: f64, weight: f64 },
+    Repel {
+        object: usize,
+        sign: f64,
+        weight: f64,
+    },
     /// Change speed near an object (`Some`) or everywhere (`None`).
-    Speed { object: Option<usize>, sign: f64, weight: f64 },
+    Speed {
+        object: Option<usize>,
+        sign: f64,
+        weight: f64,
+    },
     /// Shift every waypoint along a unit direction of the model frame.
     Cartesian { direction: [f64; 3] },
 }
@@ -62,8 +70,14 @@ pub struct Label {
 }
 
 /// Intensity words and their strength.
-pub const INTENSITIES: [(&str, f64); 6] =
-    [("a bit ", 0.7), ("a little ", 0.7), ("much ", 1.5), ("a lot ", 1.5), ("very ", 1.5), ("", 1.0)];
+pub const INTENSITIES: [(&str, f64); 6] = [
+    ("a bit ", 0.7),
+    ("a little ", 0.7),
+    ("much ", 1.5),
+    ("a lot ", 1.5),
+    ("very ", 1.5),
+    ("", 1.0),
+];
 
 pub const DIST_VERBS: [&str; 4] = ["stay ", "pass ", "walk ", "drive "];
 pub const SPEED_VERBS: [&str; 3] = ["walk ", "drive ", "go "];
@@ -93,13 +107,27 @@ pub fn dist_labels(object: usize, name: &str) -> Vec<Label> {
             for (phrase, sign) in [("closer to the ", -1.0), ("further away from the ", 1.0)] {
                 out.push(Label {
                     text: format!("{verb}{intensity}{phrase}{name}"),
-                    field: Field::Repel { object, sign, weight },
+                    field: Field::Repel {
+                        object,
+                        sign,
+                        weight,
+                    },
                 });
             }
         }
     }
-    for (phrase, sign) in [("keep a smaller distance from the ", -1.0), ("keep a bigger distance from the ", 1.0)] {
-        out.push(Label { text: format!("{phrase}{name}"), field: Field::Repel { object, sign, weight: 1.0 } });
+    for (phrase, sign) in [
+        ("keep a smaller distance from the ", -1.0),
+        ("keep a bigger distance from the ", 1.0),
+    ] {
+        out.push(Label {
+            text: format!("{phrase}{name}"),
+            field: Field::Repel {
+                object,
+                sign,
+                weight: 1.0,
+            },
+        });
     }
     out
 }
@@ -124,20 +152,35 @@ pub fn speed_dependencies(object: usize, name: &str) -> Vec<(Option<usize>, Stri
 pub fn speed_labels(object: Option<usize>, dependency: &str) -> Vec<Label> {
     let mut out = Vec::with_capacity(38);
     let join = |head: String| -> String {
-        if dependency.is_empty() { head.trim_end().to_string() } else { format!("{head}{dependency}") }
+        if dependency.is_empty() {
+            head.trim_end().to_string()
+        } else {
+            format!("{head}{dependency}")
+        }
     };
     for verb in SPEED_VERBS {
         for (intensity, weight) in INTENSITIES {
             for (word, sign) in [("faster ", 1.0), ("slower ", -1.0)] {
                 out.push(Label {
                     text: join(format!("{verb}{intensity}{word}")),
-                    field: Field::Speed { object, sign, weight },
+                    field: Field::Speed {
+                        object,
+                        sign,
+                        weight,
+                    },
                 });
             }
         }
     }
     for (phrase, sign) in [("increase the speed ", 1.0), ("reduce the speed ", -1.0)] {
-        out.push(Label { text: join(phrase.to_string()), field: Field::Speed { object, sign, weight: 1.0 } });
+        out.push(Label {
+            text: join(phrase.to_string()),
+            field: Field::Speed {
+                object,
+                sign,
+                weight: 1.0,
+            },
+        });
     }
     out
 }
@@ -147,11 +190,19 @@ pub fn cartesian_labels() -> Vec<Label> {
     let mut out = Vec::with_capacity(26);
     for prefix in CARTESIAN_PREFIXES {
         for (word, direction) in CARTESIAN_WORDS {
-            out.push(Label { text: format!("{prefix}{word}"), field: Field::Cartesian { direction } });
+            out.push(Label {
+                text: format!("{prefix}{word}"),
+                field: Field::Cartesian { direction },
+            });
         }
     }
     for text in ["go down", "stay down"] {
-        out.push(Label { text: text.into(), field: Field::Cartesian { direction: [0.0, 0.0, -1.0] } });
+        out.push(Label {
+            text: text.into(),
+            field: Field::Cartesian {
+                direction: [0.0, 0.0, -1.0],
+            },
+        });
     }
     out
 }
@@ -159,10 +210,17 @@ pub fn cartesian_labels() -> Vec<Label> {
 /// Every label of one change type for a scene's objects, in the reference's enumeration.
 pub fn all_labels(change_type: ChangeType, names: &[String]) -> Vec<Label> {
     match change_type {
-        ChangeType::Dist => names.iter().enumerate().flat_map(|(i, n)| dist_labels(i, n)).collect(),
+        ChangeType::Dist => names
+            .iter()
+            .enumerate()
+            .flat_map(|(i, n)| dist_labels(i, n))
+            .collect(),
         ChangeType::Speed => {
-            let mut deps: Vec<(Option<usize>, String)> =
-                names.iter().enumerate().flat_map(|(i, n)| speed_dependencies(i, n)).collect();
+            let mut deps: Vec<(Option<usize>, String)> = names
+                .iter()
+                .enumerate()
+                .flat_map(|(i, n)| speed_dependencies(i, n))
+                .collect();
             deps.push((None, String::new()));
             deps.iter().flat_map(|(o, d)| speed_labels(*o, d)).collect()
         }
@@ -204,7 +262,9 @@ pub fn referred_object(text: &str, names: &[String]) -> Option<usize> {
     names
         .iter()
         .enumerate()
-        .filter(|(_, n)| !n.trim().is_empty() && padded.contains(&format!(" {} ", normalise_words(n))))
+        .filter(|(_, n)| {
+            !n.trim().is_empty() && padded.contains(&format!(" {} ", normalise_words(n)))
+        })
         .max_by_key(|(_, n)| n.len())
         .map(|(i, _)| i)
 }
@@ -247,16 +307,39 @@ mod tests {
     fn global_speed_labels_are_bound_by_name() {
         let labels = speed_labels(None, "");
         let faster = labels.iter().find(|l| l.text == "go a lot faster").unwrap();
-        assert_eq!(faster.field, Field::Speed { object: None, sign: 1.0, weight: 1.5 });
-        let inc = labels.iter().find(|l| l.text == "increase the speed").unwrap();
-        assert_eq!(inc.field, Field::Speed { object: None, sign: 1.0, weight: 1.0 });
+        assert_eq!(
+            faster.field,
+            Field::Speed {
+                object: None,
+                sign: 1.0,
+                weight: 1.5
+            }
+        );
+        let inc = labels
+            .iter()
+            .find(|l| l.text == "increase the speed")
+            .unwrap();
+        assert_eq!(
+            inc.field,
+            Field::Speed {
+                object: None,
+                sign: 1.0,
+                weight: 1.0
+            }
+        );
     }
 
     #[test]
     fn referred_object_uses_whole_words() {
         let names: Vec<String> = vec!["hen".into(), "pen".into(), "pencil case".into()];
-        assert_eq!(referred_object("go slower when passing near the pen", &names), Some(1));
+        assert_eq!(
+            referred_object("go slower when passing near the pen", &names),
+            Some(1)
+        );
         assert_eq!(referred_object("go faster when passing", &names), None);
-        assert_eq!(referred_object("stay closer to the pencil case", &names), Some(2));
+        assert_eq!(
+            referred_object("stay closer to the pencil case", &names),
+            Some(2)
+        );
     }
 }

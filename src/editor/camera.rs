@@ -20,8 +20,13 @@ pub struct Orbit {
 
 impl Orbit {
     fn transform(&self) -> Transform {
-        let dir = Vec3::new(self.yaw.sin() * self.pitch.cos(), self.pitch.sin(), self.yaw.cos() * self.pitch.cos());
-        Transform::from_translation(self.target + dir * self.distance).looking_at(self.target, Vec3::Y)
+        let dir = Vec3::new(
+            self.yaw.sin() * self.pitch.cos(),
+            self.pitch.sin(),
+            self.yaw.cos() * self.pitch.cos(),
+        );
+        Transform::from_translation(self.target + dir * self.distance)
+            .looking_at(self.target, Vec3::Y)
     }
 }
 
@@ -33,7 +38,9 @@ pub struct CameraPlugin;
 
 impl Plugin for CameraPlugin {
     fn build(&self, app: &mut App) {
-        app.init_resource::<Drag>().add_systems(Startup, spawn_camera).add_systems(Update, (pick_and_drag, orbit).chain());
+        app.init_resource::<Drag>()
+            .add_systems(Startup, spawn_camera)
+            .add_systems(Update, (pick_and_drag, orbit).chain());
     }
 }
 
@@ -51,7 +58,10 @@ fn spawn_camera(mut commands: Commands, editor: Res<Editor>) {
 }
 
 fn pointer_over_ui(contexts: &mut EguiContexts) -> bool {
-    contexts.ctx_mut().map(|c| c.is_pointer_over_egui() || c.egui_wants_pointer_input()).unwrap_or(false)
+    contexts
+        .ctx_mut()
+        .map(|c| c.is_pointer_over_egui() || c.egui_wants_pointer_input())
+        .unwrap_or(false)
 }
 
 fn ray_sphere(ray: Ray3d, center: Vec3, r: f32) -> Option<f32> {
@@ -73,16 +83,29 @@ fn pick_and_drag(
     mut drag: ResMut<Drag>,
 ) {
     let (cam, cam_tf) = *camera;
-    let Some(cursor) = window.cursor_position() else { return };
+    let Some(cursor) = window.cursor_position() else {
+        return;
+    };
     // Rays are cast from viewport coordinates; the 3D viewport starts right of the panels.
-    let offset = cam.viewport.as_ref().map(|v| v.physical_position.as_vec2() / window.scale_factor()).unwrap_or(Vec2::ZERO);
-    let Ok(ray) = cam.viewport_to_world(cam_tf, cursor - offset) else { return };
+    let offset = cam
+        .viewport
+        .as_ref()
+        .map(|v| v.physical_position.as_vec2() / window.scale_factor())
+        .unwrap_or(Vec2::ZERO);
+    let Ok(ray) = cam.viewport_to_world(cam_tf, cursor - offset) else {
+        return;
+    };
     if buttons.just_pressed(MouseButton::Left) && !pointer_over_ui(&mut contexts) {
         let hit = objects
             .iter()
             .filter_map(|o| {
                 let obj = editor.scene.objects.get(o.0)?;
-                ray_sphere(ray, to_bevy(obj.position), obj.shape.bounding_radius() as f32).map(|t| (o.0, t))
+                ray_sphere(
+                    ray,
+                    to_bevy(obj.position),
+                    obj.shape.bounding_radius() as f32,
+                )
+                .map(|t| (o.0, t))
             })
             .min_by(|a, b| a.1.total_cmp(&b.1));
         editor.selected = hit.map(|h| h.0);
@@ -95,7 +118,10 @@ fn pick_and_drag(
         let (i, grab) = (*i, *grab);
         if buttons.pressed(MouseButton::Left) {
             let height = to_bevy(editor.scene.objects[i].position).y;
-            if let Some(t) = ray.intersect_plane(Vec3::new(0.0, height + grab.y, 0.0), InfinitePlane3d::new(Vec3::Y)) {
+            if let Some(t) = ray.intersect_plane(
+                Vec3::new(0.0, height + grab.y, 0.0),
+                InfinitePlane3d::new(Vec3::Y),
+            ) {
                 let p = ray.get_point(t) - grab;
                 let w = editor.scene.workspace;
                 let mut q = from_bevy(p);
@@ -126,7 +152,9 @@ fn orbit(
     drag: Res<Drag>,
     mut cam: Single<(&mut Orbit, &mut Transform)>,
 ) {
-    if pointer_over_ui(&mut contexts) && !buttons.any_pressed([MouseButton::Left, MouseButton::Right, MouseButton::Middle]) {
+    if pointer_over_ui(&mut contexts)
+        && !buttons.any_pressed([MouseButton::Left, MouseButton::Right, MouseButton::Middle])
+    {
         return;
     }
     let (orbit, tf) = &mut *cam;
@@ -142,7 +170,8 @@ fn orbit(
         orbit.target += (-right * d.x + up * d.y) * k;
     }
     if scroll.delta.y != 0.0 {
-        orbit.distance = (orbit.distance * (1.0 - 0.1 * scroll.delta.y.signum())).clamp(0.05, 100.0);
+        orbit.distance =
+            (orbit.distance * (1.0 - 0.1 * scroll.delta.y.signum())).clamp(0.05, 100.0);
     }
     **tf = orbit.transform();
 }

@@ -22,9 +22,15 @@ pub struct Job {
 
 pub enum Reply {
     Fetching,
-    Ready { model: Option<String> },
+    Ready {
+        model: Option<String>,
+    },
     Failed(String),
-    Done { id: u64, command: String, result: Result<ApplyResult, String> },
+    Done {
+        id: u64,
+        command: String,
+        result: Result<ApplyResult, String>,
+    },
 }
 
 #[derive(Resource)]
@@ -81,9 +87,15 @@ impl Plugin for InferencePlugin {
     }
 }
 
-fn worker(models_dir: PathBuf, model: Option<PathBuf>, jobs: Receiver<Job>, replies: Sender<Reply>) {
+fn worker(
+    models_dir: PathBuf,
+    model: Option<PathBuf>,
+    jobs: Receiver<Job>,
+    replies: Sender<Reply>,
+) {
     // First start on a new machine: fetch the sentence encoder (the UI shows the wait).
-    if !crate::language::models::is_present(&crate::language::models::SENTENCE_ENCODER, &models_dir) {
+    if !crate::language::models::is_present(&crate::language::models::SENTENCE_ENCODER, &models_dir)
+    {
         let _ = replies.send(Reply::Fetching);
         if let Err(e) = crate::language::models::fetch(&models_dir, false) {
             let _ = replies.send(Reply::Failed(format!("{e:#}")));
@@ -93,7 +105,9 @@ fn worker(models_dir: PathBuf, model: Option<PathBuf>, jobs: Receiver<Job>, repl
     // The field engine needs only the encoder, so a missing model is not fatal here.
     let pipeline = match Pipeline::load(&models_dir, model, Engine::Field) {
         Ok(p) => {
-            let _ = replies.send(Reply::Ready { model: p.model.as_ref().map(|m| m.name.clone()) });
+            let _ = replies.send(Reply::Ready {
+                model: p.model.as_ref().map(|m| m.name.clone()),
+            });
             p
         }
         Err(e) => {
@@ -106,9 +120,22 @@ fn worker(models_dir: PathBuf, model: Option<PathBuf>, jobs: Receiver<Job>, repl
             job = newer;
         }
         let result = pipeline
-            .apply_in(&job.scene, job.scene_dir.as_deref(), &job.command, job.locality, job.engine)
+            .apply_in(
+                &job.scene,
+                job.scene_dir.as_deref(),
+                &job.command,
+                job.locality,
+                job.engine,
+            )
             .map_err(|e| format!("{e:#}"));
-        if replies.send(Reply::Done { id: job.id, command: job.command, result }).is_err() {
+        if replies
+            .send(Reply::Done {
+                id: job.id,
+                command: job.command,
+                result,
+            })
+            .is_err()
+        {
             return;
         }
     }
@@ -129,12 +156,18 @@ fn receive(mut inf: ResMut<Inference>, mut editor: ResMut<Editor>) {
                 };
                 inf.model_name = model;
             }
-            Reply::Fetching => editor.status = "fetching the sentence encoder (first start)…".into(),
+            Reply::Fetching => {
+                editor.status = "fetching the sentence encoder (first start)…".into()
+            }
             Reply::Failed(e) => {
                 eprintln!("latte: error: {e}");
                 editor.error = Some(e);
             }
-            Reply::Done { id, command, result } => {
+            Reply::Done {
+                id,
+                command,
+                result,
+            } => {
                 if id < inf.latest_shown {
                     continue;
                 }
@@ -143,14 +176,26 @@ fn receive(mut inf: ResMut<Inference>, mut editor: ResMut<Editor>) {
                     Ok(r) => {
                         let outcome = match (&r.understood, r.adjusted.len()) {
                             (Some(u), n) => format!("{u}; {n} adjusted"),
-                            (None, n) => format!("{} · {n} adjusted", r.referred.as_deref().unwrap_or("no object")),
+                            (None, n) => format!(
+                                "{} · {n} adjusted",
+                                r.referred.as_deref().unwrap_or("no object")
+                            ),
                         };
-                        if editor.log.last().map(|(c, _)| c != &command).unwrap_or(true) {
+                        if editor
+                            .log
+                            .last()
+                            .map(|(c, _)| c != &command)
+                            .unwrap_or(true)
+                        {
                             editor.log.push((command.clone(), outcome));
                         } else if let Some(last) = editor.log.last_mut() {
                             last.1 = outcome;
                         }
-                        editor.status = if r.warnings.is_empty() { "applied".into() } else { r.warnings.join("; ") };
+                        editor.status = if r.warnings.is_empty() {
+                            "applied".into()
+                        } else {
+                            r.warnings.join("; ")
+                        };
                         editor.error = None;
                         editor.result = Some(r);
                     }
@@ -163,12 +208,20 @@ fn receive(mut inf: ResMut<Inference>, mut editor: ResMut<Editor>) {
 }
 
 /// Re-runs the active command when its inputs change (locality dragged, object moved).
-fn rerun_preview(mut inf: ResMut<Inference>, editor: Res<Editor>, mut last: Local<Option<(u64, u64, u8)>>) {
+fn rerun_preview(
+    mut inf: ResMut<Inference>,
+    editor: Res<Editor>,
+    mut last: Local<Option<(u64, u64, u8)>>,
+) {
     let Some(cmd) = editor.active.clone() else {
         *last = None;
         return;
     };
-    let key = (editor.locality.to_bits(), editor.revision, editor.engine as u8);
+    let key = (
+        editor.locality.to_bits(),
+        editor.revision,
+        editor.engine as u8,
+    );
     if *last != Some(key) && inf.ready {
         *last = Some(key);
         inf.submit(&editor, &cmd);

@@ -201,7 +201,10 @@ fn empty_scene() -> Scene {
         name: "empty".into(),
         objects: vec![],
         trajectory: TrajectorySpec::Waypoints(vec![[0.0, 0.0, 0.2, 0.1], [0.5, 0.0, 0.2, 0.1]]),
-        workspace: crate::scene::Workspace { min: [-0.5, -0.5, 0.0], max: [1.0, 0.5, 0.5] },
+        workspace: crate::scene::Workspace {
+            min: [-0.5, -0.5, 0.0],
+            max: [1.0, 0.5, 0.5],
+        },
         platform: crate::scene::Platform::Drone { min_altitude: 0.0 },
         clearance: 0.02,
         speed_limits: Default::default(),
@@ -218,7 +221,10 @@ impl Plugin for EditorPlugin {
     fn build(&self, app: &mut App) {
         app.insert_resource(Editor::new(&self.scene))
             .add_plugins(SceneViewPlugin)
-            .add_plugins(inference::InferencePlugin { models_dir: self.models_dir.clone(), model: self.model.clone() })
+            .add_plugins(inference::InferencePlugin {
+                models_dir: self.models_dir.clone(),
+                model: self.model.clone(),
+            })
             .add_plugins(camera::CameraPlugin)
             .add_plugins(script::ScriptPlugin)
             .add_systems(Startup, spawn_ui_camera)
@@ -255,8 +261,16 @@ fn sync_view(editor: Res<Editor>, mut view: ResMut<ViewState>) {
     }
     view.original = editor.scene.trajectory().waypoints;
     view.modified = editor.result.as_ref().map(|r| r.modified.clone());
-    view.adjusted = editor.result.as_ref().map(|r| r.adjusted.clone()).unwrap_or_default();
-    view.highlight = editor.result.as_ref().and_then(|r| r.grounding_detail.as_ref()).and_then(|g| g.referred);
+    view.adjusted = editor
+        .result
+        .as_ref()
+        .map(|r| r.adjusted.clone())
+        .unwrap_or_default();
+    view.highlight = editor
+        .result
+        .as_ref()
+        .and_then(|r| r.grounding_detail.as_ref())
+        .and_then(|g| g.referred);
     view.color_by_speed = editor.color_by_speed;
     view.selected = editor.selected;
     view.playback = Some(editor.play_time);
@@ -268,7 +282,11 @@ fn playback(mut editor: ResMut<Editor>, time: Res<Time>) {
     }
 }
 
-fn handle_close(mut editor: ResMut<Editor>, mut requests: MessageReader<WindowCloseRequested>, mut exit: MessageWriter<AppExit>) {
+fn handle_close(
+    mut editor: ResMut<Editor>,
+    mut requests: MessageReader<WindowCloseRequested>,
+    mut exit: MessageWriter<AppExit>,
+) {
     for _ in requests.read() {
         if editor.dirty() {
             editor.pending = Some(Pending::Quit);
@@ -292,7 +310,11 @@ pub fn run(scene: &Path, global: &GlobalArgs, model: Option<PathBuf>) -> anyhow:
         }))
         .add_plugins(EguiPlugin::default())
         .add_plugins(bevy::diagnostic::FrameTimeDiagnosticsPlugin::default())
-        .add_plugins(EditorPlugin { scene: scene.into(), models_dir, model })
+        .add_plugins(EditorPlugin {
+            scene: scene.into(),
+            models_dir,
+            model,
+        })
         .run();
     Ok(())
 }

@@ -46,20 +46,37 @@ pub struct ScriptPlugin;
 
 impl Plugin for ScriptPlugin {
     fn build(&self, app: &mut App) {
-        let Ok(text) = std::env::var("LATTE_EDITOR_SCRIPT") else { return };
+        let Ok(text) = std::env::var("LATTE_EDITOR_SCRIPT") else {
+            return;
+        };
         match serde_json::from_str::<Script>(&text) {
             Ok(script) => {
-                app.insert_resource(Run { script, stage: Stage::WaitReady, frames: 0, fps_start: None }).add_systems(Update, step);
+                app.insert_resource(Run {
+                    script,
+                    stage: Stage::WaitReady,
+                    frames: 0,
+                    fps_start: None,
+                })
+                .add_systems(Update, step);
             }
             Err(e) => eprintln!("latte: error: LATTE_EDITOR_SCRIPT is not a valid script: {e}"),
         }
     }
 }
 
-fn step(mut commands: Commands, mut run: ResMut<Run>, mut editor: ResMut<Editor>, mut inf: ResMut<Inference>, mut exit: MessageWriter<AppExit>) {
+fn step(
+    mut commands: Commands,
+    mut run: ResMut<Run>,
+    mut editor: ResMut<Editor>,
+    mut inf: ResMut<Inference>,
+    mut exit: MessageWriter<AppExit>,
+) {
     run.frames += 1;
     if run.frames > 3000 {
-        eprintln!("latte: error: scripted session timed out in stage {:?}", run.stage);
+        eprintln!(
+            "latte: error: scripted session timed out in stage {:?}",
+            run.stage
+        );
         exit.write(AppExit::error());
         return;
     }
@@ -97,7 +114,10 @@ fn step(mut commands: Commands, mut run: ResMut<Run>, mut editor: ResMut<Editor>
             }
             Some(t) if run.frames >= run.script.fps_frames => {
                 let fps = run.frames as f64 / t.elapsed().as_secs_f64();
-                println!("latte: editor frame rate {fps:.1} fps over {} frames", run.frames);
+                println!(
+                    "latte: editor frame rate {fps:.1} fps over {} frames",
+                    run.frames
+                );
                 run.stage = Stage::Shoot;
             }
             _ => {}
@@ -107,11 +127,16 @@ fn step(mut commands: Commands, mut run: ResMut<Run>, mut editor: ResMut<Editor>
                 let _ = std::fs::create_dir_all(dir);
             }
             let _ = std::fs::remove_file(&run.script.screenshot);
-            commands.spawn(Screenshot::primary_window()).observe(save_to_disk(run.script.screenshot.clone()));
+            commands
+                .spawn(Screenshot::primary_window())
+                .observe(save_to_disk(run.script.screenshot.clone()));
             run.stage = Stage::WaitFile;
         }
         Stage::WaitFile => {
-            if std::fs::metadata(&run.script.screenshot).map(|m| m.len() > 0).unwrap_or(false) {
+            if std::fs::metadata(&run.script.screenshot)
+                .map(|m| m.len() > 0)
+                .unwrap_or(false)
+            {
                 // Let the encoder finish writing.
                 std::thread::sleep(std::time::Duration::from_millis(300));
                 println!("latte: screenshot {}", run.script.screenshot.display());

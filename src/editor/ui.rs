@@ -26,9 +26,15 @@ pub fn panels(
     let mut root = egui::Ui::new(
         ctx.clone(),
         "latte-root".into(),
-        egui::UiBuilder::new().layer_id(egui::LayerId::background()).max_rect(ctx.viewport_rect()),
+        egui::UiBuilder::new()
+            .layer_id(egui::LayerId::background())
+            .max_rect(ctx.viewport_rect()),
     );
-    let top = egui::Panel::top("toolbar").show(&mut root, |ui| toolbar(ui, &mut editor)).response.rect.height();
+    let top = egui::Panel::top("toolbar")
+        .show(&mut root, |ui| toolbar(ui, &mut editor))
+        .response
+        .rect
+        .height();
     let bottom = egui::Panel::bottom("status")
         .exact_size(22.0)
         .show(&mut root, |ui| {
@@ -65,26 +71,55 @@ pub fn panels(
     let full = UVec2::new(window.physical_width(), window.physical_height());
     let used = pos + UVec2::new(0, ((bottom + profiles) * scale) as u32);
     if full.x > used.x + 16 && full.y > used.y + 16 {
-        camera.viewport = Some(Viewport { physical_position: pos, physical_size: full - used, ..default() });
+        camera.viewport = Some(Viewport {
+            physical_position: pos,
+            physical_size: full - used,
+            ..default()
+        });
     }
     Ok(())
 }
 
 /// Object names drawn over the 3D view at each object's top.
 fn labels(ctx: &egui::Context, editor: &Editor, camera: &Camera, cam_tf: &GlobalTransform) {
-    let painter = ctx.layer_painter(egui::LayerId::new(egui::Order::Middle, egui::Id::new("object-labels")));
-    let referred = editor.result.as_ref().and_then(|r| r.grounding_detail.as_ref()).and_then(|g| g.referred);
+    let painter = ctx.layer_painter(egui::LayerId::new(
+        egui::Order::Middle,
+        egui::Id::new("object-labels"),
+    ));
+    let referred = editor
+        .result
+        .as_ref()
+        .and_then(|r| r.grounding_detail.as_ref())
+        .and_then(|g| g.referred);
     for (i, o) in editor.scene.objects.iter().enumerate() {
         let mut p = o.position;
         p[2] += o.shape.bounding_radius();
-        let Ok(v) = camera.world_to_viewport(cam_tf, crate::view3d::to_bevy(p)) else { continue };
+        let Ok(v) = camera.world_to_viewport(cam_tf, crate::view3d::to_bevy(p)) else {
+            continue;
+        };
         let pos = egui::pos2(v.x, v.y);
-        let color = if referred == Some(i) { egui::Color32::from_rgb(170, 110, 0) } else { egui::Color32::from_gray(40) };
-        painter.text(pos, egui::Align2::CENTER_BOTTOM, &o.name, egui::FontId::proportional(14.0), color);
+        let color = if referred == Some(i) {
+            egui::Color32::from_rgb(170, 110, 0)
+        } else {
+            egui::Color32::from_gray(40)
+        };
+        painter.text(
+            pos,
+            egui::Align2::CENTER_BOTTOM,
+            &o.name,
+            egui::FontId::proportional(14.0),
+            color,
+        );
     }
     for (tip, label, _) in crate::view3d::axis_cues(&editor.scene).1 {
         if let Ok(v) = camera.world_to_viewport(cam_tf, tip) {
-            painter.text(egui::pos2(v.x, v.y), egui::Align2::LEFT_BOTTOM, label, egui::FontId::proportional(12.0), egui::Color32::from_gray(70));
+            painter.text(
+                egui::pos2(v.x, v.y),
+                egui::Align2::LEFT_BOTTOM,
+                label,
+                egui::FontId::proportional(12.0),
+                egui::Color32::from_gray(70),
+            );
         }
     }
 }
@@ -102,20 +137,33 @@ fn toolbar(ui: &mut egui::Ui, editor: &mut Editor) {
                 editor.open(&path);
             }
         }
-        if ui.button(if editor.dirty() { "Save*" } else { "Save" }).clicked() {
+        if ui
+            .button(if editor.dirty() { "Save*" } else { "Save" })
+            .clicked()
+        {
             editor.save();
         }
         ui.separator();
-        if ui.add_enabled(!editor.undo.is_empty(), egui::Button::new("Undo")).clicked() {
+        if ui
+            .add_enabled(!editor.undo.is_empty(), egui::Button::new("Undo"))
+            .clicked()
+        {
             editor.undo();
         }
-        if ui.add_enabled(!editor.redo.is_empty(), egui::Button::new("Redo")).clicked() {
+        if ui
+            .add_enabled(!editor.redo.is_empty(), egui::Button::new("Redo"))
+            .clicked()
+        {
             editor.redo();
         }
         ui.separator();
         ui.add(egui::TextEdit::singleline(&mut editor.export_path).desired_width(130.0));
         if ui.button("Export").clicked() {
-            let wps = editor.result.as_ref().map(|r| r.modified.clone()).unwrap_or_else(|| editor.scene.trajectory().waypoints);
+            let wps = editor
+                .result
+                .as_ref()
+                .map(|r| r.modified.clone())
+                .unwrap_or_else(|| editor.scene.trajectory().waypoints);
             let path = std::path::PathBuf::from(editor.export_path.trim());
             match crate::pipeline::write_export(&path, &wps) {
                 Ok(()) => editor.status = format!("exported {}", path.display()),
@@ -133,13 +181,26 @@ fn toolbar(ui: &mut egui::Ui, editor: &mut Editor) {
 
 fn command_panel(ui: &mut egui::Ui, editor: &mut Editor, inf: &mut Inference) {
     ui.heading(&editor.scene.name);
-    ui.label(format!("{} objects · {} platform", editor.scene.objects.len(), editor.scene.platform.kind()));
+    ui.label(format!(
+        "{} objects · {} platform",
+        editor.scene.objects.len(),
+        editor.scene.platform.kind()
+    ));
     ui.separator();
     ui.label("Command (Enter applies, Up/Down: history)");
-    let resp = ui.add(egui::TextEdit::singleline(&mut editor.command).desired_width(f32::INFINITY).hint_text("go slower near the glass"));
+    let resp = ui.add(
+        egui::TextEdit::singleline(&mut editor.command)
+            .desired_width(f32::INFINITY)
+            .hint_text("go slower near the glass"),
+    );
     let enter = resp.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
     if resp.has_focus() && !editor.history.is_empty() {
-        let (up, down) = ui.input(|i| (i.key_pressed(egui::Key::ArrowUp), i.key_pressed(egui::Key::ArrowDown)));
+        let (up, down) = ui.input(|i| {
+            (
+                i.key_pressed(egui::Key::ArrowUp),
+                i.key_pressed(egui::Key::ArrowDown),
+            )
+        });
         if up || down {
             let n = editor.history.len();
             let pos = match (editor.history_pos, up) {
@@ -153,11 +214,16 @@ fn command_panel(ui: &mut egui::Ui, editor: &mut Editor, inf: &mut Inference) {
         }
     }
     ui.horizontal(|ui| {
-        let apply = ui.add_enabled(inf.ready, egui::Button::new("Apply")).clicked();
+        let apply = ui
+            .add_enabled(inf.ready, egui::Button::new("Apply"))
+            .clicked();
         if (enter || apply) && inf.ready {
             apply_command(editor, inf);
         }
-        if ui.add_enabled(editor.result.is_some(), egui::Button::new("Accept")).clicked() {
+        if ui
+            .add_enabled(editor.result.is_some(), egui::Button::new("Accept"))
+            .clicked()
+        {
             editor.accept();
         }
         if inf.busy() {
@@ -168,15 +234,24 @@ fn command_panel(ui: &mut egui::Ui, editor: &mut Editor, inf: &mut Inference) {
     ui.horizontal(|ui| {
         ui.label("engine");
         let has_model = inf.model_name.is_some();
-        ui.add_enabled_ui(has_model, |ui| ui.radio_value(&mut editor.engine, Engine::Model, "model"));
+        ui.add_enabled_ui(has_model, |ui| {
+            ui.radio_value(&mut editor.engine, Engine::Model, "model")
+        });
         ui.radio_value(&mut editor.engine, Engine::Field, "field");
     });
     ui.separator();
     if let Some(r) = &editor.result {
-        ui.label(format!("referred object: {}", r.referred.as_deref().unwrap_or("none")));
+        ui.label(format!(
+            "referred object: {}",
+            r.referred.as_deref().unwrap_or("none")
+        ));
         for g in &r.grounding {
             ui.horizontal(|ui| {
-                ui.add(egui::ProgressBar::new(g.score.clamp(0.0, 1.0)).desired_width(120.0).text(format!("{:.2}", g.score)));
+                ui.add(
+                    egui::ProgressBar::new(g.score.clamp(0.0, 1.0))
+                        .desired_width(120.0)
+                        .text(format!("{:.2}", g.score)),
+                );
                 ui.label(&g.object);
             });
         }
@@ -189,12 +264,14 @@ fn command_panel(ui: &mut egui::Ui, editor: &mut Editor, inf: &mut Inference) {
     }
     ui.separator();
     ui.label("Recent commands");
-    egui::ScrollArea::vertical().max_height(160.0).show(ui, |ui| {
-        for (c, outcome) in editor.log.iter().rev().take(12) {
-            ui.label(egui::RichText::new(c).strong());
-            ui.small(outcome);
-        }
-    });
+    egui::ScrollArea::vertical()
+        .max_height(160.0)
+        .show(ui, |ui| {
+            for (c, outcome) in editor.log.iter().rev().take(12) {
+                ui.label(egui::RichText::new(c).strong());
+                ui.small(outcome);
+            }
+        });
 }
 
 pub fn apply_command(editor: &mut Editor, inf: &mut Inference) {
@@ -224,7 +301,11 @@ fn speed_profiles(ui: &mut egui::Ui, editor: &mut Editor) {
     let over_time = editor.plot_over_time;
     let series = |wps: &[[f64; 4]]| -> Vec<[f64; 2]> {
         let t = Trajectory::new(wps.to_vec());
-        let x = if over_time { t.timestamps(1e-3) } else { t.arc_lengths() };
+        let x = if over_time {
+            t.timestamps(1e-3)
+        } else {
+            t.arc_lengths()
+        };
         x.iter().zip(wps).map(|(x, w)| [*x, w[3]]).collect()
     };
     let original = editor.scene.trajectory().waypoints;
@@ -232,56 +313,104 @@ fn speed_profiles(ui: &mut egui::Ui, editor: &mut Editor) {
     let modi = editor.result.as_ref().map(|r| series(&r.modified));
     let width = (ui.available_width() - 16.0) / 3.0;
     let height = ui.available_height() - 4.0;
-    let xlabel = if over_time { "time (s)" } else { "path length (m)" };
+    let xlabel = if over_time {
+        "time (s)"
+    } else {
+        "path length (m)"
+    };
     ui.horizontal(|ui| {
-        Plot::new("speed-original").link_axis("speed", [true, true]).width(width).height(height).x_axis_label(xlabel).y_axis_label("speed (m/s)").legend(Legend::default()).show(ui, |p| {
-            p.line(Line::new("original", PlotPoints::from(orig.clone())).color(RED));
-        });
-        Plot::new("speed-modified").link_axis("speed", [true, true]).width(width).height(height).x_axis_label(xlabel).legend(Legend::default()).show(ui, |p| {
-            p.line(Line::new("original", PlotPoints::from(orig.clone())).color(RED.gamma_multiply(0.35)));
-            if let Some(m) = &modi {
-                p.line(Line::new("modified", PlotPoints::from(m.clone())).color(BLUE));
-            }
-        });
-        let vmax = orig.iter().map(|p| p[1].abs()).fold(0.0, f64::max).max(1e-3);
-        Plot::new("speed-difference").link_axis("speed", [true, false]).width(width).height(height).x_axis_label(xlabel).include_y(-0.1 * vmax).include_y(0.1 * vmax).legend(Legend::default()).show(ui, |p| {
-            if let (Some(r), Some(m)) = (&editor.result, &modi) {
-                let diff: Vec<[f64; 2]> = m.iter().zip(&r.original).zip(&r.modified).map(|((xy, o), n)| [xy[0], n[3] - o[3]]).collect();
-                p.line(Line::new("modified − original", PlotPoints::from(diff)).color(egui::Color32::from_rgb(120, 60, 200)));
-            }
-        });
+        Plot::new("speed-original")
+            .link_axis("speed", [true, true])
+            .width(width)
+            .height(height)
+            .x_axis_label(xlabel)
+            .y_axis_label("speed (m/s)")
+            .legend(Legend::default())
+            .show(ui, |p| {
+                p.line(Line::new("original", PlotPoints::from(orig.clone())).color(RED));
+            });
+        Plot::new("speed-modified")
+            .link_axis("speed", [true, true])
+            .width(width)
+            .height(height)
+            .x_axis_label(xlabel)
+            .legend(Legend::default())
+            .show(ui, |p| {
+                p.line(
+                    Line::new("original", PlotPoints::from(orig.clone()))
+                        .color(RED.gamma_multiply(0.35)),
+                );
+                if let Some(m) = &modi {
+                    p.line(Line::new("modified", PlotPoints::from(m.clone())).color(BLUE));
+                }
+            });
+        let vmax = orig
+            .iter()
+            .map(|p| p[1].abs())
+            .fold(0.0, f64::max)
+            .max(1e-3);
+        Plot::new("speed-difference")
+            .link_axis("speed", [true, false])
+            .width(width)
+            .height(height)
+            .x_axis_label(xlabel)
+            .include_y(-0.1 * vmax)
+            .include_y(0.1 * vmax)
+            .legend(Legend::default())
+            .show(ui, |p| {
+                if let (Some(r), Some(m)) = (&editor.result, &modi) {
+                    let diff: Vec<[f64; 2]> = m
+                        .iter()
+                        .zip(&r.original)
+                        .zip(&r.modified)
+                        .map(|((xy, o), n)| [xy[0], n[3] - o[3]])
+                        .collect();
+                    p.line(
+                        Line::new("modified − original", PlotPoints::from(diff))
+                            .color(egui::Color32::from_rgb(120, 60, 200)),
+                    );
+                }
+            });
     });
 }
 
 fn dialogs(ctx: &egui::Context, editor: &mut Editor, exit: &mut MessageWriter<AppExit>) {
-    let Some(pending) = editor.pending.clone() else { return };
+    let Some(pending) = editor.pending.clone() else {
+        return;
+    };
     let what = match &pending {
         Pending::Quit => "quit".to_string(),
         Pending::Open(p) => format!("open {}", p.display()),
     };
-    egui::Window::new("Unsaved changes").collapsible(false).resizable(false).anchor(egui::Align2::CENTER_CENTER, [0.0, 0.0]).show(ctx, |ui| {
-        ui.label(format!("The scene has unsaved changes. Save before you {what}?"));
-        ui.horizontal(|ui| {
-            let mut go = false;
-            if ui.button("Save").clicked() {
-                editor.save();
-                go = !editor.dirty();
-            }
-            if ui.button("Discard").clicked() {
-                go = true;
-            }
-            if ui.button("Cancel").clicked() {
-                editor.pending = None;
-            }
-            if go {
-                editor.pending = None;
-                match pending {
-                    Pending::Quit => {
-                        exit.write(AppExit::Success);
-                    }
-                    Pending::Open(p) => editor.open(&p),
+    egui::Window::new("Unsaved changes")
+        .collapsible(false)
+        .resizable(false)
+        .anchor(egui::Align2::CENTER_CENTER, [0.0, 0.0])
+        .show(ctx, |ui| {
+            ui.label(format!(
+                "The scene has unsaved changes. Save before you {what}?"
+            ));
+            ui.horizontal(|ui| {
+                let mut go = false;
+                if ui.button("Save").clicked() {
+                    editor.save();
+                    go = !editor.dirty();
                 }
-            }
+                if ui.button("Discard").clicked() {
+                    go = true;
+                }
+                if ui.button("Cancel").clicked() {
+                    editor.pending = None;
+                }
+                if go {
+                    editor.pending = None;
+                    match pending {
+                        Pending::Quit => {
+                            exit.write(AppExit::Success);
+                        }
+                        Pending::Open(p) => editor.open(&p),
+                    }
+                }
+            });
         });
-    });
 }

@@ -31,14 +31,25 @@ impl Clip {
         // SAFETY: the file is opened read-only and not modified while mapped.
         let vb = unsafe { VarBuilder::from_mmaped_safetensors(&[&weights], DType::F32, &device) }
             .with_context(|| format!("{}: cannot read CLIP weights", weights.display()))?;
-        let model = ClipModel::new(vb, &config).context("the CLIP weights do not fit the configuration")?;
+        let model =
+            ClipModel::new(vb, &config).context("the CLIP weights do not fit the configuration")?;
         let tokenizer = Tokenizer::from_file(dir.join("tokenizer.json"))
             .map_err(|e| anyhow::anyhow!("{}: {e}", dir.join("tokenizer.json").display()))?;
-        Ok(Self { model, tokenizer, config, device })
+        Ok(Self {
+            model,
+            tokenizer,
+            config,
+            device,
+        })
     }
 
     pub fn from_parts(model: ClipModel, tokenizer: Tokenizer, config: ClipConfig) -> Self {
-        Self { model, tokenizer, config, device: Device::Cpu }
+        Self {
+            model,
+            tokenizer,
+            config,
+            device: Device::Cpu,
+        }
     }
 
     pub fn image_size(&self) -> usize {
@@ -67,7 +78,10 @@ impl Clip {
             .unwrap_or(self.config.text_config.vocab_size as u32 - 1);
         let mut rows = Vec::with_capacity(texts.len());
         for t in texts {
-            let enc = self.tokenizer.encode(*t, true).map_err(|e| anyhow::anyhow!("CLIP tokenizer: {e}"))?;
+            let enc = self
+                .tokenizer
+                .encode(*t, true)
+                .map_err(|e| anyhow::anyhow!("CLIP tokenizer: {e}"))?;
             let mut ids: Vec<u32> = enc.get_ids().to_vec();
             ids.truncate(max_len);
             ids.resize(max_len, eot);
@@ -88,14 +102,18 @@ impl Clip {
 pub fn preprocess(img: &image::DynamicImage, size: usize, device: &Device) -> Result<Tensor> {
     let (w, h) = (img.width().max(1), img.height().max(1));
     let scale = size as f32 / w.min(h) as f32;
-    let (nw, nh) = (((w as f32 * scale).round() as u32).max(size as u32), ((h as f32 * scale).round() as u32).max(size as u32));
+    let (nw, nh) = (
+        ((w as f32 * scale).round() as u32).max(size as u32),
+        ((h as f32 * scale).round() as u32).max(size as u32),
+    );
     let resized = img.resize_exact(nw, nh, image::imageops::FilterType::CatmullRom);
     let (x0, y0) = ((nw - size as u32) / 2, (nh - size as u32) / 2);
     let crop = resized.crop_imm(x0, y0, size as u32, size as u32).to_rgb8();
     let mut data = vec![0f32; 3 * size * size];
     for (x, y, p) in crop.enumerate_pixels() {
         for c in 0..3 {
-            data[c * size * size + y as usize * size + x as usize] = (p[c] as f32 / 255.0 - MEAN[c]) / STD[c];
+            data[c * size * size + y as usize * size + x as usize] =
+                (p[c] as f32 / 255.0 - MEAN[c]) / STD[c];
         }
     }
     Ok(Tensor::from_vec(data, (3, size, size), device)?)

@@ -48,7 +48,10 @@ pub fn softmax(scores: &[f32], temperature: f32) -> Vec<f32> {
         return vec![];
     }
     let m = scores.iter().copied().fold(f32::NEG_INFINITY, f32::max);
-    let e: Vec<f32> = scores.iter().map(|s| ((s - m) / temperature).exp()).collect();
+    let e: Vec<f32> = scores
+        .iter()
+        .map(|s| ((s - m) / temperature).exp())
+        .collect();
     let z: f32 = e.iter().sum();
     e.iter().map(|v| v / z).collect()
 }
@@ -62,7 +65,12 @@ pub struct Grounder {
 
 impl Grounder {
     pub fn new(encoder: Arc<SentenceEncoder>) -> Self {
-        Self { encoder, clip: None, temperature: TEXT_TEMPERATURE, min_score: TEXT_MIN_SCORE }
+        Self {
+            encoder,
+            clip: None,
+            temperature: TEXT_TEMPERATURE,
+            min_score: TEXT_MIN_SCORE,
+        }
     }
 
     /// Text mode: the command against each object name.
@@ -76,15 +84,25 @@ impl Grounder {
 
     /// Image mode: CLIP similarity of the command with each object's image (one image per
     /// object, preprocessed). Falls back to names when CLIP is not loaded.
-    pub fn ground_images(&self, command: &str, images: &[candle_core::Tensor], names: &[String]) -> Result<Grounding> {
-        let Some(clip) = &self.clip else { return self.ground_names(command, names) };
+    pub fn ground_images(
+        &self,
+        command: &str,
+        images: &[candle_core::Tensor],
+        names: &[String],
+    ) -> Result<Grounding> {
+        let Some(clip) = &self.clip else {
+            return self.ground_names(command, names);
+        };
         let scores = clip.similarity(&[command], images)?.remove(0);
         // CLIP cosines between a sentence and a picture sit in a narrow band; the threshold
         // for "names no object" is relative to the spread.
         let spread = scores.iter().copied().fold(f32::NEG_INFINITY, f32::max)
             - scores.iter().copied().fold(f32::INFINITY, f32::min);
         let g = self.finish(GroundingMode::Image, scores, f32::NEG_INFINITY);
-        Ok(Grounding { referred: if spread > 0.02 { g.referred } else { None }, ..g })
+        Ok(Grounding {
+            referred: if spread > 0.02 { g.referred } else { None },
+            ..g
+        })
     }
 
     fn finish(&self, mode: GroundingMode, scores: Vec<f32>, min_score: f32) -> Grounding {
@@ -95,6 +113,11 @@ impl Grounder {
             .max_by(|a, b| a.1.total_cmp(b.1))
             .filter(|(_, s)| **s >= min_score)
             .map(|(i, _)| i);
-        Grounding { mode, scores, probs, referred: best }
+        Grounding {
+            mode,
+            scores,
+            probs,
+            referred: best,
+        }
     }
 }

@@ -18,5 +18,9 @@ use anyhow::Result;
 pub fn load_sentence_encoder(models_dir: &Path) -> Result<Arc<SentenceEncoder>> {
     let dir = models::require(&models::SENTENCE_ENCODER, models_dir)?;
     let cache = models::embedding_cache_dir();
-    Ok(Arc::new(SentenceEncoder::load(&dir, models::SENTENCE_ENCODER.repo, Some(&cache))?))
+    Ok(Arc::new(SentenceEncoder::load(
+        &dir,
+        models::SENTENCE_ENCODER.repo,
+        Some(&cache),
+    )?))
 }

@@ -34,35 +34,53 @@ impl SentenceEncoder {
     pub fn load(dir: &Path, model_id: &str, cache_dir: Option<&Path>) -> Result<Self> {
         for f in SENTENCE_FILES {
             if !dir.join(f).exists() {
-                bail!("{}: missing {f}; run `latte models fetch` to download the sentence encoder", dir.display());
+                bail!(
+                    "{}: missing {f}; run `latte models fetch` to download the sentence encoder",
+                    dir.display()
+                );
             }
         }
         let device = Device::Cpu;
-        let config: Config = serde_json::from_str(&std::fs::read_to_string(dir.join("config.json"))?)
-            .with_context(|| format!("{}: not a BERT config", dir.join("config.json").display()))?;
+        let config: Config = serde_json::from_str(&std::fs::read_to_string(
+            dir.join("config.json"),
+        )?)
+        .with_context(|| format!("{}: not a BERT config", dir.join("config.json").display()))?;
         let weights = candle_core::safetensors::load(dir.join("model.safetensors"), &device)
-            .with_context(|| format!("{}: cannot read the weights", dir.join("model.safetensors").display()))?;
+            .with_context(|| {
+                format!(
+                    "{}: cannot read the weights",
+                    dir.join("model.safetensors").display()
+                )
+            })?;
         // candle's Linear multiplies by `w.t()`; storing each projection matrix transposed in
         // memory makes that view contiguous, so the matmul does not re-pack it on every call.
         let weights: HashMap<String, Tensor> = weights
             .into_iter()
             .map(|(name, t)| {
-                let linear = t.rank() == 2 && name.ends_with(".weight") && !name.contains("embeddings");
+                let linear =
+                    t.rank() == 2 && name.ends_with(".weight") && !name.contains("embeddings");
                 let t = if linear { t.t()?.contiguous()?.t()? } else { t };
                 Ok((name, t))
             })
             .collect::<Result<_>>()?;
         let vb = VarBuilder::from_tensors(weights, DType::F32, &device);
-        let model = BertModel::load(vb, &config).context("the weights do not fit the BERT config")?;
+        let model =
+            BertModel::load(vb, &config).context("the weights do not fit the BERT config")?;
         let mut tokenizer = Tokenizer::from_file(dir.join("tokenizer.json"))
             .map_err(|e| anyhow::anyhow!("{}: {e}", dir.join("tokenizer.json").display()))?;
         // The shipped tokenizer pads every input to 128 tokens: pad per batch instead.
         tokenizer.with_padding(None);
         tokenizer
-            .with_truncation(Some(tokenizers::TruncationParams { max_length: 256, ..Default::default() }))
+            .with_truncation(Some(tokenizers::TruncationParams {
+                max_length: 256,
+                ..Default::default()
+            }))
             .map_err(|e| anyhow::anyhow!("{e}"))?;
         let disk = match cache_dir {
-            Some(d) => Some(Mutex::new(DiskCache::open(&d.join(format!("{}.bin", sanitize(model_id))), config.hidden_size)?)),
+            Some(d) => Some(Mutex::new(DiskCache::open(
+                &d.join(format!("{}.bin", sanitize(model_id))),
+                config.hidden_size,
+            )?)),
             None => None,
         };
         Ok(Self {
@@ -96,7 +114,10 @@ impl SentenceEncoder {
             let mem = self.memory.lock().unwrap();
             let disk = self.disk.as_ref().map(|d| d.lock().unwrap());
             for (i, t) in texts.iter().enumerate() {
-                if let Some(e) = mem.get(*t).or_else(|| disk.as_ref().and_then(|d| d.entries.get(*t))) {
+                if let Some(e) = mem
+                    .get(*t)
+                    .or_else(|| disk.as_ref().and_then(|d| d.entries.get(*t)))
+                {
                     out[i] = Some(e.clone());
                 } else {
                     todo.push((i, t));
@@ -126,7 +147,10 @@ impl SentenceEncoder {
             .enumerate()
             .map(|(i, t)| {
                 out[i].clone().unwrap_or_else(|| {
-                    mem.get(*t).or_else(|| disk.as_ref().and_then(|d| d.entries.get(*t))).cloned().expect("embedded above")
+                    mem.get(*t)
+                        .or_else(|| disk.as_ref().and_then(|d| d.entries.get(*t)))
+                        .cloned()
+                        .expect("embedded above")
                 })
             })
             .collect())
@@ -134,8 +158,16 @@ impl SentenceEncoder {
 
     /// One forward pass over a batch, padded to its longest text (no caches).
     pub fn encode_uncached(&self, texts: &[&str]) -> Result<Vec<Vec<f32>>> {
-        let enc = self.tokenizer.encode_batch(texts.to_vec(), true).map_err(|e| anyhow::anyhow!("tokenizer: {e}"))?;
-        let len = enc.iter().map(|e| e.get_ids().len()).max().unwrap_or(1).max(1);
+        let enc = self
+            .tokenizer
+            .encode_batch(texts.to_vec(), true)
+            .map_err(|e| anyhow::anyhow!("tokenizer: {e}"))?;
+        let len = enc
+            .iter()
+            .map(|e| e.get_ids().len())
+            .max()
+            .unwrap_or(1)
+            .max(1);
         let b = texts.len();
         let mut ids = vec![0u32; b * len];
         let mut mask = vec![0u32; b * len];
@@ -164,7 +196,15 @@ pub fn cosine(a: &[f32], b: &[f32]) -> f32 {
 }
 
 fn sanitize(id: &str) -> String {
-    id.chars().map(|c| if c.is_alphanumeric() || c == '-' || c == '.' { c } else { '_' }).collect()
+    id.chars()
+        .map(|c| {
+            if c.is_alphanumeric() || c == '-' || c == '.' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect()
 }
 
 /// Append-only file of `(text, embedding)` records: `u32` text length, UTF-8 text, `dim` f32s.
@@ -189,13 +229,23 @@ impl DiskCache {
                 if end > bytes.len() {
                     break;
                 }
-                let Ok(text) = std::str::from_utf8(&bytes[at + 4..at + 4 + n]) else { break };
-                let v: Vec<f32> = bytes[at + 4 + n..end].chunks_exact(4).map(|c| f32::from_le_bytes(c.try_into().unwrap())).collect();
+                let Ok(text) = std::str::from_utf8(&bytes[at + 4..at + 4 + n]) else {
+                    break;
+                };
+                let v: Vec<f32> = bytes[at + 4 + n..end]
+                    .chunks_exact(4)
+                    .map(|c| f32::from_le_bytes(c.try_into().unwrap()))
+                    .collect();
                 entries.insert(text.to_string(), Arc::new(v));
                 at = end;
             }
         }
-        Ok(Self { path: path.into(), dim, entries, file: None })
+        Ok(Self {
+            path: path.into(),
+            dim,
+            entries,
+            file: None,
+        })
     }
 
     fn insert(&mut self, text: &str, e: Embedding) {
@@ -206,7 +256,11 @@ impl DiskCache {
             if let Some(dir) = self.path.parent() {
                 let _ = std::fs::create_dir_all(dir);
             }
-            self.file = std::fs::OpenOptions::new().create(true).append(true).open(&self.path).ok();
+            self.file = std::fs::OpenOptions::new()
+                .create(true)
+                .append(true)
+                .open(&self.path)
+                .ok();
         }
         if let Some(f) = self.file.as_mut() {
             let mut rec = Vec::with_capacity(4 + text.len() + 4 * e.len());

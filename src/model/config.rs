@@ -25,10 +25,18 @@ pub struct Fixes {
 }
 
 impl Fixes {
-    pub const ALL: Fixes =
-        Fixes { scaled_attention: true, key_padding_mask: true, separate_layernorms: true, unordered_objects: true };
-    pub const NONE: Fixes =
-        Fixes { scaled_attention: false, key_padding_mask: false, separate_layernorms: false, unordered_objects: false };
+    pub const ALL: Fixes = Fixes {
+        scaled_attention: true,
+        key_padding_mask: true,
+        separate_layernorms: true,
+        unordered_objects: true,
+    };
+    pub const NONE: Fixes = Fixes {
+        scaled_attention: false,
+        key_padding_mask: false,
+        separate_layernorms: false,
+        unordered_objects: false,
+    };
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -115,7 +123,12 @@ impl ModelConfig {
     /// post-norm, no fixes) for `enc`/`dec` layers of width `d`: its parameter count is the
     /// paper's Table I.
     pub fn reference_layout(enc: usize, dec: usize, d: usize) -> Self {
-        Self { text_dim: 768, fixes: Fixes::NONE, pre_norm: false, ..Self::base(d, 8, enc, dec) }
+        Self {
+            text_dim: 768,
+            fixes: Fixes::NONE,
+            pre_norm: false,
+            ..Self::base(d, 8, enc, dec)
+        }
     }
 
     pub fn preset(name: &str) -> Option<Self> {

@@ -29,7 +29,13 @@ pub struct EvalReport {
     pub rows: Vec<EvalRow>,
 }
 
-fn row(name: &str, samples: &[Sample], preds: &[Vec<Waypoint>], accuracy: Option<f64>, ms: f64) -> EvalRow {
+fn row(
+    name: &str,
+    samples: &[Sample],
+    preds: &[Vec<Waypoint>],
+    accuracy: Option<f64>,
+    ms: f64,
+) -> EvalRow {
     let mut all = MetricsMean::default();
     let mut by: BTreeMap<String, MetricsMean> = BTreeMap::new();
     for (s, p) in samples.iter().zip(preds) {
@@ -51,9 +57,16 @@ pub fn target_accuracy(samples: &[Sample], grounder: &Grounder) -> Result<Option
     let mut hits = 0usize;
     let mut total = 0usize;
     for s in samples {
-        let Some(truth) = s.referred_object() else { continue };
+        let Some(truth) = s.referred_object() else {
+            continue;
+        };
         let g = grounder.ground_names(&s.text, &s.obj_names)?;
-        let best = g.scores.iter().enumerate().max_by(|a, b| a.1.total_cmp(b.1)).map(|(i, _)| i);
+        let best = g
+            .scores
+            .iter()
+            .enumerate()
+            .max_by(|a, b| a.1.total_cmp(b.1))
+            .map(|(i, _)| i);
         total += 1;
         hits += (best == Some(truth)) as usize;
     }
@@ -66,21 +79,44 @@ fn predict_all(model: &LoadedModel, inputs: &[&ModelInput]) -> Result<(Vec<Vec<W
     for chunk in inputs.chunks(64) {
         out.extend(model.predict(chunk)?);
     }
-    Ok((out, t.elapsed().as_secs_f64() * 1000.0 / inputs.len().max(1) as f64))
+    Ok((
+        out,
+        t.elapsed().as_secs_f64() * 1000.0 / inputs.len().max(1) as f64,
+    ))
 }
 
-pub fn evaluate(samples: &[Sample], models: &[LoadedModel], grounder: &Grounder) -> Result<EvalReport> {
+pub fn evaluate(
+    samples: &[Sample],
+    models: &[LoadedModel],
+    grounder: &Grounder,
+) -> Result<EvalReport> {
     let accuracy = target_accuracy(samples, grounder)?;
-    let mut rows = vec![row("naive", samples, &samples.iter().map(|s| s.input_traj.clone()).collect::<Vec<_>>(), None, 0.0)];
+    let mut rows = vec![row(
+        "naive",
+        samples,
+        &samples
+            .iter()
+            .map(|s| s.input_traj.clone())
+            .collect::<Vec<_>>(),
+        None,
+        0.0,
+    )];
     if models.is_empty() {
-        return Ok(EvalReport { samples: samples.len(), rows });
+        return Ok(EvalReport {
+            samples: samples.len(),
+            rows,
+        });
     }
     let prepared: Vec<Prepared> = prepare(samples, grounder, "evaluation set")?;
     // No-language ablation: the first model given an empty command.
     let empty = grounder.encoder.encode("")?;
     let blind: Vec<ModelInput> = prepared
         .iter()
-        .map(|p| ModelInput { text: empty.clone(), grounding: vec![1.0 / p.input.objects.len().max(1) as f32; p.input.objects.len()], ..p.input.clone() })
+        .map(|p| ModelInput {
+            text: empty.clone(),
+            grounding: vec![1.0 / p.input.objects.len().max(1) as f32; p.input.objects.len()],
+            ..p.input.clone()
+        })
         .collect();
     let (preds, ms) = predict_all(&models[0], &blind.iter().collect::<Vec<_>>())?;
     rows.push(row("no-language", samples, &preds, None, ms));
@@ -89,7 +125,10 @@ pub fn evaluate(samples: &[Sample], models: &[LoadedModel], grounder: &Grounder)
         let (preds, ms) = predict_all(m, &inputs)?;
         rows.push(row(&m.name, samples, &preds, accuracy, ms));
     }
-    Ok(EvalReport { samples: samples.len(), rows })
+    Ok(EvalReport {
+        samples: samples.len(),
+        rows,
+    })
 }
 
 /// The table as text, with each metric's ratio to naive.
@@ -113,7 +152,9 @@ pub fn format_table(report: &EvalReport) -> String {
             o.dtw / naive.dtw,
             o.dfd,
             o.dfd / naive.dfd,
-            r.target_accuracy.map(|a| format!("{:.1}%", 100.0 * a)).unwrap_or_else(|| "-".into()),
+            r.target_accuracy
+                .map(|a| format!("{:.1}%", 100.0 * a))
+                .unwrap_or_else(|| "-".into()),
             r.ms_per_sample
         );
     }
@@ -122,7 +163,13 @@ pub fn format_table(report: &EvalReport) -> String {
         s += &format!("{:<16}", r.name);
         for (k, m) in &r.by_type {
             let nk = report.rows[0].by_type.get(k).copied().unwrap_or_default();
-            s += &format!("  {k}: {:.5} ({:.2}×) / {:.3} ({:.2}×)", m.mse, m.mse / nk.mse, m.dtw, m.dtw / nk.dtw);
+            s += &format!(
+                "  {k}: {:.5} ({:.2}×) / {:.3} ({:.2}×)",
+                m.mse,
+                m.mse / nk.mse,
+                m.dtw,
+                m.dtw / nk.dtw
+            );
         }
         s += "\n";
     }

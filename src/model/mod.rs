@@ -57,10 +57,17 @@ pub fn make_batch(inputs: &[&ModelInput], cfg: &ModelConfig, device: &Device) ->
     let mut queries = vec![0f32; b * n * q];
     for (r, inp) in inputs.iter().enumerate() {
         if inp.waypoints.len() != n {
-            bail!("every input in a batch needs {n} waypoints, got {}", inp.waypoints.len());
+            bail!(
+                "every input in a batch needs {n} waypoints, got {}",
+                inp.waypoints.len()
+            );
         }
         if inp.text.len() != cfg.text_dim {
-            bail!("sentence embedding has {} values but the model expects {}", inp.text.len(), cfg.text_dim);
+            bail!(
+                "sentence embedding has {} values but the model expects {}",
+                inp.text.len(),
+                cfg.text_dim
+            );
         }
         let kept = inp.kept_objects(m);
         let total: f32 = kept.iter().map(|&k| inp.grounding[k]).sum();
@@ -87,9 +94,24 @@ pub fn make_batch(inputs: &[&ModelInput], cfg: &ModelConfig, device: &Device) ->
                 waypoints[(r * n + i) * 4 + c] = w[c] as f32;
             }
             let qr = &mut queries[(r * n + i) * q..(r * n + i + 1) * q];
-            let rel: [f64; 3] = if kept.is_empty() { [0.0; 3] } else { std::array::from_fn(|c| w[c] - referent[c]) };
+            let rel: [f64; 3] = if kept.is_empty() {
+                [0.0; 3]
+            } else {
+                std::array::from_fn(|c| w[c] - referent[c])
+            };
             let dist = (rel[0] * rel[0] + rel[1] * rel[1] + rel[2] * rel[2]).sqrt();
-            let vals = [w[0], w[1], w[2], w[3], rel[0], rel[1], rel[2], dist, inp.locality, inp.locality - dist];
+            let vals = [
+                w[0],
+                w[1],
+                w[2],
+                w[3],
+                rel[0],
+                rel[1],
+                rel[2],
+                dist,
+                inp.locality,
+                inp.locality - dist,
+            ];
             for (dst, v) in qr.iter_mut().zip(vals) {
                 *dst = v as f32;
             }
@@ -128,20 +150,36 @@ pub struct LoadedModel {
 impl LoadedModel {
     pub fn load(path: &Path) -> Result<Self> {
         let card_file = card_path(path);
-        let card: ModelCard = serde_json::from_str(
-            &std::fs::read_to_string(&card_file)
-                .with_context(|| format!("{}: missing model card (the JSON beside the weights)", card_file.display()))?,
-        )
-        .with_context(|| format!("{}: not a latte model card", card_file.display()))?;
+        let card: ModelCard =
+            serde_json::from_str(&std::fs::read_to_string(&card_file).with_context(|| {
+                format!(
+                    "{}: missing model card (the JSON beside the weights)",
+                    card_file.display()
+                )
+            })?)
+            .with_context(|| format!("{}: not a latte model card", card_file.display()))?;
         if !path.exists() {
-            bail!("{}: model weights not found (train one with `latte train`, or pass --model)", path.display());
+            bail!(
+                "{}: model weights not found (train one with `latte train`, or pass --model)",
+                path.display()
+            );
         }
         // SAFETY: the weights file is mapped read-only and not modified while in use.
         let vb = unsafe { VarBuilder::from_mmaped_safetensors(&[path], DType::F32, &Device::Cpu) }
             .with_context(|| format!("{}: cannot read the weights", path.display()))?;
-        let net = Latte::new(vb, &card.config).with_context(|| format!("{}: weights do not fit the model card", path.display()))?;
-        let name = path.file_stem().and_then(|s| s.to_str()).unwrap_or("model").to_string();
-        Ok(Self { name, path: path.into(), card, net })
+        let net = Latte::new(vb, &card.config)
+            .with_context(|| format!("{}: weights do not fit the model card", path.display()))?;
+        let name = path
+            .file_stem()
+            .and_then(|s| s.to_str())
+            .unwrap_or("model")
+            .to_string();
+        Ok(Self {
+            name,
+            path: path.into(),
+            card,
+            net,
+        })
     }
 
     /// Free-running predictions for a batch of inputs: (batch, N) waypoints, checked finite.
@@ -149,9 +187,21 @@ impl LoadedModel {
         let batch = make_batch(inputs, &self.card.config, &Device::Cpu)?;
         // One command's tensors are tiny: splitting each matmul across threads costs more than
         // it saves (6.5 ms vs 3.7 ms here), so small batches run on a single-thread pool.
-        let run = || self.net.generate(&batch, true)?.to_dtype(DType::F64)?.to_vec3::<f64>();
-        let out = if inputs.len() <= 4 { single_thread_pool().install(run)? } else { run()? };
-        let out: Vec<Vec<Waypoint>> = out.into_iter().map(|s| s.into_iter().map(|w| [w[0], w[1], w[2], w[3]]).collect()).collect();
+        let run = || {
+            self.net
+                .generate(&batch, true)?
+                .to_dtype(DType::F64)?
+                .to_vec3::<f64>()
+        };
+        let out = if inputs.len() <= 4 {
+            single_thread_pool().install(run)?
+        } else {
+            run()?
+        };
+        let out: Vec<Vec<Waypoint>> = out
+            .into_iter()
+            .map(|s| s.into_iter().map(|w| [w[0], w[1], w[2], w[3]]).collect())
+            .collect();
         if out.iter().flatten().flatten().any(|v| !v.is_finite()) {
             bail!("{}: the model produced non-finite waypoints", self.name);
         }
@@ -161,7 +211,12 @@ impl LoadedModel {
 
 fn single_thread_pool() -> &'static rayon::ThreadPool {
     static POOL: std::sync::OnceLock<rayon::ThreadPool> = std::sync::OnceLock::new();
-    POOL.get_or_init(|| rayon::ThreadPoolBuilder::new().num_threads(1).build().expect("a one-thread pool"))
+    POOL.get_or_init(|| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .expect("a one-thread pool")
+    })
 }
 
 /// Saves weights and card atomically.
@@ -170,7 +225,9 @@ pub fn save(varmap: &VarMap, card: &ModelCard, path: &Path) -> Result<()> {
         std::fs::create_dir_all(dir)?;
     }
     let tmp = path.with_extension("safetensors.tmp");
-    varmap.save(&tmp).with_context(|| format!("cannot write {}", tmp.display()))?;
+    varmap
+        .save(&tmp)
+        .with_context(|| format!("cannot write {}", tmp.display()))?;
     let card_tmp = path.with_extension("json.tmp");
     std::fs::write(&card_tmp, serde_json::to_string_pretty(card)?)?;
     std::fs::rename(&tmp, path)?;

@@ -32,18 +32,27 @@ impl Attention {
             heads: cfg.heads,
             head_dim,
             // The reference used unscaled logits (Keras `use_scale=False`).
-            scale: if cfg.fixes.scaled_attention { 1.0 / (head_dim as f64).sqrt() } else { 1.0 },
+            scale: if cfg.fixes.scaled_attention {
+                1.0 / (head_dim as f64).sqrt()
+            } else {
+                1.0
+            },
         })
     }
 
     fn split(&self, x: &Tensor) -> Result<Tensor> {
         let (b, t, _) = x.dims3()?;
-        x.reshape((b, t, self.heads, self.head_dim))?.transpose(1, 2)?.contiguous()
+        x.reshape((b, t, self.heads, self.head_dim))?
+            .transpose(1, 2)?
+            .contiguous()
     }
 
     /// Keys and values of `mem`, split into heads: (B, H, T, hd) each.
     fn keys_values(&self, mem: &Tensor) -> Result<(Tensor, Tensor)> {
-        Ok((self.split(&self.k.forward(mem)?)?, self.split(&self.v.forward(mem)?)?))
+        Ok((
+            self.split(&self.k.forward(mem)?)?,
+            self.split(&self.v.forward(mem)?)?,
+        ))
     }
 
     fn attend(&self, x: &Tensor, k: &Tensor, v: &Tensor, bias: Option<&Tensor>) -> Result<Tensor> {
@@ -71,7 +80,10 @@ struct FeedForward {
 
 impl FeedForward {
     fn new(vb: VarBuilder, cfg: &ModelConfig) -> Result<Self> {
-        Ok(Self { up: linear(cfg.d_model, cfg.dff, vb.pp("up"))?, down: linear(cfg.dff, cfg.d_model, vb.pp("down"))? })
+        Ok(Self {
+            up: linear(cfg.d_model, cfg.dff, vb.pp("up"))?,
+            down: linear(cfg.dff, cfg.d_model, vb.pp("down"))?,
+        })
     }
 
     fn forward(&self, x: &Tensor) -> Result<Tensor> {
@@ -162,32 +174,66 @@ impl DecoderLayer {
             let h = self.ln_self.forward(x)?;
             let x = (x + self.self_att.attend(&h, self_kv.0, self_kv.1, self_bias)?)?;
             let h = self.ln_cross().forward(&x)?;
-            let x = (&x + self.cross_att.attend(&h, cross_kv.0, cross_kv.1, mem_bias)?)?;
+            let x = (&x
+                + self
+                    .cross_att
+                    .attend(&h, cross_kv.0, cross_kv.1, mem_bias)?)?;
             &x + self.ffn.forward(&self.ln_ffn.forward(&x)?)?
         } else {
-            let x = self.ln_self.forward(&(x + self.self_att.attend(x, self_kv.0, self_kv.1, self_bias)?)?)?;
-            let x = self.ln_cross().forward(&(&x + self.cross_att.attend(&x, cross_kv.0, cross_kv.1, mem_bias)?)?)?;
+            let x = self
+                .ln_self
+                .forward(&(x + self.self_att.attend(x, self_kv.0, self_kv.1, self_bias)?)?)?;
+            let x = self.ln_cross().forward(
+                &(&x + self
+                    .cross_att
+                    .attend(&x, cross_kv.0, cross_kv.1, mem_bias)?)?,
+            )?;
             self.ln_ffn.forward(&(&x + self.ffn.forward(&x)?)?)
         }
     }
 
-    fn forward(&self, x: &Tensor, self_bias: Option<&Tensor>, mem: &Tensor, mem_bias: Option<&Tensor>) -> Result<Tensor> {
+    fn forward(
+        &self,
+        x: &Tensor,
+        self_bias: Option<&Tensor>,
+        mem: &Tensor,
+        mem_bias: Option<&Tensor>,
+    ) -> Result<Tensor> {
         // Post-norm self-attention attends over the raw queries; pre-norm over the normed ones.
-        let src = if self.pre_norm { self.ln_self.forward(x)? } else { x.clone() };
+        let src = if self.pre_norm {
+            self.ln_self.forward(x)?
+        } else {
+            x.clone()
+        };
         let (sk, sv) = self.self_att.keys_values(&src)?;
         let (ck, cv) = self.cross_att.keys_values(mem)?;
         self.forward_with(x, (&sk, &sv), self_bias, (&ck, &cv), mem_bias)
     }
 
     /// One autoregressive step for the newest token `x` (B, 1, d), extending the cache.
-    fn step(&self, x: &Tensor, cache: &mut LayerCache, mem_bias: Option<&Tensor>) -> Result<Tensor> {
-        let src = if self.pre_norm { self.ln_self.forward(x)? } else { x.clone() };
+    fn step(
+        &self,
+        x: &Tensor,
+        cache: &mut LayerCache,
+        mem_bias: Option<&Tensor>,
+    ) -> Result<Tensor> {
+        let src = if self.pre_norm {
+            self.ln_self.forward(x)?
+        } else {
+            x.clone()
+        };
         let (k, v) = self.self_att.keys_values(&src)?;
         let (k, v) = match cache.self_kv.take() {
             Some((ck, cv)) => (Tensor::cat(&[&ck, &k], 2)?, Tensor::cat(&[&cv, &v], 2)?),
             None => (k, v),
         };
-        let out = self.forward_with(x, (&k, &v), None, (&cache.cross_kv.0, &cache.cross_kv.1), mem_bias)?;
+        let out = self.forward_with(
+            x,
+            (&k, &v),
+            None,
+            (&cache.cross_kv.0, &cache.cross_kv.1),
+            mem_bias,
+        )?;
         cache.self_kv = Some((k, v));
         Ok(out)
     }
@@ -227,11 +273,18 @@ pub struct Latte {
 impl Latte {
     pub fn new(vb: VarBuilder, cfg: &ModelConfig) -> Result<Self> {
         let d = cfg.d_model;
-        let pos_init = candle_nn::Init::Uniform { lo: -0.05, up: 0.05 };
+        let pos_init = candle_nn::Init::Uniform {
+            lo: -0.05,
+            up: 0.05,
+        };
         let enc_pos = vb.get_with_hints((cfg.position_table, d), "enc_pos", pos_init)?;
         let dec_pos = vb.get_with_hints((cfg.position_table, d), "dec_pos", pos_init)?;
         let mut head = Vec::new();
-        let mut width = if cfg.concat_features { d + cfg.feature_dim() } else { d };
+        let mut width = if cfg.concat_features {
+            d + cfg.feature_dim()
+        } else {
+            d
+        };
         for i in 0..cfg.head_layers {
             head.push(linear(width, cfg.head_hidden, vb.pp(format!("head{i}")))?);
             width = cfg.head_hidden;
@@ -239,7 +292,9 @@ impl Latte {
         Ok(Self {
             geo_lift: linear_no_bias(4, d, vb.pp("geo_lift"))?,
             enc_pos,
-            encoder: (0..cfg.enc_layers).map(|i| EncoderLayer::new(vb.pp(format!("enc{i}")), cfg)).collect::<Result<_>>()?,
+            encoder: (0..cfg.enc_layers)
+                .map(|i| EncoderLayer::new(vb.pp(format!("enc{i}")), cfg))
+                .collect::<Result<_>>()?,
             feature_tokens: (0..cfg.feature_tokens)
                 .map(|i| linear_no_bias(cfg.feature_dim(), d, vb.pp(format!("feature{i}"))))
                 .collect::<Result<_>>()?,
@@ -249,13 +304,23 @@ impl Latte {
                 DecoderKind::Autoregressive => None,
             },
             dec_pos,
-            decoder: (0..cfg.dec_layers).map(|i| DecoderLayer::new(vb.pp(format!("dec{i}")), cfg)).collect::<Result<_>>()?,
-            ln_out: if cfg.pre_norm { Some(layer_norm(d, 1e-6, vb.pp("ln_out"))?) } else { None },
+            decoder: (0..cfg.dec_layers)
+                .map(|i| DecoderLayer::new(vb.pp(format!("dec{i}")), cfg))
+                .collect::<Result<_>>()?,
+            ln_out: if cfg.pre_norm {
+                Some(layer_norm(d, 1e-6, vb.pp("ln_out"))?)
+            } else {
+                None
+            },
             head,
             // Zero-initialised output: an untrained parallel model starts as the naive copy.
             out: Linear::new(
-                vb.pp("out").get_with_hints((4, width), "weight", candle_nn::Init::Const(0.0))?,
-                Some(vb.pp("out").get_with_hints(4, "bias", candle_nn::Init::Const(0.0))?),
+                vb.pp("out")
+                    .get_with_hints((4, width), "weight", candle_nn::Init::Const(0.0))?,
+                Some(
+                    vb.pp("out")
+                        .get_with_hints(4, "bias", candle_nn::Init::Const(0.0))?,
+                ),
             ),
             cfg: cfg.clone(),
             device: vb.device().clone(),
@@ -276,9 +341,15 @@ impl Latte {
         let wps = (self.geo_lift.forward(&batch.waypoints)? * scale)?;
         let (obj, wps) = if self.cfg.fixes.unordered_objects {
             // Objects are a set: no positional embedding; waypoints take rows 0..n.
-            (obj, wps.broadcast_add(&self.enc_pos.narrow(0, 0, n)?.unsqueeze(0)?)?)
+            (
+                obj,
+                wps.broadcast_add(&self.enc_pos.narrow(0, 0, n)?.unsqueeze(0)?)?,
+            )
         } else {
-            (obj.broadcast_add(&self.enc_pos.narrow(0, 0, m)?.unsqueeze(0)?)?, wps.broadcast_add(&self.enc_pos.narrow(0, m, n)?.unsqueeze(0)?)?)
+            (
+                obj.broadcast_add(&self.enc_pos.narrow(0, 0, m)?.unsqueeze(0)?)?,
+                wps.broadcast_add(&self.enc_pos.narrow(0, m, n)?.unsqueeze(0)?)?,
+            )
         };
         let mut x = Tensor::cat(&[&obj, &wps], 1)?;
         let key_mask = if self.cfg.fixes.key_padding_mask {
@@ -290,7 +361,11 @@ impl Latte {
         // (B, 1, 1, T) additive bias over keys.
         let bias_for = |len: usize| -> Result<Option<Tensor>> {
             match &key_mask {
-                Some(mask) => Ok(Some(((mask.narrow(1, 0, len)? - 1.0)? * -NEG)?.unsqueeze(1)?.unsqueeze(1)?)),
+                Some(mask) => Ok(Some(
+                    ((mask.narrow(1, 0, len)? - 1.0)? * -NEG)?
+                        .unsqueeze(1)?
+                        .unsqueeze(1)?,
+                )),
                 None => Ok(None),
             }
         };
@@ -298,8 +373,11 @@ impl Latte {
         for layer in &self.encoder {
             x = layer.forward(&x, enc_bias.as_ref())?;
         }
-        let tokens: Vec<Tensor> =
-            self.feature_tokens.iter().map(|f| f.forward(&batch.features)?.unsqueeze(1)).collect::<Result<_>>()?;
+        let tokens: Vec<Tensor> = self
+            .feature_tokens
+            .iter()
+            .map(|f| f.forward(&batch.features)?.unsqueeze(1))
+            .collect::<Result<_>>()?;
         let mut parts = vec![x];
         parts.extend(tokens);
         let mem = Tensor::cat(&parts, 1)?;
@@ -313,7 +391,9 @@ impl Latte {
         };
         if self.cfg.concat_features {
             let (b, t, _) = h.dims3()?;
-            let f = features.unsqueeze(1)?.broadcast_as((b, t, self.cfg.feature_dim()))?;
+            let f = features
+                .unsqueeze(1)?
+                .broadcast_as((b, t, self.cfg.feature_dim()))?;
             h = Tensor::cat(&[&h, &f.contiguous()?], 2)?;
         }
         for l in &self.head {
@@ -323,7 +403,9 @@ impl Latte {
     }
 
     fn causal_bias(&self, t: usize) -> Result<Tensor> {
-        let v: Vec<f32> = (0..t).flat_map(|i| (0..t).map(move |j| if j > i { NEG as f32 } else { 0.0 })).collect();
+        let v: Vec<f32> = (0..t)
+            .flat_map(|i| (0..t).map(move |j| if j > i { NEG as f32 } else { 0.0 }))
+            .collect();
         Tensor::from_vec(v, (1, 1, t, t), &self.device)
     }
 
@@ -338,8 +420,13 @@ impl Latte {
     pub fn forward_parallel(&self, batch: &Batch) -> Result<Tensor> {
         let (mem, mem_bias) = self.memory(batch)?;
         let n = batch.waypoints.dim(1)?;
-        let lift = self.query_lift.as_ref().expect("parallel decoder has a query lift");
-        let mut x = lift.forward(&batch.query_features)?.broadcast_add(&self.dec_pos.narrow(0, 0, n)?.unsqueeze(0)?)?;
+        let lift = self
+            .query_lift
+            .as_ref()
+            .expect("parallel decoder has a query lift");
+        let mut x = lift
+            .forward(&batch.query_features)?
+            .broadcast_add(&self.dec_pos.narrow(0, 0, n)?.unsqueeze(0)?)?;
         for layer in &self.decoder {
             x = layer.forward(&x, None, &mem, mem_bias.as_ref())?;
         }
@@ -356,7 +443,13 @@ impl Latte {
         self.decode_full(prefix, &mem, mem_bias.as_ref(), &batch.features)
     }
 
-    fn decode_full(&self, prefix: &Tensor, mem: &Tensor, mem_bias: Option<&Tensor>, features: &Tensor) -> Result<Tensor> {
+    fn decode_full(
+        &self,
+        prefix: &Tensor,
+        mem: &Tensor,
+        mem_bias: Option<&Tensor>,
+        features: &Tensor,
+    ) -> Result<Tensor> {
         let t = prefix.dim(1)?;
         let causal = self.causal_bias(t)?;
         let mut x = self.embed_targets(prefix, 0)?;
@@ -389,7 +482,12 @@ impl Latte {
         let mut caches: Vec<LayerCache> = self
             .decoder
             .iter()
-            .map(|l| Ok(LayerCache { self_kv: None, cross_kv: l.cross_att.keys_values(&mem)? }))
+            .map(|l| {
+                Ok(LayerCache {
+                    self_kv: None,
+                    cross_kv: l.cross_att.keys_values(&mem)?,
+                })
+            })
             .collect::<Result<_>>()?;
         let mut last = start;
         for step in 0..n - 1 {

@@ -13,7 +13,10 @@ fn params(cfg: &ModelConfig) -> usize {
 fn reference_layout_reproduces_table_one() {
     // Paper Table I: 1 enc / 3 dec / d 256 = 4.42M; the 1/5/400 row is 11.6M (printed as 11.2M).
     assert_eq!(params(&ModelConfig::reference_layout(1, 3, 256)), 4_422_148);
-    assert_eq!(params(&ModelConfig::reference_layout(1, 5, 400)), 11_614_948);
+    assert_eq!(
+        params(&ModelConfig::reference_layout(1, 5, 400)),
+        11_614_948
+    );
     let m = |p: usize| (p as f64 / 1e5).round() / 10.0;
     assert_eq!(m(params(&ModelConfig::reference_layout(2, 3, 256))), 4.9);
     assert_eq!(m(params(&ModelConfig::reference_layout(1, 5, 256))), 6.0);
@@ -25,7 +28,9 @@ fn fake_text(text: &str, dim: usize) -> crate::language::Embedding {
     for b in text.bytes() {
         h = (h ^ b as u64).wrapping_mul(1099511628211);
     }
-    let v: Vec<f32> = (0..dim).map(|i| ((h.wrapping_add(i as u64 * 2654435761) % 1000) as f32 / 500.0 - 1.0) * 0.1).collect();
+    let v: Vec<f32> = (0..dim)
+        .map(|i| ((h.wrapping_add(i as u64 * 2654435761) % 1000) as f32 / 500.0 - 1.0) * 0.1)
+        .collect();
     std::sync::Arc::new(v)
 }
 
@@ -38,7 +43,15 @@ fn inputs(n: usize, dim: usize) -> Vec<(ModelInput, Vec<crate::trajectory::Waypo
                 ModelInput {
                     text: fake_text(&s.text, dim),
                     locality: s.locality_factor,
-                    grounding: (0..m).map(|i| if s.referred_object() == Some(i) { 0.9 } else { 0.1 / m as f32 }).collect(),
+                    grounding: (0..m)
+                        .map(|i| {
+                            if s.referred_object() == Some(i) {
+                                0.9
+                            } else {
+                                0.1 / m as f32
+                            }
+                        })
+                        .collect(),
                     objects: s.obj_poses.clone(),
                     waypoints: s.input_traj.clone(),
                 },
@@ -49,7 +62,16 @@ fn inputs(n: usize, dim: usize) -> Vec<(ModelInput, Vec<crate::trajectory::Waypo
 }
 
 fn tiny(decoder: DecoderKind) -> ModelConfig {
-    ModelConfig { d_model: 32, heads: 4, dff: 64, head_hidden: 32, head_layers: 2, text_dim: 16, decoder, ..ModelConfig::small() }
+    ModelConfig {
+        d_model: 32,
+        heads: 4,
+        dff: 64,
+        head_hidden: 32,
+        head_layers: 2,
+        text_dim: 16,
+        decoder,
+        ..ModelConfig::small()
+    }
 }
 
 fn net(cfg: &ModelConfig) -> (VarMap, Latte) {
@@ -74,7 +96,9 @@ fn padded_object_slots_are_invisible() {
         // Put garbage in the padded slots' geometry: the masked model must not see it.
         let mask = b.object_mask.unsqueeze(2).unwrap();
         let noise = Tensor::ones(b.objects.shape(), DType::F32, &Device::Cpu).unwrap();
-        let objects = (b.objects.broadcast_mul(&mask).unwrap() + noise.broadcast_mul(&(1.0 - &mask).unwrap()).unwrap()).unwrap();
+        let objects = (b.objects.broadcast_mul(&mask).unwrap()
+            + noise.broadcast_mul(&(1.0 - &mask).unwrap()).unwrap())
+        .unwrap();
         let b2 = Batch { objects, ..b };
         let after = n.generate(&b2, true).unwrap();
         assert!(max_diff(&before, &after) < 1e-5, "{decoder:?}");
@@ -100,12 +124,27 @@ fn save_and_load_give_identical_outputs() {
     let path = dir.path().join("m.safetensors");
     let cfg = tiny(DecoderKind::Parallel);
     let (vm, n) = net(&cfg);
-    save(&vm, &ModelCard { config: cfg.clone(), sentence_encoder: "fake".into(), training: serde_json::Value::Null }, &path).unwrap();
+    save(
+        &vm,
+        &ModelCard {
+            config: cfg.clone(),
+            sentence_encoder: "fake".into(),
+            training: serde_json::Value::Null,
+        },
+        &path,
+    )
+    .unwrap();
     let loaded = LoadedModel::load(&path).unwrap();
     let data = inputs(3, cfg.text_dim);
     let refs: Vec<&ModelInput> = data.iter().map(|d| &d.0).collect();
     let b = make_batch(&refs, &cfg, &Device::Cpu).unwrap();
-    assert_eq!(max_diff(&n.generate(&b, true).unwrap(), &loaded.net.generate(&b, true).unwrap()), 0.0);
+    assert_eq!(
+        max_diff(
+            &n.generate(&b, true).unwrap(),
+            &loaded.net.generate(&b, true).unwrap()
+        ),
+        0.0
+    );
 }
 
 #[test]
@@ -115,15 +154,32 @@ fn a_small_set_can_be_overfitted() {
     let data = inputs(32, cfg.text_dim);
     let refs: Vec<&ModelInput> = data.iter().map(|d| &d.0).collect();
     let b = make_batch(&refs, &cfg, &Device::Cpu).unwrap();
-    let target: Vec<f32> = data.iter().flat_map(|d| d.1.iter().flat_map(|w| w.map(|x| x as f32))).collect();
+    let target: Vec<f32> = data
+        .iter()
+        .flat_map(|d| d.1.iter().flat_map(|w| w.map(|x| x as f32)))
+        .collect();
     let target = Tensor::from_vec(target, (32, 40, 4), &Device::Cpu).unwrap();
-    let naive = network::mse(&b.waypoints, &target).unwrap().to_scalar::<f32>().unwrap();
-    let mut opt = AdamW::new(vm.all_vars(), ParamsAdamW { lr: 3e-3, weight_decay: 0.0, ..Default::default() }).unwrap();
+    let naive = network::mse(&b.waypoints, &target)
+        .unwrap()
+        .to_scalar::<f32>()
+        .unwrap();
+    let mut opt = AdamW::new(
+        vm.all_vars(),
+        ParamsAdamW {
+            lr: 3e-3,
+            weight_decay: 0.0,
+            ..Default::default()
+        },
+    )
+    .unwrap();
     for _ in 0..600 {
         let loss = huber(&n.forward_parallel(&b).unwrap(), &target, 1.0).unwrap();
         opt.backward_step(&loss).unwrap();
     }
-    let fit = network::mse(&n.forward_parallel(&b).unwrap(), &target).unwrap().to_scalar::<f32>().unwrap();
+    let fit = network::mse(&n.forward_parallel(&b).unwrap(), &target)
+        .unwrap()
+        .to_scalar::<f32>()
+        .unwrap();
     assert!(fit < 0.1 * naive, "overfit MSE {fit} vs naive {naive}");
 }
 
@@ -139,9 +195,19 @@ fn outputs_are_finite_for_extreme_inputs() {
             objects: vec![[1e4, -1e4, 1e4], [0.0, 0.0, 0.0]],
             waypoints: vec![[0.1, 0.1, 0.1, 0.0]; 40], // every segment of zero length
         };
-        let none = ModelInput { objects: vec![], grounding: vec![], ..far.clone() };
+        let none = ModelInput {
+            objects: vec![],
+            grounding: vec![],
+            ..far.clone()
+        };
         let b = make_batch(&[&far, &none], &cfg, &Device::Cpu).unwrap();
-        let out = n.generate(&b, true).unwrap().flatten_all().unwrap().to_vec1::<f32>().unwrap();
+        let out = n
+            .generate(&b, true)
+            .unwrap()
+            .flatten_all()
+            .unwrap()
+            .to_vec1::<f32>()
+            .unwrap();
         assert!(out.iter().all(|v| v.is_finite()), "{decoder:?}");
     }
 }

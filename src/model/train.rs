@@ -58,11 +58,17 @@ pub struct Prepared {
 /// Sentence embeddings (once per unique text and name) and grounding for every sample.
 pub fn prepare(samples: &[Sample], grounder: &Grounder, what: &str) -> Result<Vec<Prepared>> {
     let mut texts: Vec<&str> = samples.iter().map(|s| s.text.as_str()).collect();
-    texts.extend(samples.iter().flat_map(|s| s.obj_names.iter().map(|n| n.as_str())));
+    texts.extend(
+        samples
+            .iter()
+            .flat_map(|s| s.obj_names.iter().map(|n| n.as_str())),
+    );
     texts.sort_unstable();
     texts.dedup();
     let pb = ProgressBar::new(texts.len() as u64);
-    pb.set_style(ProgressStyle::with_template("{msg} [{bar:30}] {pos}/{len} texts ({eta})").unwrap());
+    pb.set_style(
+        ProgressStyle::with_template("{msg} [{bar:30}] {pos}/{len} texts ({eta})").unwrap(),
+    );
     pb.set_message(format!("embedding {what}"));
     for chunk in texts.chunks(256) {
         grounder.encoder.encode_batch(chunk)?;
@@ -89,11 +95,23 @@ pub fn prepare(samples: &[Sample], grounder: &Grounder, what: &str) -> Result<Ve
 
 /// Random shift (and mild scale about the trajectory's centre) of all positions alike.
 fn augment(p: &Prepared, rng: &mut impl Rng, shift: f64, scale: f64) -> Prepared {
-    let d: [f64; 3] = std::array::from_fn(|_| if shift > 0.0 { rng.random_range(-shift..shift) } else { 0.0 });
-    let k = if scale > 0.0 { rng.random_range(1.0 - scale..1.0 + scale) } else { 1.0 };
+    let d: [f64; 3] = std::array::from_fn(|_| {
+        if shift > 0.0 {
+            rng.random_range(-shift..shift)
+        } else {
+            0.0
+        }
+    });
+    let k = if scale > 0.0 {
+        rng.random_range(1.0 - scale..1.0 + scale)
+    } else {
+        1.0
+    };
     let n = p.input.waypoints.len() as f64;
-    let c: [f64; 3] = std::array::from_fn(|a| p.input.waypoints.iter().map(|w| w[a]).sum::<f64>() / n);
-    let map = |x: [f64; 3]| -> [f64; 3] { std::array::from_fn(|a| c[a] + k * (x[a] - c[a]) + d[a]) };
+    let c: [f64; 3] =
+        std::array::from_fn(|a| p.input.waypoints.iter().map(|w| w[a]).sum::<f64>() / n);
+    let map =
+        |x: [f64; 3]| -> [f64; 3] { std::array::from_fn(|a| c[a] + k * (x[a] - c[a]) + d[a]) };
     let map_w = |w: &Waypoint| -> Waypoint {
         let q = map([w[0], w[1], w[2]]);
         [q[0], q[1], q[2], w[3]]
@@ -110,7 +128,10 @@ fn augment(p: &Prepared, rng: &mut impl Rng, shift: f64, scale: f64) -> Prepared
 
 fn targets(items: &[&Prepared], device: &Device) -> Result<Tensor> {
     let n = items[0].target.len();
-    let v: Vec<f32> = items.iter().flat_map(|p| p.target.iter().flat_map(|w| w.map(|x| x as f32))).collect();
+    let v: Vec<f32> = items
+        .iter()
+        .flat_map(|p| p.target.iter().flat_map(|w| w.map(|x| x as f32)))
+        .collect();
     Ok(Tensor::from_vec(v, (items.len(), n, 4), device)?)
 }
 
@@ -140,7 +161,10 @@ pub fn free_running_mse(net: &Latte, items: &[Prepared], device: &Device) -> Res
         let pred = net.generate(&batch, true)?;
         let target = targets(&refs, device)?;
         let n = target.dim(1)?;
-        let se = (pred.narrow(1, 1, n - 1)? - target.narrow(1, 1, n - 1)?)?.sqr()?.sum_all()?.to_scalar::<f32>()?;
+        let se = (pred.narrow(1, 1, n - 1)? - target.narrow(1, 1, n - 1)?)?
+            .sqr()?
+            .sum_all()?
+            .to_scalar::<f32>()?;
         sum += se as f64;
         count += chunk.len() * (n - 1) * 4;
     }
@@ -167,7 +191,11 @@ pub fn train(opts: &TrainOptions, encoder: std::sync::Arc<SentenceEncoder>) -> R
     let device = Device::Cpu;
     let cfg = &opts.config;
     if cfg.text_dim != encoder.dim() {
-        bail!("the preset expects {}-d sentence embeddings but the encoder gives {}", cfg.text_dim, encoder.dim());
+        bail!(
+            "the preset expects {}-d sentence embeddings but the encoder gives {}",
+            cfg.text_dim,
+            encoder.dim()
+        );
     }
     let train_samples = crate::dataset::read_jsonl(&opts.data)?;
     let val_samples = crate::dataset::read_jsonl(&opts.val)?;
@@ -175,30 +203,51 @@ pub fn train(opts: &TrainOptions, encoder: std::sync::Arc<SentenceEncoder>) -> R
     let train_set = prepare(&train_samples, &grounder, "training set")?;
     let mut val_set = prepare(&val_samples, &grounder, "validation set")?;
     val_set.truncate(opts.val_samples);
-    eprintln!("latte: {} training and {} validation samples", train_set.len(), val_set.len());
+    eprintln!(
+        "latte: {} training and {} validation samples",
+        train_set.len(),
+        val_set.len()
+    );
 
     let varmap = VarMap::new();
     let vb = VarBuilder::from_varmap(&varmap, DType::F32, &device);
     let net = Latte::new(vb, cfg)?;
     let params: usize = varmap.all_vars().iter().map(|v| v.elem_count()).sum();
-    eprintln!("latte: model {} ({params} parameters, {:?} decoder)", opts.preset, cfg.decoder);
+    eprintln!(
+        "latte: model {} ({params} parameters, {:?} decoder)",
+        opts.preset, cfg.decoder
+    );
 
     let ckpt = checkpoint_path(&opts.out);
-    let mut state = TrainState { lr: opts.lr, ..Default::default() };
+    let mut state = TrainState {
+        lr: opts.lr,
+        ..Default::default()
+    };
     if opts.resume {
         let state_file = ckpt.with_extension("json");
         if ckpt.exists() && state_file.exists() {
             let mut vm = varmap.clone();
-            vm.load(&ckpt).with_context(|| format!("cannot resume from {}", ckpt.display()))?;
+            vm.load(&ckpt)
+                .with_context(|| format!("cannot resume from {}", ckpt.display()))?;
             state = serde_json::from_str(&std::fs::read_to_string(&state_file)?)?;
-            eprintln!("latte: resumed at step {} (optimizer moments restart)", state.step);
+            eprintln!(
+                "latte: resumed at step {} (optimizer moments restart)",
+                state.step
+            );
         } else {
-            eprintln!("latte: nothing to resume at {}; starting fresh", ckpt.display());
+            eprintln!(
+                "latte: nothing to resume at {}; starting fresh",
+                ckpt.display()
+            );
         }
     }
     let mut opt = AdamW::new(
         varmap.all_vars(),
-        ParamsAdamW { lr: state.lr, weight_decay: opts.weight_decay, ..Default::default() },
+        ParamsAdamW {
+            lr: state.lr,
+            weight_decay: opts.weight_decay,
+            ..Default::default()
+        },
     )?;
     let card = |state: &TrainState| ModelCard {
         config: cfg.clone(),
@@ -237,7 +286,9 @@ pub fn train(opts: &TrainOptions, encoder: std::sync::Arc<SentenceEncoder>) -> R
     let steps_per_epoch = train_set.len().div_ceil(opts.batch_size);
     let pb = ProgressBar::new((budget.max(1.0)) as u64);
     pb.set_style(
-        ProgressStyle::with_template("{elapsed_precise} [{bar:30}] {msg} (ETA {eta})").unwrap().progress_chars("=> "),
+        ProgressStyle::with_template("{elapsed_precise} [{bar:30}] {msg} (ETA {eta})")
+            .unwrap()
+            .progress_chars("=> "),
     );
     let mut last_ckpt = Instant::now();
     let mut running = None::<f64>;
@@ -248,7 +299,10 @@ pub fn train(opts: &TrainOptions, encoder: std::sync::Arc<SentenceEncoder>) -> R
             if start.elapsed().as_secs_f64() >= budget {
                 break 'epochs;
             }
-            let items: Vec<Prepared> = chunk.iter().map(|&i| augment(&train_set[i], &mut rng, opts.shift, opts.scale)).collect();
+            let items: Vec<Prepared> = chunk
+                .iter()
+                .map(|&i| augment(&train_set[i], &mut rng, opts.shift, opts.scale))
+                .collect();
             let refs: Vec<&Prepared> = items.iter().collect();
             let loss = batch_loss(&net, &refs, opts.huber_delta, &device)?;
             let lr = if state.step < opts.warmup_steps {
@@ -260,7 +314,10 @@ pub fn train(opts: &TrainOptions, encoder: std::sync::Arc<SentenceEncoder>) -> R
             opt.backward_step(&loss)?;
             let l = loss.to_scalar::<f32>()? as f64;
             if !l.is_finite() {
-                bail!("training diverged at step {} (loss {l}); lower --lr", state.step);
+                bail!(
+                    "training diverged at step {} (loss {l}); lower --lr",
+                    state.step
+                );
             }
             running = Some(running.map_or(l, |r| 0.98 * r + 0.02 * l));
             state.step += 1;
@@ -301,7 +358,10 @@ pub fn train(opts: &TrainOptions, encoder: std::sync::Arc<SentenceEncoder>) -> R
             if last_ckpt.elapsed().as_secs_f64() > opts.checkpoint_minutes * 60.0 {
                 state.wall_seconds = base_wall + start.elapsed().as_secs_f64();
                 varmap.save(checkpoint_path(&opts.out))?;
-                std::fs::write(ckpt.with_extension("json"), serde_json::to_string_pretty(&state)?)?;
+                std::fs::write(
+                    ckpt.with_extension("json"),
+                    serde_json::to_string_pretty(&state)?,
+                )?;
                 last_ckpt = Instant::now();
             }
             pb.set_position(start.elapsed().as_secs_f64() as u64);
@@ -325,7 +385,10 @@ pub fn train(opts: &TrainOptions, encoder: std::sync::Arc<SentenceEncoder>) -> R
         save(&varmap, &card(&state), &opts.out)?;
     } else {
         // The best weights stay; the card records how long training ran (same config).
-        std::fs::write(super::card_path(&opts.out), serde_json::to_string_pretty(&card(&state))?)?;
+        std::fs::write(
+            super::card_path(&opts.out),
+            serde_json::to_string_pretty(&card(&state))?,
+        )?;
     }
     eprintln!(
         "latte: {} steps, {} samples in {:.0} s; best free-running val MSE {:.4e} at step {} → {}",

@@ -12,7 +12,9 @@ const GOOD: &str = r#"(
 )"#;
 
 fn err(text: &str) -> String {
-    Scene::parse(text, Path::new("bad.ron")).expect_err("should be rejected").to_string()
+    Scene::parse(text, Path::new("bad.ron"))
+        .expect_err("should be rejected")
+        .to_string()
 }
 
 #[test]
@@ -26,16 +28,58 @@ fn good_scene_parses_with_defaults() {
 #[test]
 fn malformed_scenes_name_field_and_location() {
     let cases: Vec<(String, &str, &str)> = vec![
-        (GOOD.replace("(0.1, 0.2, 0.05)", "(inf, 0.2, 0.05)"), "objects[0].position", "finite"),
-        (GOOD.replace("radius: 0.1)", "radius: -0.1)"), "objects[1].shape.Sphere.radius", "positive"),
-        (GOOD.replace("name: \"ball\"", "name: \"cup\""), "objects", "duplicate object name"),
-        (GOOD.replace("Sphere(radius: 0.1)", "Cone(radius: 0.1)"), "objects[1].shape", "Cone"),
-        (GOOD.replace("Waypoints([(0.0, 0.0, 0.2, 0.1), (0.5, 0.1, 0.2, 0.2), (0.6, 0.4, 0.3, 0.1)])", "Waypoints([(0.0, 0.0, 0.2, 0.1)])"), "trajectory", "at least 2 waypoints"),
-        (GOOD.replace("reach: 1.0", "reach: \"far\""), "platform.Manipulator.reach", "Expected float"),
+        (
+            GOOD.replace("(0.1, 0.2, 0.05)", "(inf, 0.2, 0.05)"),
+            "objects[0].position",
+            "finite",
+        ),
+        (
+            GOOD.replace("radius: 0.1)", "radius: -0.1)"),
+            "objects[1].shape.Sphere.radius",
+            "positive",
+        ),
+        (
+            GOOD.replace("name: \"ball\"", "name: \"cup\""),
+            "objects",
+            "duplicate object name",
+        ),
+        (
+            GOOD.replace("Sphere(radius: 0.1)", "Cone(radius: 0.1)"),
+            "objects[1].shape",
+            "Cone",
+        ),
+        (
+            GOOD.replace(
+                "Waypoints([(0.0, 0.0, 0.2, 0.1), (0.5, 0.1, 0.2, 0.2), (0.6, 0.4, 0.3, 0.1)])",
+                "Waypoints([(0.0, 0.0, 0.2, 0.1)])",
+            ),
+            "trajectory",
+            "at least 2 waypoints",
+        ),
+        (
+            GOOD.replace("reach: 1.0", "reach: \"far\""),
+            "platform.Manipulator.reach",
+            "Expected float",
+        ),
         (GOOD[..GOOD.len() / 2].to_string(), "", ""),
-        (GOOD.replace("(0.5, 0.1, 0.2, 0.2)", "(0.5, 0.1, 0.2, NaN)"), "trajectory", "non-finite"),
-        (GOOD.replace("half_height: 0.05", "half_height: 0.05, height: 2.0"), "objects[0].shape", "height"),
-        (GOOD.replace("    platform: Manipulator(base: (0.0, 0.0, 0.0), reach: 1.0),\n", ""), "", "platform"),
+        (
+            GOOD.replace("(0.5, 0.1, 0.2, 0.2)", "(0.5, 0.1, 0.2, NaN)"),
+            "trajectory",
+            "non-finite",
+        ),
+        (
+            GOOD.replace("half_height: 0.05", "half_height: 0.05, height: 2.0"),
+            "objects[0].shape",
+            "height",
+        ),
+        (
+            GOOD.replace(
+                "    platform: Manipulator(base: (0.0, 0.0, 0.0), reach: 1.0),\n",
+                "",
+            ),
+            "",
+            "platform",
+        ),
     ];
     for (text, field, words) in cases {
         let msg = err(&text);
@@ -52,10 +96,21 @@ fn malformed_scenes_name_field_and_location() {
 fn json_scenes_are_accepted_and_located() {
     let s = Scene::parse(GOOD, Path::new("good.ron")).unwrap();
     let json = s.to_text(Path::new("x.json"));
-    assert_eq!(Scene::parse(&json, Path::new("x.json")).unwrap().objects.len(), 2);
+    assert_eq!(
+        Scene::parse(&json, Path::new("x.json"))
+            .unwrap()
+            .objects
+            .len(),
+        2
+    );
     let broken = json.replace("\"radius\": 0.1", "\"radius\": -0.1");
-    let msg = Scene::parse(&broken, Path::new("x.json")).unwrap_err().to_string();
-    assert!(msg.starts_with("x.json:") && msg.contains("objects[1].shape"), "{msg}");
+    let msg = Scene::parse(&broken, Path::new("x.json"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        msg.starts_with("x.json:") && msg.contains("objects[1].shape"),
+        "{msg}"
+    );
 }
 
 #[test]
@@ -68,7 +123,11 @@ fn workspace_must_be_a_box() {
 fn missing_image_is_a_warning() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("s.ron");
-    std::fs::write(&path, GOOD.replace("color: Some((1.0, 0.0, 0.0))", "image: Some(\"ball.png\")")).unwrap();
+    std::fs::write(
+        &path,
+        GOOD.replace("color: Some((1.0, 0.0, 0.0))", "image: Some(\"ball.png\")"),
+    )
+    .unwrap();
     let loaded = Scene::load(&path).unwrap();
     assert_eq!(loaded.warnings.len(), 1);
     assert!(loaded.warnings[0].contains("ball.png"));
@@ -84,7 +143,11 @@ fn save_is_atomic_and_round_trips_exactly() {
         let back = Scene::load(&path).unwrap().scene;
         assert_eq!(back, s, "{name}");
     }
-    let leftovers: Vec<_> = std::fs::read_dir(dir.path()).unwrap().filter_map(|e| e.ok()).filter(|e| e.file_name().to_string_lossy().contains("tmp")).collect();
+    let leftovers: Vec<_> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().contains("tmp"))
+        .collect();
     assert!(leftovers.is_empty());
 }
 
@@ -104,16 +167,30 @@ fn shipped_scenes_load() {
     }
     assert!(n >= 4);
     for name in ["tabletop", "room", "floor", "kitchen"] {
-        let s = Scene::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("scenes/{name}.ron"))).unwrap().scene;
+        let s =
+            Scene::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("scenes/{name}.ron")))
+                .unwrap()
+                .scene;
         let k = crate::constraints::Admissible::from_scene(&s);
         let t = s.trajectory();
         for (i, w) in t.waypoints.iter().enumerate() {
-            assert!(k.waypoint_ok(w), "{name}: original waypoint {i} {w:?}: {:?}", k.position_violations(crate::trajectory::position(w)));
+            assert!(
+                k.waypoint_ok(w),
+                "{name}: original waypoint {i} {w:?}: {:?}",
+                k.position_violations(crate::trajectory::position(w))
+            );
         }
         for w in t.waypoints.windows(2) {
-            assert!(k.segment_clear(crate::trajectory::position(&w[0]), crate::trajectory::position(&w[1])), "{name}: segment crosses an obstacle");
+            assert!(
+                k.segment_clear(
+                    crate::trajectory::position(&w[0]),
+                    crate::trajectory::position(&w[1])
+                ),
+                "{name}: segment crosses an obstacle"
+            );
         }
     }
-    let kitchen = Scene::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/kitchen.ron")).unwrap();
+    let kitchen =
+        Scene::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/kitchen.ron")).unwrap();
     assert!(kitchen.scene.objects.len() >= 12);
 }

@@ -22,7 +22,8 @@ pub fn encoder() -> Arc<SentenceEncoder> {
     ENC.get_or_init(|| {
         let dir = models::models_dir(None);
         if !models::is_present(&models::SENTENCE_ENCODER, &dir) {
-            models::fetch(&dir, false).unwrap_or_else(|e| panic!("cannot fetch the sentence encoder: {e:#}"));
+            models::fetch(&dir, false)
+                .unwrap_or_else(|e| panic!("cannot fetch the sentence encoder: {e:#}"));
         }
         load_sentence_encoder(&dir).unwrap_or_else(|e| panic!("{e:#}"))
     })
@@ -45,70 +46,290 @@ pub enum Effect {
 
 /// (scene, command, referred object, effect): written for this project, using no template words.
 pub const PARAPHRASES: &[(&str, &str, Option<&str>, Effect)] = &[
-    ("tabletop", "get nearer to the cup", Some("cup"), Effect::Closer),
-    ("tabletop", "hug the glass more tightly", Some("glass"), Effect::Closer),
-    ("tabletop", "approach the bottle", Some("bottle"), Effect::Closer),
-    ("tabletop", "keep clear of the laptop", Some("laptop"), Effect::Further),
-    ("tabletop", "give the phone a wide berth", Some("phone"), Effect::Further),
-    ("tabletop", "avoid the glass", Some("glass"), Effect::Further),
-    ("tabletop", "steer clear of the bottle", Some("bottle"), Effect::Further),
-    ("tabletop", "move in tighter around the cup", Some("cup"), Effect::Closer),
-    ("tabletop", "slow down around the glass", Some("glass"), Effect::Slower),
-    ("tabletop", "take it easy near the laptop", Some("laptop"), Effect::Slower),
-    ("tabletop", "speed up next to the phone", Some("phone"), Effect::Faster),
-    ("tabletop", "hurry past the cup", Some("cup"), Effect::Faster),
-    ("tabletop", "be careful around the bottle", Some("bottle"), Effect::Slower),
-    ("tabletop", "rush by the laptop", Some("laptop"), Effect::Faster),
-    ("tabletop", "shift the whole path leftward", None, Effect::Left),
+    (
+        "tabletop",
+        "get nearer to the cup",
+        Some("cup"),
+        Effect::Closer,
+    ),
+    (
+        "tabletop",
+        "hug the glass more tightly",
+        Some("glass"),
+        Effect::Closer,
+    ),
+    (
+        "tabletop",
+        "approach the bottle",
+        Some("bottle"),
+        Effect::Closer,
+    ),
+    (
+        "tabletop",
+        "keep clear of the laptop",
+        Some("laptop"),
+        Effect::Further,
+    ),
+    (
+        "tabletop",
+        "give the phone a wide berth",
+        Some("phone"),
+        Effect::Further,
+    ),
+    (
+        "tabletop",
+        "avoid the glass",
+        Some("glass"),
+        Effect::Further,
+    ),
+    (
+        "tabletop",
+        "steer clear of the bottle",
+        Some("bottle"),
+        Effect::Further,
+    ),
+    (
+        "tabletop",
+        "move in tighter around the cup",
+        Some("cup"),
+        Effect::Closer,
+    ),
+    (
+        "tabletop",
+        "slow down around the glass",
+        Some("glass"),
+        Effect::Slower,
+    ),
+    (
+        "tabletop",
+        "take it easy near the laptop",
+        Some("laptop"),
+        Effect::Slower,
+    ),
+    (
+        "tabletop",
+        "speed up next to the phone",
+        Some("phone"),
+        Effect::Faster,
+    ),
+    (
+        "tabletop",
+        "hurry past the cup",
+        Some("cup"),
+        Effect::Faster,
+    ),
+    (
+        "tabletop",
+        "be careful around the bottle",
+        Some("bottle"),
+        Effect::Slower,
+    ),
+    (
+        "tabletop",
+        "rush by the laptop",
+        Some("laptop"),
+        Effect::Faster,
+    ),
+    (
+        "tabletop",
+        "shift the whole path leftward",
+        None,
+        Effect::Left,
+    ),
     ("tabletop", "move everything higher", None, Effect::Up),
     ("tabletop", "lower the path", None, Effect::Down),
-    ("tabletop", "shift toward the right side", None, Effect::Right),
+    (
+        "tabletop",
+        "shift toward the right side",
+        None,
+        Effect::Right,
+    ),
     ("tabletop", "push the route forward", None, Effect::Front),
     ("tabletop", "pull the path backward", None, Effect::Back),
-    ("room", "fly nearer to the lamp", Some("lamp"), Effect::Closer),
-    ("room", "keep your distance from the television", Some("television"), Effect::Further),
-    ("room", "stay well clear of the plant", Some("plant"), Effect::Further),
-    ("room", "swing wide around the sofa", Some("sofa"), Effect::Further),
-    ("room", "come in close to the bookcase", Some("bookcase"), Effect::Closer),
-    ("room", "brush past the chair", Some("chair"), Effect::Closer),
-    ("room", "decelerate near the table", Some("table"), Effect::Slower),
-    ("room", "zip quickly past the lamp", Some("lamp"), Effect::Faster),
-    ("room", "move gently around the television", Some("television"), Effect::Slower),
-    ("room", "pick up the pace near the sofa", Some("sofa"), Effect::Faster),
+    (
+        "room",
+        "fly nearer to the lamp",
+        Some("lamp"),
+        Effect::Closer,
+    ),
+    (
+        "room",
+        "keep your distance from the television",
+        Some("television"),
+        Effect::Further,
+    ),
+    (
+        "room",
+        "stay well clear of the plant",
+        Some("plant"),
+        Effect::Further,
+    ),
+    (
+        "room",
+        "swing wide around the sofa",
+        Some("sofa"),
+        Effect::Further,
+    ),
+    (
+        "room",
+        "come in close to the bookcase",
+        Some("bookcase"),
+        Effect::Closer,
+    ),
+    (
+        "room",
+        "brush past the chair",
+        Some("chair"),
+        Effect::Closer,
+    ),
+    (
+        "room",
+        "decelerate near the table",
+        Some("table"),
+        Effect::Slower,
+    ),
+    (
+        "room",
+        "zip quickly past the lamp",
+        Some("lamp"),
+        Effect::Faster,
+    ),
+    (
+        "room",
+        "move gently around the television",
+        Some("television"),
+        Effect::Slower,
+    ),
+    (
+        "room",
+        "pick up the pace near the sofa",
+        Some("sofa"),
+        Effect::Faster,
+    ),
     ("room", "fly higher", None, Effect::Up),
     ("room", "descend a little", None, Effect::Down),
     ("room", "drift rightward", None, Effect::Right),
     ("room", "veer leftward", None, Effect::Left),
     ("room", "move ahead", None, Effect::Front),
     ("room", "retreat backward", None, Effect::Back),
-    ("floor", "get close to the crate", Some("crate"), Effect::Closer),
-    ("floor", "give the bucket more room", Some("bucket"), Effect::Further),
-    ("floor", "circle wide of the traffic cone", Some("traffic cone"), Effect::Further),
+    (
+        "floor",
+        "get close to the crate",
+        Some("crate"),
+        Effect::Closer,
+    ),
+    (
+        "floor",
+        "give the bucket more room",
+        Some("bucket"),
+        Effect::Further,
+    ),
+    (
+        "floor",
+        "circle wide of the traffic cone",
+        Some("traffic cone"),
+        Effect::Further,
+    ),
     ("floor", "hug the ball", Some("ball"), Effect::Closer),
-    ("floor", "creep past the toolbox slowly", Some("toolbox"), Effect::Slower),
-    ("floor", "sprint past the crate", Some("crate"), Effect::Faster),
-    ("floor", "crawl near the bucket", Some("bucket"), Effect::Slower),
+    (
+        "floor",
+        "creep past the toolbox slowly",
+        Some("toolbox"),
+        Effect::Slower,
+    ),
+    (
+        "floor",
+        "sprint past the crate",
+        Some("crate"),
+        Effect::Faster,
+    ),
+    (
+        "floor",
+        "crawl near the bucket",
+        Some("bucket"),
+        Effect::Slower,
+    ),
     ("floor", "shift leftward", None, Effect::Left),
     ("floor", "move rightward a bit", None, Effect::Right),
     ("floor", "edge forward", None, Effect::Front),
-    ("kitchen", "get nearer to the kettle", Some("kettle"), Effect::Closer),
-    ("kitchen", "keep clear of the knife", Some("knife"), Effect::Further),
-    ("kitchen", "avoid the toaster", Some("toaster"), Effect::Further),
+    (
+        "kitchen",
+        "get nearer to the kettle",
+        Some("kettle"),
+        Effect::Closer,
+    ),
+    (
+        "kitchen",
+        "keep clear of the knife",
+        Some("knife"),
+        Effect::Further,
+    ),
+    (
+        "kitchen",
+        "avoid the toaster",
+        Some("toaster"),
+        Effect::Further,
+    ),
     ("kitchen", "approach the mug", Some("mug"), Effect::Closer),
-    ("kitchen", "slow down around the kettle", Some("kettle"), Effect::Slower),
-    ("kitchen", "speed up near the plate", Some("plate"), Effect::Faster),
-    ("kitchen", "be gentle near the teapot", Some("teapot"), Effect::Slower),
+    (
+        "kitchen",
+        "slow down around the kettle",
+        Some("kettle"),
+        Effect::Slower,
+    ),
+    (
+        "kitchen",
+        "speed up near the plate",
+        Some("plate"),
+        Effect::Faster,
+    ),
+    (
+        "kitchen",
+        "be gentle near the teapot",
+        Some("teapot"),
+        Effect::Slower,
+    ),
     ("kitchen", "hurry past the jar", Some("jar"), Effect::Faster),
-    ("kitchen", "move toward the bowl", Some("bowl"), Effect::Closer),
-    ("kitchen", "stay well clear of the phone", Some("phone"), Effect::Further),
+    (
+        "kitchen",
+        "move toward the bowl",
+        Some("bowl"),
+        Effect::Closer,
+    ),
+    (
+        "kitchen",
+        "stay well clear of the phone",
+        Some("phone"),
+        Effect::Further,
+    ),
     ("kitchen", "lift the path higher", None, Effect::Up),
     ("kitchen", "drop lower", None, Effect::Down),
     ("kitchen", "slide leftward", None, Effect::Left),
     ("kitchen", "shift rightward", None, Effect::Right),
-    ("kitchen", "take more care near the spoon", Some("spoon"), Effect::Slower),
-    ("kitchen", "press in tight to the laptop", Some("laptop"), Effect::Closer),
-    ("kitchen", "rush past the bottle", Some("bottle"), Effect::Faster),
-    ("kitchen", "keep far from the glass", Some("glass"), Effect::Further),
+    (
+        "kitchen",
+        "take more care near the spoon",
+        Some("spoon"),
+        Effect::Slower,
+    ),
+    (
+        "kitchen",
+        "press in tight to the laptop",
+        Some("laptop"),
+        Effect::Closer,
+    ),
+    (
+        "kitchen",
+        "rush past the bottle",
+        Some("bottle"),
+        Effect::Faster,
+    ),
+    (
+        "kitchen",
+        "keep far from the glass",
+        Some("glass"),
+        Effect::Further,
+    ),
     ("tabletop", "speed everything up", None, Effect::Faster),
     ("room", "take it slowly overall", None, Effect::Slower),
 ];
@@ -116,30 +337,107 @@ pub const PARAPHRASES: &[(&str, &str, Option<&str>, Effect)] = &[
 /// Written after the field engine's word lists were last changed and never used to tune them:
 /// an honest held-out check.
 pub const FRESH_PARAPHRASES: &[(&str, &str, Option<&str>, Effect)] = &[
-    ("tabletop", "move near the glass", Some("glass"), Effect::Closer),
-    ("tabletop", "stay out of the laptop's way", Some("laptop"), Effect::Further),
-    ("tabletop", "take the route around the bottle more widely", Some("bottle"), Effect::Further),
-    ("tabletop", "go quicker beside the cup", Some("cup"), Effect::Faster),
-    ("tabletop", "ease up when you pass the phone", Some("phone"), Effect::Slower),
-    ("tabletop", "nudge the path to the left a bit", None, Effect::Left),
-    ("room", "give the lamp some space", Some("lamp"), Effect::Further),
-    ("room", "hover close by the plant", Some("plant"), Effect::Closer),
-    ("room", "fly past the sofa at a leisurely pace", Some("sofa"), Effect::Slower),
+    (
+        "tabletop",
+        "move near the glass",
+        Some("glass"),
+        Effect::Closer,
+    ),
+    (
+        "tabletop",
+        "stay out of the laptop's way",
+        Some("laptop"),
+        Effect::Further,
+    ),
+    (
+        "tabletop",
+        "take the route around the bottle more widely",
+        Some("bottle"),
+        Effect::Further,
+    ),
+    (
+        "tabletop",
+        "go quicker beside the cup",
+        Some("cup"),
+        Effect::Faster,
+    ),
+    (
+        "tabletop",
+        "ease up when you pass the phone",
+        Some("phone"),
+        Effect::Slower,
+    ),
+    (
+        "tabletop",
+        "nudge the path to the left a bit",
+        None,
+        Effect::Left,
+    ),
+    (
+        "room",
+        "give the lamp some space",
+        Some("lamp"),
+        Effect::Further,
+    ),
+    (
+        "room",
+        "hover close by the plant",
+        Some("plant"),
+        Effect::Closer,
+    ),
+    (
+        "room",
+        "fly past the sofa at a leisurely pace",
+        Some("sofa"),
+        Effect::Slower,
+    ),
     ("room", "climb a bit", None, Effect::Up),
     ("room", "sink toward the floor", None, Effect::Down),
-    ("floor", "keep away from the ball", Some("ball"), Effect::Further),
-    ("floor", "skirt the crate closely", Some("crate"), Effect::Closer),
-    ("floor", "hurry along near the traffic cone", Some("traffic cone"), Effect::Faster),
+    (
+        "floor",
+        "keep away from the ball",
+        Some("ball"),
+        Effect::Further,
+    ),
+    (
+        "floor",
+        "skirt the crate closely",
+        Some("crate"),
+        Effect::Closer,
+    ),
+    (
+        "floor",
+        "hurry along near the traffic cone",
+        Some("traffic cone"),
+        Effect::Faster,
+    ),
     ("floor", "veer to the right", None, Effect::Right),
-    ("kitchen", "keep the knife at arm's length", Some("knife"), Effect::Further),
-    ("kitchen", "go easy around the teapot", Some("teapot"), Effect::Slower),
+    (
+        "kitchen",
+        "keep the knife at arm's length",
+        Some("knife"),
+        Effect::Further,
+    ),
+    (
+        "kitchen",
+        "go easy around the teapot",
+        Some("teapot"),
+        Effect::Slower,
+    ),
     ("kitchen", "shave past the jar", Some("jar"), Effect::Closer),
     ("kitchen", "raise the whole path", None, Effect::Up),
-    ("kitchen", "whizz by the toaster", Some("toaster"), Effect::Faster),
+    (
+        "kitchen",
+        "whizz by the toaster",
+        Some("toaster"),
+        Effect::Faster,
+    ),
 ];
 
 pub fn scene(name: &str) -> latte::scene::Scene {
-    latte::scene::Scene::load(&root().join("scenes").join(format!("{name}.ron"))).unwrap().scene
+    latte::scene::Scene::load(&root().join("scenes").join(format!("{name}.ron")))
+        .unwrap()
+        .scene
 }
 
 fn mean(v: impl Iterator<Item = f64>) -> f64 {
@@ -148,9 +446,17 @@ fn mean(v: impl Iterator<Item = f64>) -> f64 {
 }
 
 /// Whether `modified` moved from `original` in the direction `effect` names.
-pub fn moved_as_asked(effect: Effect, original: &[[f64; 4]], modified: &[[f64; 4]], object: Option<[f64; 3]>) -> bool {
-    let d = |w: &[f64; 4], p: [f64; 3]| ((w[0] - p[0]).powi(2) + (w[1] - p[1]).powi(2) + (w[2] - p[2]).powi(2)).sqrt();
-    let delta = |f: &dyn Fn(&[f64; 4]) -> f64| mean(modified.iter().map(f)) - mean(original.iter().map(f));
+pub fn moved_as_asked(
+    effect: Effect,
+    original: &[[f64; 4]],
+    modified: &[[f64; 4]],
+    object: Option<[f64; 3]>,
+) -> bool {
+    let d = |w: &[f64; 4], p: [f64; 3]| {
+        ((w[0] - p[0]).powi(2) + (w[1] - p[1]).powi(2) + (w[2] - p[2]).powi(2)).sqrt()
+    };
+    let delta =
+        |f: &dyn Fn(&[f64; 4]) -> f64| mean(modified.iter().map(f)) - mean(original.iter().map(f));
     let eps = 1e-4;
     match effect {
         Effect::Closer => object.is_some_and(|p| delta(&|w| d(w, p)) < -eps),
