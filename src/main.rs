@@ -13,7 +13,7 @@ use latte::pipeline::Pipeline;
 use latte::scene::Scene;
 
 fn main() -> ExitCode {
-    latte::init_threads();
+    latte::init_process();
     let cli = Cli::parse();
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,

@@ -6,6 +6,7 @@
 //! default view looks along +y ("front"), with +x ("right") to the right and +z ("up") up.
 
 use bevy::prelude::*;
+use bevy::render::render_resource::AsBindGroup;
 
 use crate::scene::{Scene, Shape};
 
@@ -65,37 +66,115 @@ struct BuiltRevision(Option<u64>);
 
 pub struct SceneViewPlugin;
 
+const VIEW_SHADER: Handle<bevy::shader::Shader> =
+    bevy::asset::uuid_handle!("5f0c2a1e-8d3b-4c6e-9a7f-2b1d4e6f8a90");
+
+/// Surfaces of the 3D view: a colour, optionally a picture, lit by one fixed light or flat.
+/// Its shader (`assets/shaders/view_material.wgsl`, compiled in) is a few instructions per
+/// pixel, where Bevy's PBR shader held the editor under 20 fps on a software renderer.
+#[derive(Asset, TypePath, AsBindGroup, Clone)]
+pub struct ViewMaterial {
+    #[uniform(0)]
+    pub color: LinearRgba,
+    /// x = 1: lit; x = 0: flat (pictures).
+    #[uniform(1)]
+    pub shading: Vec4,
+    #[texture(2)]
+    #[sampler(3)]
+    pub picture: Option<Handle<Image>>,
+}
+
+impl ViewMaterial {
+    pub fn lit(color: Color) -> Self {
+        Self {
+            color: color.into(),
+            shading: Vec4::X,
+            picture: None,
+        }
+    }
+
+    pub fn picture(picture: Handle<Image>) -> Self {
+        Self {
+            color: LinearRgba::WHITE,
+            shading: Vec4::ZERO,
+            picture: Some(picture),
+        }
+    }
+}
+
+impl Material for ViewMaterial {
+    fn fragment_shader() -> bevy::shader::ShaderRef {
+        VIEW_SHADER.into()
+    }
+}
+
 impl Plugin for SceneViewPlugin {
     fn build(&self, app: &mut App) {
+        let _ = app
+            .world_mut()
+            .resource_mut::<Assets<bevy::shader::Shader>>()
+            .insert(
+                VIEW_SHADER.id(),
+                bevy::shader::Shader::from_wgsl(
+                    include_str!("../assets/shaders/view_material.wgsl"),
+                    "latte/view_material.wgsl",
+                ),
+            );
         app.init_resource::<ViewState>()
             .init_resource::<BuiltRevision>()
             .insert_resource(ClearColor(Color::srgb(0.96, 0.96, 0.97)))
-            .add_systems(Startup, (setup_lights, configure_gizmos))
+            .add_plugins(MaterialPlugin::<ViewMaterial>::default())
+            .add_systems(Startup, (configure_gizmos, cpu_light_clustering))
             .add_systems(
                 Update,
-                (rebuild_objects, face_camera, draw_overlays).chain(),
+                (rebuild_objects, place_markers, face_camera, draw_overlays).chain(),
             );
+    }
+}
+
+/// Builds mesh uniforms on the CPU instead of in a compute pass.
+///
+/// On a software renderer (llvmpipe) Bevy's GPU mesh preprocessing runs compute shaders on the
+/// CPU cores that also rasterise: with 14 objects and 80 waypoint markers the editor drew 29 fps
+/// with it and 31.5 fps without (kitchen scene). Turning off `PbrPlugin::use_gpu_instance_buffer_builder` alone is not
+/// enough in Bevy 0.19: the batching still reads `GpuPreprocessingSupport` and the meshes
+/// vanish, so the support level itself is set to none, before the mesh plugin reads it and again
+/// after the render device (re)initialises it.
+pub struct CpuMeshPreprocessingPlugin;
+
+impl Plugin for CpuMeshPreprocessingPlugin {
+    fn build(&self, app: &mut App) {
+        use bevy::render::batching::gpu_preprocessing::GpuPreprocessingSupport;
+        let Some(render_app) = app.get_sub_app_mut(bevy::render::RenderApp) else {
+            return;
+        };
+        render_app
+            .insert_resource(no_gpu_preprocessing())
+            .add_systems(
+                bevy::render::RenderStartup,
+                (|mut support: ResMut<GpuPreprocessingSupport>| *support = no_gpu_preprocessing())
+                    .after(bevy::render::init_gpu_resource::<GpuPreprocessingSupport>),
+            );
+    }
+}
+
+fn no_gpu_preprocessing() -> bevy::render::batching::gpu_preprocessing::GpuPreprocessingSupport {
+    bevy::render::batching::gpu_preprocessing::GpuPreprocessingSupport {
+        max_supported_mode: bevy::render::batching::gpu_preprocessing::GpuPreprocessingMode::None,
+    }
+}
+
+/// Light clusters on the CPU: Bevy's GPU clustering is a compute pass (1.8 ms a frame on
+/// llvmpipe) for a view whose shader reads no lights.
+fn cpu_light_clustering(settings: Option<ResMut<bevy::light::cluster::GlobalClusterSettings>>) {
+    if let Some(mut s) = settings {
+        s.gpu_clustering = None;
     }
 }
 
 fn configure_gizmos(mut store: ResMut<GizmoConfigStore>) {
     let (config, _) = store.config_mut::<DefaultGizmoConfigGroup>();
     config.line.width = 3.5;
-}
-
-fn setup_lights(mut commands: Commands) {
-    commands.insert_resource(GlobalAmbientLight {
-        brightness: 600.0,
-        ..default()
-    });
-    commands.spawn((
-        DirectionalLight {
-            illuminance: 6000.0,
-            shadow_maps_enabled: false,
-            ..default()
-        },
-        Transform::from_xyz(3.0, 8.0, 5.0).looking_at(Vec3::ZERO, Vec3::Y),
-    ));
 }
 
 pub fn object_mesh(shape: &Shape) -> Mesh {
@@ -117,7 +196,7 @@ fn rebuild_objects(
     mut built: ResMut<BuiltRevision>,
     existing: Query<Entity, Or<(With<ObjectMesh>, With<Billboard>)>>,
     mut meshes: ResMut<Assets<Mesh>>,
-    mut materials: ResMut<Assets<StandardMaterial>>,
+    mut materials: ResMut<Assets<ViewMaterial>>,
     mut images: ResMut<Assets<Image>>,
 ) {
     if built.0 == Some(state.revision) {
@@ -132,11 +211,7 @@ fn rebuild_objects(
         let c = o.color.unwrap_or([0.7, 0.7, 0.72]);
         commands.spawn((
             Mesh3d(meshes.add(object_mesh(&o.shape))),
-            MeshMaterial3d(materials.add(StandardMaterial {
-                base_color: Color::srgb(c[0], c[1], c[2]),
-                perceptual_roughness: 0.7,
-                ..default()
-            })),
+            MeshMaterial3d(materials.add(ViewMaterial::lit(Color::srgb(c[0], c[1], c[2])))),
             Transform::from_translation(to_bevy(o.position)),
             ObjectMesh(i),
         ));
@@ -161,11 +236,7 @@ fn rebuild_objects(
         above[2] += o.shape.bounding_radius() + 0.6 * size as f64;
         commands.spawn((
             Mesh3d(meshes.add(Rectangle::new(size, size))),
-            MeshMaterial3d(materials.add(StandardMaterial {
-                base_color_texture: Some(texture),
-                unlit: true,
-                ..default()
-            })),
+            MeshMaterial3d(materials.add(ViewMaterial::picture(texture))),
             Transform::from_translation(to_bevy(above)),
             Billboard,
         ));
@@ -199,13 +270,7 @@ pub fn speed_color(v: f64, lo: f64, hi: f64) -> Color {
     )
 }
 
-fn draw_path(
-    gizmos: &mut Gizmos,
-    wps: &[[f64; 4]],
-    color: Color,
-    by_speed: Option<(f64, f64)>,
-    marker: f32,
-) {
+fn draw_path(gizmos: &mut Gizmos, wps: &[[f64; 4]], color: Color, by_speed: Option<(f64, f64)>) {
     let pts: Vec<Vec3> = wps.iter().map(|w| to_bevy([w[0], w[1], w[2]])).collect();
     match by_speed {
         Some((lo, hi)) => {
@@ -219,12 +284,58 @@ fn draw_path(
         }
         None => gizmos.linestrip(pts.iter().copied(), color),
     }
-    for p in &pts {
-        // Few segments: 80 markers stay cheap on a software renderer.
-        gizmos
-            .sphere(Isometry3d::from_translation(*p), marker, color)
-            .resolution(8);
+}
+
+/// A waypoint marker: a small sphere mesh (instanced; as gizmo spheres, 80 markers cost a
+/// software renderer 2.5 ms a frame).
+#[derive(Component)]
+pub struct WaypointMarker;
+
+/// The paths the markers were last placed for.
+#[derive(Default)]
+struct PlacedMarkers(Option<(Vec<[f64; 4]>, Option<Vec<[f64; 4]>>, f32)>);
+
+fn place_markers(
+    mut commands: Commands,
+    state: Res<ViewState>,
+    mut placed: Local<PlacedMarkers>,
+    mut assets: Local<Option<(Handle<Mesh>, Handle<ViewMaterial>, Handle<ViewMaterial>)>>,
+    existing: Query<Entity, With<WaypointMarker>>,
+    mut meshes: ResMut<Assets<Mesh>>,
+    mut materials: ResMut<Assets<ViewMaterial>>,
+) {
+    let size = marker_size(&state);
+    let now = (state.original.clone(), state.modified.clone(), size);
+    if placed.0.as_ref() == Some(&now) {
+        return;
     }
+    let (mesh, original, modified) = assets.get_or_insert_with(|| {
+        (
+            meshes.add(Sphere::new(1.0).mesh().ico(1).expect("a valid icosphere")),
+            materials.add(ViewMaterial::lit(ORIGINAL_COLOR)),
+            materials.add(ViewMaterial::lit(MODIFIED_COLOR)),
+        )
+    });
+    for e in &existing {
+        commands.entity(e).despawn();
+    }
+    let paths = [(Some(&now.0), original), (now.1.as_ref(), modified)];
+    for (wps, material) in paths {
+        for w in wps.into_iter().flatten() {
+            commands.spawn((
+                Mesh3d(mesh.clone()),
+                MeshMaterial3d(material.clone()),
+                Transform::from_translation(to_bevy([w[0], w[1], w[2]]))
+                    .with_scale(Vec3::splat(size)),
+                WaypointMarker,
+            ));
+        }
+    }
+    placed.0 = Some(now);
+}
+
+fn marker_size(state: &ViewState) -> f32 {
+    0.009 * state.scale()
 }
 
 fn draw_overlays(
@@ -258,7 +369,7 @@ fn draw_overlays(
         gizmos.arrow(origin, tip, color);
     }
 
-    let marker = 0.006 * s;
+    let marker = marker_size(&state);
     let (vlo, vhi) = state
         .original
         .iter()
@@ -267,22 +378,18 @@ fn draw_overlays(
             (a.min(w[3]), b.max(w[3]))
         });
     let by_speed = state.color_by_speed.then_some((vlo, vhi));
-    draw_path(
-        &mut gizmos,
-        &state.original,
-        ORIGINAL_COLOR,
-        by_speed,
-        marker,
-    );
+    draw_path(&mut gizmos, &state.original, ORIGINAL_COLOR, by_speed);
     if let Some(m) = &state.modified {
-        draw_path(&mut gizmos, m, MODIFIED_COLOR, by_speed, marker);
+        draw_path(&mut gizmos, m, MODIFIED_COLOR, by_speed);
         for &i in &state.adjusted {
             if let Some(wp) = m.get(i) {
-                gizmos.sphere(
-                    Isometry3d::from_translation(to_bevy([wp[0], wp[1], wp[2]])),
-                    2.5 * marker,
-                    ADJUSTED_COLOR,
-                );
+                gizmos
+                    .sphere(
+                        Isometry3d::from_translation(to_bevy([wp[0], wp[1], wp[2]])),
+                        1.7 * marker,
+                        ADJUSTED_COLOR,
+                    )
+                    .resolution(12);
             }
         }
     }
@@ -296,11 +403,13 @@ fn draw_overlays(
             let times = traj.timestamps(1e-3);
             let total = times.last().copied().unwrap_or(0.0).max(1e-6);
             let p = traj.sample_at_time(&times, t % total);
-            gizmos.sphere(
-                Isometry3d::from_translation(to_bevy([p[0], p[1], p[2]])),
-                3.0 * marker,
-                color,
-            );
+            gizmos
+                .sphere(
+                    Isometry3d::from_translation(to_bevy([p[0], p[1], p[2]])),
+                    2.0 * marker,
+                    color,
+                )
+                .resolution(12);
         }
     }
     for (obj, tf) in &objects {

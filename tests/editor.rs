@@ -58,13 +58,30 @@ fn scripted_editor_session_renders_trajectories_and_panels() {
         red > 100 && blue > 100,
         "trajectory pixels: red {red}, blue {blue}"
     );
-    // Panels: the command panel is dark, the 3D background light.
-    let dark = |x: u32, y: u32| {
-        let p = img.get_pixel(x, y);
-        (p[0] as u32 + p[1] as u32 + p[2] as u32) < 200
+    // Panels: text in the command panel, red and blue lines in the speed profiles below the 3D
+    // view; the 3D background is light.
+    let count = |xs: std::ops::Range<u32>,
+                 ys: std::ops::Range<u32>,
+                 f: &dyn Fn(&image::Rgba<u8>) -> bool| {
+        ys.flat_map(|y| xs.clone().map(move |x| (x, y)))
+            .filter(|&(x, y)| f(img.get_pixel(x, y)))
+            .count()
     };
-    assert!(dark(150, 600) && dark(20, 400), "panels missing");
-    assert!(!dark(900, 100), "3D view missing");
+    let text = |p: &image::Rgba<u8>| (p[0] as u32 + p[1] as u32 + p[2] as u32) < 400;
+    let panel_text = count(0..320, 30..480, &text);
+    assert!(
+        panel_text > 500,
+        "command panel missing: {panel_text} text pixels"
+    );
+    let (plot_red, plot_blue) = (
+        count(0..1280, 520..690, &reddish),
+        count(0..1280, 520..690, &bluish),
+    );
+    assert!(
+        plot_red > 50 && plot_blue > 50,
+        "speed profiles missing: red {plot_red}, blue {plot_blue}"
+    );
+    assert!(!text(img.get_pixel(900, 100)), "3D view missing");
 }
 
 #[test]

@@ -54,7 +54,16 @@ fn spawn_camera(mut commands: Commands, editor: Res<Editor>) {
         distance: off.length(),
     };
     // MSAA off: the software renderer keeps its frame rate; gizmo lines stay legible.
-    commands.spawn((Camera3d::default(), Msaa::Off, orbit.transform(), orbit));
+    commands.spawn((
+        Camera3d::default(),
+        Camera {
+            output_mode: bevy::camera::CameraOutputMode::Skip,
+            ..default()
+        },
+        Msaa::Off,
+        orbit.transform(),
+        orbit,
+    ));
 }
 
 fn pointer_over_ui(contexts: &mut EguiContexts) -> bool {

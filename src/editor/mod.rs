@@ -240,14 +240,15 @@ fn spawn_ui_camera(mut commands: Commands, mut settings: ResMut<bevy_egui::EguiG
     commands.spawn((
         bevy_egui::PrimaryEguiContext,
         Camera2d,
+        Msaa::Off,
         bevy::camera::visibility::RenderLayers::none(),
         Camera {
             order: 1,
             output_mode: bevy::camera::CameraOutputMode::Write {
-                blend_state: Some(bevy::render::render_resource::BlendState::ALPHA_BLENDING),
+                blend_state: Some(bevy::render::render_resource::BlendState::REPLACE),
                 clear_color: ClearColorConfig::None,
             },
-            clear_color: ClearColorConfig::Custom(Color::NONE),
+            clear_color: ClearColorConfig::None,
             ..default()
         },
     ));
@@ -298,23 +299,46 @@ fn handle_close(
 
 pub fn run(scene: &Path, global: &GlobalArgs, model: Option<PathBuf>) -> anyhow::Result<()> {
     let models_dir = models::models_dir(global.models_dir.as_deref());
-    App::new()
-        .add_plugins(DefaultPlugins.set(WindowPlugin {
-            primary_window: Some(Window {
-                title: format!("latte — {}", scene.display()),
-                resolution: (1280u32, 720u32).into(),
-                ..default()
-            }),
-            close_when_requested: false,
+    let mut app = App::new();
+    app.add_plugins(DefaultPlugins.set(WindowPlugin {
+        primary_window: Some(Window {
+            title: format!("latte — {}", scene.display()),
+            resolution: (1280u32, 720u32).into(),
             ..default()
-        }))
-        .add_plugins(EguiPlugin::default())
-        .add_plugins(bevy::diagnostic::FrameTimeDiagnosticsPlugin::default())
-        .add_plugins(EditorPlugin {
-            scene: scene.into(),
-            models_dir,
-            model,
-        })
-        .run();
+        }),
+        close_when_requested: false,
+        ..default()
+    }))
+    .add_plugins(crate::view3d::CpuMeshPreprocessingPlugin)
+    .add_plugins(EguiPlugin {
+        bindless_mode_array_size: None,
+        ..default()
+    })
+    .add_plugins(FastEguiShader)
+    .add_plugins(bevy::diagnostic::FrameTimeDiagnosticsPlugin::default())
+    .add_plugins(EditorPlugin {
+        scene: scene.into(),
+        models_dir,
+        model,
+    })
+    .run();
     Ok(())
+}
+
+/// Replaces bevy_egui's shader with one that converts colours per vertex instead of per pixel
+/// (see `assets/shaders/egui_fast.wgsl`). Added after `EguiPlugin`, which registers the original
+/// under the same handle; bindless mode stays off because the replacement has no bindless path.
+struct FastEguiShader;
+
+impl Plugin for FastEguiShader {
+    fn build(&self, app: &mut App) {
+        let shader = bevy::shader::Shader::from_wgsl(
+            include_str!("../../assets/shaders/egui_fast.wgsl"),
+            "latte/egui_fast.wgsl",
+        );
+        let _ = app
+            .world_mut()
+            .resource_mut::<Assets<bevy::shader::Shader>>()
+            .insert(bevy_egui::render::EGUI_SHADER_HANDLE.id(), shader);
+    }
 }

@@ -21,8 +21,13 @@ pub fn panels(
     mut camera: Single<(&mut Camera, &GlobalTransform), With<Camera3d>>,
     window: Single<&Window, With<PrimaryWindow>>,
     mut exit: MessageWriter<AppExit>,
+    mut styled: Local<bool>,
 ) -> Result {
     let ctx = contexts.ctx_mut()?.clone();
+    if !*styled {
+        ctx.set_visuals(visuals());
+        *styled = true;
+    }
     let mut root = egui::Ui::new(
         ctx.clone(),
         "latte-root".into(),
@@ -78,6 +83,17 @@ pub fn panels(
         });
     }
     Ok(())
+}
+
+/// A light theme whose panels are not filled: the window's clear colour is their background.
+///
+/// On a software renderer every pixel egui paints is blended; filled panels and plot backgrounds
+/// made up most of the frame time, so the panels and the 3D view share one background and only
+/// text, widgets and lines are drawn.
+fn visuals() -> egui::Visuals {
+    let mut v = egui::Visuals::light();
+    v.panel_fill = egui::Color32::TRANSPARENT;
+    v
 }
 
 /// Object names drawn over the 3D view at each object's top.
@@ -320,6 +336,7 @@ fn speed_profiles(ui: &mut egui::Ui, editor: &mut Editor) {
     };
     ui.horizontal(|ui| {
         Plot::new("speed-original")
+            .show_background(false)
             .link_axis("speed", [true, true])
             .width(width)
             .height(height)
@@ -330,6 +347,7 @@ fn speed_profiles(ui: &mut egui::Ui, editor: &mut Editor) {
                 p.line(Line::new("original", PlotPoints::from(orig.clone())).color(RED));
             });
         Plot::new("speed-modified")
+            .show_background(false)
             .link_axis("speed", [true, true])
             .width(width)
             .height(height)
@@ -350,6 +368,7 @@ fn speed_profiles(ui: &mut egui::Ui, editor: &mut Editor) {
             .fold(0.0, f64::max)
             .max(1e-3);
         Plot::new("speed-difference")
+            .show_background(false)
             .link_axis("speed", [true, false])
             .width(width)
             .height(height)
