@@ -153,7 +153,19 @@ pub fn run(models_dir: &Path) -> Result<Vec<BenchResult>> {
     // The paper's decoder at the `light` size, untrained: speed does not depend on the weights.
     let cfg = ModelConfig::light();
     let vm = VarMap::new();
-    let net = Latte::new(VarBuilder::from_varmap(&vm, DType::F32, &Device::Cpu), &cfg)?;
+    Latte::new(VarBuilder::from_varmap(&vm, DType::F32, &Device::Cpu), &cfg)?;
+    // Frozen like loaded weights (variables would take the training path).
+    let frozen: std::collections::HashMap<String, candle_core::Tensor> = vm
+        .data()
+        .lock()
+        .unwrap()
+        .iter()
+        .map(|(k, v)| (k.clone(), v.as_tensor().detach()))
+        .collect();
+    let net = Latte::new(
+        VarBuilder::from_tensors(frozen, DType::F32, &Device::Cpu),
+        &cfg,
+    )?;
     let input = ModelInput {
         text: encoder.encode(command)?,
         locality: 0.5,
@@ -164,8 +176,8 @@ pub fn run(models_dir: &Path) -> Result<Vec<BenchResult>> {
     let b = make_batch(&[&input], &cfg, &Device::Cpu)?;
     out.push(result(
         "autoregressive decoder (light, KV cache), 39 steps",
-        time_ms(5, || {
-            net.generate(&b, true)?;
+        time_ms(10, || {
+            crate::model::on_inference_pool(1, || net.generate(&b, true))?;
             Ok(())
         })?,
         "ms",

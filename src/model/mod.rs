@@ -3,6 +3,7 @@
 pub mod config;
 pub mod eval;
 pub mod network;
+mod rows;
 pub mod train;
 
 use std::path::{Path, PathBuf};
@@ -185,19 +186,13 @@ impl LoadedModel {
     /// Free-running predictions for a batch of inputs: (batch, N) waypoints, checked finite.
     pub fn predict(&self, inputs: &[&ModelInput]) -> Result<Vec<Vec<Waypoint>>> {
         let batch = make_batch(inputs, &self.card.config, &Device::Cpu)?;
-        // One command's tensors are tiny: splitting each matmul across threads costs more than
-        // it saves (6.5 ms vs 3.7 ms here), so small batches run on a single-thread pool.
         let run = || {
             self.net
                 .generate(&batch, true)?
                 .to_dtype(DType::F64)?
                 .to_vec3::<f64>()
         };
-        let out = if inputs.len() <= 4 {
-            single_thread_pool().install(run)?
-        } else {
-            run()?
-        };
+        let out = on_inference_pool(inputs.len(), run)?;
         let out: Vec<Vec<Waypoint>> = out
             .into_iter()
             .map(|s| s.into_iter().map(|w| [w[0], w[1], w[2], w[3]]).collect())
@@ -209,14 +204,21 @@ impl LoadedModel {
     }
 }
 
-fn single_thread_pool() -> &'static rayon::ThreadPool {
+/// Runs inference for `batch` samples where it is fastest: one command's tensors are tiny, and
+/// splitting each matmul across threads costs more than it saves (6.5 ms vs 3.7 ms for the
+/// parallel decoder here), so small batches run on a single-thread pool.
+pub fn on_inference_pool<R: Send>(batch: usize, run: impl FnOnce() -> R + Send) -> R {
     static POOL: std::sync::OnceLock<rayon::ThreadPool> = std::sync::OnceLock::new();
+    if batch > 4 {
+        return run();
+    }
     POOL.get_or_init(|| {
         rayon::ThreadPoolBuilder::new()
             .num_threads(1)
             .build()
             .expect("a one-thread pool")
     })
+    .install(run)
 }
 
 /// Saves weights and card atomically.

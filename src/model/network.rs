@@ -5,16 +5,18 @@
 use candle_core::{D, DType, Device, Module, Result, Tensor};
 use candle_nn::{LayerNorm, Linear, VarBuilder, layer_norm, linear, linear_no_bias};
 
+use super::rows::Proj;
+
 use super::config::{DecoderKind, ModelConfig};
 
 /// Additive attention bias for masked keys.
 const NEG: f64 = -1e9;
 
 struct Attention {
-    q: Linear,
-    k: Linear,
-    v: Linear,
-    o: Linear,
+    q: Proj,
+    k: Proj,
+    v: Proj,
+    o: Proj,
     heads: usize,
     head_dim: usize,
     scale: f64,
@@ -25,10 +27,10 @@ impl Attention {
         let d = cfg.d_model;
         let head_dim = d / cfg.heads;
         Ok(Self {
-            q: linear(d, d, vb.pp("q"))?,
-            k: linear(d, d, vb.pp("k"))?,
-            v: linear(d, d, vb.pp("v"))?,
-            o: linear(d, d, vb.pp("o"))?,
+            q: Proj::new(linear(d, d, vb.pp("q"))?),
+            k: Proj::new(linear(d, d, vb.pp("k"))?),
+            v: Proj::new(linear(d, d, vb.pp("v"))?),
+            o: Proj::new(linear(d, d, vb.pp("o"))?),
             heads: cfg.heads,
             head_dim,
             // The reference used unscaled logits (Keras `use_scale=False`).
@@ -74,15 +76,15 @@ impl Attention {
 }
 
 struct FeedForward {
-    up: Linear,
-    down: Linear,
+    up: Proj,
+    down: Proj,
 }
 
 impl FeedForward {
     fn new(vb: VarBuilder, cfg: &ModelConfig) -> Result<Self> {
         Ok(Self {
-            up: linear(cfg.d_model, cfg.dff, vb.pp("up"))?,
-            down: linear(cfg.dff, cfg.d_model, vb.pp("down"))?,
+            up: Proj::new(linear(cfg.d_model, cfg.dff, vb.pp("up"))?),
+            down: Proj::new(linear(cfg.dff, cfg.d_model, vb.pp("down"))?),
         })
     }
 
@@ -259,14 +261,14 @@ pub struct Latte {
     enc_pos: Tensor,
     encoder: Vec<EncoderLayer>,
     feature_tokens: Vec<Linear>,
-    target_lift: Linear,
+    target_lift: Proj,
     query_lift: Option<Linear>,
     dec_pos: Tensor,
     decoder: Vec<DecoderLayer>,
     /// Final LayerNorm of a pre-norm decoder's residual stream.
     ln_out: Option<LayerNorm>,
-    head: Vec<Linear>,
-    out: Linear,
+    head: Vec<Proj>,
+    out: Proj,
     device: Device,
 }
 
@@ -286,7 +288,11 @@ impl Latte {
             d
         };
         for i in 0..cfg.head_layers {
-            head.push(linear(width, cfg.head_hidden, vb.pp(format!("head{i}")))?);
+            head.push(Proj::new(linear(
+                width,
+                cfg.head_hidden,
+                vb.pp(format!("head{i}")),
+            )?));
             width = cfg.head_hidden;
         }
         Ok(Self {
@@ -298,7 +304,7 @@ impl Latte {
             feature_tokens: (0..cfg.feature_tokens)
                 .map(|i| linear_no_bias(cfg.feature_dim(), d, vb.pp(format!("feature{i}"))))
                 .collect::<Result<_>>()?,
-            target_lift: linear_no_bias(4, d, vb.pp("target_lift"))?,
+            target_lift: Proj::new(linear_no_bias(4, d, vb.pp("target_lift"))?),
             query_lift: match cfg.decoder {
                 DecoderKind::Parallel => Some(linear(cfg.query_dim(), d, vb.pp("query_lift"))?),
                 DecoderKind::Autoregressive => None,
@@ -314,14 +320,14 @@ impl Latte {
             },
             head,
             // Zero-initialised output: an untrained parallel model starts as the naive copy.
-            out: Linear::new(
+            out: Proj::new(Linear::new(
                 vb.pp("out")
                     .get_with_hints((4, width), "weight", candle_nn::Init::Const(0.0))?,
                 Some(
                     vb.pp("out")
                         .get_with_hints(4, "bias", candle_nn::Init::Const(0.0))?,
                 ),
-            ),
+            )),
             cfg: cfg.clone(),
             device: vb.device().clone(),
         })
