@@ -11,7 +11,7 @@ use serde::Serialize;
 
 use crate::constraints::Admissible;
 use crate::dataset::{self, GeneratorConfig};
-use crate::model::{DecoderKind, Latte, LoadedModel, ModelConfig, ModelInput, make_batch};
+use crate::model::{DecoderKind, Latte, LoadedModel, ModelCard, ModelConfig};
 use crate::pipeline::{Engine, Pipeline};
 use crate::scene::Scene;
 
@@ -150,34 +150,27 @@ pub fn run(models_dir: &Path) -> Result<Vec<BenchResult>> {
         true,
         40.0,
     ));
-    // The paper's decoder at the `light` size, untrained: speed does not depend on the weights.
+    // The paper's autoregressive decoder at the `light` size through the whole pipeline
+    // (saved, loaded like a shipped model, grounding and post-processing included). Untrained:
+    // the speed does not depend on the weights.
+    let dir = std::env::temp_dir().join(format!("latte-bench-{}", std::process::id()));
+    let weights = dir.join("light-autoregressive.safetensors");
     let cfg = ModelConfig::light();
     let vm = VarMap::new();
     Latte::new(VarBuilder::from_varmap(&vm, DType::F32, &Device::Cpu), &cfg)?;
-    // Frozen like loaded weights (variables would take the training path).
-    let frozen: std::collections::HashMap<String, candle_core::Tensor> = vm
-        .data()
-        .lock()
-        .unwrap()
-        .iter()
-        .map(|(k, v)| (k.clone(), v.as_tensor().detach()))
-        .collect();
-    let net = Latte::new(
-        VarBuilder::from_tensors(frozen, DType::F32, &Device::Cpu),
-        &cfg,
-    )?;
-    let input = ModelInput {
-        text: encoder.encode(command)?,
-        locality: 0.5,
-        grounding: vec![1.0 / 14.0; 14],
-        objects: vec![[0.0; 3]; 14],
-        waypoints: original.waypoints.clone(),
+    let card = ModelCard {
+        config: cfg,
+        sentence_encoder: encoder.model_id().into(),
+        training: serde_json::json!({"note": "untrained, for `latte bench`"}),
     };
-    let b = make_batch(&[&input], &cfg, &Device::Cpu)?;
+    crate::model::save(&vm, &card, &weights)?;
+    let light = Arc::new(LoadedModel::load(&weights)?);
+    let _ = std::fs::remove_dir_all(&dir);
+    let pipeline = Pipeline::new(encoder.clone(), Some(light))?;
     out.push(result(
-        "autoregressive decoder (light, KV cache), 39 steps",
+        "command → trajectory, light (Autoregressive, KV cache, 39 steps)",
         time_ms(10, || {
-            crate::model::on_inference_pool(1, || net.generate(&b, true))?;
+            pipeline.apply(&kitchen, command, 0.5, Engine::Model)?;
             Ok(())
         })?,
         "ms",

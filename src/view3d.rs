@@ -122,6 +122,7 @@ impl Plugin for SceneViewPlugin {
             );
         app.init_resource::<ViewState>()
             .init_resource::<BuiltRevision>()
+            .init_gizmo_group::<FrameGizmos>()
             .insert_resource(ClearColor(Color::srgb(0.96, 0.96, 0.97)))
             .add_plugins(MaterialPlugin::<ViewMaterial>::default())
             .add_systems(Startup, (configure_gizmos, cpu_light_clustering))
@@ -172,7 +173,13 @@ fn cpu_light_clustering(settings: Option<ResMut<bevy::light::cluster::GlobalClus
     }
 }
 
+/// The workspace box, ground grid and axis cues: thin lines, which also keep the software
+/// renderer's blending work small.
+#[derive(Default, Reflect, GizmoConfigGroup)]
+pub struct FrameGizmos;
+
 fn configure_gizmos(mut store: ResMut<GizmoConfigStore>) {
+    store.config_mut::<FrameGizmos>().0.line.width = 1.5;
     let (config, _) = store.config_mut::<DefaultGizmoConfigGroup>();
     config.line.width = 3.5;
 }
@@ -340,6 +347,7 @@ fn marker_size(state: &ViewState) -> f32 {
 
 fn draw_overlays(
     mut gizmos: Gizmos,
+    mut frame: Gizmos<FrameGizmos>,
     state: Res<ViewState>,
     objects: Query<(&ObjectMesh, &Transform)>,
 ) {
@@ -350,12 +358,12 @@ fn draw_overlays(
     let (lo, hi) = (to_bevy(w.min), to_bevy(w.max));
     let center = (lo + hi) / 2.0;
     let size = (hi - lo).abs();
-    gizmos.cube(
+    frame.cube(
         Transform::from_translation(center).with_scale(size),
         Color::srgba(0.3, 0.3, 0.35, 0.35),
     );
     let cells = 10u32;
-    gizmos.grid(
+    frame.grid(
         Isometry3d::new(
             Vec3::new(center.x, lo.y, center.z),
             Quat::from_rotation_x(std::f32::consts::FRAC_PI_2),
@@ -366,7 +374,7 @@ fn draw_overlays(
     );
     let (origin, cues) = axis_cues(scene);
     for (tip, _, color) in cues {
-        gizmos.arrow(origin, tip, color);
+        frame.arrow(origin, tip, color);
     }
 
     let marker = marker_size(&state);

@@ -70,6 +70,7 @@ fn step(
     mut editor: ResMut<Editor>,
     mut inf: ResMut<Inference>,
     mut exit: MessageWriter<AppExit>,
+    diagnostics: Res<bevy::diagnostic::DiagnosticsStore>,
 ) {
     run.frames += 1;
     if run.frames > 3000 {
@@ -114,8 +115,14 @@ fn step(
             }
             Some(t) if run.frames >= run.script.fps_frames => {
                 let fps = run.frames as f64 / t.elapsed().as_secs_f64();
+                // Bevy's own figure: the mean over its last 20 frame times.
+                let bevy_fps = diagnostics
+                    .get(&bevy::diagnostic::FrameTimeDiagnosticsPlugin::FPS)
+                    .and_then(|d| d.average())
+                    .unwrap_or(f64::NAN);
                 println!(
-                    "latte: editor frame rate {fps:.1} fps over {} frames",
+                    "latte: editor frame rate {fps:.1} fps over {} frames \
+                     (Bevy frame-time diagnostics: {bevy_fps:.1} fps)",
                     run.frames
                 );
                 run.stage = Stage::Shoot;
