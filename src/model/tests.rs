@@ -74,10 +74,34 @@ fn tiny(decoder: DecoderKind) -> ModelConfig {
     }
 }
 
+/// A random network. Its output layer is randomised too: zero-initialised (as for training), the
+/// model would ignore its inputs and the equalities below could not fail.
 fn net(cfg: &ModelConfig) -> (VarMap, Latte) {
     let vm = VarMap::new();
     let n = Latte::new(VarBuilder::from_varmap(&vm, DType::F32, &Device::Cpu), cfg).unwrap();
+    for (name, var) in vm.data().lock().unwrap().iter() {
+        if name.starts_with("out.") {
+            let noise = Tensor::randn(0f32, 0.5, var.shape(), &Device::Cpu).unwrap();
+            var.set(&noise).unwrap();
+        }
+    }
     (vm, n)
+}
+
+/// The same weights as plain tensors, as a loaded model has them (not variables).
+fn frozen(vm: &VarMap, cfg: &ModelConfig) -> Latte {
+    let tensors: std::collections::HashMap<String, Tensor> = vm
+        .data()
+        .lock()
+        .unwrap()
+        .iter()
+        .map(|(k, v)| (k.clone(), v.as_tensor().detach()))
+        .collect();
+    Latte::new(
+        VarBuilder::from_tensors(tensors, DType::F32, &Device::Cpu),
+        cfg,
+    )
+    .unwrap()
 }
 
 fn max_diff(a: &Tensor, b: &Tensor) -> f32 {
@@ -113,9 +137,55 @@ fn kv_cache_matches_full_recompute() {
     let refs: Vec<&ModelInput> = data.iter().map(|d| &d.0).collect();
     let b = make_batch(&refs, &cfg, &Device::Cpu).unwrap();
     let cached = n.generate(&b, true).unwrap();
-    let full = n.generate(&b, false).unwrap();
     assert_eq!(cached.dims(), &[3, 40, 4]);
-    assert!(max_diff(&cached, &full) < 1e-5);
+    // Given the cached run's own outputs as the prefix, one full causal pass predicts the same
+    // next waypoints (no feedback, so only rounding separates them).
+    let prefix = cached.narrow(1, 0, 39).unwrap();
+    let teacher = n.forward_teacher(&b, &prefix).unwrap();
+    let diff = max_diff(&teacher, &cached.narrow(1, 1, 39).unwrap());
+    assert!(diff < 1e-5, "cached steps vs one causal pass: {diff}");
+    // Recomputing the prefix each step starts the same way (later steps drift apart by rounding
+    // amplified through the feedback of a random net).
+    let full = n.generate(&b, false).unwrap();
+    let diff = max_diff(
+        &cached.narrow(1, 0, 3).unwrap(),
+        &full.narrow(1, 0, 3).unwrap(),
+    );
+    assert!(
+        diff < 1e-4,
+        "cached vs recomputed generation, first steps: {diff}"
+    );
+}
+
+#[test]
+fn inference_weights_agree_with_the_training_path() {
+    // Loaded weights take the half-precision row kernel for one sample's autoregressive steps;
+    // a full causal pass over the same prefix (39 rows) takes candle's f32 matmul. Compared
+    // step by step with the same inputs, they differ only by the weights' rounding (free-running
+    // runs of a random net would amplify it through the feedback).
+    let cfg = tiny(DecoderKind::Autoregressive);
+    let (vm, _) = net(&cfg);
+    let fast = frozen(&vm, &cfg);
+    let data = inputs(1, cfg.text_dim);
+    let b = make_batch(&[&data[0].0], &cfg, &Device::Cpu).unwrap();
+    let stepped = fast.generate(&b, true).unwrap();
+    let first = stepped
+        .narrow(1, 1, 1)
+        .unwrap()
+        .broadcast_as(stepped.shape())
+        .unwrap();
+    assert!(
+        max_diff(&stepped, &first) > 0.01,
+        "the random net must depend on its inputs"
+    );
+    let full = fast
+        .forward_teacher(&b, &stepped.narrow(1, 0, 39).unwrap())
+        .unwrap();
+    let diff = max_diff(&full, &stepped.narrow(1, 1, 39).unwrap());
+    assert!(
+        diff < 1e-2,
+        "half-precision steps vs f32 causal pass: {diff}"
+    );
 }
 
 #[test]
@@ -150,7 +220,9 @@ fn save_and_load_give_identical_outputs() {
 #[test]
 fn a_small_set_can_be_overfitted() {
     let cfg = tiny(DecoderKind::Parallel);
-    let (vm, n) = net(&cfg);
+    // As `latte train` starts: zero output layer, the naive copy.
+    let vm = VarMap::new();
+    let n = Latte::new(VarBuilder::from_varmap(&vm, DType::F32, &Device::Cpu), &cfg).unwrap();
     let data = inputs(32, cfg.text_dim);
     let refs: Vec<&ModelInput> = data.iter().map(|d| &d.0).collect();
     let b = make_batch(&refs, &cfg, &Device::Cpu).unwrap();
