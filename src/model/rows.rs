@@ -1,23 +1,22 @@
 //! Linear layers for a few input rows (one autoregressive step).
 //!
-//! For one row, candle's gemm spends most of its time packing operands: an autoregressive step
-//! of the `light` decoder ran at 9 GB/s of weights, a quarter of what this machine's memory
-//! gives one core. A plain dot product per output, over the weight rows as stored, reads each
-//! weight once. Used only when nothing needs gradients (inference weights are not variables),
-//! so training keeps candle's differentiable path.
+//! For one row, candle's gemm spends most of its time packing operands: the `light` decoder's
+//! 39 steps took 46 ms. Here the weights are kept in half precision (made once: inference
+//! weights never change) so that a step's 5 MB of them stay in this machine's 8 MB L3 cache, and
+//! a row kernel reads each weight once with f32 arithmetic: 26–28 ms. Only for inference —
+//! weights that are variables (training) and CPUs without AVX2/FMA/F16C take candle's path.
 
-use candle_core::{CpuStorage, CustomOp2, CustomOp3, DType, Layout, Module, Result, Shape, Tensor};
+use candle_core::{CpuStorage, CustomOp1, DType, Layout, Module, Result, Shape, Tensor};
 use candle_nn::Linear;
 
 /// Inputs with more rows than this go through candle's matmul, which is faster there.
 const MAX_ROWS: usize = 4;
 
-/// A `Linear` whose forward takes the dot-product path for a few rows at inference.
+/// A `Linear` whose forward takes the half-precision row path for a few rows at inference.
 #[derive(Clone, Debug)]
 pub struct Proj {
     linear: Linear,
-    /// The weights in half precision, made on first use: inference weights never change, and
-    /// half the bytes keep a decoder step's weights (5 MB for `light`) inside the L3 cache.
+    /// The weights in half precision, made on first use (`None`: not possible here).
     half: std::sync::OnceLock<Option<HalfWeights>>,
 }
 
@@ -25,6 +24,8 @@ pub struct Proj {
 struct HalfWeights {
     w: Vec<u16>,
     b: Option<Vec<f32>>,
+    n: usize,
+    k: usize,
 }
 
 impl Proj {
@@ -41,6 +42,7 @@ impl Proj {
         }
         self.half
             .get_or_init(|| {
+                let (n, k) = self.linear.weight().dims2().ok()?;
                 let w = self
                     .linear
                     .weight()
@@ -49,14 +51,14 @@ impl Proj {
                     .to_vec1::<f32>()
                     .ok()?;
                 let b = match self.linear.bias() {
-                    Some(b) => Some(b.to_vec1::<f32>().ok()?),
+                    Some(b) => Some(b.to_vec1::<f32>().ok()?).filter(|b| b.len() == n),
                     None => None,
                 };
                 let w = w
                     .iter()
                     .map(|v| half::f16::from_f32(*v).to_bits())
                     .collect();
-                Some(HalfWeights { w, b })
+                Some(HalfWeights { w, b, n, k })
             })
             .as_ref()
     }
@@ -65,130 +67,49 @@ impl Proj {
 impl Module for Proj {
     fn forward(&self, x: &Tensor) -> Result<Tensor> {
         let w = self.linear.weight();
-        let (n, k) = w.dims2()?;
-        let rows = x.elem_count() / k.max(1);
-        let fast = rows <= MAX_ROWS
+        let k = w.dim(1)?;
+        let fast = x.elem_count() / k.max(1) <= MAX_ROWS
             && x.dim(candle_core::D::Minus1)? == k
             && x.device().is_cpu()
             && x.dtype() == DType::F32
             && w.dtype() == DType::F32
             && !x.track_op()
             && !w.track_op()
-            && self
-                .linear
-                .bias()
-                .is_none_or(|b| !b.track_op() && b.dims1().is_ok_and(|m| m == n));
-        if !fast {
-            return self.linear.forward(x);
+            && self.linear.bias().is_none_or(|b| !b.track_op());
+        match fast.then(|| self.half()).flatten() {
+            Some(h) => x.contiguous()?.apply_op1_no_bwd(&HalfRowsMatmul(h)),
+            None => self.linear.forward(x),
         }
-        let x = x.contiguous()?;
-        if let Some(h) = self.half() {
-            return x.apply_op1_no_bwd(&HalfRowsMatmul { h, n, k });
-        }
-        let w = w.contiguous()?;
-        match self.linear.bias() {
-            Some(b) => x.apply_op3_no_bwd(&w, &b.contiguous()?, &RowsMatmul),
-            None => x.apply_op2_no_bwd(&w, &RowsMatmul),
-        }
-    }
-}
-
-/// `x · wᵀ (+ b)` for contiguous f32 `x` (…, k), `w` (n, k), `b` (n).
-struct RowsMatmul;
-
-fn f32s<'a>(s: &'a CpuStorage, l: &Layout) -> Result<&'a [f32]> {
-    let CpuStorage::F32(v) = s else {
-        candle_core::bail!("rows-matmul: f32 only")
-    };
-    let (start, end) = l
-        .contiguous_offsets()
-        .ok_or_else(|| candle_core::Error::Msg("rows-matmul: contiguous only".into()))?;
-    Ok(&v[start..end])
-}
-
-fn rows_matmul(
-    x: &[f32],
-    xl: &Layout,
-    w: &[f32],
-    wl: &Layout,
-    b: Option<&[f32]>,
-) -> Result<(CpuStorage, Shape)> {
-    let (n, k) = wl.shape().dims2()?;
-    let mut dims = xl.shape().dims().to_vec();
-    *dims.last_mut().expect("rank ≥ 1") = n;
-    let mut y = Vec::with_capacity(x.len() / k * n);
-    for row in x.chunks_exact(k) {
-        let start = y.len();
-        y.resize(start + n, 0.0);
-        dots(row, w, &mut y[start..]);
-        if let Some(b) = b {
-            for (v, b) in y[start..].iter_mut().zip(b) {
-                *v += b;
-            }
-        }
-    }
-    Ok((CpuStorage::F32(y), Shape::from(dims)))
-}
-
-impl CustomOp2 for RowsMatmul {
-    fn name(&self) -> &'static str {
-        "rows-matmul"
-    }
-
-    fn cpu_fwd(
-        &self,
-        s1: &CpuStorage,
-        l1: &Layout,
-        s2: &CpuStorage,
-        l2: &Layout,
-    ) -> Result<(CpuStorage, Shape)> {
-        rows_matmul(f32s(s1, l1)?, l1, f32s(s2, l2)?, l2, None)
-    }
-}
-
-impl CustomOp3 for RowsMatmul {
-    fn name(&self) -> &'static str {
-        "rows-matmul-bias"
-    }
-
-    fn cpu_fwd(
-        &self,
-        s1: &CpuStorage,
-        l1: &Layout,
-        s2: &CpuStorage,
-        l2: &Layout,
-        s3: &CpuStorage,
-        l3: &Layout,
-    ) -> Result<(CpuStorage, Shape)> {
-        rows_matmul(f32s(s1, l1)?, l1, f32s(s2, l2)?, l2, Some(f32s(s3, l3)?))
     }
 }
 
 /// `x · wᵀ (+ b)` with the half-precision copy of the weights (f32 arithmetic).
-struct HalfRowsMatmul<'a> {
-    h: &'a HalfWeights,
-    n: usize,
-    k: usize,
-}
+struct HalfRowsMatmul<'a>(&'a HalfWeights);
 
-impl candle_core::CustomOp1 for HalfRowsMatmul<'_> {
+impl CustomOp1 for HalfRowsMatmul<'_> {
     fn name(&self) -> &'static str {
         "rows-matmul-f16"
     }
 
     fn cpu_fwd(&self, s: &CpuStorage, l: &Layout) -> Result<(CpuStorage, Shape)> {
-        let x = f32s(s, l)?;
-        let (n, k) = (self.n, self.k);
+        let CpuStorage::F32(x) = s else {
+            candle_core::bail!("rows-matmul: f32 only")
+        };
+        let (start, end) = l
+            .contiguous_offsets()
+            .ok_or_else(|| candle_core::Error::Msg("rows-matmul: contiguous only".into()))?;
+        let x = &x[start..end];
+        let h = self.0;
         let mut dims = l.shape().dims().to_vec();
-        *dims.last_mut().expect("rank ≥ 1") = n;
-        let mut y = vec![0f32; x.len() / k * n];
-        for (row, out) in x.chunks_exact(k).zip(y.chunks_exact_mut(n)) {
+        *dims.last_mut().expect("rank ≥ 1") = h.n;
+        let mut y = vec![0f32; x.len() / h.k * h.n];
+        for (row, out) in x.chunks_exact(h.k).zip(y.chunks_exact_mut(h.n)) {
             #[cfg(target_arch = "x86_64")]
-            // SAFETY: `half()` only hands out weights where the CPU has F16C, AVX2 and FMA.
+            // SAFETY: `half()` only makes weights where the CPU has F16C, AVX2 and FMA.
             unsafe {
-                dots_f16(row, &self.h.w, out)
+                dots_f16(row, &h.w, out)
             };
-            if let Some(b) = &self.h.b {
+            if let Some(b) = &h.b {
                 for (v, b) in out.iter_mut().zip(b) {
                     *v += b;
                 }
@@ -209,7 +130,12 @@ fn has_f16c() -> bool {
     false
 }
 
-/// As `dots_avx2`, with weights stored as f16 and widened on load.
+/// `out[j] = x · w[j]` for the f16 rows of `w` (row-major, `out.len()` rows of `x.len()`).
+///
+/// Four weight rows at a time, each with its own accumulator register: the four FMA chains run
+/// in parallel, each `x` chunk is loaded once for all four, and the horizontal sums (the slow
+/// part of a lone dot product) are amortised over four outputs. The compiler does not find this
+/// vectorisation on its own, hence the intrinsics.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma,f16c")]
 fn dots_f16(x: &[f32], w: &[u16], out: &mut [f32]) {
@@ -217,6 +143,8 @@ fn dots_f16(x: &[f32], w: &[u16], out: &mut [f32]) {
     let k = x.len();
     let main = k - k % 8;
     assert!(w.len() >= out.len() * k);
+    // SAFETY (all loads below): chunk c..c+8 with c + 8 ≤ main ≤ k lies inside row r of the
+    // four-row block `rows` (r·k + c + 8 ≤ 4k = rows.len()) and inside `x`.
     let widen = |p: *const u16| unsafe { _mm256_cvtph_ps(_mm_loadu_si128(p as *const __m128i)) };
     let hsum = |v: __m256| {
         let s = _mm_add_ps(_mm256_castps256_ps128(v), _mm256_extractf128_ps::<1>(v));
@@ -231,6 +159,7 @@ fn dots_f16(x: &[f32], w: &[u16], out: &mut [f32]) {
     };
     let full = out.len() - out.len() % 4;
     for j in (0..full).step_by(4) {
+        // Four named accumulators: in an array the compiler keeps them on the stack.
         let (mut a0, mut a1, mut a2, mut a3) = (
             _mm256_setzero_ps(),
             _mm256_setzero_ps(),
@@ -241,7 +170,6 @@ fn dots_f16(x: &[f32], w: &[u16], out: &mut [f32]) {
         let (xp, wp) = (x.as_ptr(), rows.as_ptr());
         let mut c = 0;
         while c < main {
-            // SAFETY: as in `dots_avx2`.
             unsafe {
                 let xv = _mm256_loadu_ps(xp.add(c));
                 a0 = _mm256_fmadd_ps(xv, widen(wp.add(c)), a0);
@@ -258,70 +186,6 @@ fn dots_f16(x: &[f32], w: &[u16], out: &mut [f32]) {
     }
     for (o, row) in out[full..].iter_mut().zip(w[full * k..].chunks_exact(k)) {
         *o = scalar(x, row);
-    }
-}
-
-/// `out[j] = x · w[j]` for the rows of `w` (row-major, `out.len()` rows of `x.len()`).
-fn dots(x: &[f32], w: &[f32], out: &mut [f32]) {
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
-        // SAFETY: the CPU supports the features the function is compiled for.
-        return unsafe { dots_avx2(x, w, out) };
-    }
-    dots_lanes(x, w, out)
-}
-
-/// Four weight rows at a time, each with its own accumulator register: the four FMA chains run
-/// in parallel, each `x` chunk is loaded once for all four, and the horizontal sums (the slow
-/// part of a lone dot product) are amortised over four outputs. (The compiler does not find
-/// this vectorisation on its own.)
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-fn dots_avx2(x: &[f32], w: &[f32], out: &mut [f32]) {
-    use std::arch::x86_64::*;
-    let k = x.len();
-    let main = k - k % 8;
-    assert!(w.len() >= out.len() * k);
-    let full = out.len() - out.len() % 4;
-    let hsum = |v: __m256| {
-        let s = _mm_add_ps(_mm256_castps256_ps128(v), _mm256_extractf128_ps::<1>(v));
-        let s = _mm_hadd_ps(s, s);
-        _mm_cvtss_f32(_mm_hadd_ps(s, s))
-    };
-    for j in (0..full).step_by(4) {
-        // Four named accumulators: in an array the compiler keeps them on the stack.
-        let (mut a0, mut a1, mut a2, mut a3) = (
-            _mm256_setzero_ps(),
-            _mm256_setzero_ps(),
-            _mm256_setzero_ps(),
-            _mm256_setzero_ps(),
-        );
-        let rows = &w[j * k..(j + 4) * k];
-        let (xp, wp) = (x.as_ptr(), rows.as_ptr());
-        let mut c = 0;
-        while c < main {
-            // SAFETY: c + 8 ≤ main ≤ k, and row r's chunk ends at r·k + c + 8 ≤ 4k = rows.len().
-            unsafe {
-                let xv = _mm256_loadu_ps(xp.add(c));
-                a0 = _mm256_fmadd_ps(xv, _mm256_loadu_ps(wp.add(c)), a0);
-                a1 = _mm256_fmadd_ps(xv, _mm256_loadu_ps(wp.add(k + c)), a1);
-                a2 = _mm256_fmadd_ps(xv, _mm256_loadu_ps(wp.add(2 * k + c)), a2);
-                a3 = _mm256_fmadd_ps(xv, _mm256_loadu_ps(wp.add(3 * k + c)), a3);
-            }
-            c += 8;
-        }
-        for (r, a) in [a0, a1, a2, a3].into_iter().enumerate() {
-            let row = &rows[r * k..(r + 1) * k];
-            let tail: f32 = x[main..].iter().zip(&row[main..]).map(|(a, b)| a * b).sum();
-            out[j + r] = hsum(a) + tail;
-        }
-    }
-    dots_lanes(x, &w[full * k..], &mut out[full..]);
-}
-
-fn dots_lanes(x: &[f32], w: &[f32], out: &mut [f32]) {
-    for (o, row) in out.iter_mut().zip(w.chunks_exact(x.len())) {
-        *o = x.iter().zip(row).map(|(a, b)| a * b).sum();
     }
 }
 
