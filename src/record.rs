@@ -209,9 +209,16 @@ impl OffscreenRenderer {
                     close_when_requested: false,
                     ..default()
                 })
+                // Compile each pipeline when first needed: with background compilation the
+                // few frames before a capture can miss the meshes or the lines.
+                .set(bevy::render::RenderPlugin {
+                    synchronous_pipeline_compilation: true,
+                    ..default()
+                })
                 .disable::<bevy::winit::WinitPlugin>()
                 .disable::<bevy::log::LogPlugin>(),
         )
+        .add_plugins(crate::view3d::CpuMeshPreprocessingPlugin)
         .add_plugins(SceneViewPlugin);
         let mut image =
             Image::new_target_texture(WIDTH, HEIGHT, TextureFormat::Rgba8UnormSrgb, None);

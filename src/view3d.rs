@@ -64,8 +64,6 @@ pub struct Billboard;
 #[derive(Resource, Default)]
 struct BuiltRevision(Option<u64>);
 
-pub struct SceneViewPlugin;
-
 const VIEW_SHADER: Handle<bevy::shader::Shader> =
     bevy::asset::uuid_handle!("5f0c2a1e-8d3b-4c6e-9a7f-2b1d4e6f8a90");
 
@@ -108,6 +106,8 @@ impl Material for ViewMaterial {
     }
 }
 
+pub struct SceneViewPlugin;
+
 impl Plugin for SceneViewPlugin {
     fn build(&self, app: &mut App) {
         let _ = app
@@ -137,10 +137,11 @@ impl Plugin for SceneViewPlugin {
 ///
 /// On a software renderer (llvmpipe) Bevy's GPU mesh preprocessing runs compute shaders on the
 /// CPU cores that also rasterise: with 14 objects and 80 waypoint markers the editor drew 29 fps
-/// with it and 31.5 fps without (kitchen scene). Turning off `PbrPlugin::use_gpu_instance_buffer_builder` alone is not
-/// enough in Bevy 0.19: the batching still reads `GpuPreprocessingSupport` and the meshes
-/// vanish, so the support level itself is set to none, before the mesh plugin reads it and again
-/// after the render device (re)initialises it.
+/// with it and 31.5 fps without (kitchen scene). Turning off
+/// `PbrPlugin::use_gpu_instance_buffer_builder` alone is not enough in Bevy 0.19: the batching
+/// still reads `GpuPreprocessingSupport` and the meshes vanish, so the support level itself is
+/// set to none, before the mesh plugin reads it and again after the render device
+/// (re)initialises it. Add it right after `DefaultPlugins`.
 pub struct CpuMeshPreprocessingPlugin;
 
 impl Plugin for CpuMeshPreprocessingPlugin {

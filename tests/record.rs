@@ -131,4 +131,25 @@ fn recording_holds_scene_trajectories_and_a_rendered_view() {
     assert_eq!(image_bytes, 2 * 960 * 540 * 4, "one RGBA view per step");
     let img = image::open(&png).unwrap().to_rgba8();
     assert!(not_blank(&img), "the rendered view is blank");
+    // Both kinds of drawing made it into the capture: meshes (the green bottle) and lines (the
+    // workspace box's far edges in the top rows, where no object stands).
+    let count = |ys: std::ops::Range<u32>, f: &dyn Fn(&image::Rgba<u8>) -> bool| {
+        ys.flat_map(|y| (0..img.width()).map(move |x| (x, y)))
+            .filter(|&(x, y)| f(img.get_pixel(x, y)))
+            .count()
+    };
+    let green = count(0..img.height(), &|p| {
+        p[1] as i32 > p[0] as i32 + 40 && p[1] as i32 > p[2] as i32 + 30
+    });
+    let lines = count(0..img.height() / 5, &|p| {
+        (p[0] as u32 + p[1] as u32 + p[2] as u32) < 700
+    });
+    assert!(
+        green > 200,
+        "objects missing from the render: {green} green pixels"
+    );
+    assert!(
+        lines > 100,
+        "lines missing from the render: {lines} line pixels"
+    );
 }

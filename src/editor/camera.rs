@@ -53,7 +53,8 @@ fn spawn_camera(mut commands: Commands, editor: Res<Editor>) {
         pitch: (off.y / off.length()).asin(),
         distance: off.length(),
     };
-    // MSAA off: the software renderer keeps its frame rate; gizmo lines stay legible.
+    // MSAA off: the software renderer keeps its frame rate; gizmo lines stay legible. Skip: the
+    // UI camera (order 1) draws over the same image and copies it to the window once.
     commands.spawn((
         Camera3d::default(),
         Camera {

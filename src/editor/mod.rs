@@ -234,7 +234,8 @@ impl Plugin for EditorPlugin {
 }
 
 /// egui gets a camera of its own, so narrowing the 3D camera's viewport to the space the
-/// panels leave does not move the panels.
+/// panels leave does not move the panels. It loads the 3D camera's image (same target, no MSAA,
+/// so they share it), draws the panels over it and is the one camera that writes the window.
 fn spawn_ui_camera(mut commands: Commands, mut settings: ResMut<bevy_egui::EguiGlobalSettings>) {
     settings.auto_create_primary_context = false;
     commands.spawn((
@@ -299,29 +300,29 @@ fn handle_close(
 
 pub fn run(scene: &Path, global: &GlobalArgs, model: Option<PathBuf>) -> anyhow::Result<()> {
     let models_dir = models::models_dir(global.models_dir.as_deref());
-    let mut app = App::new();
-    app.add_plugins(DefaultPlugins.set(WindowPlugin {
-        primary_window: Some(Window {
-            title: format!("latte — {}", scene.display()),
-            resolution: (1280u32, 720u32).into(),
+    App::new()
+        .add_plugins(DefaultPlugins.set(WindowPlugin {
+            primary_window: Some(Window {
+                title: format!("latte — {}", scene.display()),
+                resolution: (1280u32, 720u32).into(),
+                ..default()
+            }),
+            close_when_requested: false,
             ..default()
-        }),
-        close_when_requested: false,
-        ..default()
-    }))
-    .add_plugins(crate::view3d::CpuMeshPreprocessingPlugin)
-    .add_plugins(EguiPlugin {
-        bindless_mode_array_size: None,
-        ..default()
-    })
-    .add_plugins(FastEguiShader)
-    .add_plugins(bevy::diagnostic::FrameTimeDiagnosticsPlugin::default())
-    .add_plugins(EditorPlugin {
-        scene: scene.into(),
-        models_dir,
-        model,
-    })
-    .run();
+        }))
+        .add_plugins(crate::view3d::CpuMeshPreprocessingPlugin)
+        .add_plugins(EguiPlugin {
+            bindless_mode_array_size: None,
+            ..default()
+        })
+        .add_plugins(FastEguiShader)
+        .add_plugins(bevy::diagnostic::FrameTimeDiagnosticsPlugin::default())
+        .add_plugins(EditorPlugin {
+            scene: scene.into(),
+            models_dir,
+            model,
+        })
+        .run();
     Ok(())
 }
 
