@@ -3,7 +3,7 @@
 //! For one row, candle's gemm spends most of its time packing operands: the `light` decoder's
 //! 39 steps took 46 ms. Here the weights are kept in half precision (made once: inference
 //! weights never change) so that a step's 5 MB of them stay in this machine's 8 MB L3 cache, and
-//! a row kernel reads each weight once with f32 arithmetic: 26–28 ms. Only for inference —
+//! a row kernel reads each weight once with f32 arithmetic: 25–28 ms. Only for inference —
 //! weights that are variables (training) and CPUs without AVX2/FMA/F16C take candle's path.
 
 use candle_core::{CpuStorage, CustomOp1, DType, Layout, Module, Result, Shape, Tensor};
