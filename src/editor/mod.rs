@@ -300,16 +300,26 @@ fn handle_close(
 
 pub fn run(scene: &Path, global: &GlobalArgs, model: Option<PathBuf>) -> anyhow::Result<()> {
     let models_dir = models::models_dir(global.models_dir.as_deref());
+    // A scripted session's screenshot must show every pipeline: compile each when first
+    // needed. Interactive sessions compile in the background and never stall a frame.
+    let scripted = std::env::var_os("LATTE_EDITOR_SCRIPT").is_some();
     App::new()
-        .add_plugins(DefaultPlugins.set(WindowPlugin {
-            primary_window: Some(Window {
-                title: format!("latte — {}", scene.display()),
-                resolution: (1280u32, 720u32).into(),
-                ..default()
-            }),
-            close_when_requested: false,
-            ..default()
-        }))
+        .add_plugins(
+            DefaultPlugins
+                .set(WindowPlugin {
+                    primary_window: Some(Window {
+                        title: format!("latte — {}", scene.display()),
+                        resolution: (1280u32, 720u32).into(),
+                        ..default()
+                    }),
+                    close_when_requested: false,
+                    ..default()
+                })
+                .set(bevy::render::RenderPlugin {
+                    synchronous_pipeline_compilation: scripted,
+                    ..default()
+                }),
+        )
         .add_plugins(crate::view3d::CpuMeshPreprocessingPlugin)
         .add_plugins(EguiPlugin {
             bindless_mode_array_size: None,
