@@ -51,7 +51,11 @@ impl Proj {
                     .to_vec1::<f32>()
                     .ok()?;
                 let b = match self.linear.bias() {
-                    Some(b) => Some(b.to_vec1::<f32>().ok()?).filter(|b| b.len() == n),
+                    Some(b) => {
+                        let b = b.to_vec1::<f32>().ok()?;
+                        // A bias that does not fit: leave the layer to candle (which reports it).
+                        (b.len() == n).then_some(Some(b))?
+                    }
                     None => None,
                 };
                 let w = w
