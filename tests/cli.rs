@@ -1,21 +1,8 @@
 //! The command-line contract: exit codes, output formats, errors that name the problem.
 
-use std::path::PathBuf;
-use std::process::Command;
+mod common;
 
-fn latte() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_latte"))
-}
-
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
-fn out_dir(name: &str) -> PathBuf {
-    let d = root().join("target").join("test-output").join(name);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
+use common::*;
 
 #[test]
 fn usage_errors_exit_2() {
@@ -71,12 +58,7 @@ fn dataset_generate_and_stats() {
         .status()
         .unwrap();
     assert!(st.success());
-    let out = latte()
-        .args(["dataset", "stats", "--json"])
-        .arg(&path)
-        .output()
-        .unwrap();
-    assert!(out.status.success());
+    let out = run_ok(latte().args(["dataset", "stats", "--json"]).arg(&path));
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["samples"], 300);
     let total: u64 = ["dist", "speed", "cartesian"]
@@ -111,8 +93,7 @@ fn dataset_generate_and_stats() {
 
 #[test]
 fn models_list_names_the_directory() {
-    let out = latte().args(["models", "list"]).output().unwrap();
-    assert!(out.status.success());
+    let out = run_ok(latte().args(["models", "list"]));
     assert!(String::from_utf8_lossy(&out.stdout).contains("all-MiniLM-L6-v2"));
 }
 

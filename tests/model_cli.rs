@@ -8,7 +8,7 @@ use common::*;
 
 fn latte() -> Command {
     let _ = encoder(); // fetches the sentence encoder when missing
-    Command::new(env!("CARGO_BIN_EXE_latte"))
+    common::latte()
 }
 
 fn generate(path: &std::path::Path, n: usize, seed: u64) {
@@ -36,32 +36,27 @@ fn train_then_eval_a_tiny_model() {
     generate(&val, 32, 2);
     let model = dir.join("tiny.safetensors");
     let _ = std::fs::remove_file(&model);
-    let out = latte()
-        .args([
-            "train",
-            "--preset",
-            "small",
-            "--minutes",
-            "0.15",
-            "--eval-every",
-            "4",
-            "--batch-size",
-            "16",
-            "--val-samples",
-            "32",
-            "--data",
-        ])
-        .arg(&train)
-        .arg("--val")
-        .arg(&val)
-        .arg("--out")
-        .arg(&model)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    run_ok(
+        latte()
+            .args([
+                "train",
+                "--preset",
+                "small",
+                "--minutes",
+                "0.15",
+                "--eval-every",
+                "4",
+                "--batch-size",
+                "16",
+                "--val-samples",
+                "32",
+                "--data",
+            ])
+            .arg(&train)
+            .arg("--val")
+            .arg(&val)
+            .arg("--out")
+            .arg(&model),
     );
     assert!(model.exists() && model.with_extension("json").exists());
     let card: serde_json::Value =
@@ -73,17 +68,12 @@ fn train_then_eval_a_tiny_model() {
         "sentence-transformers/all-MiniLM-L6-v2"
     );
 
-    let out = latte()
-        .args(["eval", "--json", "--data"])
-        .arg(&val)
-        .arg("--model")
-        .arg(&model)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    let out = run_ok(
+        latte()
+            .args(["eval", "--json", "--data"])
+            .arg(&val)
+            .arg("--model")
+            .arg(&model),
     );
     let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let rows = report["rows"].as_array().unwrap();
@@ -102,22 +92,17 @@ fn train_then_eval_a_tiny_model() {
 #[test]
 fn shipped_model_applies_to_every_scene_within_the_constraints() {
     for name in ["tabletop", "room", "floor", "kitchen"] {
-        let out = latte()
-            .args([
-                "apply",
-                "--engine",
-                "model",
-                "--command",
-                "go slower near the bottle",
-                "--scene",
-            ])
-            .arg(root().join(format!("scenes/{name}.ron")))
-            .output()
-            .unwrap();
-        assert!(
-            out.status.success(),
-            "{name}: {}",
-            String::from_utf8_lossy(&out.stderr)
+        let out = run_ok(
+            latte()
+                .args([
+                    "apply",
+                    "--engine",
+                    "model",
+                    "--command",
+                    "go slower near the bottle",
+                    "--scene",
+                ])
+                .arg(root().join(format!("scenes/{name}.ron"))),
         );
         let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
         let modified = v["modified"].as_array().unwrap();

@@ -4,15 +4,10 @@
 mod common;
 
 use std::collections::BTreeMap;
-use std::process::Command;
 
 use common::*;
 use rerun::external::re_log_encoding::DecoderApp;
 use rerun::external::re_log_types::LogMsg;
-
-fn latte() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_latte"))
-}
 
 fn not_blank(img: &image::RgbaImage) -> bool {
     let first = img.get_pixel(0, 0);
@@ -27,46 +22,40 @@ fn recording_holds_scene_trajectories_and_a_rendered_view() {
     let png = dir.join("tabletop.png");
     let scene = root().join("scenes/tabletop.ron");
     let command = "stay further away from the laptop";
-    let out = latte()
-        .env_remove("DISPLAY")
-        .env_remove("WAYLAND_DISPLAY")
-        .args([
-            "record",
-            "--engine",
-            "field",
-            "--command",
-            command,
-            "--command",
-            "go to the left",
-            "--out",
-        ])
-        .arg(&rrd)
-        .arg("--screenshot")
-        .arg(&png)
-        .arg("--scene")
-        .arg(&scene)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    run_ok(
+        latte()
+            .env_remove("DISPLAY")
+            .env_remove("WAYLAND_DISPLAY")
+            .args([
+                "record",
+                "--engine",
+                "field",
+                "--command",
+                command,
+                "--command",
+                "go to the left",
+                "--out",
+            ])
+            .arg(&rrd)
+            .arg("--screenshot")
+            .arg(&png)
+            .arg("--scene")
+            .arg(&scene),
     );
 
     // The same first step through `latte apply`.
-    let applied = latte()
-        .args([
-            "apply",
-            "--engine",
-            "field",
-            "--command",
-            command,
-            "--scene",
-        ])
-        .arg(&scene)
-        .output()
-        .unwrap();
-    assert!(applied.status.success());
+    let applied = run_ok(
+        latte()
+            .args([
+                "apply",
+                "--engine",
+                "field",
+                "--command",
+                command,
+                "--scene",
+            ])
+            .arg(&scene),
+    );
     let applied: serde_json::Value = serde_json::from_slice(&applied.stdout).unwrap();
     let expected: Vec<[f32; 3]> = applied["modified"]
         .as_array()

@@ -2,12 +2,29 @@
 #![allow(dead_code)]
 
 use std::path::PathBuf;
+use std::process::{Command, Output};
 use std::sync::{Arc, OnceLock};
 
 use latte::language::{SentenceEncoder, load_sentence_encoder, models};
 
 pub fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// The `latte` binary under test.
+pub fn latte() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_latte"))
+}
+
+/// Runs `cmd`, which must succeed; a failure shows the command and its standard error.
+pub fn run_ok(cmd: &mut Command) -> Output {
+    let out = cmd.output().unwrap();
+    assert!(
+        out.status.success(),
+        "{cmd:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out
 }
 
 pub fn out_dir(name: &str) -> PathBuf {
