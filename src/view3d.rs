@@ -313,10 +313,12 @@ fn place_markers(
     mut materials: ResMut<Assets<ViewMaterial>>,
 ) {
     let size = marker_size(&state);
-    let now = (state.original.clone(), state.modified.clone(), size);
-    if placed.0.as_ref() == Some(&now) {
+    if placed.0.as_ref().is_some_and(|(original, modified, s)| {
+        *original == state.original && *modified == state.modified && *s == size
+    }) {
         return;
     }
+    let now = (state.original.clone(), state.modified.clone(), size);
     let (mesh, original, modified) = assets.get_or_insert_with(|| {
         (
             meshes.add(Sphere::new(1.0).mesh().ico(1).expect("a valid icosphere")),

@@ -194,6 +194,16 @@ impl DecoderLayer {
         }
     }
 
+    /// What self-attention takes its keys and values from: post-norm attends over the raw
+    /// queries, pre-norm over the normed ones.
+    fn self_source(&self, x: &Tensor) -> Result<Tensor> {
+        if self.pre_norm {
+            self.ln_self.forward(x)
+        } else {
+            Ok(x.clone())
+        }
+    }
+
     fn forward(
         &self,
         x: &Tensor,
@@ -201,13 +211,7 @@ impl DecoderLayer {
         mem: &Tensor,
         mem_bias: Option<&Tensor>,
     ) -> Result<Tensor> {
-        // Post-norm self-attention attends over the raw queries; pre-norm over the normed ones.
-        let src = if self.pre_norm {
-            self.ln_self.forward(x)?
-        } else {
-            x.clone()
-        };
-        let (sk, sv) = self.self_att.keys_values(&src)?;
+        let (sk, sv) = self.self_att.keys_values(&self.self_source(x)?)?;
         let (ck, cv) = self.cross_att.keys_values(mem)?;
         self.forward_with(x, (&sk, &sv), self_bias, (&ck, &cv), mem_bias)
     }
@@ -219,12 +223,7 @@ impl DecoderLayer {
         cache: &mut LayerCache,
         mem_bias: Option<&Tensor>,
     ) -> Result<Tensor> {
-        let src = if self.pre_norm {
-            self.ln_self.forward(x)?
-        } else {
-            x.clone()
-        };
-        let (k, v) = self.self_att.keys_values(&src)?;
+        let (k, v) = self.self_att.keys_values(&self.self_source(x)?)?;
         let (k, v) = match cache.self_kv.take() {
             Some((ck, cv)) => (Tensor::cat(&[&ck, &k], 2)?, Tensor::cat(&[&cv, &v], 2)?),
             None => (k, v),
