@@ -218,7 +218,6 @@ impl OffscreenRenderer {
                 .disable::<bevy::winit::WinitPlugin>()
                 .disable::<bevy::log::LogPlugin>(),
         )
-        .add_plugins(crate::view3d::CpuMeshPreprocessingPlugin)
         .add_plugins(SceneViewPlugin);
         let mut image =
             Image::new_target_texture(WIDTH, HEIGHT, TextureFormat::Rgba8UnormSrgb, None);

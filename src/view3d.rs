@@ -124,7 +124,10 @@ impl Plugin for SceneViewPlugin {
             .init_resource::<BuiltRevision>()
             .init_gizmo_group::<FrameGizmos>()
             .insert_resource(ClearColor(Color::srgb(0.96, 0.96, 0.97)))
-            .add_plugins(MaterialPlugin::<ViewMaterial>::default())
+            .add_plugins((
+                MaterialPlugin::<ViewMaterial>::default(),
+                CpuMeshPreprocessingPlugin,
+            ))
             .add_systems(Startup, (configure_gizmos, cpu_light_clustering))
             .add_systems(
                 Update,
@@ -141,8 +144,8 @@ impl Plugin for SceneViewPlugin {
 /// `PbrPlugin::use_gpu_instance_buffer_builder` alone is not enough in Bevy 0.19: the batching
 /// still reads `GpuPreprocessingSupport` and the meshes vanish, so the support level itself is
 /// set to none, before the mesh plugin reads it and again after the render device
-/// (re)initialises it. Add it right after `DefaultPlugins`.
-pub struct CpuMeshPreprocessingPlugin;
+/// (re)initialises it.
+struct CpuMeshPreprocessingPlugin;
 
 impl Plugin for CpuMeshPreprocessingPlugin {
     fn build(&self, app: &mut App) {

@@ -320,7 +320,6 @@ pub fn run(scene: &Path, global: &GlobalArgs, model: Option<PathBuf>) -> anyhow:
                     ..default()
                 }),
         )
-        .add_plugins(crate::view3d::CpuMeshPreprocessingPlugin)
         .add_plugins(EguiPlugin {
             bindless_mode_array_size: None,
             ..default()

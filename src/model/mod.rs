@@ -207,7 +207,7 @@ impl LoadedModel {
 /// Runs inference for `batch` samples where it is fastest: one command's tensors are tiny, and
 /// splitting each matmul across threads costs more than it saves (6.5 ms vs 3.7 ms for the
 /// parallel decoder here), so small batches run on a single-thread pool.
-pub fn on_inference_pool<R: Send>(batch: usize, run: impl FnOnce() -> R + Send) -> R {
+fn on_inference_pool<R: Send>(batch: usize, run: impl FnOnce() -> R + Send) -> R {
     static POOL: std::sync::OnceLock<rayon::ThreadPool> = std::sync::OnceLock::new();
     if batch > 4 {
         return run();
