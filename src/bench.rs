@@ -85,10 +85,15 @@ pub fn run(models_dir: &Path) -> Result<Vec<BenchResult>> {
     ));
 
     let encoder = crate::language::load_sentence_encoder(models_dir)?;
+    let backend = match encoder.backend() {
+        crate::language::Backend::RowKernels => "row kernels",
+        crate::language::Backend::Candle => "candle-transformers bert",
+    };
+    // 11 words and one of four more: 12 word pieces (14 tokens with [CLS] and [SEP]).
     let command = "please go a little slower when passing close to the glass";
     let mut k = 0;
     out.push(result(
-        "sentence encoder, one 12-token command",
+        &format!("sentence encoder ({backend}), one 12-token command"),
         time_ms(20, || {
             k += 1;
             let text = format!("{command} {}", ["now", "then", "too", "here"][k % 4]);
@@ -108,7 +113,7 @@ pub fn run(models_dir: &Path) -> Result<Vec<BenchResult>> {
         Ok(())
     })?;
     out.push(result(
-        "sentence encoder, batched",
+        &format!("sentence encoder ({backend}), batched"),
         64.0 * 1000.0 / ms,
         "texts/s",
         false,

@@ -4,7 +4,7 @@ mod common;
 
 use common::*;
 use latte::dataset::{GeneratorConfig, NameSet, generate};
-use latte::language::{Grounder, clip, sentence::cosine};
+use latte::language::{Grounder, clip, models, sentence::cosine};
 
 fn sim(a: &str, b: &str) -> f32 {
     let e = encoder();
@@ -67,6 +67,52 @@ fn embeddings_are_unit_length_and_cached() {
         .map(|(x, y)| (x - y).abs())
         .fold(0.0, f32::max);
     assert!(d < 1e-5, "batched differs by {d}");
+}
+
+#[test]
+fn row_kernels_agree_with_candle_transformers_bert() {
+    use latte::language::{Backend, SentenceEncoder};
+    let e = encoder();
+    if e.backend() != Backend::RowKernels {
+        println!("this CPU has no AVX2/FMA: only candle runs here");
+        return;
+    }
+    let dir = models::require(&models::SENTENCE_ENCODER, &models::models_dir(None)).unwrap();
+    let candle =
+        SentenceEncoder::load_with(&dir, models::SENTENCE_ENCODER.repo, None, Backend::Candle)
+            .unwrap();
+    let long = "keep well away from the glass vase on the left side of the kitchen table while \
+                moving slowly and carefully past the red kettle and the stack of white plates";
+    let texts = [
+        "go slower near the glass",
+        "cup",
+        "",
+        "please go a little slower when passing close to the glass now",
+        long,
+    ];
+    // One batch (the candle side pads it), and each text alone.
+    let mut pairs = vec![(
+        e.encode_uncached(&texts).unwrap(),
+        candle.encode_uncached(&texts).unwrap(),
+    )];
+    for t in texts {
+        pairs.push((
+            e.encode_uncached(&[t]).unwrap(),
+            candle.encode_uncached(&[t]).unwrap(),
+        ));
+    }
+    let mut worst = 0f32;
+    for (got, want) in pairs {
+        for (g, w) in got.iter().zip(&want) {
+            worst = g
+                .iter()
+                .zip(w)
+                .map(|(a, b)| (a - b).abs())
+                .fold(worst, f32::max);
+        }
+    }
+    println!("row kernels vs candle-transformers bert: max |Δ| = {worst:e}");
+    assert!(worst < 1e-5, "{worst}");
 }
 
 fn accuracy(names: NameSet, n: usize) -> (f64, usize) {

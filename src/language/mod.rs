@@ -4,10 +4,11 @@
 pub mod clip;
 pub mod grounding;
 pub mod models;
+pub mod row_bert;
 pub mod sentence;
 
 pub use grounding::{Grounder, Grounding, GroundingMode};
-pub use sentence::{Embedding, SentenceEncoder};
+pub use sentence::{Backend, Embedding, SentenceEncoder};
 
 use std::path::Path;
 use std::sync::Arc;

@@ -13,11 +13,13 @@ use candle_nn::VarBuilder;
 use candle_transformers::models::bert::{BertModel, Config};
 use tokenizers::Tokenizer;
 
+use super::row_bert::RowBert;
+
 /// A unit-length sentence embedding.
 pub type Embedding = Arc<Vec<f32>>;
 
 pub struct SentenceEncoder {
-    model: BertModel,
+    forward: Forward,
     tokenizer: Tokenizer,
     device: Device,
     model_id: String,
@@ -26,12 +28,46 @@ pub struct SentenceEncoder {
     disk: Option<Mutex<DiskCache>>,
 }
 
+enum Forward {
+    Candle(BertModel),
+    RowKernels(RowBert),
+}
+
+/// Which implementation runs the encoder's forward pass.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Backend {
+    /// [`RowBert`]: AVX2/FMA kernels; the default where the CPU has them.
+    RowKernels,
+    /// candle-transformers' `bert`: any CPU, and the reference the kernels are tested against.
+    Candle,
+}
+
 /// Files a sentence-encoder directory must hold.
 pub const SENTENCE_FILES: [&str; 3] = ["config.json", "tokenizer.json", "model.safetensors"];
 
 impl SentenceEncoder {
-    /// Loads the encoder in `dir`; `cache_dir`, when given, holds the on-disk embedding cache.
+    /// The backend [`Self::load`] picks on this CPU.
+    pub fn default_backend() -> Backend {
+        if RowBert::supported() {
+            Backend::RowKernels
+        } else {
+            Backend::Candle
+        }
+    }
+
+    /// Loads the encoder in `dir` with the default backend; `cache_dir`, when given, holds the
+    /// on-disk embedding cache.
     pub fn load(dir: &Path, model_id: &str, cache_dir: Option<&Path>) -> Result<Self> {
+        Self::load_with(dir, model_id, cache_dir, Self::default_backend())
+    }
+
+    /// [`Self::load`] with the given backend.
+    pub fn load_with(
+        dir: &Path,
+        model_id: &str,
+        cache_dir: Option<&Path>,
+        backend: Backend,
+    ) -> Result<Self> {
         for f in SENTENCE_FILES {
             if !dir.join(f).exists() {
                 bail!(
@@ -52,20 +88,32 @@ impl SentenceEncoder {
                     dir.join("model.safetensors").display()
                 )
             })?;
-        // candle's Linear multiplies by `w.t()`; storing each projection matrix transposed in
-        // memory makes that view contiguous, so the matmul does not re-pack it on every call.
-        let weights: HashMap<String, Tensor> = weights
-            .into_iter()
-            .map(|(name, t)| {
-                let linear =
-                    t.rank() == 2 && name.ends_with(".weight") && !name.contains("embeddings");
-                let t = if linear { t.t()?.contiguous()?.t()? } else { t };
-                Ok((name, t))
-            })
-            .collect::<Result<_>>()?;
-        let vb = VarBuilder::from_tensors(weights, DType::F32, &device);
-        let model =
-            BertModel::load(vb, &config).context("the weights do not fit the BERT config")?;
+        let forward = match backend {
+            Backend::RowKernels => {
+                Forward::RowKernels(RowBert::load(&weights, &config).with_context(|| {
+                    format!("{}: the weights do not fit the BERT config", dir.display())
+                })?)
+            }
+            Backend::Candle => {
+                // candle's Linear multiplies by `w.t()`; storing each projection matrix
+                // transposed makes that view contiguous, so the matmul does not re-pack it on
+                // every call.
+                let weights: HashMap<String, Tensor> = weights
+                    .into_iter()
+                    .map(|(name, t)| {
+                        let linear = t.rank() == 2
+                            && name.ends_with(".weight")
+                            && !name.contains("embeddings");
+                        let t = if linear { t.t()?.contiguous()?.t()? } else { t };
+                        Ok((name, t))
+                    })
+                    .collect::<Result<_>>()?;
+                let vb = VarBuilder::from_tensors(weights, DType::F32, &device);
+                Forward::Candle(BertModel::load(vb, &config).with_context(|| {
+                    format!("{}: the weights do not fit the BERT config", dir.display())
+                })?)
+            }
+        };
         let mut tokenizer = Tokenizer::from_file(dir.join("tokenizer.json"))
             .map_err(|e| anyhow::anyhow!("{}: {e}", dir.join("tokenizer.json").display()))?;
         // The shipped tokenizer pads every input to 128 tokens: pad per batch instead.
@@ -84,7 +132,7 @@ impl SentenceEncoder {
             None => None,
         };
         Ok(Self {
-            model,
+            forward,
             tokenizer,
             device,
             model_id: model_id.into(),
@@ -100,6 +148,13 @@ impl SentenceEncoder {
 
     pub fn model_id(&self) -> &str {
         &self.model_id
+    }
+
+    pub fn backend(&self) -> Backend {
+        match self.forward {
+            Forward::Candle(_) => Backend::Candle,
+            Forward::RowKernels(_) => Backend::RowKernels,
+        }
     }
 
     pub fn encode(&self, text: &str) -> Result<Embedding> {
@@ -156,12 +211,37 @@ impl SentenceEncoder {
             .collect())
     }
 
-    /// One forward pass over a batch, padded to its longest text (no caches).
+    /// One forward pass over a batch (no caches).
     pub fn encode_uncached(&self, texts: &[&str]) -> Result<Vec<Vec<f32>>> {
         let enc = self
             .tokenizer
             .encode_batch(texts.to_vec(), true)
             .map_err(|e| anyhow::anyhow!("tokenizer: {e}"))?;
+        let model = match &self.forward {
+            Forward::Candle(model) => model,
+            Forward::RowKernels(rows) => {
+                // Each text on its own tokens: no padding (see `RowBert`).
+                let ids: Vec<Vec<u32>> = enc
+                    .iter()
+                    .map(|e| {
+                        e.get_ids()
+                            .iter()
+                            .zip(e.get_attention_mask())
+                            .filter(|(_, m)| **m == 1)
+                            .map(|(id, _)| *id)
+                            .collect()
+                    })
+                    .collect();
+                let ids: Vec<&[u32]> = ids.iter().map(|t| t.as_slice()).collect();
+                let mut means = rows.mean_hidden(&ids)?;
+                for m in &mut means {
+                    let norm = m.iter().map(|v| v * v).sum::<f32>().sqrt().max(1e-12);
+                    m.iter_mut().for_each(|v| *v /= norm);
+                }
+                return Ok(means);
+            }
+        };
+        // candle: one padded batch, mean over the attention mask.
         let len = enc
             .iter()
             .map(|e| e.get_ids().len())
@@ -180,7 +260,7 @@ impl SentenceEncoder {
         let ids = Tensor::from_vec(ids, (b, len), &self.device)?;
         let mask = Tensor::from_vec(mask, (b, len), &self.device)?;
         let types = ids.zeros_like()?;
-        let hidden = self.model.forward(&ids, &types, Some(&mask))?; // (b, len, dim)
+        let hidden = model.forward(&ids, &types, Some(&mask))?; // (b, len, dim)
         let m = mask.to_dtype(DType::F32)?.unsqueeze(2)?;
         let summed = hidden.broadcast_mul(&m)?.sum(1)?;
         let counts = m.sum(1)?.clamp(1e-9, f64::MAX)?;
