@@ -154,15 +154,24 @@ fn grounding_finds_the_named_object_in_generated_commands() {
 fn grounding_understands_paraphrases_and_object_free_commands() {
     let grounder = Grounder::new(encoder());
     let (mut hits, mut total, mut free_ok, mut free) = (0, 0, 0, 0);
-    for (scene, command, object, _) in PARAPHRASES {
+    let all = PARAPHRASES
+        .iter()
+        .chain(FRESH_PARAPHRASES)
+        .map(|(scene, command, object, _)| (*scene, *command, *object))
+        .chain(
+            GROUNDING_PARAPHRASES
+                .iter()
+                .map(|(scene, command, object)| (*scene, *command, Some(*object))),
+        );
+    for (scene, command, object) in all {
         let s = scene_named(scene);
         let g = grounder.ground_names(command, &s.object_names()).unwrap();
         let got = g.referred.map(|i| s.objects[i].name.as_str());
         match object {
             Some(o) => {
                 total += 1;
-                hits += (got == Some(*o)) as usize;
-                if got != Some(*o) {
+                hits += (got == Some(o)) as usize;
+                if got != Some(o) {
                     println!("miss: {command:?} → {got:?} (scores {:?})", g.scores);
                 }
             }
@@ -175,9 +184,37 @@ fn grounding_understands_paraphrases_and_object_free_commands() {
     println!(
         "paraphrase grounding: {hits}/{total}; object-free commands left unassigned: {free_ok}/{free}"
     );
-    assert!(total >= 45 && hits as f64 >= 0.9 * total as f64);
+    assert!(total >= 60 && hits as f64 >= 0.9 * total as f64);
     assert!(free_ok as f64 >= 0.8 * free as f64);
 }
+
+/// Commands that name one object in words no template uses, written for grounding alone (the
+/// field engine's sets above also count).
+const GROUNDING_PARAPHRASES: &[(&str, &str, &str)] = &[
+    ("kitchen", "give the kettle a wide berth", "kettle"),
+    ("kitchen", "hurry past the toaster", "toaster"),
+    ("kitchen", "ease off around the bowl", "bowl"),
+    ("kitchen", "brush right up against the plate", "plate"),
+    ("kitchen", "steer well clear of the knife", "knife"),
+    ("kitchen", "creep by the spoon", "spoon"),
+    ("kitchen", "tiptoe around the jar", "jar"),
+    ("kitchen", "swing wide of the phone", "phone"),
+    ("kitchen", "hover over the laptop carefully", "laptop"),
+    ("kitchen", "hurry along beside the mug", "mug"),
+    ("kitchen", "slow right down by the teapot", "teapot"),
+    ("kitchen", "hug the bottle", "bottle"),
+    ("room", "shy away from the sofa", "sofa"),
+    ("room", "skirt around the lamp widely", "lamp"),
+    ("room", "brush past the plant leaves", "plant"),
+    ("room", "rush by the television", "television"),
+    ("room", "squeeze in tight against the chair", "chair"),
+    ("room", "take it easy alongside the bookcase", "bookcase"),
+    ("floor", "retreat from the traffic cone", "traffic cone"),
+    ("floor", "scoot along the crate slowly", "crate"),
+    ("floor", "nudge toward the bucket", "bucket"),
+    ("floor", "dodge the ball by a wide margin", "ball"),
+    ("floor", "cruise past the toolbox briskly", "toolbox"),
+];
 
 fn scene_named(name: &str) -> latte::scene::Scene {
     scene(name)

@@ -13,15 +13,23 @@ pub use sentence::{Backend, Embedding, SentenceEncoder};
 use std::path::Path;
 use std::sync::Arc;
 
-use anyhow::Result;
+use anyhow::{Result, bail};
 
 /// Loads the sentence encoder from the models directory, with the on-disk embedding cache.
+/// `$LATTE_SENTENCE_BACKEND` (`row-kernels` or `candle`) overrides the CPU's default backend.
 pub fn load_sentence_encoder(models_dir: &Path) -> Result<Arc<SentenceEncoder>> {
     let dir = models::require(&models::SENTENCE_ENCODER, models_dir)?;
     let cache = models::embedding_cache_dir();
-    Ok(Arc::new(SentenceEncoder::load(
+    let backend = match std::env::var("LATTE_SENTENCE_BACKEND").as_deref() {
+        Err(_) | Ok("") => SentenceEncoder::default_backend(),
+        Ok("row-kernels") => Backend::RowKernels,
+        Ok("candle") => Backend::Candle,
+        Ok(other) => bail!("LATTE_SENTENCE_BACKEND={other:?}: use `row-kernels` or `candle`"),
+    };
+    Ok(Arc::new(SentenceEncoder::load_with(
         &dir,
         models::SENTENCE_ENCODER.repo,
         Some(&cache),
+        backend,
     )?))
 }

@@ -4,7 +4,7 @@
 //!
 //! candle-transformers' `bert` takes 11–13 ms for a 12-token command on this project's 2-core
 //! machine: two thirds in candle's gemm, which packs its operands on every call and is tuned for
-//! large matrices, and a tenth in the exact GELU, one scalar `erf` at a time. Here (6.4–7 ms):
+//! large matrices, and a tenth in the exact GELU, one scalar `erf` at a time. Here 5.8–6.7 ms:
 //! - the dense weights are packed once, at load, into panels of 16 output columns, and each
 //!   layer is a 6-row × 16-column register tile streaming its panel front to back; the panels
 //!   are split between the rayon threads; query, key and value are one layer;
