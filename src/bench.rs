@@ -64,8 +64,11 @@ pub fn run(models_dir: &Path) -> Result<Vec<BenchResult>> {
         2000.0,
     ));
 
-    let kitchen =
-        Scene::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/kitchen.ron"))?.scene;
+    // Built in, so that the benchmark runs wherever the binary is (not only in its checkout).
+    let kitchen = Scene::parse(
+        include_str!("../scenes/kitchen.ron"),
+        Path::new("scenes/kitchen.ron"),
+    )?;
     let original = kitchen.trajectory().resample(40);
     let mut predicted = original.clone();
     for (i, w) in predicted.waypoints.iter_mut().enumerate() {
