@@ -80,8 +80,9 @@ impl RowBert {
 
     /// Builds the pass from `weights` named as in a Hugging Face BERT checkpoint (with or
     /// without a `bert.` prefix). Fails where this CPU lacks AVX2/FMA, the configuration uses
-    /// another activation or a weight is missing or misshapen.
-    pub fn load(weights: &HashMap<String, Tensor>, config: &Config) -> Result<Self> {
+    /// another activation or a weight is missing or misshapen. Each tensor is dropped once
+    /// copied, so loading needs little more memory than the model.
+    pub fn load(weights: HashMap<String, Tensor>, config: &Config) -> Result<Self> {
         if !Self::supported() {
             bail!("the row-kernel encoder needs an x86-64 CPU with AVX2 and FMA");
         }
@@ -103,10 +104,12 @@ impl RowBert {
         } else {
             ""
         };
+        let weights = std::cell::RefCell::new(weights);
         let get = |name: &str, dims: &[usize]| -> Result<Vec<f32>> {
             let name = format!("{prefix}{name}");
             let t = weights
-                .get(&name)
+                .borrow_mut()
+                .remove(&name)
                 .with_context(|| format!("the weights have no `{name}`"))?;
             if t.dims() != dims {
                 bail!("`{name}`: expected shape {dims:?}, found {:?}", t.dims());
@@ -540,7 +543,7 @@ mod tests {
         }
         let config = tiny_config();
         let weights = tiny_weights(&config);
-        let rows = RowBert::load(&weights, &config).unwrap();
+        let rows = RowBert::load(weights.clone(), &config).unwrap();
         let vb = VarBuilder::from_tensors(weights, DType::F32, &Device::Cpu);
         let reference = BertModel::load(vb, &config).unwrap();
         let texts: [&[u32]; 3] = [

@@ -90,7 +90,7 @@ impl SentenceEncoder {
             })?;
         let forward = match backend {
             Backend::RowKernels => {
-                Forward::RowKernels(RowBert::load(&weights, &config).with_context(|| {
+                Forward::RowKernels(RowBert::load(weights, &config).with_context(|| {
                     format!("{}: the weights do not fit the BERT config", dir.display())
                 })?)
             }
