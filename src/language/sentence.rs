@@ -1,6 +1,7 @@
 //! Sentence embeddings with a BERT-family encoder (default `sentence-transformers/all-MiniLM-L6-v2`,
 //! 384-d): tokenised from its `tokenizer.json`, mean-pooled over the attention mask and
-//! L2-normalised. Results are cached in memory and on disk, keyed by (model id, text).
+//! L2-normalised. Results are cached in memory and on disk, keyed by (model id, text). The forward
+//! pass is [`RowBert`] where the CPU has AVX2/FMA, else candle-transformers' `bert` ([`Backend`]).
 
 use std::collections::HashMap;
 use std::io::{Read, Write};
@@ -217,57 +218,67 @@ impl SentenceEncoder {
             .tokenizer
             .encode_batch(texts.to_vec(), true)
             .map_err(|e| anyhow::anyhow!("tokenizer: {e}"))?;
-        let model = match &self.forward {
-            Forward::Candle(model) => model,
-            Forward::RowKernels(rows) => {
-                // Each text on its own tokens: no padding (see `RowBert`).
-                let ids: Vec<Vec<u32>> = enc
-                    .iter()
-                    .map(|e| {
-                        e.get_ids()
-                            .iter()
-                            .zip(e.get_attention_mask())
-                            .filter(|(_, m)| **m == 1)
-                            .map(|(id, _)| *id)
-                            .collect()
-                    })
-                    .collect();
-                let ids: Vec<&[u32]> = ids.iter().map(|t| t.as_slice()).collect();
-                let mut means = rows.mean_hidden(&ids)?;
-                for m in &mut means {
-                    let norm = m.iter().map(|v| v * v).sum::<f32>().sqrt().max(1e-12);
-                    m.iter_mut().for_each(|v| *v /= norm);
-                }
-                return Ok(means);
-            }
-        };
-        // candle: one padded batch, mean over the attention mask.
-        let len = enc
-            .iter()
-            .map(|e| e.get_ids().len())
-            .max()
-            .unwrap_or(1)
-            .max(1);
-        let b = texts.len();
-        let mut ids = vec![0u32; b * len];
-        let mut mask = vec![0u32; b * len];
-        for (r, e) in enc.iter().enumerate() {
-            for (c, (&id, &m)) in e.get_ids().iter().zip(e.get_attention_mask()).enumerate() {
-                ids[r * len + c] = id;
-                mask[r * len + c] = m;
-            }
+        match &self.forward {
+            Forward::RowKernels(rows) => encode_on_rows(rows, &enc),
+            Forward::Candle(model) => encode_on_candle(model, &enc, &self.device),
         }
-        let ids = Tensor::from_vec(ids, (b, len), &self.device)?;
-        let mask = Tensor::from_vec(mask, (b, len), &self.device)?;
-        let types = ids.zeros_like()?;
-        let hidden = model.forward(&ids, &types, Some(&mask))?; // (b, len, dim)
-        let m = mask.to_dtype(DType::F32)?.unsqueeze(2)?;
-        let summed = hidden.broadcast_mul(&m)?.sum(1)?;
-        let counts = m.sum(1)?.clamp(1e-9, f64::MAX)?;
-        let mean = summed.broadcast_div(&counts)?;
-        let norm = mean.sqr()?.sum_keepdim(1)?.sqrt()?.clamp(1e-12, f64::MAX)?;
-        Ok(mean.broadcast_div(&norm)?.to_vec2::<f32>()?)
     }
+}
+
+/// Each text on its own tokens, without padding (see [`RowBert`]), mean-pooled, L2-normalised.
+fn encode_on_rows(rows: &RowBert, enc: &[tokenizers::Encoding]) -> Result<Vec<Vec<f32>>> {
+    let ids: Vec<Vec<u32>> = enc
+        .iter()
+        .map(|e| {
+            e.get_ids()
+                .iter()
+                .zip(e.get_attention_mask())
+                .filter(|(_, m)| **m == 1)
+                .map(|(id, _)| *id)
+                .collect()
+        })
+        .collect();
+    let ids: Vec<&[u32]> = ids.iter().map(|t| t.as_slice()).collect();
+    let mut means = rows.mean_hidden(&ids)?;
+    for m in &mut means {
+        let norm = m.iter().map(|v| v * v).sum::<f32>().sqrt().max(1e-12);
+        m.iter_mut().for_each(|v| *v /= norm);
+    }
+    Ok(means)
+}
+
+/// One padded batch through candle-transformers' `bert`, mean over the attention mask,
+/// L2-normalised.
+fn encode_on_candle(
+    model: &BertModel,
+    enc: &[tokenizers::Encoding],
+    device: &Device,
+) -> Result<Vec<Vec<f32>>> {
+    let len = enc
+        .iter()
+        .map(|e| e.get_ids().len())
+        .max()
+        .unwrap_or(1)
+        .max(1);
+    let b = enc.len();
+    let mut ids = vec![0u32; b * len];
+    let mut mask = vec![0u32; b * len];
+    for (r, e) in enc.iter().enumerate() {
+        for (c, (&id, &m)) in e.get_ids().iter().zip(e.get_attention_mask()).enumerate() {
+            ids[r * len + c] = id;
+            mask[r * len + c] = m;
+        }
+    }
+    let ids = Tensor::from_vec(ids, (b, len), device)?;
+    let mask = Tensor::from_vec(mask, (b, len), device)?;
+    let types = ids.zeros_like()?;
+    let hidden = model.forward(&ids, &types, Some(&mask))?; // (b, len, dim)
+    let m = mask.to_dtype(DType::F32)?.unsqueeze(2)?;
+    let summed = hidden.broadcast_mul(&m)?.sum(1)?;
+    let counts = m.sum(1)?.clamp(1e-9, f64::MAX)?;
+    let mean = summed.broadcast_div(&counts)?;
+    let norm = mean.sqr()?.sum_keepdim(1)?.sqrt()?.clamp(1e-12, f64::MAX)?;
+    Ok(mean.broadcast_div(&norm)?.to_vec2::<f32>()?)
 }
 
 /// Cosine similarity of two unit vectors.
