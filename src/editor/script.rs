@@ -1,7 +1,8 @@
 //! A scripted session for tests and measurements, from `LATTE_EDITOR_SCRIPT` (JSON):
 //! `{"command": "...", "locality": 0.6, "engine": "field", "screenshot": "out.png",
 //!   "fps_frames": 120}`. It types the command, sets the locality, applies it, waits for the
-//! result, measures the frame rate, takes a screenshot through Bevy's screenshot API and exits.
+//! result (and says how long it took), measures the frame rate, takes a screenshot through
+//! Bevy's screenshot API and exits.
 
 use bevy::prelude::*;
 use bevy::render::view::screenshot::{Screenshot, save_to_disk};
@@ -31,6 +32,7 @@ struct Run {
     stage: Stage,
     frames: u32,
     fps_start: Option<std::time::Instant>,
+    applied: Option<(std::time::Instant, u32)>,
 }
 
 #[derive(PartialEq, Debug)]
@@ -56,6 +58,7 @@ impl Plugin for ScriptPlugin {
                     stage: Stage::WaitReady,
                     frames: 0,
                     fps_start: None,
+                    applied: None,
                 })
                 .add_systems(Update, step);
             }
@@ -94,6 +97,7 @@ fn step(
                     Some(c) => {
                         editor.command = c;
                         super::ui::apply_command(&mut editor, &mut inf);
+                        run.applied = Some((std::time::Instant::now(), run.frames));
                         run.stage = Stage::WaitResult;
                     }
                     None => run.stage = Stage::Measure,
@@ -104,6 +108,13 @@ fn step(
             if !inf.busy() {
                 if let Some(e) = &editor.error {
                     eprintln!("latte: scripted command failed: {e}");
+                }
+                if let Some((t, f)) = run.applied {
+                    println!(
+                        "latte: command to result in {:.0} ms ({} frames)",
+                        t.elapsed().as_secs_f64() * 1000.0,
+                        run.frames - f
+                    );
                 }
                 run.stage = Stage::Measure;
             }
