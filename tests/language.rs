@@ -74,7 +74,7 @@ fn row_kernels_agree_with_candle_transformers_bert() {
     use latte::language::{Backend, SentenceEncoder};
     let e = encoder();
     if e.backend() != Backend::RowKernels {
-        println!("this CPU has no AVX2/FMA: only candle runs here");
+        println!("the encoder runs on candle here (no AVX2/FMA, or LATTE_SENTENCE_BACKEND)");
         return;
     }
     let dir = models::require(&models::SENTENCE_ENCODER, &models::models_dir(None)).unwrap();
