@@ -427,23 +427,24 @@ unsafe fn tile_16<const R: usize>(
 /// Exact (erf) GELU in place: `x · (1 + erf(x / √2)) / 2`.
 fn gelu(x: &mut [f32]) {
     #[cfg(target_arch = "x86_64")]
-    if RowBert::supported() {
-        // SAFETY: the CPU has AVX2 and FMA (checked just above).
-        unsafe { gelu_avx2(x) };
-        return;
+    // SAFETY: only a `RowBert` calls this, and one exists only where the CPU has AVX2 and FMA
+    // (`load`).
+    unsafe {
+        gelu_avx2(x)
     }
-    gelu_portable(x);
+    #[cfg(not(target_arch = "x86_64"))]
+    gelu_loop(x)
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 fn gelu_avx2(x: &mut [f32]) {
     // The same loop, compiled with AVX2 so that it is vectorised.
-    gelu_portable(x)
+    gelu_loop(x)
 }
 
 #[inline(always)]
-fn gelu_portable(x: &mut [f32]) {
+fn gelu_loop(x: &mut [f32]) {
     for v in x.iter_mut() {
         *v = 0.5 * *v * (1.0 + erf(*v * std::f32::consts::FRAC_1_SQRT_2));
     }

@@ -90,31 +90,10 @@ impl SentenceEncoder {
                 )
             })?;
         let forward = match backend {
-            Backend::RowKernels => {
-                Forward::RowKernels(RowBert::load(weights, &config).with_context(|| {
-                    format!("{}: the weights do not fit the BERT config", dir.display())
-                })?)
-            }
-            Backend::Candle => {
-                // candle's Linear multiplies by `w.t()`; storing each projection matrix
-                // transposed makes that view contiguous, so the matmul does not re-pack it on
-                // every call.
-                let weights: HashMap<String, Tensor> = weights
-                    .into_iter()
-                    .map(|(name, t)| {
-                        let linear = t.rank() == 2
-                            && name.ends_with(".weight")
-                            && !name.contains("embeddings");
-                        let t = if linear { t.t()?.contiguous()?.t()? } else { t };
-                        Ok((name, t))
-                    })
-                    .collect::<Result<_>>()?;
-                let vb = VarBuilder::from_tensors(weights, DType::F32, &device);
-                Forward::Candle(BertModel::load(vb, &config).with_context(|| {
-                    format!("{}: the weights do not fit the BERT config", dir.display())
-                })?)
-            }
-        };
+            Backend::RowKernels => RowBert::load(weights, &config).map(Forward::RowKernels),
+            Backend::Candle => candle_bert(weights, &config, &device).map(Forward::Candle),
+        }
+        .with_context(|| format!("{}: the weights do not fit the BERT config", dir.display()))?;
         let mut tokenizer = Tokenizer::from_file(dir.join("tokenizer.json"))
             .map_err(|e| anyhow::anyhow!("{}: {e}", dir.join("tokenizer.json").display()))?;
         // The shipped tokenizer pads every input to 128 tokens: pad per batch instead.
@@ -223,6 +202,26 @@ impl SentenceEncoder {
             Forward::Candle(model) => encode_on_candle(model, &enc, &self.device),
         }
     }
+}
+
+/// candle-transformers' `bert` over `weights`. candle's Linear multiplies by `w.t()`; storing each
+/// projection matrix transposed makes that view contiguous, so the matmul does not re-pack it
+/// on every call.
+fn candle_bert(
+    weights: HashMap<String, Tensor>,
+    config: &Config,
+    device: &Device,
+) -> Result<BertModel> {
+    let weights: HashMap<String, Tensor> = weights
+        .into_iter()
+        .map(|(name, t)| {
+            let linear = t.rank() == 2 && name.ends_with(".weight") && !name.contains("embeddings");
+            let t = if linear { t.t()?.contiguous()?.t()? } else { t };
+            Ok((name, t))
+        })
+        .collect::<Result<_>>()?;
+    let vb = VarBuilder::from_tensors(weights, DType::F32, device);
+    Ok(BertModel::load(vb, config)?)
 }
 
 /// Each text on its own tokens, without padding (see [`RowBert`]), mean-pooled, L2-normalised.
