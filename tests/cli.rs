@@ -43,21 +43,18 @@ fn a_broken_scene_is_a_runtime_error_that_names_the_field() {
 #[test]
 fn dataset_generate_and_stats() {
     let dir = out_dir("dataset");
+    // 300 samples with seed 3 into `path`, with `extra` flags.
+    let generate = |path: &std::path::Path, extra: &[&str]| {
+        run_ok(
+            latte()
+                .args(["dataset", "generate", "--samples", "300", "--seed", "3"])
+                .args(extra)
+                .arg("--out")
+                .arg(path),
+        );
+    };
     let path = dir.join("d.jsonl");
-    let st = latte()
-        .args([
-            "dataset",
-            "generate",
-            "--samples",
-            "300",
-            "--seed",
-            "3",
-            "--out",
-        ])
-        .arg(&path)
-        .status()
-        .unwrap();
-    assert!(st.success());
+    generate(&path, &[]);
     let out = run_ok(latte().args(["dataset", "stats", "--json"]).arg(&path));
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["samples"], 300);
@@ -69,22 +66,7 @@ fn dataset_generate_and_stats() {
     assert!(v["naive"]["mse"].as_f64().unwrap() > 0.0);
     // Same seed, other thread count: identical bytes.
     let path2 = dir.join("d2.jsonl");
-    let st = latte()
-        .args([
-            "dataset",
-            "generate",
-            "--samples",
-            "300",
-            "--seed",
-            "3",
-            "--threads",
-            "1",
-            "--out",
-        ])
-        .arg(&path2)
-        .status()
-        .unwrap();
-    assert!(st.success());
+    generate(&path2, &["--threads", "1"]);
     assert_eq!(
         std::fs::read(&path).unwrap(),
         std::fs::read(&path2).unwrap()

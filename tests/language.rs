@@ -325,34 +325,26 @@ fn clip_full_path_on_a_tiny_model() {
     let pipeline = latte::pipeline::Pipeline::new(encoder(), None)
         .unwrap()
         .with_clip(std::sync::Arc::new(again));
-    let r = pipeline
-        .apply_in(
-            &scene,
-            Some(&dir),
-            "a red cup",
-            0.5,
-            latte::pipeline::Engine::Field,
-        )
-        .unwrap();
-    let g = r.grounding_detail.unwrap();
+    let ground = |scene: &latte::scene::Scene| {
+        pipeline
+            .apply_in(
+                scene,
+                Some(&dir),
+                "a red cup",
+                0.5,
+                latte::pipeline::Engine::Field,
+            )
+            .unwrap()
+            .grounding_detail
+            .unwrap()
+    };
+    let g = ground(&scene);
     assert_eq!(g.mode, latte::language::GroundingMode::Image);
     assert_eq!(g.scores.len(), 2);
     assert!((g.probs.iter().sum::<f32>() - 1.0).abs() < 1e-5);
     // Without images the same pipeline falls back to the names.
     scene.objects[1].image = None;
-    let r = pipeline
-        .apply_in(
-            &scene,
-            Some(&dir),
-            "a red cup",
-            0.5,
-            latte::pipeline::Engine::Field,
-        )
-        .unwrap();
-    assert_eq!(
-        r.grounding_detail.unwrap().mode,
-        latte::language::GroundingMode::Text
-    );
+    assert_eq!(ground(&scene).mode, latte::language::GroundingMode::Text);
 }
 
 /// The softmax temperature is calibrated: at TEXT_TEMPERATURE the mean confidence of the argmax
