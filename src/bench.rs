@@ -9,11 +9,12 @@ use candle_core::{DType, Device};
 use candle_nn::{VarBuilder, VarMap};
 use serde::Serialize;
 
-use crate::constraints::Admissible;
-use crate::dataset::{self, GeneratorConfig};
-use crate::model::{DecoderKind, Latte, LoadedModel, ModelCard, ModelConfig};
-use crate::pipeline::{Engine, Pipeline};
-use crate::scene::Scene;
+use latte_core::constraints::Admissible;
+use latte_core::dataset::{self, GeneratorConfig};
+use latte_core::language::{self, Backend};
+use latte_core::model::{DecoderKind, Latte, LoadedModel, ModelCard, ModelConfig};
+use latte_core::pipeline::{EditRequest, Engine, Pipeline};
+use latte_core::scene::Scene;
 
 #[derive(Clone, Debug, Serialize)]
 pub struct BenchResult {
@@ -38,6 +39,15 @@ fn result(name: &str, value: f64, unit: &str, at_most: bool, target: f64) -> Ben
             value >= target
         },
     }
+}
+
+/// One edit of `scene` with `engine` at the default locality.
+fn edit(pipeline: &Pipeline, scene: &Scene, command: &str, engine: Engine) -> Result<()> {
+    pipeline.edit(&EditRequest {
+        engine,
+        ..EditRequest::new(scene, command)
+    })?;
+    Ok(())
 }
 
 /// Mean milliseconds of `f` over `n` runs after two warm-up runs.
@@ -87,10 +97,10 @@ pub fn run(models_dir: &Path) -> Result<Vec<BenchResult>> {
         1.0,
     ));
 
-    let encoder = crate::language::load_sentence_encoder(models_dir)?;
+    let encoder = language::load_sentence_encoder(models_dir)?;
     let backend = match encoder.backend() {
-        crate::language::Backend::RowKernels => "row kernels",
-        crate::language::Backend::Candle => "candle-transformers bert",
+        Backend::RowKernels => "row kernels",
+        Backend::Candle => "candle-transformers bert",
     };
     // 11 words and one of four more: 12 word pieces (14 tokens with [CLS] and [SEP]).
     let command = "please go a little slower when passing close to the glass";
@@ -123,21 +133,17 @@ pub fn run(models_dir: &Path) -> Result<Vec<BenchResult>> {
         100.0,
     ));
 
-    let shipped = LoadedModel::load(&crate::model::default_model_path())
-        .ok()
-        .map(Arc::new);
-    if let Some(model) = &shipped {
+    let builtin = Arc::new(LoadedModel::builtin()?);
+    {
+        let model = &builtin;
         let pipeline = Pipeline::new(encoder.clone(), Some(model.clone()))?;
-        pipeline.apply(&kitchen, command, 0.5, Engine::Model)?;
+        edit(&pipeline, &kitchen, command, Engine::Model)?;
         out.push(result(
             &format!(
                 "command → trajectory, {} ({:?})",
                 model.name, model.card.config.decoder
             ),
-            time_ms(20, || {
-                pipeline.apply(&kitchen, command, 0.5, Engine::Model)?;
-                Ok(())
-            })?,
+            time_ms(20, || edit(&pipeline, &kitchen, command, Engine::Model))?,
             "ms",
             true,
             if model.card.config.decoder == DecoderKind::Parallel {
@@ -150,10 +156,7 @@ pub fn run(models_dir: &Path) -> Result<Vec<BenchResult>> {
     let pipeline = Pipeline::new(encoder.clone(), None)?;
     out.push(result(
         "command → trajectory, field engine",
-        time_ms(10, || {
-            pipeline.apply(&kitchen, command, 0.5, Engine::Field)?;
-            Ok(())
-        })?,
+        time_ms(10, || edit(&pipeline, &kitchen, command, Engine::Field))?,
         "ms",
         true,
         40.0,
@@ -171,16 +174,13 @@ pub fn run(models_dir: &Path) -> Result<Vec<BenchResult>> {
         sentence_encoder: encoder.model_id().into(),
         training: serde_json::json!({"note": "untrained, for `latte bench`"}),
     };
-    crate::model::save(&vm, &card, &weights)?;
+    latte_core::model::save(&vm, &card, &weights)?;
     let light = Arc::new(LoadedModel::load(&weights)?);
     let _ = std::fs::remove_dir_all(&dir);
     let pipeline = Pipeline::new(encoder.clone(), Some(light))?;
     out.push(result(
         "command → trajectory, light (Autoregressive, KV cache, 39 steps)",
-        time_ms(10, || {
-            pipeline.apply(&kitchen, command, 0.5, Engine::Model)?;
-            Ok(())
-        })?,
+        time_ms(10, || edit(&pipeline, &kitchen, command, Engine::Model))?,
         "ms",
         true,
         40.0,

@@ -2,11 +2,19 @@
 
 use std::path::PathBuf;
 
+use clap::builder::{PossibleValuesParser, TypedValueParser};
 use clap::{Args, Parser, Subcommand};
 
-use crate::dataset::NameSet;
-use crate::model::DecoderKind;
-use crate::pipeline::Engine;
+use latte_core::Choice;
+use latte_core::dataset::NameSet;
+use latte_core::model::{DecoderKind, ModelSource};
+use latte_core::pipeline::{DEFAULT_LOCALITY, Engine};
+
+/// A value parser for one of latte-core's named choices (its names are the possible values).
+fn choice<T: Choice + Clone + Send + Sync>() -> impl TypedValueParser<Value = T> {
+    PossibleValuesParser::new(T::NAMES)
+        .map(|name| T::from_name(&name).expect("clap only passes the listed names"))
+}
 
 /// Reshape a robot trajectory by saying what you want, and see the result in 3D.
 ///
@@ -46,13 +54,19 @@ pub struct GlobalArgs {
 #[derive(Args, Debug, Clone)]
 pub struct EditArgs {
     /// How far along the path the change reaches (model-frame radius, 0.3–0.9 trained).
-    #[arg(long, default_value_t = 0.5)]
+    #[arg(long, default_value_t = DEFAULT_LOCALITY)]
     pub locality: f64,
-    #[arg(long, value_enum, default_value_t = Engine::Model)]
+    #[arg(long, value_parser = choice::<Engine>(), default_value = "model")]
     pub engine: Engine,
-    /// Trained LATTE model (default: the shipped assets/models/latte-small.safetensors).
+    /// Trained LATTE model (default: latte-small, built in).
     #[arg(long, value_name = "PATH")]
     pub model: Option<PathBuf>,
+}
+
+impl EditArgs {
+    pub fn model_source(&self) -> ModelSource {
+        ModelSource::or_builtin(self.model.clone())
+    }
 }
 
 #[derive(Subcommand, Debug)]
@@ -124,7 +138,7 @@ pub enum DatasetCommand {
         #[arg(long)]
         threads: Option<usize>,
         /// Object names to draw from.
-        #[arg(long, value_enum, default_value_t = NameSet::Train)]
+        #[arg(long, value_parser = choice::<NameSet>(), default_value = "train")]
         names: NameSet,
         #[arg(long, default_value_t = 6)]
         max_objects: usize,
@@ -149,7 +163,7 @@ pub struct TrainArgs {
     /// small | light | paper
     #[arg(long, default_value = "small")]
     pub preset: String,
-    #[arg(long, value_enum)]
+    #[arg(long, value_parser = choice::<DecoderKind>())]
     pub decoder: Option<DecoderKind>,
     #[arg(long, value_name = "FILE.safetensors")]
     pub out: PathBuf,
@@ -197,7 +211,7 @@ pub struct TrainArgs {
 pub struct EvalArgs {
     #[arg(long, value_name = "FILE.jsonl")]
     pub data: PathBuf,
-    /// Models to evaluate (default: the shipped model).
+    /// Models to evaluate (default: the built-in model).
     #[arg(long = "model", value_name = "PATH")]
     pub models: Vec<PathBuf>,
     #[arg(long)]

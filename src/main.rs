@@ -1,19 +1,33 @@
+//! The `latte` binary: parses the command line, turns it into latte-core's options and runs one
+//! function per mode (editor, record, apply, dataset, train, eval, models, bench).
+
+mod bench;
+mod cli;
+mod editor;
+mod progress;
+
 use std::io::Write;
+use std::path::Path;
 use std::process::ExitCode;
 
 use anyhow::{Context, Result, bail};
 use clap::Parser;
-use indicatif::{ProgressBar, ProgressStyle};
 
-use latte::cli::{Cli, Command, DatasetCommand, ModelsCommand, RecordArgs};
-use latte::dataset::{self, GeneratorConfig};
-use latte::language::{self, models};
-use latte::model::{self, LoadedModel, ModelConfig};
-use latte::pipeline::Pipeline;
-use latte::scene::Scene;
+use cli::{
+    ApplyArgs, Cli, Command, DatasetCommand, EvalArgs, GlobalArgs, ModelsCommand, RecordArgs,
+    TrainArgs,
+};
+use latte_core::dataset::{self, GeneratorConfig, NameSet};
+use latte_core::language::{self, models};
+use latte_core::metrics::Metrics;
+use latte_core::model::{self, LoadedModel, ModelConfig, ModelSource};
+use latte_core::pipeline::{EditRequest, Pipeline};
+use latte_core::scene::Scene;
+use latte_view::record::RecordOptions;
+use progress::{Bars, TrainReporter};
 
 fn main() -> ExitCode {
-    latte::init_process();
+    init_process();
     let cli = Cli::parse();
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
@@ -24,59 +38,38 @@ fn main() -> ExitCode {
     }
 }
 
+/// Process-wide settings that must be in place before any thread starts.
+///
+/// - candle's CPU backend asks rayon for its thread count on every matmul, and rayon re-reads
+///   /proc/cpuinfo unless RAYON_NUM_THREADS is set.
+/// - With RUST_BACKTRACE set, wgpu-core's lock tracing (on in the optimised dev profile, which
+///   keeps debug assertions) captures a backtrace on every buffer mapping, about a frame per
+///   second in the editor. Library backtraces are never shown to users, so they are turned off
+///   unless RUST_LIB_BACKTRACE asks for them; panics keep theirs.
+fn init_process() {
+    let set_default = |key: &str, value: &str| {
+        if std::env::var_os(key).is_none() {
+            // SAFETY: called at the top of main, before any other thread exists.
+            unsafe { std::env::set_var(key, value) };
+        }
+    };
+    let n = std::thread::available_parallelism()
+        .map(|n| n.get())
+        .unwrap_or(1);
+    set_default("RAYON_NUM_THREADS", &n.to_string());
+    set_default("RUST_LIB_BACKTRACE", "0");
+}
+
 fn run(cli: Cli) -> Result<()> {
     let models_dir = models::models_dir(cli.global.models_dir.as_deref());
     match cli.command {
+        None if cli.record.is_some() => record_mode(cli, &models_dir),
         None => {
-            if let Some(out) = cli.record {
-                let scene = cli
-                    .scene_flag
-                    .or(cli.scene)
-                    .context("--record needs --scene FILE")?;
-                if cli.commands.is_empty() {
-                    bail!("--record needs at least one --command TEXT");
-                }
-                let args = RecordArgs {
-                    scene,
-                    commands: cli.commands,
-                    edit: cli.edit,
-                    out,
-                    screenshot: None,
-                    no_render: false,
-                };
-                return latte::record::run(&args, &cli.global);
-            }
-            let scene = cli
-                .scene_flag
-                .or(cli.scene)
-                .unwrap_or_else(Scene::default_path);
-            latte::editor::run(&scene, &cli.global, cli.edit.model)
+            let scene = cli.scene_flag.or(cli.scene);
+            editor::run(scene.as_deref(), &models_dir, cli.edit.model_source())
         }
-        Some(Command::Apply(a)) => {
-            let loaded = Scene::load(&a.scene)?;
-            for w in &loaded.warnings {
-                eprintln!("latte: warning: {w}");
-            }
-            let pipeline = Pipeline::load(&models_dir, a.edit.model.clone(), a.edit.engine)?;
-            let result = pipeline.apply_in(
-                &loaded.scene,
-                loaded.path.parent(),
-                &a.command,
-                a.edit.locality,
-                a.edit.engine,
-            )?;
-            let json = serde_json::to_string_pretty(&result)?;
-            match &a.out {
-                Some(p) => std::fs::write(p, json + "\n")
-                    .with_context(|| format!("cannot write {}", p.display()))?,
-                None => println!("{json}"),
-            }
-            if let Some(p) = &a.export {
-                latte::pipeline::write_export(p, &result.modified)?;
-            }
-            Ok(())
-        }
-        Some(Command::Record(r)) => latte::record::run(&r, &cli.global),
+        Some(Command::Apply(a)) => apply(&a, &models_dir),
+        Some(Command::Record(r)) => latte_view::record::run(&record_options(r, &cli.global)),
         Some(Command::Dataset(DatasetCommand::Generate {
             samples,
             seed,
@@ -86,128 +79,14 @@ fn run(cli: Cli) -> Result<()> {
             max_objects,
             iterations,
         })) => {
-            if max_objects < 2 {
-                bail!("--max-objects must be at least 2");
-            }
-            let cfg = GeneratorConfig {
-                max_objects,
-                iterations,
-                names,
-                ..Default::default()
-            };
-            let pb = ProgressBar::new(samples as u64);
-            pb.set_style(
-                ProgressStyle::with_template(
-                    "generating [{bar:30}] {pos}/{len} samples ({per_sec}, ETA {eta})",
-                )
-                .unwrap(),
-            );
-            let start = std::time::Instant::now();
-            let pool = rayon::ThreadPoolBuilder::new()
-                .num_threads(threads.unwrap_or(0))
-                .build()?;
-            let data = pool.install(|| dataset::generate(samples, seed, &cfg, &|n| pb.inc(n)));
-            pb.finish_and_clear();
-            let secs = start.elapsed().as_secs_f64();
-            dataset::write_jsonl(&out, &data)?;
-            eprintln!(
-                "latte: {samples} samples in {secs:.2} s ({:.0} samples/s) → {}",
-                samples as f64 / secs,
-                out.display()
-            );
-            Ok(())
+            let cfg = generator_config(max_objects, iterations, names)?;
+            dataset_generate(samples, seed, &out, threads, &cfg)
         }
-        Some(Command::Dataset(DatasetCommand::Stats { file, json })) => {
-            let data = dataset::read_jsonl(&file)?;
-            let stats = dataset::stats(&data);
-            if json {
-                println!("{}", serde_json::to_string_pretty(&stats)?);
-            } else {
-                println!("{}: {} samples", file.display(), stats.samples);
-                for (k, v) in &stats.counts {
-                    println!("  {k:10} {v}");
-                }
-                let row = |name: &str, m: &latte::metrics::Metrics| {
-                    println!(
-                        "  {name:10} MSE {:.5}  MAE {:.4}  DTW {:.3}  DFD {:.4}",
-                        m.mse, m.mae, m.dtw, m.dfd
-                    )
-                };
-                println!("naive copy:");
-                row("overall", &stats.naive);
-                for (k, m) in &stats.naive_by_type {
-                    row(k, m);
-                }
-            }
-            Ok(())
-        }
-        Some(Command::Train(t)) => {
-            let mut config = ModelConfig::preset(&t.preset).with_context(|| {
-                format!(
-                    "unknown preset {}; choose one of {}",
-                    t.preset,
-                    ModelConfig::PRESETS.join(", ")
-                )
-            })?;
-            if let Some(d) = t.decoder {
-                config.decoder = d;
-            }
-            if t.reference_defects {
-                config.fixes = model::Fixes::NONE;
-            }
-            let encoder = language::load_sentence_encoder(&models_dir)?;
-            let opts = model::train::TrainOptions {
-                data: t.data,
-                val: t.val,
-                config,
-                preset: t.preset,
-                out: t.out,
-                resume: t.resume,
-                batch_size: t.batch_size,
-                lr: t.lr,
-                warmup_steps: t.warmup_steps,
-                huber_delta: t.huber_delta,
-                weight_decay: t.weight_decay,
-                minutes: t.minutes,
-                max_epochs: t.epochs,
-                seed: t.seed,
-                shift: t.shift,
-                scale: t.scale,
-                eval_every: t.eval_every,
-                val_samples: t.val_samples,
-                checkpoint_minutes: t.checkpoint_minutes,
-                log_rrd: t.log_rrd,
-                command_line: std::env::args().collect::<Vec<_>>().join(" "),
-            };
-            model::train::train(&opts, encoder)?;
-            Ok(())
-        }
-        Some(Command::Eval(e)) => {
-            let mut data = dataset::read_jsonl(&e.data)?;
-            if let Some(n) = e.limit {
-                data.truncate(n);
-            }
-            let encoder = language::load_sentence_encoder(&models_dir)?;
-            let grounder = language::Grounder::new(encoder);
-            let paths = if e.models.is_empty() {
-                vec![model::default_model_path()]
-            } else {
-                e.models
-            };
-            let models: Vec<LoadedModel> = paths
-                .iter()
-                .map(|p| LoadedModel::load(p))
-                .collect::<Result<_>>()?;
-            let report = model::eval::evaluate(&data, &models, &grounder)?;
-            if e.json {
-                println!("{}", serde_json::to_string_pretty(&report)?);
-            } else {
-                print!("{}", model::eval::format_table(&report));
-            }
-            Ok(())
-        }
+        Some(Command::Dataset(DatasetCommand::Stats { file, json })) => dataset_stats(&file, json),
+        Some(Command::Train(t)) => train(t, &models_dir),
+        Some(Command::Eval(e)) => eval(e, &models_dir),
         Some(Command::Models(ModelsCommand::Fetch { clip })) => {
-            for line in models::fetch(&models_dir, clip)? {
+            for line in models::fetch(&models_dir, clip, &Bars::default())? {
                 println!("{line}");
             }
             Ok(())
@@ -219,26 +98,225 @@ fn run(cli: Cli) -> Result<()> {
             }
             Ok(())
         }
-        Some(Command::Bench(b)) => {
-            let report = latte::bench::run(&models_dir)?;
-            if b.json {
-                println!("{}", serde_json::to_string_pretty(&report)?);
-            } else {
-                let mut out = std::io::stdout().lock();
-                for r in &report {
-                    writeln!(
-                        out,
-                        "{:48} {:>10.3} {:<10} target {} {:<10} {}",
-                        r.name,
-                        r.value,
-                        r.unit,
-                        r.comparison,
-                        r.target,
-                        if r.met { "ok" } else { "MISSED" }
-                    )?;
-                }
-            }
-            Ok(())
-        }
+        Some(Command::Bench(b)) => bench(b.json, &models_dir),
     }
+}
+
+/// `latte --scene S --command C --record OUT.rrd`: the same as `latte record`.
+fn record_mode(cli: Cli, models_dir: &Path) -> Result<()> {
+    let out = cli.record.context("--record needs an output file")?;
+    let scene = cli
+        .scene_flag
+        .or(cli.scene)
+        .context("--record needs --scene FILE")?;
+    if cli.commands.is_empty() {
+        bail!("--record needs at least one --command TEXT");
+    }
+    latte_view::record::run(&RecordOptions {
+        scene,
+        commands: cli.commands,
+        locality: cli.edit.locality,
+        engine: cli.edit.engine,
+        model: cli.edit.model_source(),
+        models_dir: models_dir.into(),
+        out,
+        screenshot: None,
+        render: true,
+    })
+}
+
+fn record_options(r: RecordArgs, global: &GlobalArgs) -> RecordOptions {
+    RecordOptions {
+        model: r.edit.model_source(),
+        models_dir: models::models_dir(global.models_dir.as_deref()),
+        scene: r.scene,
+        commands: r.commands,
+        locality: r.edit.locality,
+        engine: r.edit.engine,
+        out: r.out,
+        screenshot: r.screenshot,
+        render: !r.no_render,
+    }
+}
+
+fn apply(a: &ApplyArgs, models_dir: &Path) -> Result<()> {
+    let loaded = Scene::load(&a.scene)?;
+    for w in &loaded.warnings {
+        eprintln!("latte: warning: {w}");
+    }
+    let pipeline = Pipeline::load(models_dir, &a.edit.model_source(), a.edit.engine)?;
+    let edit = pipeline.edit(&EditRequest {
+        scene: &loaded.scene,
+        command: &a.command,
+        locality: a.edit.locality,
+        engine: a.edit.engine,
+        images_dir: loaded.path.parent(),
+    })?;
+    let json = serde_json::to_string_pretty(&edit.report())?;
+    match &a.out {
+        Some(p) => std::fs::write(p, json + "\n")
+            .with_context(|| format!("cannot write {}", p.display()))?,
+        None => println!("{json}"),
+    }
+    if let Some(p) = &a.export {
+        latte_core::pipeline::write_export(p, &edit.modified.waypoints)?;
+    }
+    Ok(())
+}
+
+fn generator_config(
+    max_objects: usize,
+    iterations: usize,
+    names: NameSet,
+) -> Result<GeneratorConfig> {
+    if max_objects < 2 {
+        bail!("--max-objects must be at least 2");
+    }
+    Ok(GeneratorConfig {
+        max_objects,
+        iterations,
+        names,
+        ..Default::default()
+    })
+}
+
+fn dataset_generate(
+    samples: usize,
+    seed: u64,
+    out: &Path,
+    threads: Option<usize>,
+    cfg: &GeneratorConfig,
+) -> Result<()> {
+    let bar = progress::samples_bar(samples as u64);
+    let start = std::time::Instant::now();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.unwrap_or(0))
+        .build()?;
+    let data = pool.install(|| dataset::generate(samples, seed, cfg, &|n| bar.inc(n)));
+    bar.finish_and_clear();
+    let secs = start.elapsed().as_secs_f64();
+    dataset::write_jsonl(out, &data)?;
+    eprintln!(
+        "latte: {samples} samples in {secs:.2} s ({:.0} samples/s) → {}",
+        samples as f64 / secs,
+        out.display()
+    );
+    Ok(())
+}
+
+fn dataset_stats(file: &Path, json: bool) -> Result<()> {
+    let data = dataset::read_jsonl(file)?;
+    let stats = dataset::stats(&data);
+    if json {
+        println!("{}", serde_json::to_string_pretty(&stats)?);
+        return Ok(());
+    }
+    println!("{}: {} samples", file.display(), stats.samples);
+    for (k, v) in &stats.counts {
+        println!("  {k:10} {v}");
+    }
+    let row = |name: &str, m: &Metrics| {
+        println!(
+            "  {name:10} MSE {:.5}  MAE {:.4}  DTW {:.3}  DFD {:.4}",
+            m.mse, m.mae, m.dtw, m.dfd
+        )
+    };
+    println!("naive copy:");
+    row("overall", &stats.naive);
+    for (k, m) in &stats.naive_by_type {
+        row(k, m);
+    }
+    Ok(())
+}
+
+/// Raw `latte train` arguments → the trainer's options.
+fn train_options(t: TrainArgs) -> Result<model::train::TrainOptions> {
+    let mut config = ModelConfig::preset(&t.preset).with_context(|| {
+        format!(
+            "unknown preset {}; choose one of {}",
+            t.preset,
+            ModelConfig::PRESETS.join(", ")
+        )
+    })?;
+    if let Some(d) = t.decoder {
+        config.decoder = d;
+    }
+    if t.reference_defects {
+        config.fixes = model::Fixes::NONE;
+    }
+    Ok(model::train::TrainOptions {
+        data: t.data,
+        val: t.val,
+        config,
+        preset: t.preset,
+        out: t.out,
+        resume: t.resume,
+        batch_size: t.batch_size,
+        lr: t.lr,
+        warmup_steps: t.warmup_steps,
+        huber_delta: t.huber_delta,
+        weight_decay: t.weight_decay,
+        minutes: t.minutes,
+        max_epochs: t.epochs,
+        seed: t.seed,
+        shift: t.shift,
+        scale: t.scale,
+        eval_every: t.eval_every,
+        val_samples: t.val_samples,
+        checkpoint_minutes: t.checkpoint_minutes,
+        command_line: std::env::args().collect::<Vec<_>>().join(" "),
+    })
+}
+
+fn train(t: TrainArgs, models_dir: &Path) -> Result<()> {
+    let log_rrd = t.log_rrd.clone();
+    let opts = train_options(t)?;
+    let encoder = language::load_sentence_encoder(models_dir)?;
+    let mut reporter = TrainReporter::new(log_rrd.as_deref())?;
+    model::train::train(&opts, encoder, &mut reporter)?;
+    reporter.finish()
+}
+
+fn eval(e: EvalArgs, models_dir: &Path) -> Result<()> {
+    let mut data = dataset::read_jsonl(&e.data)?;
+    if let Some(n) = e.limit {
+        data.truncate(n);
+    }
+    let encoder = language::load_sentence_encoder(models_dir)?;
+    let grounder = language::Grounder::new(encoder);
+    let sources: Vec<ModelSource> = if e.models.is_empty() {
+        vec![ModelSource::BuiltIn]
+    } else {
+        e.models.into_iter().map(ModelSource::File).collect()
+    };
+    let models: Vec<LoadedModel> = sources.iter().map(|s| s.load()).collect::<Result<_>>()?;
+    let report = model::eval::evaluate(&data, &models, &grounder, &Bars::default())?;
+    if e.json {
+        println!("{}", serde_json::to_string_pretty(&report)?);
+    } else {
+        print!("{}", model::eval::format_table(&report));
+    }
+    Ok(())
+}
+
+fn bench(json: bool, models_dir: &Path) -> Result<()> {
+    let report = bench::run(models_dir)?;
+    if json {
+        println!("{}", serde_json::to_string_pretty(&report)?);
+        return Ok(());
+    }
+    let mut out = std::io::stdout().lock();
+    for r in &report {
+        writeln!(
+            out,
+            "{:48} {:>10.3} {:<10} target {} {:<10} {}",
+            r.name,
+            r.value,
+            r.unit,
+            r.comparison,
+            r.target,
+            if r.met { "ok" } else { "MISSED" }
+        )?;
+    }
+    Ok(())
 }

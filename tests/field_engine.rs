@@ -3,27 +3,35 @@
 mod common;
 
 use common::*;
-use latte::pipeline::{Engine, Pipeline};
+use latte_core::pipeline::{Edit, EditRequest, Engine, Pipeline};
+use latte_core::scene::Scene;
+
+fn field_edit(pipeline: &Pipeline, scene: &Scene, command: &str) -> anyhow::Result<Edit> {
+    pipeline.edit(&EditRequest {
+        engine: Engine::Field,
+        ..EditRequest::new(scene, command)
+    })
+}
 
 fn score(set: &[(&str, &str, Option<&str>, Effect)]) -> (usize, usize) {
     let pipeline = Pipeline::new(encoder(), None).unwrap();
     let (mut ok, mut total) = (0, 0);
     for (scene_name, command, object, effect) in set {
         let scene = scene(scene_name);
-        let r = pipeline.apply(&scene, command, 0.5, Engine::Field).unwrap();
+        let r = field_edit(&pipeline, &scene, command).unwrap();
         let target = object
             .and_then(|o| scene.objects.iter().find(|x| x.name == o))
             .map(|o| o.position);
-        let good = moved_as_asked(*effect, &r.original, &r.modified, target);
+        let good = moved_as_asked(*effect, &r.original.waypoints, &r.modified.waypoints, target);
         if !good {
             println!(
                 "not as asked: {scene_name}: {command:?} ({effect:?}) understood {:?}",
-                r.understood
+                r.understood()
             );
         }
         total += 1;
         ok += good as usize;
-        assert_eq!(r.modified[0], r.original[0], "waypoint 0 moved");
+        assert_eq!(r.modified.waypoints[0], r.original.waypoints[0], "waypoint 0 moved");
     }
     (ok, total)
 }
@@ -53,16 +61,14 @@ fn fresh_paraphrases_mostly_move_as_asked() {
 fn nonsense_is_reported_not_forced() {
     let pipeline = Pipeline::new(encoder(), None).unwrap();
     let scene = scene("tabletop");
-    assert!(pipeline.apply(&scene, "   ", 0.5, Engine::Field).is_err());
+    assert!(field_edit(&pipeline, &scene, "   ").is_err());
     assert!(
-        pipeline
-            .apply(&scene, "1234 !!", 0.5, Engine::Field)
+        field_edit(&pipeline, &scene, "1234 !!")
             .is_err()
     );
-    let r = pipeline
-        .apply(&scene, "purple monkey dishwasher", 0.5, Engine::Field)
+    let r = field_edit(&pipeline, &scene, "purple monkey dishwasher")
         .unwrap();
-    if r.understood.is_none() {
+    if r.understood().is_none() {
         assert_eq!(r.modified, r.original);
         assert!(r.warnings.iter().any(|w| w.contains("did not understand")));
     }
@@ -72,11 +78,10 @@ fn nonsense_is_reported_not_forced() {
 fn exports_have_time_stamps() {
     let pipeline = Pipeline::new(encoder(), None).unwrap();
     let scene = scene("tabletop");
-    let r = pipeline
-        .apply(&scene, "go to the left", 0.5, Engine::Field)
+    let r = field_edit(&pipeline, &scene, "go to the left")
         .unwrap();
     let dir = out_dir("export");
-    latte::pipeline::write_export(&dir.join("t.csv"), &r.modified).unwrap();
+    latte_core::pipeline::write_export(&dir.join("t.csv"), &r.modified.waypoints).unwrap();
     let text = std::fs::read_to_string(dir.join("t.csv")).unwrap();
     let rows: Vec<Vec<f64>> = text
         .lines()

@@ -3,8 +3,8 @@
 mod common;
 
 use common::*;
-use latte::dataset::{GeneratorConfig, NameSet, generate};
-use latte::language::{Grounder, clip, models, sentence::cosine};
+use latte_core::dataset::{GeneratorConfig, NameSet, generate};
+use latte_core::language::{Grounder, clip, models, sentence::cosine};
 
 fn sim(a: &str, b: &str) -> f32 {
     let e = encoder();
@@ -71,7 +71,7 @@ fn embeddings_are_unit_length_and_cached() {
 
 #[test]
 fn row_kernels_agree_with_candle_transformers_bert() {
-    use latte::language::{Backend, SentenceEncoder};
+    use latte_core::language::{Backend, SentenceEncoder};
     let e = encoder();
     if e.backend() != Backend::RowKernels {
         println!("the encoder runs on candle here (no AVX2/FMA, or LATTE_SENTENCE_BACKEND)");
@@ -216,7 +216,7 @@ const GROUNDING_PARAPHRASES: &[(&str, &str, &str)] = &[
     ("floor", "cruise past the toolbox briskly", "toolbox"),
 ];
 
-fn scene_named(name: &str) -> latte::scene::Scene {
+fn scene_named(name: &str) -> latte_core::scene::Scene {
     scene(name)
 }
 
@@ -322,29 +322,26 @@ fn clip_full_path_on_a_tiny_model() {
     scene.objects.truncate(2);
     scene.objects[0].image = Some("red.png".into());
     scene.objects[1].image = Some("blue.png".into());
-    let pipeline = latte::pipeline::Pipeline::new(encoder(), None)
+    let pipeline = latte_core::pipeline::Pipeline::new(encoder(), None)
         .unwrap()
         .with_clip(std::sync::Arc::new(again));
-    let ground = |scene: &latte::scene::Scene| {
+    let ground = |scene: &latte_core::scene::Scene| {
         pipeline
-            .apply_in(
-                scene,
-                Some(&dir),
-                "a red cup",
-                0.5,
-                latte::pipeline::Engine::Field,
-            )
+            .edit(&latte_core::pipeline::EditRequest {
+                engine: latte_core::pipeline::Engine::Field,
+                images_dir: Some(&dir),
+                ..latte_core::pipeline::EditRequest::new(scene, "a red cup")
+            })
             .unwrap()
-            .grounding_detail
-            .unwrap()
+            .grounding
     };
     let g = ground(&scene);
-    assert_eq!(g.mode, latte::language::GroundingMode::Image);
+    assert_eq!(g.mode, latte_core::language::GroundingMode::Image);
     assert_eq!(g.scores.len(), 2);
     assert!((g.probs.iter().sum::<f32>() - 1.0).abs() < 1e-5);
     // Without images the same pipeline falls back to the names.
     scene.objects[1].image = None;
-    assert_eq!(ground(&scene).mode, latte::language::GroundingMode::Text);
+    assert_eq!(ground(&scene).mode, latte_core::language::GroundingMode::Text);
 }
 
 /// The softmax temperature is calibrated: at TEXT_TEMPERATURE the mean confidence of the argmax
@@ -368,7 +365,7 @@ fn grounding_temperature_is_calibrated() {
     let stats = |t: f32| {
         let (mut conf, mut hits, mut nll) = (0.0, 0.0, 0.0);
         for (scores, truth) in &rows {
-            let p = latte::language::grounding::softmax(scores, t);
+            let p = latte_core::language::grounding::softmax(scores, t);
             let best = p
                 .iter()
                 .enumerate()
@@ -386,7 +383,7 @@ fn grounding_temperature_is_calibrated() {
         let (c, a, l) = stats(t);
         println!("T = {t:.2}: mean confidence {c:.3}, accuracy {a:.3}, NLL {l:.3}");
     }
-    let t = latte::language::grounding::TEXT_TEMPERATURE;
+    let t = latte_core::language::grounding::TEXT_TEMPERATURE;
     let (c, a, _) = stats(t);
     assert!(
         (c - a).abs() <= 0.01,

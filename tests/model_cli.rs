@@ -112,7 +112,7 @@ fn shipped_model_applies_to_every_scene_within_the_constraints() {
             "{name}: waypoint 0 moved"
         );
         let scene = scene(name);
-        let region = latte::constraints::Admissible::from_scene(&scene);
+        let region = latte_core::constraints::Admissible::from_scene(&scene);
         for w in modified {
             let w: [f64; 4] = std::array::from_fn(|c| w[c].as_f64().unwrap());
             assert!(w.iter().all(|x| x.is_finite()));

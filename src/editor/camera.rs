@@ -7,8 +7,8 @@ use bevy::prelude::*;
 use bevy::window::PrimaryWindow;
 use bevy_egui::EguiContexts;
 
-use super::Editor;
-use crate::view3d::{ObjectMesh, default_camera, from_bevy, to_bevy};
+use super::{Document, Session, UiState};
+use latte_view::view3d::{ObjectMesh, default_camera, from_bevy, to_bevy};
 
 #[derive(Component)]
 pub struct Orbit {
@@ -32,7 +32,7 @@ impl Orbit {
 
 /// An object being dragged: its index, the scene before the drag, the grab offset.
 #[derive(Resource, Default)]
-pub struct Drag(Option<(usize, crate::scene::Scene, Vec3)>);
+pub struct Drag(Option<(usize, latte_core::scene::Scene, Vec3)>);
 
 pub struct CameraPlugin;
 
@@ -40,12 +40,17 @@ impl Plugin for CameraPlugin {
     fn build(&self, app: &mut App) {
         app.init_resource::<Drag>()
             .add_systems(Startup, spawn_camera)
-            .add_systems(Update, (pick_and_drag, orbit).chain());
+            .add_systems(
+                Update,
+                (pick_and_drag, orbit)
+                    .chain()
+                    .in_set(super::EditorSet::Receive),
+            );
     }
 }
 
-fn spawn_camera(mut commands: Commands, editor: Res<Editor>) {
-    let (eye, target) = default_camera(&editor.scene);
+fn spawn_camera(mut commands: Commands, doc: Res<Document>) {
+    let (eye, target) = default_camera(&doc.scene);
     let off = eye - target;
     let orbit = Orbit {
         target,
@@ -89,7 +94,9 @@ fn pick_and_drag(
     window: Single<&Window, With<PrimaryWindow>>,
     camera: Single<(&Camera, &GlobalTransform), With<Camera3d>>,
     objects: Query<&ObjectMesh>,
-    mut editor: ResMut<Editor>,
+    mut doc: ResMut<Document>,
+    mut ui: ResMut<UiState>,
+    mut session: ResMut<Session>,
     mut drag: ResMut<Drag>,
 ) {
     let (cam, cam_tf) = *camera;
@@ -109,7 +116,7 @@ fn pick_and_drag(
         let hit = objects
             .iter()
             .filter_map(|o| {
-                let obj = editor.scene.objects.get(o.0)?;
+                let obj = doc.scene.objects.get(o.0)?;
                 ray_sphere(
                     ray,
                     to_bevy(obj.position),
@@ -118,36 +125,36 @@ fn pick_and_drag(
                 .map(|t| (o.0, t))
             })
             .min_by(|a, b| a.1.total_cmp(&b.1));
-        editor.selected = hit.map(|h| h.0);
+        ui.selected = hit.map(|h| h.0);
         if let Some((i, t)) = hit {
-            let grab = ray.get_point(t) - to_bevy(editor.scene.objects[i].position);
-            drag.0 = Some((i, editor.scene.clone(), grab));
+            let grab = ray.get_point(t) - to_bevy(doc.scene.objects[i].position);
+            drag.0 = Some((i, doc.scene.clone(), grab));
         }
     }
     if let Some((i, before, grab)) = &drag.0 {
         let (i, grab) = (*i, *grab);
         if buttons.pressed(MouseButton::Left) {
-            let height = to_bevy(editor.scene.objects[i].position).y;
+            let height = to_bevy(doc.scene.objects[i].position).y;
             if let Some(t) = ray.intersect_plane(
                 Vec3::new(0.0, height + grab.y, 0.0),
                 InfinitePlane3d::new(Vec3::Y),
             ) {
                 let p = ray.get_point(t) - grab;
-                let w = editor.scene.workspace;
+                let w = doc.scene.workspace;
                 let mut q = from_bevy(p);
                 for c in 0..2 {
                     q[c] = q[c].clamp(w.min[c], w.max[c]);
                 }
-                q[2] = editor.scene.objects[i].position[2];
-                if q != editor.scene.objects[i].position {
-                    editor.scene.objects[i].position = q;
-                    editor.touched();
+                q[2] = doc.scene.objects[i].position[2];
+                if q != doc.scene.objects[i].position {
+                    doc.scene.objects[i].position = q;
+                    doc.touched();
                 }
             }
         } else {
-            if &editor.scene != before {
-                editor.push_undo(before.clone());
-                editor.status = format!("moved the {}", editor.scene.objects[i].name);
+            if &doc.scene != before {
+                doc.push_undo(before.clone());
+                session.status = format!("moved the {}", doc.scene.objects[i].name);
             }
             drag.0 = None;
         }

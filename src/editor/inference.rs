@@ -7,9 +7,12 @@ use std::sync::mpsc::{Receiver, Sender, channel};
 
 use bevy::prelude::*;
 
-use super::Editor;
-use crate::pipeline::{ApplyResult, Engine, Pipeline};
-use crate::scene::Scene;
+use latte_core::language::models;
+use latte_core::model::ModelSource;
+use latte_core::pipeline::{Edit, EditRequest, Engine, Pipeline};
+use latte_core::scene::Scene;
+
+use super::{Document, Session};
 
 pub struct Job {
     pub id: u64,
@@ -29,7 +32,7 @@ pub enum Reply {
     Done {
         id: u64,
         command: String,
-        result: Result<ApplyResult, String>,
+        result: Result<Edit, String>,
     },
 }
 
@@ -49,23 +52,23 @@ impl Inference {
         self.latest_shown < self.latest_sent
     }
 
-    pub fn submit(&mut self, editor: &Editor, command: &str) {
+    pub fn submit(&mut self, doc: &Document, session: &Session, command: &str) {
         self.next_id += 1;
         self.latest_sent = self.next_id;
         let _ = self.tx.send(Job {
             id: self.next_id,
-            scene: editor.scene.clone(),
-            scene_dir: editor.scene_path.parent().map(PathBuf::from),
+            scene: doc.scene.clone(),
+            scene_dir: doc.path.parent().map(PathBuf::from),
             command: command.into(),
-            locality: editor.locality,
-            engine: editor.engine,
+            locality: session.locality,
+            engine: session.engine,
         });
     }
 }
 
 pub struct InferencePlugin {
     pub models_dir: PathBuf,
-    pub model: Option<PathBuf>,
+    pub model: ModelSource,
 }
 
 impl Plugin for InferencePlugin {
@@ -83,27 +86,31 @@ impl Plugin for InferencePlugin {
             ready: false,
             model_name: None,
         })
-        .add_systems(Update, (receive, rerun_preview).chain());
+        .add_systems(
+            Update,
+            (receive, rerun_preview)
+                .chain()
+                .in_set(super::EditorSet::Receive),
+        );
     }
 }
 
 fn worker(
     models_dir: PathBuf,
-    model: Option<PathBuf>,
+    model: ModelSource,
     jobs: Receiver<Job>,
     replies: Sender<Reply>,
 ) {
     // First start on a new machine: fetch the sentence encoder (the UI shows the wait).
-    if !crate::language::models::is_present(&crate::language::models::SENTENCE_ENCODER, &models_dir)
-    {
+    if !models::is_present(&models::SENTENCE_ENCODER, &models_dir) {
         let _ = replies.send(Reply::Fetching);
-        if let Err(e) = crate::language::models::fetch(&models_dir, false) {
+        if let Err(e) = models::fetch(&models_dir, false, &crate::progress::Bars::default()) {
             let _ = replies.send(Reply::Failed(format!("{e:#}")));
             return;
         }
     }
     // The field engine needs only the encoder, so a missing model is not fatal here.
-    let pipeline = match Pipeline::load(&models_dir, model, Engine::Field) {
+    let pipeline = match Pipeline::load(&models_dir, &model, Engine::Field) {
         Ok(p) => {
             let _ = replies.send(Reply::Ready {
                 model: p.model.as_ref().map(|m| m.name.clone()),
@@ -120,13 +127,13 @@ fn worker(
             job = newer;
         }
         let result = pipeline
-            .apply_in(
-                &job.scene,
-                job.scene_dir.as_deref(),
-                &job.command,
-                job.locality,
-                job.engine,
-            )
+            .edit(&EditRequest {
+                scene: &job.scene,
+                command: &job.command,
+                locality: job.locality,
+                engine: job.engine,
+                images_dir: job.scene_dir.as_deref(),
+            })
             .map_err(|e| format!("{e:#}"));
         if replies
             .send(Reply::Done {
@@ -141,27 +148,27 @@ fn worker(
     }
 }
 
-fn receive(mut inf: ResMut<Inference>, mut editor: ResMut<Editor>) {
-    let replies: Vec<Reply> = inf.rx.lock().unwrap().try_iter().collect();
+fn receive(mut inf: ResMut<Inference>, mut session: ResMut<Session>) {
+    let replies: Vec<Reply> = inf.rx.lock().unwrap_or_else(|e| e.into_inner()).try_iter().collect();
     for reply in replies {
         match reply {
             Reply::Ready { model } => {
                 inf.ready = true;
-                editor.status = match &model {
+                session.status = match &model {
                     Some(m) => format!("ready: model {m} and the field engine"),
                     None => {
-                        editor.engine = Engine::Field;
+                        session.engine = Engine::Field;
                         "ready: no trained model found, using the field engine".into()
                     }
                 };
                 inf.model_name = model;
             }
             Reply::Fetching => {
-                editor.status = "fetching the sentence encoder (first start)…".into()
+                session.status = "fetching the sentence encoder (first start)…".into()
             }
             Reply::Failed(e) => {
                 eprintln!("latte: error: {e}");
-                editor.error = Some(e);
+                session.error = Some(e);
             }
             Reply::Done {
                 id,
@@ -173,57 +180,52 @@ fn receive(mut inf: ResMut<Inference>, mut editor: ResMut<Editor>) {
                 }
                 inf.latest_shown = id;
                 match result {
-                    Ok(r) => {
-                        let outcome = match (&r.understood, r.adjusted.len()) {
-                            (Some(u), n) => format!("{u}; {n} adjusted"),
-                            (None, n) => format!(
-                                "{} · {n} adjusted",
-                                r.referred.as_deref().unwrap_or("no object")
-                            ),
-                        };
-                        if editor
-                            .log
-                            .last()
-                            .map(|(c, _)| c != &command)
-                            .unwrap_or(true)
-                        {
-                            editor.log.push((command.clone(), outcome));
-                        } else if let Some(last) = editor.log.last_mut() {
-                            last.1 = outcome;
-                        }
-                        editor.status = if r.warnings.is_empty() {
-                            "applied".into()
-                        } else {
-                            r.warnings.join("; ")
-                        };
-                        editor.error = None;
-                        editor.result = Some(r);
-                    }
+                    Ok(r) => show_result(&mut session, command, r),
                     // The command text and the scene stay as they were.
-                    Err(e) => editor.error = Some(e),
+                    Err(e) => session.error = Some(e),
                 }
             }
         }
     }
 }
 
+/// A finished edit becomes the preview, with a line in the recent commands.
+fn show_result(session: &mut Session, command: String, r: Edit) {
+    let outcome = match (r.understood(), r.adjusted.len()) {
+        (Some(u), n) => format!("{u}; {n} adjusted"),
+        (None, n) => format!("{} · {n} adjusted", r.referred().unwrap_or("no object")),
+    };
+    match session.log.last_mut() {
+        Some(last) if last.0 == command => last.1 = outcome,
+        _ => session.log.push((command, outcome)),
+    }
+    session.status = if r.warnings.is_empty() {
+        "applied".into()
+    } else {
+        r.warnings.join("; ")
+    };
+    session.error = None;
+    session.result = Some(r);
+}
+
 /// Re-runs the active command when its inputs change (locality dragged, object moved).
 fn rerun_preview(
     mut inf: ResMut<Inference>,
-    editor: Res<Editor>,
+    doc: Res<Document>,
+    session: Res<Session>,
     mut last: Local<Option<(u64, u64, u8)>>,
 ) {
-    let Some(cmd) = editor.active.clone() else {
+    let Some(cmd) = session.active.as_deref() else {
         *last = None;
         return;
     };
     let key = (
-        editor.locality.to_bits(),
-        editor.revision,
-        editor.engine as u8,
+        session.locality.to_bits(),
+        doc.revision,
+        session.engine as u8,
     );
     if *last != Some(key) && inf.ready {
         *last = Some(key);
-        inf.submit(&editor, &cmd);
+        inf.submit(&doc, &session, cmd);
     }
 }

@@ -1,6 +1,10 @@
 //! The editor: a Bevy window with the shared 3D view, an orbit camera with object picking and
 //! dragging, egui panels (command box, locality slider, engine, history, grounding, side-by-side
 //! speed profiles) and inference on a worker thread so the UI never blocks.
+//!
+//! State is split by what it is: the [`Document`] (scene and undo history), the [`Session`]
+//! (commands and the last result), [`UiState`] (widgets) and [`Playback`]. Each frame runs
+//! [`EditorSet::Receive`] → [`EditorSet::Sync`] → the view's draw set; egui runs in its own pass.
 
 mod camera;
 mod inference;
@@ -13,11 +17,11 @@ use bevy::prelude::*;
 use bevy::window::WindowCloseRequested;
 use bevy_egui::{EguiPlugin, EguiPrimaryContextPass};
 
-use crate::cli::GlobalArgs;
-use crate::language::models;
-use crate::pipeline::{ApplyResult, Engine};
-use crate::scene::{Scene, TrajectorySpec};
-use crate::view3d::{SceneViewPlugin, ViewState};
+use latte_core::model::ModelSource;
+use latte_core::pipeline::{DEFAULT_LOCALITY, Edit, Engine};
+use latte_core::scene::{LoadedScene, Platform, Scene, SceneError, TrajectorySpec, Workspace};
+use latte_core::trajectory::Trajectory;
+use latte_view::view3d::{SceneViewPlugin, ViewSet, ViewState};
 
 /// A step that would lose unsaved edits, waiting for the user's answer.
 #[derive(Clone, Debug, PartialEq)]
@@ -26,84 +30,52 @@ pub enum Pending {
     Open(PathBuf),
 }
 
+/// The document: the scene being edited, where it lives, and its undo history.
 #[derive(Resource)]
-pub struct Editor {
-    pub scene_path: PathBuf,
+pub struct Document {
+    pub path: PathBuf,
     pub scene: Scene,
-    pub saved: Option<Scene>,
-    pub command: String,
-    pub history: Vec<String>,
-    pub history_pos: Option<usize>,
-    /// (command, outcome) of recent applications, newest last.
-    pub log: Vec<(String, String)>,
-    /// The command the preview shows, re-run when the locality or the scene changes.
-    pub active: Option<String>,
-    pub locality: f64,
-    pub engine: Engine,
-    pub result: Option<ApplyResult>,
-    pub status: String,
-    pub error: Option<String>,
-    pub undo: Vec<Scene>,
-    pub redo: Vec<Scene>,
-    pub pending: Option<Pending>,
-    pub open_path: String,
-    pub export_path: String,
-    pub color_by_speed: bool,
-    pub playing: bool,
-    pub play_time: f64,
-    pub plot_over_time: bool,
+    /// The scene's trajectory as waypoints (a spline fit for `Via` scenes), refreshed by
+    /// `touched`, so nothing re-fits it every frame.
+    pub original: Trajectory,
+    saved: Option<Scene>,
+    undo: Vec<Scene>,
+    redo: Vec<Scene>,
+    /// Bumped on every change of the scene; views compare it instead of the scene.
     pub revision: u64,
-    pub selected: Option<usize>,
-    /// The file at `scene_path` failed to load: never overwrite it with the placeholder scene.
-    pub protect_path: bool,
+    /// The file at `path` failed to load: never overwrite it with the placeholder scene.
+    protect_path: bool,
 }
 
-impl Editor {
-    fn new(path: &Path) -> Self {
-        let (scene, saved, error) = match Scene::load(path) {
-            Ok(l) => {
-                for w in &l.warnings {
-                    eprintln!("latte: warning: {w}");
-                }
-                (l.scene.clone(), Some(l.scene), None)
-            }
-            Err(e) => {
-                eprintln!("latte: error: {e}");
-                (empty_scene(), Some(empty_scene()), Some(e.to_string()))
-            }
+impl Document {
+    fn new(loaded: Result<LoadedScene, SceneError>, fallback_path: PathBuf) -> (Self, Vec<String>, Option<String>) {
+        let (path, scene, notes, error) = match loaded {
+            Ok(l) => (l.path, l.scene, l.warnings, None),
+            Err(e) => (fallback_path, empty_scene(), vec![], Some(e.to_string())),
         };
-        let protect = error.is_some();
-        Self {
-            scene_path: path.into(),
+        let doc = Self {
+            original: scene.trajectory(),
+            saved: Some(scene.clone()),
             scene,
-            saved,
-            command: String::new(),
-            history: Vec::new(),
-            history_pos: None,
-            log: Vec::new(),
-            active: None,
-            locality: 0.5,
-            engine: Engine::Model,
-            result: None,
-            status: "type a command and press Enter".into(),
-            error,
+            path,
             undo: Vec::new(),
             redo: Vec::new(),
-            pending: None,
-            open_path: path.display().to_string(),
-            export_path: "trajectory.csv".into(),
-            color_by_speed: false,
-            playing: true,
-            play_time: 0.0,
-            plot_over_time: false,
             revision: 1,
-            selected: None,
-            protect_path: protect,
-        }
+            protect_path: error.is_some(),
+        };
+        (doc, notes, error)
     }
 
     pub fn dirty(&self) -> bool {
         self.saved.as_ref() != Some(&self.scene)
+    }
+
+    pub fn can_undo(&self) -> bool {
+        !self.undo.is_empty()
+    }
+
+    pub fn can_redo(&self) -> bool {
+        !self.redo.is_empty()
     }
 
     /// Records the current scene for undo before an edit.
@@ -117,82 +89,174 @@ impl Editor {
         self.redo.clear();
     }
 
+    /// Call after every change of `scene`.
     pub fn touched(&mut self) {
+        self.original = self.scene.trajectory();
         self.revision += 1;
     }
 
-    pub fn undo(&mut self) {
-        if let Some(s) = self.undo.pop() {
-            let current = self.restore(s);
-            self.redo.push(current);
-        }
+    /// Steps back; false when there is nothing to undo.
+    pub fn undo(&mut self) -> bool {
+        let Some(s) = self.undo.pop() else {
+            return false;
+        };
+        let current = self.restore(s);
+        self.redo.push(current);
+        true
     }
 
-    pub fn redo(&mut self) {
-        if let Some(s) = self.redo.pop() {
-            let current = self.restore(s);
-            self.undo.push(current);
-        }
+    pub fn redo(&mut self) -> bool {
+        let Some(s) = self.redo.pop() else {
+            return false;
+        };
+        let current = self.restore(s);
+        self.undo.push(current);
+        true
     }
 
     /// Puts `scene` back as the current one and returns the scene it replaces.
     fn restore(&mut self, scene: Scene) -> Scene {
+        let replaced = std::mem::replace(&mut self.scene, scene);
+        self.touched();
+        replaced
+    }
+
+    /// `waypoints` become the original trajectory (Accept), undoably.
+    pub fn set_trajectory(&mut self, waypoints: Vec<[f64; 4]>) {
+        self.checkpoint();
+        self.scene.trajectory = TrajectorySpec::Waypoints(waypoints);
+        self.touched();
+    }
+
+    /// Replaces the document with the scene at `path`; on failure nothing changes.
+    pub fn open(&mut self, path: &Path) -> Result<Vec<String>, SceneError> {
+        let l = Scene::load(path)?;
+        self.checkpoint();
+        self.scene = l.scene.clone();
+        self.saved = Some(l.scene);
+        self.path = path.into();
+        self.protect_path = false;
+        self.touched();
+        Ok(l.warnings)
+    }
+
+    /// Saves atomically to `path`.
+    pub fn save(&mut self) -> Result<(), String> {
+        if self.protect_path {
+            return Err(format!(
+                "{} did not load, so it is not overwritten; fix it and Open it again",
+                self.path.display()
+            ));
+        }
+        self.scene
+            .save(&self.path)
+            .map_err(|e| format!("{}: cannot save: {e}", self.path.display()))?;
+        self.saved = Some(self.scene.clone());
+        Ok(())
+    }
+}
+
+/// The command session: what is typed, what was applied, and the last result.
+#[derive(Resource)]
+pub struct Session {
+    pub command: String,
+    pub history: Vec<String>,
+    pub history_pos: Option<usize>,
+    /// (command, outcome) of recent applications, newest last.
+    pub log: Vec<(String, String)>,
+    /// The command the preview shows, re-run when the locality or the scene changes.
+    pub active: Option<String>,
+    pub locality: f64,
+    pub engine: Engine,
+    pub result: Option<Edit>,
+    pub status: String,
+    pub error: Option<String>,
+}
+
+impl Session {
+    fn new(status: String, error: Option<String>) -> Self {
+        Self {
+            command: String::new(),
+            history: Vec::new(),
+            history_pos: None,
+            log: Vec::new(),
+            active: None,
+            locality: DEFAULT_LOCALITY,
+            engine: Engine::Model,
+            result: None,
+            status,
+            error,
+        }
+    }
+
+    /// The preview no longer matches the scene (undo, redo, open).
+    pub fn clear_result(&mut self) {
         self.result = None;
         self.active = None;
-        self.touched();
-        std::mem::replace(&mut self.scene, scene)
     }
+}
 
-    /// The modified trajectory becomes the original, so commands chain.
-    pub fn accept(&mut self) {
-        if let Some(r) = self.result.take() {
-            self.checkpoint();
-            self.scene.trajectory = TrajectorySpec::Waypoints(r.modified);
-            self.active = None;
-            self.status = "accepted: the modified trajectory is now the original".into();
-            self.touched();
+/// Widget state: text fields, toggles, the selection and a waiting question.
+#[derive(Resource)]
+pub struct UiState {
+    pub pending: Option<Pending>,
+    pub open_path: String,
+    pub export_path: String,
+    pub color_by_speed: bool,
+    pub plot_over_time: bool,
+    pub selected: Option<usize>,
+}
+
+/// The moving tip markers.
+#[derive(Resource)]
+pub struct Playback {
+    pub playing: bool,
+    pub time: f64,
+}
+
+/// Editor actions that touch more than one resource.
+pub fn undo(doc: &mut Document, session: &mut Session) {
+    if doc.undo() {
+        session.clear_result();
+    }
+}
+
+pub fn redo(doc: &mut Document, session: &mut Session) {
+    if doc.redo() {
+        session.clear_result();
+    }
+}
+
+/// The modified trajectory becomes the original, so commands chain.
+pub fn accept(doc: &mut Document, session: &mut Session) {
+    if let Some(r) = session.result.take() {
+        doc.set_trajectory(r.modified.waypoints);
+        session.active = None;
+        session.status = "accepted: the modified trajectory is now the original".into();
+    }
+}
+
+pub fn open(doc: &mut Document, session: &mut Session, path: &Path) {
+    match doc.open(path) {
+        Ok(warnings) => {
+            session.clear_result();
+            session.error = None;
+            session.status = warnings
+                .into_iter()
+                .last()
+                .unwrap_or_else(|| format!("opened {}", path.display()));
+        }
+        Err(e) => {
+            eprintln!("latte: error: {e}");
+            session.error = Some(e.to_string());
         }
     }
+}
 
-    pub fn open(&mut self, path: &Path) {
-        match Scene::load(path) {
-            Ok(l) => {
-                self.checkpoint();
-                self.scene = l.scene.clone();
-                self.saved = Some(l.scene);
-                self.scene_path = path.into();
-                self.protect_path = false;
-                self.result = None;
-                self.active = None;
-                self.error = None;
-                self.status = format!("opened {}", path.display());
-                for w in l.warnings {
-                    self.status = w;
-                }
-                self.touched();
-            }
-            Err(e) => {
-                eprintln!("latte: error: {e}");
-                self.error = Some(e.to_string());
-            }
-        }
-    }
-
-    pub fn save(&mut self) {
-        if self.protect_path {
-            self.error = Some(format!(
-                "{} did not load, so it is not overwritten; fix it and Open it again",
-                self.scene_path.display()
-            ));
-            return;
-        }
-        match self.scene.save(&self.scene_path) {
-            Ok(()) => {
-                self.saved = Some(self.scene.clone());
-                self.status = format!("saved {}", self.scene_path.display());
-            }
-            Err(e) => self.error = Some(format!("{}: cannot save: {e}", self.scene_path.display())),
-        }
+pub fn save(doc: &mut Document, session: &mut Session) {
+    match doc.save() {
+        Ok(()) => session.status = format!("saved {}", doc.path.display()),
+        Err(e) => session.error = Some(e),
     }
 }
 
@@ -201,35 +265,89 @@ fn empty_scene() -> Scene {
         name: "empty".into(),
         objects: vec![],
         trajectory: TrajectorySpec::Waypoints(vec![[0.0, 0.0, 0.2, 0.1], [0.5, 0.0, 0.2, 0.1]]),
-        workspace: crate::scene::Workspace {
+        workspace: Workspace {
             min: [-0.5, -0.5, 0.0],
             max: [1.0, 0.5, 0.5],
         },
-        platform: crate::scene::Platform::Drone { min_altitude: 0.0 },
+        platform: Platform::Drone { min_altitude: 0.0 },
         clearance: 0.02,
         speed_limits: Default::default(),
     }
 }
 
+/// Order of the editor's frame: worker replies land, then the view is synced, then drawn.
+#[derive(SystemSet, Debug, Clone, PartialEq, Eq, Hash)]
+pub enum EditorSet {
+    /// Inference replies and scripted input change the session.
+    Receive,
+    /// The document and session are copied into the shared view where they changed.
+    Sync,
+}
+
 pub struct EditorPlugin {
-    pub scene: PathBuf,
+    /// The scene to open; `None` opens the default one.
+    pub scene: Option<PathBuf>,
     pub models_dir: PathBuf,
-    pub model: Option<PathBuf>,
+    pub model: ModelSource,
 }
 
 impl Plugin for EditorPlugin {
     fn build(&self, app: &mut App) {
-        app.insert_resource(Editor::new(&self.scene))
-            .add_plugins(SceneViewPlugin)
-            .add_plugins(inference::InferencePlugin {
-                models_dir: self.models_dir.clone(),
-                model: self.model.clone(),
-            })
-            .add_plugins(camera::CameraPlugin)
-            .add_plugins(script::ScriptPlugin)
-            .add_systems(Startup, spawn_ui_camera)
-            .add_systems(EguiPrimaryContextPass, ui::panels)
-            .add_systems(Update, (sync_view, playback, handle_close));
+        let (loaded, fallback) = match &self.scene {
+            Some(p) => (Scene::load(p), p.clone()),
+            None => (Scene::load_default(), PathBuf::from(latte_core::scene::DEFAULT_SCENE_FILE)),
+        };
+        let (doc, notes, error) = Document::new(loaded, fallback);
+        for w in &notes {
+            eprintln!("latte: warning: {w}");
+        }
+        if let Some(e) = &error {
+            eprintln!("latte: error: {e}");
+        }
+        let status = notes
+            .last()
+            .cloned()
+            .unwrap_or_else(|| "type a command and press Enter".into());
+        app.insert_resource(UiState {
+            pending: None,
+            open_path: doc.path.display().to_string(),
+            export_path: "trajectory.csv".into(),
+            color_by_speed: false,
+            plot_over_time: false,
+            selected: None,
+        })
+        .insert_resource(doc)
+        .insert_resource(Session::new(status, error))
+        .insert_resource(Playback {
+            playing: true,
+            time: 0.0,
+        })
+        .configure_sets(
+            Update,
+            (EditorSet::Receive, EditorSet::Sync, ViewSet::Draw).chain(),
+        )
+        .add_plugins(SceneViewPlugin)
+        .add_plugins(inference::InferencePlugin {
+            models_dir: self.models_dir.clone(),
+            model: self.model.clone(),
+        })
+        .add_plugins(camera::CameraPlugin)
+        .add_plugins(script::ScriptPlugin)
+        .add_systems(Startup, spawn_ui_camera)
+        .add_systems(EguiPrimaryContextPass, ui::panels)
+        .add_systems(
+            Update,
+            (
+                sync_view.run_if(
+                    resource_changed::<Document>
+                        .or_else(resource_changed::<Session>)
+                        .or_else(resource_changed::<UiState>),
+                ),
+                sync_playback,
+            )
+                .in_set(EditorSet::Sync),
+        )
+        .add_systems(Update, handle_close);
     }
 }
 
@@ -255,51 +373,58 @@ fn spawn_ui_camera(mut commands: Commands, mut settings: ResMut<bevy_egui::EguiG
     ));
 }
 
-fn sync_view(editor: Res<Editor>, mut view: ResMut<ViewState>) {
-    if view.revision != editor.revision || view.scene.is_none() {
-        view.scene = Some(editor.scene.clone());
-        view.scene_dir = editor.scene_path.parent().map(std::path::PathBuf::from);
-        view.revision = editor.revision;
+/// Copies what the view draws from the document and the session; the scene itself only when
+/// its revision changed.
+fn sync_view(doc: Res<Document>, session: Res<Session>, ui: Res<UiState>, mut view: ResMut<ViewState>) {
+    if view.revision != doc.revision || view.scene.is_none() {
+        view.scene = Some(doc.scene.clone());
+        view.scene_dir = doc.path.parent().map(PathBuf::from);
+        view.original = doc.original.waypoints.clone();
+        view.revision = doc.revision;
     }
-    view.original = editor.scene.trajectory().waypoints;
-    view.modified = editor.result.as_ref().map(|r| r.modified.clone());
-    view.adjusted = editor
-        .result
-        .as_ref()
-        .map(|r| r.adjusted.clone())
-        .unwrap_or_default();
-    view.highlight = editor
-        .result
-        .as_ref()
-        .and_then(|r| r.grounding_detail.as_ref())
-        .and_then(|g| g.referred);
-    view.color_by_speed = editor.color_by_speed;
-    view.selected = editor.selected;
-    view.playback = Some(editor.play_time);
+    let result = session.result.as_ref();
+    let modified = result.map(|r| &r.modified.waypoints);
+    if view.modified.as_ref() != modified {
+        view.modified = modified.cloned();
+    }
+    let adjusted = result.map(|r| r.adjusted.as_slice()).unwrap_or_default();
+    if view.adjusted != adjusted {
+        view.adjusted = adjusted.to_vec();
+    }
+    view.highlight = result.and_then(|r| r.grounding.referred);
+    view.color_by_speed = ui.color_by_speed;
+    view.selected = ui.selected;
 }
 
-fn playback(mut editor: ResMut<Editor>, time: Res<Time>) {
-    if editor.playing {
-        editor.play_time += time.delta_secs_f64();
+fn sync_playback(time: Res<Time>, mut playback: ResMut<Playback>, mut view: ResMut<ViewState>) {
+    if playback.playing {
+        playback.time += time.delta_secs_f64();
+    }
+    if view.playback != Some(playback.time) {
+        view.playback = Some(playback.time);
     }
 }
 
 fn handle_close(
-    mut editor: ResMut<Editor>,
+    doc: Res<Document>,
+    mut ui: ResMut<UiState>,
     mut requests: MessageReader<WindowCloseRequested>,
     mut exit: MessageWriter<AppExit>,
 ) {
     for _ in requests.read() {
-        if editor.dirty() {
-            editor.pending = Some(Pending::Quit);
+        if doc.dirty() {
+            ui.pending = Some(Pending::Quit);
         } else {
             exit.write(AppExit::Success);
         }
     }
 }
 
-pub fn run(scene: &Path, global: &GlobalArgs, model: Option<PathBuf>) -> anyhow::Result<()> {
-    let models_dir = models::models_dir(global.models_dir.as_deref());
+pub fn run(scene: Option<&Path>, models_dir: &Path, model: ModelSource) -> anyhow::Result<()> {
+    let title = scene.map_or_else(
+        || latte_core::scene::DEFAULT_SCENE_FILE.to_string(),
+        |s| s.display().to_string(),
+    );
     // A scripted session's screenshot must show every pipeline: compile each when first
     // needed. Interactive sessions compile in the background and never stall a frame.
     let scripted = std::env::var_os("LATTE_EDITOR_SCRIPT").is_some();
@@ -308,7 +433,7 @@ pub fn run(scene: &Path, global: &GlobalArgs, model: Option<PathBuf>) -> anyhow:
             DefaultPlugins
                 .set(WindowPlugin {
                     primary_window: Some(Window {
-                        title: format!("latte — {}", scene.display()),
+                        title: format!("latte — {title}"),
                         resolution: (1280u32, 720u32).into(),
                         ..default()
                     }),
@@ -327,8 +452,8 @@ pub fn run(scene: &Path, global: &GlobalArgs, model: Option<PathBuf>) -> anyhow:
         .add_plugins(FastEguiShader)
         .add_plugins(bevy::diagnostic::FrameTimeDiagnosticsPlugin::default())
         .add_plugins(EditorPlugin {
-            scene: scene.into(),
-            models_dir,
+            scene: scene.map(PathBuf::from),
+            models_dir: models_dir.into(),
             model,
         })
         .run();

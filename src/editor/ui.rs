@@ -6,17 +6,21 @@ use bevy::window::PrimaryWindow;
 use bevy_egui::{EguiContexts, egui};
 use egui_plot::{Legend, Line, Plot, PlotPoints};
 
+use latte_core::pipeline::Engine;
+use latte_core::trajectory::Trajectory;
+
 use super::inference::Inference;
-use super::{Editor, Pending};
-use crate::pipeline::Engine;
-use crate::trajectory::Trajectory;
+use super::{Document, Pending, Playback, Session, UiState};
 
 const RED: egui::Color32 = egui::Color32::from_rgb(220, 30, 30);
 const BLUE: egui::Color32 = egui::Color32::from_rgb(30, 90, 240);
 
 pub fn panels(
     mut contexts: EguiContexts,
-    mut editor: ResMut<Editor>,
+    mut doc: ResMut<Document>,
+    mut session: ResMut<Session>,
+    mut ui_state: ResMut<UiState>,
+    mut playback: ResMut<Playback>,
     mut inf: ResMut<Inference>,
     mut camera: Single<(&mut Camera, &GlobalTransform), With<Camera3d>>,
     window: Single<&Window, With<PrimaryWindow>>,
@@ -36,7 +40,9 @@ pub fn panels(
             .max_rect(ctx.viewport_rect()),
     );
     let top = egui::Panel::top("toolbar")
-        .show(&mut root, |ui| toolbar(ui, &mut editor))
+        .show(&mut root, |ui| {
+            toolbar(ui, &mut doc, &mut session, &mut ui_state, &mut playback)
+        })
         .response
         .rect
         .height();
@@ -44,10 +50,10 @@ pub fn panels(
         .exact_size(22.0)
         .show(&mut root, |ui| {
             ui.horizontal(|ui| {
-                if let Some(e) = &editor.error {
+                if let Some(e) = &session.error {
                     ui.colored_label(egui::Color32::from_rgb(200, 30, 30), format!("error: {e}"));
                 } else {
-                    ui.label(&editor.status);
+                    ui.label(&session.status);
                 }
             });
         })
@@ -56,19 +62,21 @@ pub fn panels(
         .height();
     let profiles = egui::Panel::bottom("profiles")
         .exact_size(200.0)
-        .show(&mut root, |ui| speed_profiles(ui, &mut editor))
+        .show(&mut root, |ui| {
+            speed_profiles(ui, &doc, &session, &mut ui_state.plot_over_time)
+        })
         .response
         .rect
         .height();
     let left = egui::Panel::left("command")
         .exact_size(330.0)
-        .show(&mut root, |ui| command_panel(ui, &mut editor, &mut inf))
+        .show(&mut root, |ui| command_panel(ui, &mut doc, &mut session, &mut inf))
         .response
         .rect
         .width();
-    dialogs(&ctx, &mut editor, &mut exit);
+    dialogs(&ctx, &mut doc, &mut session, &mut ui_state, &mut exit);
     let (camera, cam_tf) = &mut *camera;
-    labels(&ctx, &editor, camera, cam_tf);
+    labels(&ctx, &doc, &session, camera, cam_tf);
 
     // The 3D view takes what the panels leave.
     let scale = window.scale_factor();
@@ -97,20 +105,22 @@ fn visuals() -> egui::Visuals {
 }
 
 /// Object names drawn over the 3D view at each object's top.
-fn labels(ctx: &egui::Context, editor: &Editor, camera: &Camera, cam_tf: &GlobalTransform) {
+fn labels(
+    ctx: &egui::Context,
+    doc: &Document,
+    session: &Session,
+    camera: &Camera,
+    cam_tf: &GlobalTransform,
+) {
     let painter = ctx.layer_painter(egui::LayerId::new(
         egui::Order::Middle,
         egui::Id::new("object-labels"),
     ));
-    let referred = editor
-        .result
-        .as_ref()
-        .and_then(|r| r.grounding_detail.as_ref())
-        .and_then(|g| g.referred);
-    for (i, o) in editor.scene.objects.iter().enumerate() {
+    let referred = session.result.as_ref().and_then(|r| r.grounding.referred);
+    for (i, o) in doc.scene.objects.iter().enumerate() {
         let mut p = o.position;
         p[2] += o.shape.bounding_radius();
-        let Ok(v) = camera.world_to_viewport(cam_tf, crate::view3d::to_bevy(p)) else {
+        let Ok(v) = camera.world_to_viewport(cam_tf, latte_view::view3d::to_bevy(p)) else {
             continue;
         };
         let pos = egui::pos2(v.x, v.y);
@@ -127,7 +137,7 @@ fn labels(ctx: &egui::Context, editor: &Editor, camera: &Camera, cam_tf: &Global
             color,
         );
     }
-    for (tip, label, _) in crate::view3d::axis_cues(&editor.scene).1 {
+    for (tip, label, _) in latte_view::view3d::axis_cues(&doc.scene).1 {
         if let Ok(v) = camera.world_to_viewport(cam_tf, tip) {
             painter.text(
                 egui::pos2(v.x, v.y),
@@ -140,77 +150,82 @@ fn labels(ctx: &egui::Context, editor: &Editor, camera: &Camera, cam_tf: &Global
     }
 }
 
-fn toolbar(ui: &mut egui::Ui, editor: &mut Editor) {
+fn toolbar(
+    ui: &mut egui::Ui,
+    doc: &mut Document,
+    session: &mut Session,
+    state: &mut UiState,
+    playback: &mut Playback,
+) {
     ui.horizontal(|ui| {
         ui.strong("latte");
         ui.separator();
-        ui.add(egui::TextEdit::singleline(&mut editor.open_path).desired_width(220.0));
+        ui.add(egui::TextEdit::singleline(&mut state.open_path).desired_width(220.0));
         if ui.button("Open").clicked() {
-            let path = std::path::PathBuf::from(editor.open_path.trim());
-            if editor.dirty() {
-                editor.pending = Some(Pending::Open(path));
+            let path = std::path::PathBuf::from(state.open_path.trim());
+            if doc.dirty() {
+                state.pending = Some(Pending::Open(path));
             } else {
-                editor.open(&path);
+                super::open(doc, session, &path);
             }
         }
         if ui
-            .button(if editor.dirty() { "Save*" } else { "Save" })
+            .button(if doc.dirty() { "Save*" } else { "Save" })
             .clicked()
         {
-            editor.save();
+            super::save(doc, session);
         }
         ui.separator();
         if ui
-            .add_enabled(!editor.undo.is_empty(), egui::Button::new("Undo"))
+            .add_enabled(doc.can_undo(), egui::Button::new("Undo"))
             .clicked()
         {
-            editor.undo();
+            super::undo(doc, session);
         }
         if ui
-            .add_enabled(!editor.redo.is_empty(), egui::Button::new("Redo"))
+            .add_enabled(doc.can_redo(), egui::Button::new("Redo"))
             .clicked()
         {
-            editor.redo();
+            super::redo(doc, session);
         }
         ui.separator();
-        ui.add(egui::TextEdit::singleline(&mut editor.export_path).desired_width(130.0));
+        ui.add(egui::TextEdit::singleline(&mut state.export_path).desired_width(130.0));
         if ui.button("Export").clicked() {
-            let wps = editor
+            let wps = session
                 .result
                 .as_ref()
-                .map(|r| r.modified.clone())
-                .unwrap_or_else(|| editor.scene.trajectory().waypoints);
-            let path = std::path::PathBuf::from(editor.export_path.trim());
-            match crate::pipeline::write_export(&path, &wps) {
-                Ok(()) => editor.status = format!("exported {}", path.display()),
-                Err(e) => editor.error = Some(format!("{e:#}")),
+                .map_or(&doc.original.waypoints, |r| &r.modified.waypoints);
+            let path = std::path::PathBuf::from(state.export_path.trim());
+            match latte_core::pipeline::write_export(&path, wps) {
+                Ok(()) => session.status = format!("exported {}", path.display()),
+                Err(e) => session.error = Some(format!("{e:#}")),
             }
         }
         ui.separator();
-        ui.checkbox(&mut editor.color_by_speed, "colour by speed");
-        let label = if editor.playing { "Pause" } else { "Play" };
+        ui.checkbox(&mut state.color_by_speed, "colour by speed");
+        let label = if playback.playing { "Pause" } else { "Play" };
         if ui.button(label).clicked() {
-            editor.playing = !editor.playing;
+            playback.playing = !playback.playing;
         }
     });
 }
 
-fn command_panel(ui: &mut egui::Ui, editor: &mut Editor, inf: &mut Inference) {
-    ui.heading(&editor.scene.name);
+fn command_panel(ui: &mut egui::Ui, doc: &mut Document, session: &mut Session, inf: &mut Inference) {
+    ui.heading(&doc.scene.name);
     ui.label(format!(
         "{} objects · {} platform",
-        editor.scene.objects.len(),
-        editor.scene.platform.kind()
+        doc.scene.objects.len(),
+        doc.scene.platform.kind()
     ));
     ui.separator();
     ui.label("Command (Enter applies, Up/Down: history)");
     let resp = ui.add(
-        egui::TextEdit::singleline(&mut editor.command)
+        egui::TextEdit::singleline(&mut session.command)
             .desired_width(f32::INFINITY)
             .hint_text("go slower near the glass"),
     );
     let enter = resp.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
-    if resp.has_focus() && !editor.history.is_empty() {
+    if resp.has_focus() && !session.history.is_empty() {
         let (up, down) = ui.input(|i| {
             (
                 i.key_pressed(egui::Key::ArrowUp),
@@ -218,15 +233,15 @@ fn command_panel(ui: &mut egui::Ui, editor: &mut Editor, inf: &mut Inference) {
             )
         });
         if up || down {
-            let n = editor.history.len();
-            let pos = match (editor.history_pos, up) {
+            let n = session.history.len();
+            let pos = match (session.history_pos, up) {
                 (None, true) => Some(n - 1),
                 (Some(p), true) => Some(p.saturating_sub(1)),
                 (Some(p), false) if p + 1 < n => Some(p + 1),
                 _ => None,
             };
-            editor.history_pos = pos;
-            editor.command = pos.map(|p| editor.history[p].clone()).unwrap_or_default();
+            session.history_pos = pos;
+            session.command = pos.map(|p| session.history[p].clone()).unwrap_or_default();
         }
     }
     ui.horizontal(|ui| {
@@ -234,34 +249,34 @@ fn command_panel(ui: &mut egui::Ui, editor: &mut Editor, inf: &mut Inference) {
             .add_enabled(inf.ready, egui::Button::new("Apply"))
             .clicked();
         if (enter || apply) && inf.ready {
-            apply_command(editor, inf);
+            apply_command(doc, session, inf);
         }
         if ui
-            .add_enabled(editor.result.is_some(), egui::Button::new("Accept"))
+            .add_enabled(session.result.is_some(), egui::Button::new("Accept"))
             .clicked()
         {
-            editor.accept();
+            super::accept(doc, session);
         }
         if inf.busy() {
             ui.spinner();
         }
     });
-    ui.add(egui::Slider::new(&mut editor.locality, 0.1..=1.0).text("locality"));
+    ui.add(egui::Slider::new(&mut session.locality, 0.1..=1.0).text("locality"));
     ui.horizontal(|ui| {
         ui.label("engine");
         let has_model = inf.model_name.is_some();
         ui.add_enabled_ui(has_model, |ui| {
-            ui.radio_value(&mut editor.engine, Engine::Model, "model")
+            ui.radio_value(&mut session.engine, Engine::Model, "model")
         });
-        ui.radio_value(&mut editor.engine, Engine::Field, "field");
+        ui.radio_value(&mut session.engine, Engine::Field, "field");
     });
     ui.separator();
-    if let Some(r) = &editor.result {
+    if let Some(r) = &session.result {
         ui.label(format!(
             "referred object: {}",
-            r.referred.as_deref().unwrap_or("none")
+            r.referred().unwrap_or("none")
         ));
-        for g in &r.grounding {
+        for g in &r.object_scores() {
             ui.horizontal(|ui| {
                 ui.add(
                     egui::ProgressBar::new(g.score.clamp(0.0, 1.0))
@@ -271,7 +286,7 @@ fn command_panel(ui: &mut egui::Ui, editor: &mut Editor, inf: &mut Inference) {
                 ui.label(&g.object);
             });
         }
-        if let Some(u) = &r.understood {
+        if let Some(u) = r.understood() {
             ui.label(format!("understood: {u}"));
         }
         for w in &r.warnings {
@@ -283,38 +298,38 @@ fn command_panel(ui: &mut egui::Ui, editor: &mut Editor, inf: &mut Inference) {
     egui::ScrollArea::vertical()
         .max_height(160.0)
         .show(ui, |ui| {
-            for (c, outcome) in editor.log.iter().rev().take(12) {
+            for (c, outcome) in session.log.iter().rev().take(12) {
                 ui.label(egui::RichText::new(c).strong());
                 ui.small(outcome);
             }
         });
 }
 
-pub fn apply_command(editor: &mut Editor, inf: &mut Inference) {
-    match crate::pipeline::check_command(&editor.command) {
+pub fn apply_command(doc: &Document, session: &mut Session, inf: &mut Inference) {
+    match latte_core::pipeline::check_command(&session.command) {
         Ok(c) => {
             let c = c.to_string();
-            if editor.history.last() != Some(&c) {
-                editor.history.push(c.clone());
+            if session.history.last() != Some(&c) {
+                session.history.push(c.clone());
             }
-            editor.history_pos = None;
-            editor.active = Some(c.clone());
-            editor.status = format!("applying \"{c}\"…");
-            inf.submit(editor, &c);
+            session.history_pos = None;
+            session.active = Some(c.clone());
+            session.status = format!("applying \"{c}\"…");
+            inf.submit(doc, session, &c);
         }
-        Err(e) => editor.error = Some(format!("{e:#}")),
+        Err(e) => session.error = Some(format!("{e:#}")),
     }
 }
 
 /// Original and modified speed over path length (or time), side by side with a shared axis,
 /// and their difference.
-fn speed_profiles(ui: &mut egui::Ui, editor: &mut Editor) {
+fn speed_profiles(ui: &mut egui::Ui, doc: &Document, session: &Session, over_time: &mut bool) {
     ui.horizontal(|ui| {
         ui.label("Speed profiles over");
-        ui.radio_value(&mut editor.plot_over_time, false, "path length");
-        ui.radio_value(&mut editor.plot_over_time, true, "time");
+        ui.radio_value(over_time, false, "path length");
+        ui.radio_value(over_time, true, "time");
     });
-    let over_time = editor.plot_over_time;
+    let over_time = *over_time;
     let series = |wps: &[[f64; 4]]| -> Vec<[f64; 2]> {
         let t = Trajectory::new(wps.to_vec());
         let x = if over_time {
@@ -324,9 +339,8 @@ fn speed_profiles(ui: &mut egui::Ui, editor: &mut Editor) {
         };
         x.iter().zip(wps).map(|(x, w)| [*x, w[3]]).collect()
     };
-    let original = editor.scene.trajectory().waypoints;
-    let orig = series(&original);
-    let modi = editor.result.as_ref().map(|r| series(&r.modified));
+    let orig = series(&doc.original.waypoints);
+    let modi = session.result.as_ref().map(|r| series(&r.modified.waypoints));
     let width = (ui.available_width() - 16.0) / 3.0;
     let height = ui.available_height() - 4.0;
     let xlabel = if over_time {
@@ -377,11 +391,11 @@ fn speed_profiles(ui: &mut egui::Ui, editor: &mut Editor) {
             .include_y(0.1 * vmax)
             .legend(Legend::default())
             .show(ui, |p| {
-                if let (Some(r), Some(m)) = (&editor.result, &modi) {
+                if let (Some(r), Some(m)) = (&session.result, &modi) {
                     let diff: Vec<[f64; 2]> = m
                         .iter()
-                        .zip(&r.original)
-                        .zip(&r.modified)
+                        .zip(&r.original.waypoints)
+                        .zip(&r.modified.waypoints)
                         .map(|((xy, o), n)| [xy[0], n[3] - o[3]])
                         .collect();
                     p.line(
@@ -393,8 +407,14 @@ fn speed_profiles(ui: &mut egui::Ui, editor: &mut Editor) {
     });
 }
 
-fn dialogs(ctx: &egui::Context, editor: &mut Editor, exit: &mut MessageWriter<AppExit>) {
-    let Some(pending) = editor.pending.clone() else {
+fn dialogs(
+    ctx: &egui::Context,
+    doc: &mut Document,
+    session: &mut Session,
+    state: &mut UiState,
+    exit: &mut MessageWriter<AppExit>,
+) {
+    let Some(pending) = state.pending.clone() else {
         return;
     };
     let what = match &pending {
@@ -412,22 +432,22 @@ fn dialogs(ctx: &egui::Context, editor: &mut Editor, exit: &mut MessageWriter<Ap
             ui.horizontal(|ui| {
                 let mut go = false;
                 if ui.button("Save").clicked() {
-                    editor.save();
-                    go = !editor.dirty();
+                    super::save(doc, session);
+                    go = !doc.dirty();
                 }
                 if ui.button("Discard").clicked() {
                     go = true;
                 }
                 if ui.button("Cancel").clicked() {
-                    editor.pending = None;
+                    state.pending = None;
                 }
                 if go {
-                    editor.pending = None;
+                    state.pending = None;
                     match pending {
                         Pending::Quit => {
                             exit.write(AppExit::Success);
                         }
-                        Pending::Open(p) => editor.open(&p),
+                        Pending::Open(p) => super::open(doc, session, &p),
                     }
                 }
             });

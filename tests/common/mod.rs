@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use std::process::{Command, Output};
 use std::sync::{Arc, OnceLock};
 
-use latte::language::{SentenceEncoder, load_sentence_encoder, models};
+use latte_core::language::{SentenceEncoder, load_sentence_encoder, models};
 
 pub fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -39,7 +39,7 @@ pub fn encoder() -> Arc<SentenceEncoder> {
     ENC.get_or_init(|| {
         let dir = models::models_dir(None);
         if !models::is_present(&models::SENTENCE_ENCODER, &dir) {
-            models::fetch(&dir, false)
+            models::fetch(&dir, false, &())
                 .unwrap_or_else(|e| panic!("cannot fetch the sentence encoder: {e:#}"));
         }
         load_sentence_encoder(&dir).unwrap_or_else(|e| panic!("{e:#}"))
@@ -451,8 +451,8 @@ pub const FRESH_PARAPHRASES: &[(&str, &str, Option<&str>, Effect)] = &[
     ),
 ];
 
-pub fn scene(name: &str) -> latte::scene::Scene {
-    latte::scene::Scene::load(&root().join("scenes").join(format!("{name}.ron")))
+pub fn scene(name: &str) -> latte_core::scene::Scene {
+    latte_core::scene::Scene::load(&root().join("scenes").join(format!("{name}.ron")))
         .unwrap()
         .scene
 }

@@ -1,8 +1,8 @@
-//! The hand-made vector fields (notes §1.5) and the elastic-band relaxation that turns a field
-//! into the ground-truth modified trajectory (notes §1.6), in the model frame.
+//! The hand-made vector fields (paper §III-D) and the elastic-band relaxation that turns a field
+//! into the ground-truth modified trajectory (paper §III-D), in the model frame.
 
-use super::vocab::Field;
-use crate::trajectory::{Trajectory, Waypoint};
+use crate::vocab::Field;
+use crate::trajectory::{Trajectory, Waypoint, norm3};
 
 /// Net per-iteration step constants of the reference (CHANGE_WEIGHT · w_ext folded in).
 pub const REPEL_GAIN: f64 = 0.005;
@@ -25,7 +25,7 @@ pub fn external_force(field: &Field, x: [f64; 3], objects: &[[f64; 3]], locality
         } => {
             let p = objects[object];
             let d = [x[0] - p[0], x[1] - p[1], x[2] - p[2]];
-            let dist = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+            let dist = norm3(d);
             if dist > REPEL_INNER_RADIUS && dist < locality {
                 let f = REPEL_GAIN * sign * weight / dist;
                 [d[0] * f, d[1] * f, d[2] * f, 0.0]
@@ -80,13 +80,13 @@ pub fn relax(
             x[j + 1][1] - x[j][1],
             x[j + 1][2] - x[j][2],
         ];
-        (d, (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt())
+        (d, norm3(d))
     };
     let bend = |x: &[Waypoint], i: usize| -> [f64; 3] {
         std::array::from_fn(|c| 0.5 * (x[i - 1][c] + x[i + 1][c]) - x[i][c])
     };
     let rest_len: Vec<f64> = (0..n - 1).map(|j| seg_len(&x, j).1).collect();
-    let rest_bend: Vec<f64> = (1..n - 1).map(|i| norm(bend(&x, i))).collect();
+    let rest_bend: Vec<f64> = (1..n - 1).map(|i| norm3(bend(&x, i))).collect();
     let mean_len = rest_len.iter().sum::<f64>() / (n - 1) as f64;
 
     if let Field::Speed { .. } = field {
@@ -160,7 +160,7 @@ pub fn relax(
             Some((o, gain)) => {
                 for i in 0..n {
                     let r = [p[0][i] - o[0], p[1][i] - o[1], p[2][i] - o[2]];
-                    let dist = (r[0] * r[0] + r[1] * r[1] + r[2] * r[2]).sqrt();
+                    let dist = norm3(r);
                     let k = if dist > REPEL_INNER_RADIUS && dist < locality {
                         gain / dist
                     } else {
@@ -202,8 +202,4 @@ pub fn relax(
         }
     }
     Trajectory::new(x)
-}
-
-fn norm(v: [f64; 3]) -> f64 {
-    (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
 }

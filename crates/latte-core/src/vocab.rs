@@ -1,4 +1,4 @@
-//! The command vocabulary of the reference generator (notes §1.4), with every label's force
+//! The command vocabulary of the reference generator (paper §III-D), with every label's force
 //! field bound by name: sign, target object and intensity are separate fields, so global speed
 //! commands with an intensity word and "increase the speed" behave as they read.
 

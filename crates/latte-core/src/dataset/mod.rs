@@ -1,10 +1,6 @@
-//! Procedural training data (notes §1): random spline trajectories, random objects, templated
+//! Procedural training data (paper §III-D): random spline trajectories, random objects, templated
 //! commands, and the vector-field relaxation that produces the modified trajectory. Everything
 //! is in the model frame. Samples are written as JSON Lines, the project's interchange format.
-
-pub mod field;
-pub mod spline;
-pub mod vocab;
 
 use std::collections::BTreeMap;
 use std::io::{BufRead, BufWriter, Write};
@@ -18,19 +14,21 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::metrics::{MetricsMean, sample_metrics};
-use crate::trajectory::{MODEL_WAYPOINTS, ModelFrame, Trajectory, Waypoint};
-pub use vocab::{ChangeType, Field, Label};
+use crate::trajectory::{FRAME_HALF_SPAN, MODEL_WAYPOINTS, ModelFrame, Trajectory, Waypoint};
+use crate::geometry::{field, spline};
+use crate::vocab;
+pub use crate::vocab::{ChangeType, Field, Label};
 
 /// Object names used for training (written for this project).
 pub fn train_names() -> &'static [&'static str] {
     static NAMES: std::sync::OnceLock<Vec<&'static str>> = std::sync::OnceLock::new();
-    NAMES.get_or_init(|| parse_names(include_str!("../../assets/names/train.txt")))
+    NAMES.get_or_init(|| parse_names(include_str!("../../../../assets/names/train.txt")))
 }
 
 /// 100 further names never used in training, for generalisation tests.
 pub fn heldout_names() -> &'static [&'static str] {
     static NAMES: std::sync::OnceLock<Vec<&'static str>> = std::sync::OnceLock::new();
-    NAMES.get_or_init(|| parse_names(include_str!("../../assets/names/heldout.txt")))
+    NAMES.get_or_init(|| parse_names(include_str!("../../../../assets/names/heldout.txt")))
 }
 
 fn parse_names(text: &'static str) -> Vec<&'static str> {
@@ -41,11 +39,16 @@ fn parse_names(text: &'static str) -> Vec<&'static str> {
 }
 
 /// Which name list objects are drawn from.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum NameSet {
     #[default]
     Train,
     Heldout,
+}
+
+impl crate::Choice for NameSet {
+    const ALL: &'static [Self] = &[NameSet::Train, NameSet::Heldout];
+    const NAMES: &'static [&'static str] = &["train", "heldout"];
 }
 
 #[derive(Clone, Debug)]
@@ -93,7 +96,7 @@ impl Sample {
     }
 }
 
-/// The base trajectory of notes §1.2: a lattice random walk, two rounds of spline fitting (an
+/// The base trajectory of paper §III-D: a lattice random walk, two rounds of spline fitting (an
 /// interpolating one for position, a smoothing one for speed), 40 waypoints, normalised to the
 /// model frame. A fit that cannot be made (fewer than 4 points) starts over, as the reference does.
 pub fn base_trajectory(rng: &mut impl Rng) -> Trajectory {
@@ -175,7 +178,7 @@ pub fn generate_sample(rng: &mut impl Rng, cfg: &GeneratorConfig) -> (Sample, La
             .map(|s| s.to_string())
             .collect();
         let obj_poses: Vec<[f64; 3]> = (0..m)
-            .map(|_| std::array::from_fn(|_| rng.random_range(-0.3..0.3)))
+            .map(|_| std::array::from_fn(|_| rng.random_range(-FRAME_HALF_SPAN..FRAME_HALF_SPAN)))
             .collect();
         let change_type = *ChangeType::ALL.choose(rng).unwrap();
         // A uniform draw over every label of the type, drawn exactly as `slice::choose` would

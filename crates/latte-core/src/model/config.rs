@@ -2,13 +2,18 @@
 
 use serde::{Deserialize, Serialize};
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum DecoderKind {
     /// The paper's decoder: causal self-attention, one waypoint per step.
     Autoregressive,
     /// One non-autoregressive pass whose queries are the original waypoints; residual output.
     Parallel,
+}
+
+impl crate::Choice for DecoderKind {
+    const ALL: &'static [Self] = &[DecoderKind::Autoregressive, DecoderKind::Parallel];
+    const NAMES: &'static [&'static str] = &["autoregressive", "parallel"];
 }
 
 /// The reference's defects, each fixed by default and switchable for comparison.

@@ -100,7 +100,7 @@ pub fn make_batch(inputs: &[&ModelInput], cfg: &ModelConfig, device: &Device) ->
             } else {
                 std::array::from_fn(|c| w[c] - referent[c])
             };
-            let dist = (rel[0] * rel[0] + rel[1] * rel[1] + rel[2] * rel[2]).sqrt();
+            let dist = crate::trajectory::norm3(rel);
             let vals = [
                 w[0],
                 w[1],
@@ -140,25 +140,62 @@ pub fn card_path(weights: &Path) -> PathBuf {
     weights.with_extension("json")
 }
 
+/// Where a model comes from: the one compiled into latte, or a weights file with its card.
+#[derive(Clone, Debug, PartialEq, Eq, Default)]
+pub enum ModelSource {
+    /// latte-small, embedded in the binary (`assets/models/latte-small.*`).
+    #[default]
+    BuiltIn,
+    File(PathBuf),
+}
+
+impl ModelSource {
+    /// A file when one is given, else the built-in model.
+    pub fn or_builtin(path: Option<PathBuf>) -> Self {
+        path.map_or(ModelSource::BuiltIn, ModelSource::File)
+    }
+
+    pub fn load(&self) -> Result<LoadedModel> {
+        match self {
+            ModelSource::BuiltIn => LoadedModel::builtin(),
+            ModelSource::File(path) => LoadedModel::load(path),
+        }
+    }
+}
+
+impl std::fmt::Display for ModelSource {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            ModelSource::BuiltIn => write!(f, "{BUILTIN_MODEL} (built-in)"),
+            ModelSource::File(path) => write!(f, "{}", path.display()),
+        }
+    }
+}
+
+/// The name of the model compiled into latte.
+pub const BUILTIN_MODEL: &str = "latte-small";
+const BUILTIN_WEIGHTS: &[u8] = include_bytes!("../../../../assets/models/latte-small.safetensors");
+const BUILTIN_CARD: &str = include_str!("../../../../assets/models/latte-small.json");
+
 /// A model ready for inference.
 pub struct LoadedModel {
     pub name: String,
-    pub path: PathBuf,
+    pub source: ModelSource,
     pub card: ModelCard,
     pub net: Latte,
 }
 
 impl LoadedModel {
+    /// Loads `path` and the model card beside it.
     pub fn load(path: &Path) -> Result<Self> {
         let card_file = card_path(path);
-        let card: ModelCard =
-            serde_json::from_str(&std::fs::read_to_string(&card_file).with_context(|| {
-                format!(
-                    "{}: missing model card (the JSON beside the weights)",
-                    card_file.display()
-                )
-            })?)
-            .with_context(|| format!("{}: not a latte model card", card_file.display()))?;
+        let text = std::fs::read_to_string(&card_file).with_context(|| {
+            format!(
+                "{}: missing model card (the JSON beside the weights)",
+                card_file.display()
+            )
+        })?;
+        let card = parse_card(&text, &card_file.display().to_string())?;
         if !path.exists() {
             bail!(
                 "{}: model weights not found (train one with `latte train`, or pass --model)",
@@ -168,16 +205,32 @@ impl LoadedModel {
         // SAFETY: the weights file is mapped read-only and not modified while in use.
         let vb = unsafe { VarBuilder::from_mmaped_safetensors(&[path], DType::F32, &Device::Cpu) }
             .with_context(|| format!("{}: cannot read the weights", path.display()))?;
-        let net = Latte::new(vb, &card.config)
-            .with_context(|| format!("{}: weights do not fit the model card", path.display()))?;
         let name = path
             .file_stem()
             .and_then(|s| s.to_str())
             .unwrap_or("model")
             .to_string();
+        Self::build(name, ModelSource::File(path.into()), card, vb)
+    }
+
+    /// The model compiled into latte.
+    pub fn builtin() -> Result<Self> {
+        let card = parse_card(BUILTIN_CARD, "the built-in model card")?;
+        let vb = VarBuilder::from_buffered_safetensors(
+            BUILTIN_WEIGHTS.to_vec(),
+            DType::F32,
+            &Device::Cpu,
+        )
+        .context("the built-in model's weights cannot be read")?;
+        Self::build(BUILTIN_MODEL.into(), ModelSource::BuiltIn, card, vb)
+    }
+
+    fn build(name: String, source: ModelSource, card: ModelCard, vb: VarBuilder) -> Result<Self> {
+        let net = Latte::new(vb, &card.config)
+            .with_context(|| format!("{source}: weights do not fit the model card"))?;
         Ok(Self {
             name,
-            path: path.into(),
+            source,
             card,
             net,
         })
@@ -237,9 +290,8 @@ pub fn save(varmap: &VarMap, card: &ModelCard, path: &Path) -> Result<()> {
     Ok(())
 }
 
-/// The shipped default model.
-pub fn default_model_path() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("assets/models/latte-small.safetensors")
+fn parse_card(text: &str, what: &str) -> Result<ModelCard> {
+    serde_json::from_str(text).with_context(|| format!("{what}: not a latte model card"))
 }
 
 #[cfg(test)]

@@ -23,6 +23,16 @@ pub struct Clip {
     device: Device,
 }
 
+/// CLIP ViT-B/32 from the models directory when `latte models fetch --clip` installed it.
+pub fn load_installed(models_dir: &Path) -> Result<Option<Clip>> {
+    let spec = &super::models::CLIP;
+    if !super::models::is_present(spec, models_dir) {
+        return Ok(None);
+    }
+    let dir = super::models::model_path(spec, models_dir);
+    Clip::load(&dir, ClipConfig::vit_base_patch32()).map(Some)
+}
+
 impl Clip {
     /// Loads `model.safetensors` and `tokenizer.json` from `dir` with `config`.
     pub fn load(dir: &Path, config: ClipConfig) -> Result<Self> {

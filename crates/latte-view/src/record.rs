@@ -2,7 +2,7 @@
 //! profiles, command, grounding, what the field engine understood, warnings — with a rendered
 //! image of the 3D view for each step (Bevy, offscreen, no window or display needed).
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::sync::mpsc;
 
 use anyhow::{Context, Result};
@@ -11,10 +11,10 @@ use bevy::prelude::*;
 use bevy::render::render_resource::TextureFormat;
 use bevy::render::view::screenshot::{Screenshot, ScreenshotCaptured};
 
-use crate::cli::{GlobalArgs, RecordArgs};
-use crate::language::models;
-use crate::pipeline::{ApplyResult, Pipeline};
-use crate::scene::{Scene, Shape, TrajectorySpec};
+use latte_core::model::ModelSource;
+use latte_core::pipeline::{Edit, EditRequest, Engine, Pipeline};
+use latte_core::scene::{Scene, Shape, TrajectorySpec};
+
 use crate::view3d::{SceneViewPlugin, ViewState, default_camera};
 
 pub const WIDTH: u32 = 960;
@@ -92,20 +92,19 @@ pub fn log_scene(rec: &rerun::RecordingStream, scene: &Scene) -> Result<()> {
 }
 
 /// One step's trajectories, speed profiles and texts (the "step" time must already be set).
-pub fn log_result(rec: &rerun::RecordingStream, r: &ApplyResult, step: i64) -> Result<()> {
-    let speed_range = r
-        .original
+pub fn log_result(rec: &rerun::RecordingStream, r: &Edit, step: i64) -> Result<()> {
+    let (original, modified) = (&r.original.waypoints, &r.modified.waypoints);
+    let speed_range = original
         .iter()
-        .chain(&r.modified)
+        .chain(modified)
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), w| {
             (a.min(w[3]), b.max(w[3]))
         });
-    let size = r
-        .original
+    let size = original
         .iter()
         .map(|w| w[0])
         .fold(f64::NEG_INFINITY, f64::max)
-        - r.original
+        - original
             .iter()
             .map(|w| w[0])
             .fold(f64::INFINITY, f64::min);
@@ -118,8 +117,8 @@ pub fn log_result(rec: &rerun::RecordingStream, r: &ApplyResult, step: i64) -> R
         ((0.004 + 0.01 * t) * size.max(0.1)) as f32
     };
     for (name, wps, color) in [
-        ("original", &r.original, rerun::Color::from_rgb(230, 25, 25)),
-        ("modified", &r.modified, rerun::Color::from_rgb(25, 90, 255)),
+        ("original", original, rerun::Color::from_rgb(230, 25, 25)),
+        ("modified", modified, rerun::Color::from_rgb(25, 90, 255)),
     ] {
         let pts: Vec<[f32; 3]> = wps.iter().map(p32).collect();
         rec.log(
@@ -136,7 +135,7 @@ pub fn log_result(rec: &rerun::RecordingStream, r: &ApplyResult, step: i64) -> R
     let adjusted: Vec<[f32; 3]> = r
         .adjusted
         .iter()
-        .filter_map(|&i| r.modified.get(i))
+        .filter_map(|&i| modified.get(i))
         .map(p32)
         .collect();
     rec.log(
@@ -148,17 +147,18 @@ pub fn log_result(rec: &rerun::RecordingStream, r: &ApplyResult, step: i64) -> R
     let mut text = format!(
         "**{}** (engine: {}, locality {:.2})\n\n",
         r.command,
-        r.engine.name(),
+        latte_core::Choice::name(r.engine),
         r.locality
     );
     text += &format!(
         "referred object: {}\n\n",
-        r.referred.as_deref().unwrap_or("none")
+        r.referred().unwrap_or("none")
     );
-    for g in &r.grounding {
+    let scores = r.object_scores();
+    for g in &scores {
         text += &format!("- {}: {:.3}\n", g.object, g.score);
     }
-    if let Some(u) = &r.understood {
+    if let Some(u) = r.understood() {
         text += &format!("\nunderstood: {u}\n");
     }
     for w in &r.warnings {
@@ -168,7 +168,7 @@ pub fn log_result(rec: &rerun::RecordingStream, r: &ApplyResult, step: i64) -> R
     rec.log(
         "grounding",
         &rerun::BarChart::new(
-            r.grounding
+            scores
                 .iter()
                 .map(|g| g.score as f64)
                 .collect::<Vec<_>>(),
@@ -180,7 +180,7 @@ pub fn log_result(rec: &rerun::RecordingStream, r: &ApplyResult, step: i64) -> R
             &rerun::TextLog::new(w.as_str()).with_level(rerun::TextLogLevel::WARN),
         )?;
     }
-    for (j, (o, m)) in r.original.iter().zip(&r.modified).enumerate() {
+    for (j, (o, m)) in original.iter().zip(modified).enumerate() {
         rec.set_time_sequence("waypoint", j as i64);
         rec.log("speed/original", &rerun::Scalars::single(o[3]))?;
         rec.log("speed/modified", &rerun::Scalars::single(m[3]))?;
@@ -271,48 +271,61 @@ impl OffscreenRenderer {
     }
 }
 
-pub fn run(args: &RecordArgs, global: &GlobalArgs) -> Result<()> {
+/// What `latte record` records.
+#[derive(Clone, Debug)]
+pub struct RecordOptions {
+    pub scene: PathBuf,
+    /// Applied in order, each result accepted as the next original.
+    pub commands: Vec<String>,
+    pub locality: f64,
+    pub engine: Engine,
+    pub model: ModelSource,
+    pub models_dir: PathBuf,
+    pub out: PathBuf,
+    /// Also write the rendered 3D view of the last step as PNG.
+    pub screenshot: Option<PathBuf>,
+    /// Render the 3D view offscreen for each step (needs a Vulkan driver).
+    pub render: bool,
+}
+
+pub fn run(opts: &RecordOptions) -> Result<()> {
     let start = std::time::Instant::now();
-    let loaded = Scene::load(&args.scene)?;
+    let loaded = Scene::load(&opts.scene)?;
     for w in &loaded.warnings {
         eprintln!("latte: warning: {w}");
     }
     let mut scene = loaded.scene;
-    let pipeline = Pipeline::load(
-        &models::models_dir(global.models_dir.as_deref()),
-        args.edit.model.clone(),
-        args.edit.engine,
-    )?;
+    let pipeline = Pipeline::load(&opts.models_dir, &opts.model, opts.engine)?;
     let rec = rerun::RecordingStreamBuilder::new("latte")
-        .save(&args.out)
-        .with_context(|| format!("cannot write {}", args.out.display()))?;
+        .save(&opts.out)
+        .with_context(|| format!("cannot write {}", opts.out.display()))?;
     log_scene(&rec, &scene)?;
-    let mut renderer = if args.no_render {
-        None
-    } else {
+    let mut renderer = if opts.render {
         Some(OffscreenRenderer::new(&scene)?)
+    } else {
+        None
     };
     let mut last_image = None;
-    for (step, command) in args.commands.iter().enumerate() {
+    for (step, command) in opts.commands.iter().enumerate() {
         rec.set_time_sequence("step", step as i64);
-        let result = pipeline.apply_in(
-            &scene,
-            args.scene.parent(),
+        let edit = pipeline.edit(&EditRequest {
+            scene: &scene,
             command,
-            args.edit.locality,
-            args.edit.engine,
-        )?;
-        log_result(&rec, &result, step as i64)?;
+            locality: opts.locality,
+            engine: opts.engine,
+            images_dir: opts.scene.parent(),
+        })?;
+        log_result(&rec, &edit, step as i64)?;
         if let Some(r) = renderer.as_mut() {
             {
                 let mut state = r.state_mut();
                 state.scene = Some(scene.clone());
-                state.original = result.original.clone();
-                state.modified = Some(result.modified.clone());
-                state.adjusted = result.adjusted.clone();
-                state.highlight = result.grounding_detail.as_ref().and_then(|g| g.referred);
+                state.original = edit.original.waypoints.clone();
+                state.modified = Some(edit.modified.waypoints.clone());
+                state.adjusted = edit.adjusted.clone();
+                state.highlight = edit.grounding.referred;
                 state.revision = step as u64 + 1;
-                state.scene_dir = args.scene.parent().map(std::path::PathBuf::from);
+                state.scene_dir = opts.scene.parent().map(PathBuf::from);
             }
             let img = r.render()?;
             rec.log(
@@ -323,26 +336,24 @@ pub fn run(args: &RecordArgs, global: &GlobalArgs) -> Result<()> {
         }
         eprintln!(
             "latte: step {step}: \"{}\" → {} waypoint(s) adjusted{}",
-            result.command,
-            result.adjusted.len(),
-            result
-                .understood
-                .as_ref()
+            edit.command,
+            edit.adjusted.len(),
+            edit.understood()
                 .map(|u| format!("; understood: {u}"))
                 .unwrap_or_default()
         );
         // Accept: the modified trajectory is the next command's original.
-        scene.trajectory = TrajectorySpec::Waypoints(result.modified.clone());
+        scene.trajectory = TrajectorySpec::Waypoints(edit.modified.waypoints);
     }
     rec.flush_blocking()?;
-    if let (Some(path), Some(img)) = (&args.screenshot, &last_image) {
+    if let (Some(path), Some(img)) = (&opts.screenshot, &last_image) {
         save_png(path, img)?;
     }
     eprintln!(
         "latte: recorded {} step(s) in {:.2} s → {}",
-        args.commands.len(),
+        opts.commands.len(),
         start.elapsed().as_secs_f64(),
-        args.out.display()
+        opts.out.display()
     );
     Ok(())
 }

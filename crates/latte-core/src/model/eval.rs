@@ -89,6 +89,7 @@ pub fn evaluate(
     samples: &[Sample],
     models: &[LoadedModel],
     grounder: &Grounder,
+    progress: &dyn crate::Progress,
 ) -> Result<EvalReport> {
     let accuracy = target_accuracy(samples, grounder)?;
     let mut rows = vec![row(
@@ -107,7 +108,7 @@ pub fn evaluate(
             rows,
         });
     }
-    let prepared: Vec<Prepared> = prepare(samples, grounder, "evaluation set")?;
+    let prepared: Vec<Prepared> = prepare(samples, grounder, "evaluation set", progress)?;
     // No-language ablation: the first model given an empty command.
     let empty = grounder.encoder.encode("")?;
     let blind: Vec<ModelInput> = prepared

@@ -6,8 +6,8 @@
 use anyhow::Result;
 use serde::Serialize;
 
-use crate::dataset::field::{DEFAULT_ITERATIONS, relax};
-use crate::dataset::vocab::{CARTESIAN_WORDS, ChangeType, Field};
+use crate::geometry::field::{DEFAULT_ITERATIONS, relax};
+use crate::vocab::{CARTESIAN_WORDS, ChangeType, Field};
 use crate::language::{Grounding, SentenceEncoder, sentence::cosine};
 use crate::trajectory::Trajectory;
 

@@ -8,7 +8,7 @@
 use bevy::prelude::*;
 use bevy::render::render_resource::AsBindGroup;
 
-use crate::scene::{Scene, Shape};
+use latte_core::scene::{Scene, Shape};
 
 pub const ORIGINAL_COLOR: Color = Color::srgb(0.9, 0.1, 0.1);
 pub const MODIFIED_COLOR: Color = Color::srgb(0.1, 0.35, 1.0);
@@ -106,6 +106,12 @@ impl Material for ViewMaterial {
     }
 }
 
+/// The view's systems: they read [`ViewState`], so whatever fills it runs before this set.
+#[derive(SystemSet, Debug, Clone, PartialEq, Eq, Hash)]
+pub enum ViewSet {
+    Draw,
+}
+
 pub struct SceneViewPlugin;
 
 impl Plugin for SceneViewPlugin {
@@ -116,7 +122,7 @@ impl Plugin for SceneViewPlugin {
             .insert(
                 VIEW_SHADER.id(),
                 bevy::shader::Shader::from_wgsl(
-                    include_str!("../assets/shaders/view_material.wgsl"),
+                    include_str!("../../../assets/shaders/view_material.wgsl"),
                     "latte/view_material.wgsl",
                 ),
             );
@@ -131,7 +137,9 @@ impl Plugin for SceneViewPlugin {
             .add_systems(Startup, (configure_gizmos, cpu_light_clustering))
             .add_systems(
                 Update,
-                (rebuild_objects, place_markers, face_camera, draw_overlays).chain(),
+                (rebuild_objects, place_markers, face_camera, draw_overlays)
+                    .chain()
+                    .in_set(ViewSet::Draw),
             );
     }
 }
@@ -413,7 +421,7 @@ fn draw_overlays(
             (state.modified.as_ref(), MODIFIED_COLOR),
         ] {
             let Some(wps) = wps else { continue };
-            let traj = crate::trajectory::Trajectory::new(wps.clone());
+            let traj = latte_core::trajectory::Trajectory::new(wps.clone());
             let times = traj.timestamps(1e-3);
             let total = times.last().copied().unwrap_or(0.0).max(1e-6);
             let p = traj.sample_at_time(&times, t % total);

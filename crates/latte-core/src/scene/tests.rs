@@ -153,7 +153,7 @@ fn save_is_atomic_and_round_trips_exactly() {
 
 #[test]
 fn shipped_scenes_load() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
+    let dir = scenes_dir();
     let mut n = 0;
     for entry in std::fs::read_dir(dir).unwrap() {
         let path = entry.unwrap().path();
@@ -168,7 +168,7 @@ fn shipped_scenes_load() {
     assert!(n >= 4);
     for name in ["tabletop", "room", "floor", "kitchen"] {
         let s =
-            Scene::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("scenes/{name}.ron")))
+            Scene::load(&scenes_dir().join(format!("{name}.ron")))
                 .unwrap()
                 .scene;
         let k = crate::constraints::Admissible::from_scene(&s);
@@ -191,6 +191,18 @@ fn shipped_scenes_load() {
         }
     }
     let kitchen =
-        Scene::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/kitchen.ron")).unwrap();
+        Scene::load(&scenes_dir().join("kitchen.ron")).unwrap();
     assert!(kitchen.scene.objects.len() >= 12);
+}
+
+/// The shipped scenes, at the workspace root.
+fn scenes_dir() -> std::path::PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes")
+}
+
+#[test]
+fn the_builtin_default_scene_is_the_shipped_tabletop() {
+    let shipped = Scene::load(&scenes_dir().join(DEFAULT_SCENE_FILE)).unwrap().scene;
+    let builtin = Scene::parse(BUILTIN_TABLETOP, Path::new(DEFAULT_SCENE_FILE)).unwrap();
+    assert_eq!(builtin, shipped);
 }

@@ -1,4 +1,4 @@
-//! The paper's trajectory metrics (notes §5): computed on waypoints 1..N−1 (the start is shared),
+//! The paper's trajectory metrics (paper §IV-B): computed on waypoints 1..N−1 (the start is shared),
 //! all four channels together, Euclidean distance in R⁴; per sample, then averaged.
 
 use serde::{Deserialize, Serialize};

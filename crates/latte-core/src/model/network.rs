@@ -1,4 +1,4 @@
-//! The LATTE network (notes §3): a geometry encoder over object and waypoint tokens, a memory of
+//! The LATTE network (paper §III-B): a geometry encoder over object and waypoint tokens, a memory of
 //! encoder outputs plus feature tokens (language, locality, grounding, object poses), and a
 //! multimodal decoder — autoregressive (the paper) or parallel (one pass, residual output).
 

@@ -169,7 +169,7 @@ impl Admissible {
     /// start `o` itself is not admissible.
     fn travel_limit(&self, o: [f64; 3], m: [f64; 3]) -> Option<f64> {
         let d = [m[0] - o[0], m[1] - o[1], m[2] - o[2]];
-        let len = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+        let len = crate::trajectory::norm3(d);
         if !self.position_violations(o).is_empty() {
             return None;
         }

@@ -20,8 +20,14 @@ pub fn position(w: &Waypoint) -> [f64; 3] {
     [w[0], w[1], w[2]]
 }
 
+/// Euclidean length of a 3-vector.
+pub fn norm3(v: [f64; 3]) -> f64 {
+    (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
+}
+
+/// Euclidean distance between two points (the one distance helper; everything uses it).
 pub fn distance3(a: [f64; 3], b: [f64; 3]) -> f64 {
-    ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
+    norm3([a[0] - b[0], a[1] - b[1], a[2] - b[2]])
 }
 
 impl Trajectory {
@@ -144,8 +150,10 @@ impl Trajectory {
 
 /// Half-width of the model frame: data live in `[-FRAME_HALF_SPAN, FRAME_HALF_SPAN]`.
 pub const FRAME_HALF_SPAN: f64 = 0.3;
+/// Width of the model frame.
+pub const FRAME_SPAN: f64 = 2.0 * FRAME_HALF_SPAN;
 
-/// The reference normalisation (notes §1.2): one isotropic scale so the largest axis range of
+/// The reference normalisation (paper §III-D): one isotropic scale so the largest axis range of
 /// the trajectory spans `[-0.3, 0.3]`, anchored at the trajectory's low corner; speed mapped
 /// affinely so its range spans `[-0.3, 0.3]`. Objects are mapped with the same transform.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -202,28 +210,28 @@ impl ModelFrame {
     }
 
     pub fn point_to_model(&self, p: [f64; 3]) -> [f64; 3] {
-        std::array::from_fn(|c| (p[c] - self.origin[c]) / self.scale * 0.6 - FRAME_HALF_SPAN)
+        std::array::from_fn(|c| (p[c] - self.origin[c]) / self.scale * FRAME_SPAN - FRAME_HALF_SPAN)
     }
 
     pub fn point_from_model(&self, q: [f64; 3]) -> [f64; 3] {
-        std::array::from_fn(|c| (q[c] + FRAME_HALF_SPAN) / 0.6 * self.scale + self.origin[c])
+        std::array::from_fn(|c| (q[c] + FRAME_HALF_SPAN) / FRAME_SPAN * self.scale + self.origin[c])
     }
 
     pub fn speed_to_model(&self, v: f64) -> f64 {
-        (v - self.speed_min) / self.speed_range * 0.6 - FRAME_HALF_SPAN
+        (v - self.speed_min) / self.speed_range * FRAME_SPAN - FRAME_HALF_SPAN
     }
 
     pub fn speed_from_model(&self, v: f64) -> f64 {
-        (v + FRAME_HALF_SPAN) / 0.6 * self.speed_range + self.speed_min
+        (v + FRAME_HALF_SPAN) / FRAME_SPAN * self.speed_range + self.speed_min
     }
 
     /// A length in scene units expressed in the model frame.
     pub fn length_to_model(&self, d: f64) -> f64 {
-        d / self.scale * 0.6
+        d / self.scale * FRAME_SPAN
     }
 
     pub fn length_from_model(&self, d: f64) -> f64 {
-        d / 0.6 * self.scale
+        d / FRAME_SPAN * self.scale
     }
 
     pub fn waypoint_to_model(&self, w: &Waypoint) -> Waypoint {

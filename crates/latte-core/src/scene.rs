@@ -66,7 +66,7 @@ impl Shape {
     pub fn bounding_radius(&self) -> f64 {
         match *self {
             Shape::Sphere { radius } => radius,
-            Shape::Box { half_extents: h } => (h[0] * h[0] + h[1] * h[1] + h[2] * h[2]).sqrt(),
+            Shape::Box { half_extents: h } => crate::trajectory::norm3(h),
             Shape::Cylinder {
                 radius,
                 half_height,
@@ -295,6 +295,10 @@ fn is_json(path: &Path) -> bool {
         .is_some_and(|e| e.eq_ignore_ascii_case("json"))
 }
 
+/// The default scene's file name, and its text compiled in.
+pub const DEFAULT_SCENE_FILE: &str = "tabletop.ron";
+const BUILTIN_TABLETOP: &str = include_str!("../../../scenes/tabletop.ron");
+
 impl Scene {
     pub fn load(path: &Path) -> Result<LoadedScene, SceneError> {
         let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io {
@@ -445,7 +449,7 @@ impl Scene {
             TrajectorySpec::Waypoints(w) => Trajectory::new(w.clone()),
             TrajectorySpec::Via { points, speed } => {
                 let smooth = if points.len() >= 4 {
-                    crate::dataset::spline::interpolate_parametric(points, 400).ok()
+                    crate::geometry::spline::interpolate_parametric(points, 400).ok()
                 } else {
                     None
                 };
@@ -464,11 +468,22 @@ impl Scene {
         self.objects.iter().map(|o| o.name.clone()).collect()
     }
 
-    /// The scene the editor opens when none is given.
-    pub fn default_path() -> PathBuf {
-        PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-            .join("scenes")
-            .join("tabletop.ron")
+    /// The scene the editor opens when none is given: `scenes/tabletop.ron` under the current
+    /// folder when it is there (a checkout), else the built-in copy of it, which saves to
+    /// `tabletop.ron` in the current folder.
+    pub fn load_default() -> Result<LoadedScene, SceneError> {
+        let checkout = Path::new("scenes").join(DEFAULT_SCENE_FILE);
+        if checkout.is_file() {
+            return Self::load(&checkout);
+        }
+        let path = PathBuf::from(DEFAULT_SCENE_FILE);
+        Ok(LoadedScene {
+            scene: Self::parse(BUILTIN_TABLETOP, &path)?,
+            path,
+            warnings: vec![format!(
+                "scenes/{DEFAULT_SCENE_FILE} is not in this folder: the built-in tabletop scene is open (without object images); Save writes {DEFAULT_SCENE_FILE} here"
+            )],
+        })
     }
 }
 

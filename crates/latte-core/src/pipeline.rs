@@ -1,0 +1,404 @@
+//! One command applied to one scene, end to end: check the command, resample the original to the
+//! model's waypoints, move to the model frame, ground the command, run an engine (the learned
+//! model or the field engine), move back, and post-process into the admissible region.
+
+use std::path::Path;
+use std::sync::Arc;
+
+use anyhow::{Context, Result, bail};
+use serde::Serialize;
+
+use crate::Choice;
+use crate::constraints::Admissible;
+use crate::field_engine::{FieldEngine, Reading};
+use crate::language::{Grounder, Grounding, SentenceEncoder};
+use crate::model::{LoadedModel, ModelInput, ModelSource};
+use crate::scene::Scene;
+use crate::trajectory::{MODEL_WAYPOINTS, ModelFrame, Trajectory, Waypoint};
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Engine {
+    /// The trained LATTE network.
+    Model,
+    /// The interpretable template + vector-field engine.
+    Field,
+}
+
+impl Choice for Engine {
+    const ALL: &'static [Self] = &[Engine::Model, Engine::Field];
+    const NAMES: &'static [&'static str] = &["model", "field"];
+}
+
+/// One edit to perform: a command applied to a scene's trajectory.
+#[derive(Clone, Copy, Debug)]
+pub struct EditRequest<'a> {
+    pub scene: &'a Scene,
+    pub command: &'a str,
+    /// Radius of influence in the model frame (0.3–0.9 trained).
+    pub locality: f64,
+    pub engine: Engine,
+    /// Where the scene's object image paths are relative to (its file's folder).
+    pub images_dir: Option<&'a Path>,
+}
+
+impl<'a> EditRequest<'a> {
+    /// A request with the default locality (0.5), engine (the model) and no image folder.
+    pub fn new(scene: &'a Scene, command: &'a str) -> Self {
+        Self {
+            scene,
+            command,
+            locality: DEFAULT_LOCALITY,
+            engine: Engine::Model,
+            images_dir: None,
+        }
+    }
+}
+
+/// The locality factor used when none is given.
+pub const DEFAULT_LOCALITY: f64 = 0.5;
+
+/// What one edit produced, in scene units.
+#[derive(Clone, Debug)]
+pub struct Edit {
+    pub command: String,
+    pub locality: f64,
+    pub engine: Engine,
+    /// The scene's object names, in the order of the grounding scores.
+    pub object_names: Vec<String>,
+    pub grounding: Grounding,
+    pub original: Trajectory,
+    /// The engine's output before post-processing.
+    pub predicted: Trajectory,
+    pub modified: Trajectory,
+    /// Waypoints post-processing held back.
+    pub adjusted: Vec<usize>,
+    pub warnings: Vec<String>,
+    /// What the field engine understood (none for the model, or when it understood nothing).
+    pub reading: Option<Reading>,
+}
+
+impl Edit {
+    /// The name of the object the command refers to, if any.
+    pub fn referred(&self) -> Option<&str> {
+        self.grounding
+            .referred
+            .map(|i| self.object_names[i].as_str())
+    }
+
+    /// The grounding score of each object, by name.
+    pub fn object_scores(&self) -> Vec<ObjectScore> {
+        self.object_names
+            .iter()
+            .zip(&self.grounding.scores)
+            .map(|(n, s)| ObjectScore {
+                object: n.clone(),
+                score: *s,
+            })
+            .collect()
+    }
+
+    pub fn understood(&self) -> Option<String> {
+        self.reading.as_ref().map(|r| r.describe())
+    }
+
+    /// The JSON report `latte apply` writes.
+    pub fn report(&self) -> EditReport {
+        EditReport {
+            command: self.command.clone(),
+            locality: self.locality,
+            engine: self.engine,
+            grounding: self.object_scores(),
+            referred: self.referred().map(str::to_string),
+            original: self.original.waypoints.clone(),
+            predicted: self.predicted.waypoints.clone(),
+            modified: self.modified.waypoints.clone(),
+            adjusted: self.adjusted.clone(),
+            warnings: self.warnings.clone(),
+            understood: self.understood(),
+        }
+    }
+}
+
+/// The grounding score of one object, for display.
+#[derive(Clone, Debug, Serialize)]
+pub struct ObjectScore {
+    pub object: String,
+    pub score: f32,
+}
+
+/// An edit as `latte apply` reports it (see the README's "Command line").
+#[derive(Clone, Debug, Serialize)]
+pub struct EditReport {
+    pub command: String,
+    pub locality: f64,
+    pub engine: Engine,
+    pub grounding: Vec<ObjectScore>,
+    pub referred: Option<String>,
+    pub original: Vec<Waypoint>,
+    pub predicted: Vec<Waypoint>,
+    pub modified: Vec<Waypoint>,
+    pub adjusted: Vec<usize>,
+    pub warnings: Vec<String>,
+    pub understood: Option<String>,
+}
+
+/// Checks a command before any work: empty, too long, or without words is a clear error.
+pub fn check_command(command: &str) -> Result<&str> {
+    let c = command.trim();
+    if c.is_empty() {
+        bail!(
+            "the command is empty: type what should change, e.g. \"stay further away from the laptop\""
+        );
+    }
+    if c.chars().count() > 300 {
+        bail!(
+            "the command is {} characters long; keep it to one instruction under 300 characters",
+            c.chars().count()
+        );
+    }
+    if !c.chars().any(|ch| ch.is_alphabetic()) {
+        bail!(
+            "the command \"{c}\" has no words; say what should change, e.g. \"go slower near the glass\""
+        );
+    }
+    Ok(c)
+}
+
+pub struct Pipeline {
+    pub grounder: Grounder,
+    pub model: Option<Arc<LoadedModel>>,
+    pub field: FieldEngine,
+}
+
+/// The original trajectory at the model's waypoint count, with the scene in the model frame.
+struct Framed {
+    original: Trajectory,
+    frame: ModelFrame,
+    input: Trajectory,
+    objects: Vec<[f64; 3]>,
+}
+
+impl Pipeline {
+    pub fn new(encoder: Arc<SentenceEncoder>, model: Option<Arc<LoadedModel>>) -> Result<Self> {
+        let field = FieldEngine::new(&encoder)?;
+        Ok(Self {
+            grounder: Grounder::new(encoder),
+            model,
+            field,
+        })
+    }
+
+    /// Uses CLIP for grounding by object images from now on.
+    pub fn with_clip(mut self, clip: Arc<crate::language::clip::Clip>) -> Self {
+        self.grounder.clip = Some(clip);
+        self
+    }
+
+    /// Loads the encoder (and CLIP, when installed) from `models_dir` and the model from
+    /// `model`; a model that fails to load is only an error when `engine` needs it.
+    pub fn load(models_dir: &Path, model: &ModelSource, engine: Engine) -> Result<Self> {
+        let encoder = crate::language::load_sentence_encoder(models_dir)?;
+        let model = match model.load() {
+            Ok(m) => Some(Arc::new(m)),
+            Err(e) if engine == Engine::Model => return Err(e),
+            Err(_) => None,
+        };
+        let pipeline = Self::new(encoder, model)?;
+        match crate::language::clip::load_installed(models_dir)? {
+            Some(clip) => Ok(pipeline.with_clip(Arc::new(clip))),
+            None => Ok(pipeline),
+        }
+    }
+
+    /// Image-mode grounding when CLIP is loaded and every object has a readable image
+    /// (paths relative to `images_dir`); otherwise text mode on the names.
+    fn ground(&self, req: &EditRequest, command: &str, warnings: &mut Vec<String>) -> Result<Grounding> {
+        let scene = req.scene;
+        let names = scene.object_names();
+        if let (Some(clip), Some(dir)) = (&self.grounder.clip, req.images_dir) {
+            let images: Option<Vec<&std::path::PathBuf>> =
+                scene.objects.iter().map(|o| o.image.as_ref()).collect();
+            if let Some(images) = images.filter(|i| !i.is_empty()) {
+                let pixels: Result<Vec<_>> = images
+                    .iter()
+                    .map(|image| {
+                        let p = dir.join(image);
+                        let img = image::open(&p)
+                            .with_context(|| format!("{}: cannot read the image", p.display()))?;
+                        clip.preprocess(&img)
+                    })
+                    .collect();
+                match pixels {
+                    Ok(pixels) => return self.grounder.ground_images(command, &pixels, &names),
+                    Err(e) => warnings.push(format!("{e:#}; grounding by object names instead")),
+                }
+            }
+        }
+        self.grounder.ground_names(command, &names)
+    }
+
+    /// Applies one command: check it, frame the scene, ground, run the engine, move back and
+    /// post-process into the admissible region.
+    pub fn edit(&self, req: &EditRequest) -> Result<Edit> {
+        let command = check_command(req.command)?;
+        check_locality(req.locality)?;
+        let mut warnings = Vec::new();
+        let framed = frame_scene(req.scene, &mut warnings);
+        let grounding = self.ground(req, command, &mut warnings)?;
+        let (predicted_model, reading) =
+            self.run_engine(req, command, &framed, &grounding, &mut warnings)?;
+        // Unchanged means unchanged: no round trip through the model frame.
+        let predicted = if reading.is_none() && req.engine == Engine::Field {
+            framed.original.clone()
+        } else {
+            framed.frame.from_model(&predicted_model)
+        };
+        if predicted.waypoints.iter().flatten().any(|v| !v.is_finite()) {
+            bail!(
+                "the {} engine produced non-finite waypoints; nothing was changed",
+                req.engine.name()
+            );
+        }
+        let adjusted = Admissible::from_scene(req.scene).satisfy(&framed.original, &predicted);
+        warnings.extend(adjusted.warnings.iter().cloned());
+        if !adjusted.adjusted.is_empty() {
+            warnings.push(format!(
+                "{} waypoint(s) were held back by the constraints",
+                adjusted.adjusted.len()
+            ));
+        }
+        Ok(Edit {
+            command: command.to_string(),
+            locality: req.locality,
+            engine: req.engine,
+            object_names: req.scene.object_names(),
+            grounding,
+            original: framed.original,
+            predicted,
+            modified: adjusted.trajectory,
+            adjusted: adjusted.adjusted,
+            warnings,
+            reading,
+        })
+    }
+
+    /// The engine's trajectory in the model frame, and what the field engine understood.
+    fn run_engine(
+        &self,
+        req: &EditRequest,
+        command: &str,
+        framed: &Framed,
+        grounding: &Grounding,
+        warnings: &mut Vec<String>,
+    ) -> Result<(Trajectory, Option<Reading>)> {
+        match req.engine {
+            Engine::Model => {
+                let model = self
+                    .model
+                    .as_ref()
+                    .context("no trained model is loaded (pass --model, or use --engine field)")?;
+                let max_objects = model.card.config.max_objects;
+                if framed.objects.len() > max_objects {
+                    warnings.push(format!(
+                        "the scene has {} objects; the model sees the {max_objects} most likely referents",
+                        framed.objects.len(),
+                    ));
+                }
+                let input = ModelInput {
+                    text: self.grounder.encoder.encode(command)?,
+                    locality: req.locality,
+                    grounding: grounding.probs.clone(),
+                    objects: framed.objects.clone(),
+                    waypoints: framed.input.waypoints.clone(),
+                };
+                Ok((Trajectory::new(model.predict(&[&input])?.remove(0)), None))
+            }
+            Engine::Field => {
+                let names = req.scene.object_names();
+                match self.field.read(&self.grounder.encoder, command, &names, grounding)? {
+                    Some(r) => {
+                        let out = self
+                            .field
+                            .apply(&r, &framed.input, &framed.objects, req.locality);
+                        Ok((out, Some(r)))
+                    }
+                    None => {
+                        warnings.push(format!(
+                            "the field engine did not understand \"{command}\"; the trajectory is unchanged"
+                        ));
+                        Ok((framed.input.clone(), None))
+                    }
+                }
+            }
+        }
+    }
+}
+
+fn check_locality(locality: f64) -> Result<()> {
+    if !(0.0..=1.5).contains(&locality) || !locality.is_finite() {
+        bail!("--locality {locality} is outside [0, 1.5]; 0.3–0.9 is the trained range");
+    }
+    Ok(())
+}
+
+/// Resamples the scene's trajectory to the model's waypoint count (with a warning when that
+/// changes it) and maps trajectory and objects into the model frame.
+fn frame_scene(scene: &Scene, warnings: &mut Vec<String>) -> Framed {
+    let scene_traj = scene.trajectory();
+    let original = if scene_traj.len() == MODEL_WAYPOINTS {
+        scene_traj
+    } else {
+        warnings.push(format!(
+            "the trajectory was resampled from {} to {MODEL_WAYPOINTS} waypoints",
+            scene_traj.len()
+        ));
+        scene_traj.resample(MODEL_WAYPOINTS)
+    };
+    let frame = ModelFrame::fit(&original);
+    let input = frame.to_model(&original);
+    let objects = scene
+        .objects
+        .iter()
+        .map(|o| frame.point_to_model(o.position))
+        .collect();
+    Framed {
+        original,
+        frame,
+        input,
+        objects,
+    }
+}
+
+/// The result trajectory as (t, x, y, z, v) rows for a controller.
+pub fn export_rows(waypoints: &[[f64; 4]], min_speed: f64) -> Vec<[f64; 5]> {
+    let t = Trajectory::new(waypoints.to_vec());
+    let times = t.timestamps(min_speed);
+    waypoints
+        .iter()
+        .zip(times)
+        .map(|(w, t)| [t, w[0], w[1], w[2], w[3]])
+        .collect()
+}
+
+/// Writes the export as CSV or JSON, by extension.
+pub fn write_export(path: &std::path::Path, waypoints: &[[f64; 4]]) -> Result<()> {
+    let rows = export_rows(waypoints, 1e-3);
+    let text = match path.extension().and_then(|e| e.to_str()) {
+        Some("csv") => {
+            let mut s = String::from("t,x,y,z,v\n");
+            for r in &rows {
+                s += &format!("{},{},{},{},{}\n", r[0], r[1], r[2], r[3], r[4]);
+            }
+            s
+        }
+        Some("json") => serde_json::to_string_pretty(
+            &rows
+                .iter()
+                .map(|r| serde_json::json!({"t": r[0], "x": r[1], "y": r[2], "z": r[3], "v": r[4]}))
+                .collect::<Vec<_>>(),
+        )?,
+        _ => bail!("{}: export as .csv or .json", path.display()),
+    };
+    std::fs::write(path, text).with_context(|| format!("cannot write {}", path.display()))
+}
