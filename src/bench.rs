@@ -133,26 +133,22 @@ pub fn run(models_dir: &Path) -> Result<Vec<BenchResult>> {
         100.0,
     ));
 
-    let builtin = Arc::new(LoadedModel::builtin()?);
-    {
-        let model = &builtin;
-        let pipeline = Pipeline::new(encoder.clone(), Some(model.clone()))?;
-        edit(&pipeline, &kitchen, command, Engine::Model)?;
-        out.push(result(
-            &format!(
-                "command → trajectory, {} ({:?})",
-                model.name, model.card.config.decoder
-            ),
-            time_ms(20, || edit(&pipeline, &kitchen, command, Engine::Model))?,
-            "ms",
-            true,
-            if model.card.config.decoder == DecoderKind::Parallel {
-                5.0
-            } else {
-                40.0
-            },
-        ));
-    }
+    let model = Arc::new(LoadedModel::builtin()?);
+    let decoder = model.card.config.decoder;
+    let name = format!("command → trajectory, {} ({decoder:?})", model.name);
+    let pipeline = Pipeline::new(encoder.clone(), Some(model))?;
+    edit(&pipeline, &kitchen, command, Engine::Model)?;
+    out.push(result(
+        &name,
+        time_ms(20, || edit(&pipeline, &kitchen, command, Engine::Model))?,
+        "ms",
+        true,
+        if decoder == DecoderKind::Parallel {
+            5.0
+        } else {
+            40.0
+        },
+    ));
     let pipeline = Pipeline::new(encoder.clone(), None)?;
     out.push(result(
         "command → trajectory, field engine",
