@@ -82,8 +82,8 @@ pub fn run(models_dir: &Path) -> Result<Vec<BenchResult>> {
     let original = kitchen.trajectory().resample(40);
     let mut predicted = original.clone();
     for (i, w) in predicted.waypoints.iter_mut().enumerate() {
-        w[2] -= 0.15 * (i as f64 / 39.0 * std::f64::consts::PI).sin();
-        w[3] *= 1.5;
+        w.position[2] -= 0.15 * (i as f64 / 39.0 * std::f64::consts::PI).sin();
+        w.speed *= 1.5;
     }
     let region = Admissible::from_scene(&kitchen);
     out.push(result(

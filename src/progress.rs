@@ -121,7 +121,10 @@ impl Progress for TrainReporter {
 
 impl TrainObserver for TrainReporter {
     fn on_step(&mut self, state: &TrainState, loss: f64, smoothed: f64, _lr: f64) {
-        let logged = self.log.as_ref().map_or(Ok(()), |l| l.loss(state.step, loss));
+        let logged = self
+            .log
+            .as_ref()
+            .map_or(Ok(()), |l| l.loss(state.step, loss));
         self.logged(logged);
         self.bars.set_message(format!(
             "step {} epoch {} loss {smoothed:.3e}",

@@ -6,7 +6,16 @@ use std::process::Command;
 fn the_core_depends_on_no_ui_recorder_or_cli_crate() {
     let out = Command::new(env!("CARGO"))
         .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .args(["tree", "--offline", "-p", "latte-core", "-e", "normal,build", "--prefix", "none"])
+        .args([
+            "tree",
+            "--offline",
+            "-p",
+            "latte-core",
+            "-e",
+            "normal,build",
+            "--prefix",
+            "none",
+        ])
         .output()
         .unwrap();
     assert!(
@@ -22,7 +31,16 @@ fn the_core_depends_on_no_ui_recorder_or_cli_crate() {
     assert!(crates.len() > 20, "unexpectedly small tree:\n{tree}");
     assert!(crates.contains(&"candle-core"), "{tree}");
     for line in &crates {
-        for banned in ["bevy", "rerun", "re_", "clap", "indicatif", "egui", "winit", "wgpu"] {
+        for banned in [
+            "bevy",
+            "rerun",
+            "re_",
+            "clap",
+            "indicatif",
+            "egui",
+            "winit",
+            "wgpu",
+        ] {
             assert!(
                 !line.starts_with(banned),
                 "latte-core depends on {line} (no {banned}* crate belongs in the core)"

@@ -22,7 +22,12 @@ fn score(set: &[(&str, &str, Option<&str>, Effect)]) -> (usize, usize) {
         let target = object
             .and_then(|o| scene.objects.iter().find(|x| x.name == o))
             .map(|o| o.position);
-        let good = moved_as_asked(*effect, &r.original.waypoints, &r.modified.waypoints, target);
+        let good = moved_as_asked(
+            *effect,
+            &r.original.waypoints,
+            &r.modified.waypoints,
+            target,
+        );
         if !good {
             println!(
                 "not as asked: {scene_name}: {command:?} ({effect:?}) understood {:?}",
@@ -31,7 +36,10 @@ fn score(set: &[(&str, &str, Option<&str>, Effect)]) -> (usize, usize) {
         }
         total += 1;
         ok += good as usize;
-        assert_eq!(r.modified.waypoints[0], r.original.waypoints[0], "waypoint 0 moved");
+        assert_eq!(
+            r.modified.waypoints[0], r.original.waypoints[0],
+            "waypoint 0 moved"
+        );
     }
     (ok, total)
 }
@@ -62,12 +70,8 @@ fn nonsense_is_reported_not_forced() {
     let pipeline = Pipeline::new(encoder(), None).unwrap();
     let scene = scene("tabletop");
     assert!(field_edit(&pipeline, &scene, "   ").is_err());
-    assert!(
-        field_edit(&pipeline, &scene, "1234 !!")
-            .is_err()
-    );
-    let r = field_edit(&pipeline, &scene, "purple monkey dishwasher")
-        .unwrap();
+    assert!(field_edit(&pipeline, &scene, "1234 !!").is_err());
+    let r = field_edit(&pipeline, &scene, "purple monkey dishwasher").unwrap();
     if r.understood().is_none() {
         assert_eq!(r.modified, r.original);
         assert!(r.warnings.iter().any(|w| w.contains("did not understand")));
@@ -78,8 +82,7 @@ fn nonsense_is_reported_not_forced() {
 fn exports_have_time_stamps() {
     let pipeline = Pipeline::new(encoder(), None).unwrap();
     let scene = scene("tabletop");
-    let r = field_edit(&pipeline, &scene, "go to the left")
-        .unwrap();
+    let r = field_edit(&pipeline, &scene, "go to the left").unwrap();
     let dir = out_dir("export");
     latte_core::pipeline::write_export(&dir.join("t.csv"), &r.modified.waypoints).unwrap();
     let text = std::fs::read_to_string(dir.join("t.csv")).unwrap();

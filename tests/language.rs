@@ -341,7 +341,10 @@ fn clip_full_path_on_a_tiny_model() {
     assert!((g.probs.iter().sum::<f32>() - 1.0).abs() < 1e-5);
     // Without images the same pipeline falls back to the names.
     scene.objects[1].image = None;
-    assert_eq!(ground(&scene).mode, latte_core::language::GroundingMode::Text);
+    assert_eq!(
+        ground(&scene).mode,
+        latte_core::language::GroundingMode::Text
+    );
 }
 
 /// The softmax temperature is calibrated: at TEXT_TEMPERATURE the mean confidence of the argmax

@@ -114,8 +114,8 @@ fn shipped_model_applies_to_every_scene_within_the_constraints() {
         let scene = scene(name);
         let region = latte_core::constraints::Admissible::from_scene(&scene);
         for w in modified {
-            let w: [f64; 4] = std::array::from_fn(|c| w[c].as_f64().unwrap());
-            assert!(w.iter().all(|x| x.is_finite()));
+            let w: latte_core::trajectory::Waypoint = serde_json::from_value(w.clone()).unwrap();
+            assert!(w.is_finite());
             assert!(region.waypoint_ok(&w), "{name}: {w:?} outside K");
         }
     }

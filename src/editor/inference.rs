@@ -95,12 +95,7 @@ impl Plugin for InferencePlugin {
     }
 }
 
-fn worker(
-    models_dir: PathBuf,
-    model: ModelSource,
-    jobs: Receiver<Job>,
-    replies: Sender<Reply>,
-) {
+fn worker(models_dir: PathBuf, model: ModelSource, jobs: Receiver<Job>, replies: Sender<Reply>) {
     // First start on a new machine: fetch the sentence encoder (the UI shows the wait).
     if !models::is_present(&models::SENTENCE_ENCODER, &models_dir) {
         let _ = replies.send(Reply::Fetching);
@@ -149,7 +144,12 @@ fn worker(
 }
 
 fn receive(mut inf: ResMut<Inference>, mut session: ResMut<Session>) {
-    let replies: Vec<Reply> = inf.rx.lock().unwrap_or_else(|e| e.into_inner()).try_iter().collect();
+    let replies: Vec<Reply> = inf
+        .rx
+        .lock()
+        .unwrap_or_else(|e| e.into_inner())
+        .try_iter()
+        .collect();
     for reply in replies {
         match reply {
             Reply::Ready { model } => {

@@ -20,7 +20,7 @@ use bevy_egui::{EguiPlugin, EguiPrimaryContextPass};
 use latte_core::model::ModelSource;
 use latte_core::pipeline::{DEFAULT_LOCALITY, Edit, Engine};
 use latte_core::scene::{LoadedScene, Platform, Scene, SceneError, TrajectorySpec, Workspace};
-use latte_core::trajectory::Trajectory;
+use latte_core::trajectory::{Trajectory, Waypoint};
 use latte_view::view3d::{SceneViewPlugin, ViewSet, ViewState};
 
 /// A step that would lose unsaved edits, waiting for the user's answer.
@@ -48,7 +48,10 @@ pub struct Document {
 }
 
 impl Document {
-    fn new(loaded: Result<LoadedScene, SceneError>, fallback_path: PathBuf) -> (Self, Vec<String>, Option<String>) {
+    fn new(
+        loaded: Result<LoadedScene, SceneError>,
+        fallback_path: PathBuf,
+    ) -> (Self, Vec<String>, Option<String>) {
         let (path, scene, notes, error) = match loaded {
             Ok(l) => (l.path, l.scene, l.warnings, None),
             Err(e) => (fallback_path, empty_scene(), vec![], Some(e.to_string())),
@@ -122,7 +125,7 @@ impl Document {
     }
 
     /// `waypoints` become the original trajectory (Accept), undoably.
-    pub fn set_trajectory(&mut self, waypoints: Vec<[f64; 4]>) {
+    pub fn set_trajectory(&mut self, waypoints: Vec<Waypoint>) {
         self.checkpoint();
         self.scene.trajectory = TrajectorySpec::Waypoints(waypoints);
         self.touched();
@@ -264,7 +267,10 @@ fn empty_scene() -> Scene {
     Scene {
         name: "empty".into(),
         objects: vec![],
-        trajectory: TrajectorySpec::Waypoints(vec![[0.0, 0.0, 0.2, 0.1], [0.5, 0.0, 0.2, 0.1]]),
+        trajectory: TrajectorySpec::Waypoints(vec![
+            Waypoint::new([0.0, 0.0, 0.2], 0.1),
+            Waypoint::new([0.5, 0.0, 0.2], 0.1),
+        ]),
         workspace: Workspace {
             min: [-0.5, -0.5, 0.0],
             max: [1.0, 0.5, 0.5],
@@ -295,7 +301,10 @@ impl Plugin for EditorPlugin {
     fn build(&self, app: &mut App) {
         let (loaded, fallback) = match &self.scene {
             Some(p) => (Scene::load(p), p.clone()),
-            None => (Scene::load_default(), PathBuf::from(latte_core::scene::DEFAULT_SCENE_FILE)),
+            None => (
+                Scene::load_default(),
+                PathBuf::from(latte_core::scene::DEFAULT_SCENE_FILE),
+            ),
         };
         let (doc, notes, error) = Document::new(loaded, fallback);
         for w in &notes {
@@ -375,7 +384,12 @@ fn spawn_ui_camera(mut commands: Commands, mut settings: ResMut<bevy_egui::EguiG
 
 /// Copies what the view draws from the document and the session; the scene itself only when
 /// its revision changed.
-fn sync_view(doc: Res<Document>, session: Res<Session>, ui: Res<UiState>, mut view: ResMut<ViewState>) {
+fn sync_view(
+    doc: Res<Document>,
+    session: Res<Session>,
+    ui: Res<UiState>,
+    mut view: ResMut<ViewState>,
+) {
     if view.revision != doc.revision || view.scene.is_none() {
         view.scene = Some(doc.scene.clone());
         view.scene_dir = doc.path.parent().map(PathBuf::from);

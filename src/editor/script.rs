@@ -87,11 +87,7 @@ impl Plugin for ScriptPlugin {
     }
 }
 
-fn count_frames(
-    mut run: ResMut<Run>,
-    stage: Res<State<Stage>>,
-    mut exit: MessageWriter<AppExit>,
-) {
+fn count_frames(mut run: ResMut<Run>, stage: Res<State<Stage>>, mut exit: MessageWriter<AppExit>) {
     run.frames += 1;
     if run.frames > MAX_FRAMES {
         eprintln!(

@@ -7,7 +7,7 @@ use bevy_egui::{EguiContexts, egui};
 use egui_plot::{Legend, Line, Plot, PlotPoints};
 
 use latte_core::pipeline::Engine;
-use latte_core::trajectory::Trajectory;
+use latte_core::trajectory::{Trajectory, Waypoint};
 
 use super::inference::Inference;
 use super::{Document, Pending, Playback, Session, UiState};
@@ -70,7 +70,9 @@ pub fn panels(
         .height();
     let left = egui::Panel::left("command")
         .exact_size(330.0)
-        .show(&mut root, |ui| command_panel(ui, &mut doc, &mut session, &mut inf))
+        .show(&mut root, |ui| {
+            command_panel(ui, &mut doc, &mut session, &mut inf)
+        })
         .response
         .rect
         .width();
@@ -210,7 +212,12 @@ fn toolbar(
     });
 }
 
-fn command_panel(ui: &mut egui::Ui, doc: &mut Document, session: &mut Session, inf: &mut Inference) {
+fn command_panel(
+    ui: &mut egui::Ui,
+    doc: &mut Document,
+    session: &mut Session,
+    inf: &mut Inference,
+) {
     ui.heading(&doc.scene.name);
     ui.label(format!(
         "{} objects · {} platform",
@@ -330,17 +337,20 @@ fn speed_profiles(ui: &mut egui::Ui, doc: &Document, session: &Session, over_tim
         ui.radio_value(over_time, true, "time");
     });
     let over_time = *over_time;
-    let series = |wps: &[[f64; 4]]| -> Vec<[f64; 2]> {
+    let series = |wps: &[Waypoint]| -> Vec<[f64; 2]> {
         let t = Trajectory::new(wps.to_vec());
         let x = if over_time {
             t.timestamps(1e-3)
         } else {
             t.arc_lengths()
         };
-        x.iter().zip(wps).map(|(x, w)| [*x, w[3]]).collect()
+        x.iter().zip(wps).map(|(x, w)| [*x, w.speed]).collect()
     };
     let orig = series(&doc.original.waypoints);
-    let modi = session.result.as_ref().map(|r| series(&r.modified.waypoints));
+    let modi = session
+        .result
+        .as_ref()
+        .map(|r| series(&r.modified.waypoints));
     let width = (ui.available_width() - 16.0) / 3.0;
     let height = ui.available_height() - 4.0;
     let xlabel = if over_time {
@@ -396,7 +406,7 @@ fn speed_profiles(ui: &mut egui::Ui, doc: &Document, session: &Session, over_tim
                         .iter()
                         .zip(&r.original.waypoints)
                         .zip(&r.modified.waypoints)
-                        .map(|((xy, o), n)| [xy[0], n[3] - o[3]])
+                        .map(|((xy, o), n)| [xy[0], n.speed - o.speed])
                         .collect();
                     p.line(
                         Line::new("modified − original", PlotPoints::from(diff))

@@ -6,6 +6,7 @@ use std::process::{Command, Output};
 use std::sync::{Arc, OnceLock};
 
 use latte_core::language::{SentenceEncoder, load_sentence_encoder, models};
+use latte_core::trajectory::{Waypoint, distance3};
 
 pub fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -465,26 +466,24 @@ fn mean(v: impl Iterator<Item = f64>) -> f64 {
 /// Whether `modified` moved from `original` in the direction `effect` names.
 pub fn moved_as_asked(
     effect: Effect,
-    original: &[[f64; 4]],
-    modified: &[[f64; 4]],
+    original: &[Waypoint],
+    modified: &[Waypoint],
     object: Option<[f64; 3]>,
 ) -> bool {
-    let d = |w: &[f64; 4], p: [f64; 3]| {
-        ((w[0] - p[0]).powi(2) + (w[1] - p[1]).powi(2) + (w[2] - p[2]).powi(2)).sqrt()
-    };
+    let d = |w: &Waypoint, p: [f64; 3]| distance3(w.position, p);
     let delta =
-        |f: &dyn Fn(&[f64; 4]) -> f64| mean(modified.iter().map(f)) - mean(original.iter().map(f));
+        |f: &dyn Fn(&Waypoint) -> f64| mean(modified.iter().map(f)) - mean(original.iter().map(f));
     let eps = 1e-4;
     match effect {
         Effect::Closer => object.is_some_and(|p| delta(&|w| d(w, p)) < -eps),
         Effect::Further => object.is_some_and(|p| delta(&|w| d(w, p)) > eps),
-        Effect::Faster => delta(&|w| w[3]) > eps,
-        Effect::Slower => delta(&|w| w[3]) < -eps,
-        Effect::Left => delta(&|w| w[0]) < -eps,
-        Effect::Right => delta(&|w| w[0]) > eps,
-        Effect::Front => delta(&|w| w[1]) > eps,
-        Effect::Back => delta(&|w| w[1]) < -eps,
-        Effect::Up => delta(&|w| w[2]) > eps,
-        Effect::Down => delta(&|w| w[2]) < -eps,
+        Effect::Faster => delta(&|w| w.speed) > eps,
+        Effect::Slower => delta(&|w| w.speed) < -eps,
+        Effect::Left => delta(&|w| w.position[0]) < -eps,
+        Effect::Right => delta(&|w| w.position[0]) > eps,
+        Effect::Front => delta(&|w| w.position[1]) > eps,
+        Effect::Back => delta(&|w| w.position[1]) < -eps,
+        Effect::Up => delta(&|w| w.position[2]) > eps,
+        Effect::Down => delta(&|w| w.position[2]) < -eps,
     }
 }

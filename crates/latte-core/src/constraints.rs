@@ -12,7 +12,7 @@ use parry3d::shape::SharedShape;
 use serde::Serialize;
 
 use crate::scene::{Platform, Scene, Shape, SpeedLimits, Workspace};
-use crate::trajectory::{Trajectory, Waypoint, position};
+use crate::trajectory::{Trajectory, Waypoint};
 
 /// How far inside the boundary a clipped waypoint is placed (metres), so it stays admissible
 /// despite the f32 precision of the shape queries.
@@ -143,7 +143,7 @@ impl Admissible {
     }
 
     pub fn waypoint_ok(&self, w: &Waypoint) -> bool {
-        self.speed_ok(w[3]) && self.position_violations(position(w)).is_empty()
+        self.speed_ok(w.speed) && self.position_violations(w.position).is_empty()
     }
 
     /// Whether the straight segment a–b stays clear of every inflated obstacle. (The convex
@@ -254,15 +254,15 @@ impl Admissible {
         }
         if let Platform::Ground { height } = self.platform {
             for w in &mut target {
-                w[2] = height;
+                w.position[2] = height;
             }
         }
         alphas[0] = 0.0;
         let mut original_bad = vec![false; n];
         for i in 0..n {
             let o = original.waypoints[i];
-            let v = self.position_violations(position(&o));
-            if !v.is_empty() || !self.speed_ok(o[3]) {
+            let v = self.position_violations(o.position);
+            if !v.is_empty() || !self.speed_ok(o.speed) {
                 original_bad[i] = true;
                 let why = if v.is_empty() {
                     "speed outside the limits".to_string()
@@ -280,12 +280,12 @@ impl Admissible {
                 continue;
             }
             alphas[i] = self
-                .travel_limit(position(&original.waypoints[i]), position(&target[i]))
+                .travel_limit(original.waypoints[i].position, target[i].position)
                 .unwrap_or(0.0);
         }
         let at = |i: usize, alpha: f64, target: &[Waypoint]| -> [f64; 3] {
-            let o = position(&original.waypoints[i]);
-            let m = position(&target[i]);
+            let o = original.waypoints[i].position;
+            let m = target[i].position;
             std::array::from_fn(|c| o[c] + alpha * (m[c] - o[c]))
         };
         // Segments: shrink both ends toward the original until the segment is clear. The
@@ -331,12 +331,14 @@ impl Admissible {
             }
             let p = at(i, alphas[i], &target);
             let v = if original_bad[i] {
-                o[3]
+                o.speed
             } else {
-                target[i][3].clamp(self.speed.min.min(o[3]), self.speed.max.max(o[3]))
+                target[i]
+                    .speed
+                    .clamp(self.speed.min.min(o.speed), self.speed.max.max(o.speed))
             };
-            let w = [p[0], p[1], p[2], v];
-            if alphas[i] < 1.0 || v != target[i][3] {
+            let w = Waypoint::new(p, v);
+            if alphas[i] < 1.0 || v != target[i].speed {
                 adjusted.push(i);
             }
             out.push(w);

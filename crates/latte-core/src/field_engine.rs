@@ -7,9 +7,9 @@ use anyhow::Result;
 use serde::Serialize;
 
 use crate::geometry::field::{DEFAULT_ITERATIONS, relax};
-use crate::vocab::{CARTESIAN_WORDS, ChangeType, Field};
 use crate::language::{Grounding, SentenceEncoder, sentence::cosine};
 use crate::trajectory::Trajectory;
+use crate::vocab::{CARTESIAN_WORDS, ChangeType, Field};
 
 /// Best template similarity below which the engine says it did not understand.
 pub const MIN_TEMPLATE_SIMILARITY: f32 = 0.35;

@@ -13,9 +13,16 @@ pub struct Metrics {
     pub dfd: f64,
 }
 
+/// Euclidean distance in R⁴ (position and speed together, as the paper measures).
 fn dist4(a: &Waypoint, b: &Waypoint) -> f64 {
+    let (a, b) = (a.to_array(), b.to_array());
     ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2) + (a[3] - b[3]).powi(2))
         .sqrt()
+}
+
+fn channel_differences(p: &Waypoint, t: &Waypoint) -> [f64; 4] {
+    let (p, t) = (p.to_array(), t.to_array());
+    std::array::from_fn(|c| p[c] - t[c])
 }
 
 /// Mean of squared element differences.
@@ -23,7 +30,7 @@ pub fn mse(pred: &[Waypoint], truth: &[Waypoint]) -> f64 {
     let s: f64 = pred
         .iter()
         .zip(truth)
-        .map(|(p, t)| (0..4).map(|c| (p[c] - t[c]).powi(2)).sum::<f64>())
+        .map(|(p, t)| channel_differences(p, t).map(|d| d * d).iter().sum::<f64>())
         .sum();
     s / (4 * pred.len()) as f64
 }
@@ -33,7 +40,7 @@ pub fn mae(pred: &[Waypoint], truth: &[Waypoint]) -> f64 {
     let s: f64 = pred
         .iter()
         .zip(truth)
-        .map(|(p, t)| (0..4).map(|c| (p[c] - t[c]).abs()).sum::<f64>())
+        .map(|(p, t)| channel_differences(p, t).map(f64::abs).iter().sum::<f64>())
         .sum();
     s / (4 * pred.len()) as f64
 }
@@ -124,13 +131,19 @@ mod tests {
     use super::*;
 
     fn pts(v: &[f64]) -> Vec<Waypoint> {
-        v.iter().map(|&x| [x, 0.0, 0.0, 0.0]).collect()
+        v.iter()
+            .map(|&x| Waypoint::new([x, 0.0, 0.0], 0.0))
+            .collect()
+    }
+
+    fn rows<const N: usize>(r: [[f64; 4]; N]) -> Vec<Waypoint> {
+        r.into_iter().map(Waypoint::from_array).collect()
     }
 
     #[test]
     fn mse_and_mae_by_hand() {
-        let a = vec![[1.0, 2.0, 0.0, 0.0], [0.0, 0.0, 0.0, 1.0]];
-        let b = vec![[0.0, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0]];
+        let a = rows([[1.0, 2.0, 0.0, 0.0], [0.0, 0.0, 0.0, 1.0]]);
+        let b = rows([[0.0; 4]; 2]);
         // squares: 1 + 4 + 1 = 6 over 8 elements; abs: 1 + 2 + 1 = 4 over 8.
         assert!((mse(&a, &b) - 0.75).abs() < 1e-15);
         assert!((mae(&a, &b) - 0.5).abs() < 1e-15);
@@ -144,7 +157,7 @@ mod tests {
         assert_eq!(dtw(&pts(&[0.0, 1.0, 2.0]), &pts(&[0.0, 1.0, 2.0])), 0.0);
         assert!((dtw(&pts(&[0.0, 1.0, 2.0]), &pts(&[1.0, 2.0, 3.0])) - 2.0).abs() < 1e-15);
         // Euclidean in R⁴: a (3,4) offset in (x, v) costs 5.
-        assert!((dtw(&[[0.0, 0.0, 0.0, 0.0]], &[[3.0, 0.0, 0.0, 4.0]]) - 5.0).abs() < 1e-15);
+        assert!((dtw(&rows([[0.0; 4]]), &rows([[3.0, 0.0, 0.0, 4.0]])) - 5.0).abs() < 1e-15);
     }
 
     #[test]
@@ -157,8 +170,8 @@ mod tests {
 
     #[test]
     fn sample_metrics_skip_the_start() {
-        let a = vec![[9.0, 9.0, 9.0, 9.0], [0.0; 4], [0.0; 4]];
-        let b = vec![[0.0; 4]; 3];
+        let a = rows([[9.0, 9.0, 9.0, 9.0], [0.0; 4], [0.0; 4]]);
+        let b = rows([[0.0; 4]; 3]);
         assert_eq!(sample_metrics(&a, &b), Metrics::default());
     }
 }

@@ -213,7 +213,12 @@ impl Pipeline {
 
     /// Image-mode grounding when CLIP is loaded and every object has a readable image
     /// (paths relative to `images_dir`); otherwise text mode on the names.
-    fn ground(&self, req: &EditRequest, command: &str, warnings: &mut Vec<String>) -> Result<Grounding> {
+    fn ground(
+        &self,
+        req: &EditRequest,
+        command: &str,
+        warnings: &mut Vec<String>,
+    ) -> Result<Grounding> {
         let scene = req.scene;
         let names = scene.object_names();
         if let (Some(clip), Some(dir)) = (&self.grounder.clip, req.images_dir) {
@@ -254,7 +259,7 @@ impl Pipeline {
         } else {
             framed.frame.from_model(&predicted_model)
         };
-        if predicted.waypoints.iter().flatten().any(|v| !v.is_finite()) {
+        if predicted.waypoints.iter().any(|w| !w.is_finite()) {
             bail!(
                 "the {} engine produced non-finite waypoints; nothing was changed",
                 req.engine.name()
@@ -316,11 +321,14 @@ impl Pipeline {
             }
             Engine::Field => {
                 let names = req.scene.object_names();
-                match self.field.read(&self.grounder.encoder, command, &names, grounding)? {
+                match self
+                    .field
+                    .read(&self.grounder.encoder, command, &names, grounding)?
+                {
                     Some(r) => {
-                        let out = self
-                            .field
-                            .apply(&r, &framed.input, &framed.objects, req.locality);
+                        let out =
+                            self.field
+                                .apply(&r, &framed.input, &framed.objects, req.locality);
                         Ok((out, Some(r)))
                     }
                     None => {
@@ -371,18 +379,21 @@ fn frame_scene(scene: &Scene, warnings: &mut Vec<String>) -> Framed {
 }
 
 /// The result trajectory as (t, x, y, z, v) rows for a controller.
-pub fn export_rows(waypoints: &[[f64; 4]], min_speed: f64) -> Vec<[f64; 5]> {
+pub fn export_rows(waypoints: &[Waypoint], min_speed: f64) -> Vec<[f64; 5]> {
     let t = Trajectory::new(waypoints.to_vec());
     let times = t.timestamps(min_speed);
     waypoints
         .iter()
         .zip(times)
-        .map(|(w, t)| [t, w[0], w[1], w[2], w[3]])
+        .map(|(w, t)| {
+            let [x, y, z] = w.position;
+            [t, x, y, z, w.speed]
+        })
         .collect()
 }
 
 /// Writes the export as CSV or JSON, by extension.
-pub fn write_export(path: &std::path::Path, waypoints: &[[f64; 4]]) -> Result<()> {
+pub fn write_export(path: &std::path::Path, waypoints: &[Waypoint]) -> Result<()> {
     let rows = export_rows(waypoints, 1e-3);
     let text = match path.extension().and_then(|e| e.to_str()) {
         Some("csv") => {

@@ -211,15 +211,16 @@ fn waypoint_list<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<Waypoint>, D::Er
         )));
     }
     for (i, w) in v.iter().enumerate() {
-        if w.iter().any(|c| !c.is_finite()) {
+        if !w.is_finite() {
             return Err(D::Error::custom(format!(
-                "waypoint {i} has a non-finite number: {w:?}"
+                "waypoint {i} has a non-finite number: {:?}",
+                w.to_array()
             )));
         }
-        if w[3] < 0.0 {
+        if w.speed < 0.0 {
             return Err(D::Error::custom(format!(
                 "waypoint {i} has a negative speed {}",
-                w[3]
+                w.speed
             )));
         }
     }
@@ -454,14 +455,10 @@ impl Scene {
                     None
                 };
                 let pts = smooth.unwrap_or_else(|| points.clone());
-                Trajectory::new(pts.iter().map(|p| [p[0], p[1], p[2], *speed]).collect())
+                Trajectory::new(pts.iter().map(|&p| Waypoint::new(p, *speed)).collect())
                     .resample(MODEL_WAYPOINTS)
             }
         }
-    }
-
-    pub fn object_positions(&self) -> Vec<[f64; 3]> {
-        self.objects.iter().map(|o| o.position).collect()
     }
 
     pub fn object_names(&self) -> Vec<String> {

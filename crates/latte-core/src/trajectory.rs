@@ -3,8 +3,58 @@
 
 use serde::{Deserialize, Serialize};
 
-/// One waypoint: position `x, y, z` and speed `v`.
-pub type Waypoint = [f64; 4];
+/// One waypoint: where the robot is and how fast it moves there. Files hold it as the tuple
+/// `(x, y, z, v)` (JSON: `[x, y, z, v]`).
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct Waypoint {
+    pub position: [f64; 3],
+    pub speed: f64,
+}
+
+impl Waypoint {
+    pub const fn new(position: [f64; 3], speed: f64) -> Self {
+        Self { position, speed }
+    }
+
+    /// `[x, y, z, v]`, the order of files and of the model's tensors.
+    pub const fn from_array(a: [f64; 4]) -> Self {
+        Self::new([a[0], a[1], a[2]], a[3])
+    }
+
+    pub const fn to_array(self) -> [f64; 4] {
+        let [x, y, z] = self.position;
+        [x, y, z, self.speed]
+    }
+
+    /// The waypoint a fraction `t` of the way to `other` (position and speed alike).
+    pub fn lerp(self, other: Waypoint, t: f64) -> Waypoint {
+        let (a, b) = (self.to_array(), other.to_array());
+        Waypoint::from_array(std::array::from_fn(|c| a[c] + t * (b[c] - a[c])))
+    }
+
+    /// True when every coordinate and the speed are finite.
+    pub fn is_finite(self) -> bool {
+        self.to_array().iter().all(|v| v.is_finite())
+    }
+}
+
+impl From<[f64; 4]> for Waypoint {
+    fn from(a: [f64; 4]) -> Self {
+        Waypoint::from_array(a)
+    }
+}
+
+impl Serialize for Waypoint {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        self.to_array().serialize(serializer)
+    }
+}
+
+impl<'de> Deserialize<'de> for Waypoint {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        <[f64; 4]>::deserialize(deserializer).map(Waypoint::from_array)
+    }
+}
 
 /// Number of waypoints the model and the dataset use.
 pub const MODEL_WAYPOINTS: usize = 40;
@@ -14,10 +64,6 @@ pub const MODEL_WAYPOINTS: usize = 40;
 #[serde(transparent)]
 pub struct Trajectory {
     pub waypoints: Vec<Waypoint>,
-}
-
-pub fn position(w: &Waypoint) -> [f64; 3] {
-    [w[0], w[1], w[2]]
 }
 
 /// Euclidean length of a 3-vector.
@@ -35,6 +81,11 @@ impl Trajectory {
         Self { waypoints }
     }
 
+    /// From `[x, y, z, v]` rows.
+    pub fn from_rows(rows: impl IntoIterator<Item = [f64; 4]>) -> Self {
+        Self::new(rows.into_iter().map(Waypoint::from_array).collect())
+    }
+
     pub fn len(&self) -> usize {
         self.waypoints.len()
     }
@@ -49,7 +100,7 @@ impl Trajectory {
         let mut total = 0.0;
         for (i, w) in self.waypoints.iter().enumerate() {
             if i > 0 {
-                total += distance3(position(&self.waypoints[i - 1]), position(w));
+                total += distance3(self.waypoints[i - 1].position, w.position);
             }
             out.push(total);
         }
@@ -98,7 +149,7 @@ impl Trajectory {
                 0.0
             };
             let (p, q) = (wps[seg], wps[seg + 1]);
-            out.push(std::array::from_fn(|c| p[c] + t * (q[c] - p[c])));
+            out.push(p.lerp(q, t));
         }
         Trajectory::new(out)
     }
@@ -112,8 +163,8 @@ impl Trajectory {
         for (i, w) in self.waypoints.iter().enumerate() {
             if i > 0 {
                 let prev = &self.waypoints[i - 1];
-                let len = distance3(position(prev), position(w));
-                let speed = (0.5 * (prev[3] + w[3])).max(min_speed);
+                let len = distance3(prev.position, w.position);
+                let speed = (0.5 * (prev.speed + w.speed)).max(min_speed);
                 now += len / speed;
             }
             t.push(now);
@@ -125,7 +176,7 @@ impl Trajectory {
     pub fn sample_at_time(&self, times: &[f64], time: f64) -> Waypoint {
         let wps = &self.waypoints;
         if wps.len() < 2 || time <= 0.0 {
-            return wps.first().copied().unwrap_or([0.0; 4]);
+            return wps.first().copied().unwrap_or_default();
         }
         let i = times.partition_point(|&t| t <= time);
         if i >= wps.len() {
@@ -137,14 +188,7 @@ impl Trajectory {
         } else {
             1.0
         };
-        std::array::from_fn(|c| wps[i - 1][c] + a * (wps[i][c] - wps[i - 1][c]))
-    }
-
-    pub fn mean_speed(&self) -> f64 {
-        if self.is_empty() {
-            return 0.0;
-        }
-        self.waypoints.iter().map(|w| w[3]).sum::<f64>() / self.len() as f64
+        wps[i - 1].lerp(wps[i], a)
     }
 }
 
@@ -176,11 +220,11 @@ impl ModelFrame {
         let (mut vlo, mut vhi) = (f64::INFINITY, f64::NEG_INFINITY);
         for w in &traj.waypoints {
             for c in 0..3 {
-                lo[c] = lo[c].min(w[c]);
-                hi[c] = hi[c].max(w[c]);
+                lo[c] = lo[c].min(w.position[c]);
+                hi[c] = hi[c].max(w.position[c]);
             }
-            vlo = vlo.min(w[3]);
-            vhi = vhi.max(w[3]);
+            vlo = vlo.min(w.speed);
+            vhi = vhi.max(w.speed);
         }
         if traj.is_empty() {
             return Self {
@@ -225,23 +269,18 @@ impl ModelFrame {
         (v + FRAME_HALF_SPAN) / FRAME_SPAN * self.speed_range + self.speed_min
     }
 
-    /// A length in scene units expressed in the model frame.
-    pub fn length_to_model(&self, d: f64) -> f64 {
-        d / self.scale * FRAME_SPAN
-    }
-
-    pub fn length_from_model(&self, d: f64) -> f64 {
-        d / FRAME_SPAN * self.scale
-    }
-
     pub fn waypoint_to_model(&self, w: &Waypoint) -> Waypoint {
-        let p = self.point_to_model(position(w));
-        [p[0], p[1], p[2], self.speed_to_model(w[3])]
+        Waypoint::new(
+            self.point_to_model(w.position),
+            self.speed_to_model(w.speed),
+        )
     }
 
     pub fn waypoint_from_model(&self, w: &Waypoint) -> Waypoint {
-        let p = self.point_from_model(position(w));
-        [p[0], p[1], p[2], self.speed_from_model(w[3])]
+        Waypoint::new(
+            self.point_from_model(w.position),
+            self.speed_from_model(w.speed),
+        )
     }
 
     pub fn to_model(&self, traj: &Trajectory) -> Trajectory {
@@ -268,14 +307,10 @@ mod tests {
     use super::*;
 
     fn helix(n: usize) -> Trajectory {
-        Trajectory::new(
-            (0..n)
-                .map(|i| {
-                    let t = i as f64 / (n - 1) as f64 * 6.0;
-                    [t.cos(), t.sin(), 0.2 * t, 0.1 + 0.05 * t]
-                })
-                .collect(),
-        )
+        Trajectory::from_rows((0..n).map(|i| {
+            let t = i as f64 / (n - 1) as f64 * 6.0;
+            [t.cos(), t.sin(), 0.2 * t, 0.1 + 0.05 * t]
+        }))
     }
 
     #[test]
@@ -299,10 +334,26 @@ mod tests {
     }
 
     #[test]
+    fn waypoints_are_written_as_x_y_z_v() {
+        let w = Waypoint::new([0.5, -0.25, 2.0], 0.125);
+        assert_eq!(serde_json::to_string(&w).unwrap(), "[0.5,-0.25,2.0,0.125]");
+        assert_eq!(ron::to_string(&w).unwrap(), "(0.5,-0.25,2.0,0.125)");
+        assert_eq!(
+            serde_json::from_str::<Waypoint>("[0.5,-0.25,2,0.125]").unwrap(),
+            w
+        );
+        assert_eq!(
+            ron::from_str::<Waypoint>("(0.5, -0.25, 2.0, 0.125)").unwrap(),
+            w
+        );
+        assert!(serde_json::from_str::<Waypoint>("[0.5, -0.25, 2.0]").is_err());
+    }
+
+    #[test]
     fn resampling_zero_length_path_is_uniform_in_index() {
-        let t = Trajectory::new(vec![[1.0, 1.0, 1.0, 0.0], [1.0, 1.0, 1.0, 1.0]]);
+        let t = Trajectory::from_rows([[1.0, 1.0, 1.0, 0.0], [1.0, 1.0, 1.0, 1.0]]);
         let r = t.resample(5);
-        assert_eq!(r.waypoints[2], [1.0, 1.0, 1.0, 0.5]);
+        assert_eq!(r.waypoints[2], Waypoint::from_array([1.0, 1.0, 1.0, 0.5]));
     }
 
     #[test]
@@ -313,6 +364,7 @@ mod tests {
         let mut lo = [f64::INFINITY; 4];
         let mut hi = [f64::NEG_INFINITY; 4];
         for w in &m.waypoints {
+            let w = w.to_array();
             for c in 0..4 {
                 lo[c] = lo[c].min(w[c]);
                 hi[c] = hi[c].max(w[c]);
@@ -327,6 +379,7 @@ mod tests {
         assert!((lo[3] + 0.3).abs() < 1e-12 && (hi[3] - 0.3).abs() < 1e-12);
         let back = f.from_model(&m);
         for (a, b) in back.waypoints.iter().zip(&t.waypoints) {
+            let (a, b) = (a.to_array(), b.to_array());
             for c in 0..4 {
                 assert!((a[c] - b[c]).abs() <= 1e-9);
             }
@@ -335,7 +388,7 @@ mod tests {
 
     #[test]
     fn constant_speed_frame_is_invertible() {
-        let t = Trajectory::new(vec![[0.0, 0.0, 0.0, 0.2], [1.0, 0.0, 0.0, 0.2]]);
+        let t = Trajectory::from_rows([[0.0, 0.0, 0.0, 0.2], [1.0, 0.0, 0.0, 0.2]]);
         let f = ModelFrame::fit(&t);
         assert!(f.speed_to_model(0.2).abs() < 1e-12);
         assert!((f.speed_from_model(f.speed_to_model(0.35)) - 0.35).abs() < 1e-12);
@@ -343,13 +396,13 @@ mod tests {
 
     #[test]
     fn timestamps_follow_speed() {
-        let t = Trajectory::new(vec![
+        let t = Trajectory::from_rows([
             [0.0, 0.0, 0.0, 1.0],
             [1.0, 0.0, 0.0, 1.0],
             [3.0, 0.0, 0.0, 1.0],
         ]);
         assert_eq!(t.timestamps(1e-3), vec![0.0, 1.0, 3.0]);
         let w = t.sample_at_time(&t.timestamps(1e-3), 2.0);
-        assert!((w[0] - 2.0).abs() < 1e-12);
+        assert!((w.position[0] - 2.0).abs() < 1e-12);
     }
 }

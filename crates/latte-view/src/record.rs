@@ -14,6 +14,7 @@ use bevy::render::view::screenshot::{Screenshot, ScreenshotCaptured};
 use latte_core::model::ModelSource;
 use latte_core::pipeline::{Edit, EditRequest, Engine, Pipeline};
 use latte_core::scene::{Scene, Shape, TrajectorySpec};
+use latte_core::trajectory::Waypoint;
 
 use crate::view3d::{SceneViewPlugin, ViewState, default_camera};
 
@@ -28,8 +29,8 @@ fn rgb(c: [f32; 3]) -> rerun::Color {
     )
 }
 
-fn p32(w: &[f64; 4]) -> [f32; 3] {
-    [w[0] as f32, w[1] as f32, w[2] as f32]
+fn p32(w: &Waypoint) -> [f32; 3] {
+    w.position.map(|c| c as f32)
 }
 
 /// Static scene content: objects by shape, with labels and colours, and the workspace box.
@@ -98,15 +99,15 @@ pub fn log_result(rec: &rerun::RecordingStream, r: &Edit, step: i64) -> Result<(
         .iter()
         .chain(modified)
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), w| {
-            (a.min(w[3]), b.max(w[3]))
+            (a.min(w.speed), b.max(w.speed))
         });
     let size = original
         .iter()
-        .map(|w| w[0])
+        .map(|w| w.position[0])
         .fold(f64::NEG_INFINITY, f64::max)
         - original
             .iter()
-            .map(|w| w[0])
+            .map(|w| w.position[0])
             .fold(f64::INFINITY, f64::min);
     let radius = |v: f64| -> f32 {
         let t = if speed_range.1 > speed_range.0 {
@@ -129,7 +130,7 @@ pub fn log_result(rec: &rerun::RecordingStream, r: &Edit, step: i64) -> Result<(
             format!("world/trajectory/{name}/waypoints"),
             &rerun::Points3D::new(pts)
                 .with_colors([color])
-                .with_radii(wps.iter().map(|w| radius(w[3]))),
+                .with_radii(wps.iter().map(|w| radius(w.speed))),
         )?;
     }
     let adjusted: Vec<[f32; 3]> = r
@@ -150,10 +151,7 @@ pub fn log_result(rec: &rerun::RecordingStream, r: &Edit, step: i64) -> Result<(
         latte_core::Choice::name(r.engine),
         r.locality
     );
-    text += &format!(
-        "referred object: {}\n\n",
-        r.referred().unwrap_or("none")
-    );
+    text += &format!("referred object: {}\n\n", r.referred().unwrap_or("none"));
     let scores = r.object_scores();
     for g in &scores {
         text += &format!("- {}: {:.3}\n", g.object, g.score);
@@ -167,12 +165,7 @@ pub fn log_result(rec: &rerun::RecordingStream, r: &Edit, step: i64) -> Result<(
     rec.log("command", &rerun::TextDocument::from_markdown(text))?;
     rec.log(
         "grounding",
-        &rerun::BarChart::new(
-            scores
-                .iter()
-                .map(|g| g.score as f64)
-                .collect::<Vec<_>>(),
-        ),
+        &rerun::BarChart::new(scores.iter().map(|g| g.score as f64).collect::<Vec<_>>()),
     )?;
     for w in &r.warnings {
         rec.log(
@@ -182,8 +175,8 @@ pub fn log_result(rec: &rerun::RecordingStream, r: &Edit, step: i64) -> Result<(
     }
     for (j, (o, m)) in original.iter().zip(modified).enumerate() {
         rec.set_time_sequence("waypoint", j as i64);
-        rec.log("speed/original", &rerun::Scalars::single(o[3]))?;
-        rec.log("speed/modified", &rerun::Scalars::single(m[3]))?;
+        rec.log("speed/original", &rerun::Scalars::single(o.speed))?;
+        rec.log("speed/modified", &rerun::Scalars::single(m.speed))?;
     }
     rec.disable_timeline("waypoint");
     rec.set_time_sequence("step", step);

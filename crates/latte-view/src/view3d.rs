@@ -9,6 +9,7 @@ use bevy::prelude::*;
 use bevy::render::render_resource::AsBindGroup;
 
 use latte_core::scene::{Scene, Shape};
+use latte_core::trajectory::Waypoint;
 
 pub const ORIGINAL_COLOR: Color = Color::srgb(0.9, 0.1, 0.1);
 pub const MODIFIED_COLOR: Color = Color::srgb(0.1, 0.35, 1.0);
@@ -27,8 +28,8 @@ pub fn from_bevy(v: Vec3) -> [f64; 3] {
 #[derive(Resource, Clone, Default)]
 pub struct ViewState {
     pub scene: Option<Scene>,
-    pub original: Vec<[f64; 4]>,
-    pub modified: Option<Vec<[f64; 4]>>,
+    pub original: Vec<Waypoint>,
+    pub modified: Option<Vec<Waypoint>>,
     pub adjusted: Vec<usize>,
     pub highlight: Option<usize>,
     pub selected: Option<usize>,
@@ -289,15 +290,15 @@ pub fn speed_color(v: f64, lo: f64, hi: f64) -> Color {
     )
 }
 
-fn draw_path(gizmos: &mut Gizmos, wps: &[[f64; 4]], color: Color, by_speed: Option<(f64, f64)>) {
-    let pts: Vec<Vec3> = wps.iter().map(|w| to_bevy([w[0], w[1], w[2]])).collect();
+fn draw_path(gizmos: &mut Gizmos, wps: &[Waypoint], color: Color, by_speed: Option<(f64, f64)>) {
+    let pts: Vec<Vec3> = wps.iter().map(|w| to_bevy(w.position)).collect();
     match by_speed {
         Some((lo, hi)) => {
             for (k, seg) in pts.windows(2).enumerate() {
                 gizmos.line(
                     seg[0],
                     seg[1],
-                    speed_color(0.5 * (wps[k][3] + wps[k + 1][3]), lo, hi),
+                    speed_color(0.5 * (wps[k].speed + wps[k + 1].speed), lo, hi),
                 );
             }
         }
@@ -312,7 +313,7 @@ pub struct WaypointMarker;
 
 /// The paths the markers were last placed for.
 #[derive(Default)]
-struct PlacedMarkers(Option<(Vec<[f64; 4]>, Option<Vec<[f64; 4]>>, f32)>);
+struct PlacedMarkers(Option<(Vec<Waypoint>, Option<Vec<Waypoint>>, f32)>);
 
 fn place_markers(
     mut commands: Commands,
@@ -346,8 +347,7 @@ fn place_markers(
             commands.spawn((
                 Mesh3d(mesh.clone()),
                 MeshMaterial3d(material.clone()),
-                Transform::from_translation(to_bevy([w[0], w[1], w[2]]))
-                    .with_scale(Vec3::splat(size)),
+                Transform::from_translation(to_bevy(w.position)).with_scale(Vec3::splat(size)),
                 WaypointMarker,
             ));
         }
@@ -397,7 +397,7 @@ fn draw_overlays(
         .iter()
         .chain(state.modified.iter().flatten())
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), w| {
-            (a.min(w[3]), b.max(w[3]))
+            (a.min(w.speed), b.max(w.speed))
         });
     let by_speed = state.color_by_speed.then_some((vlo, vhi));
     draw_path(&mut gizmos, &state.original, ORIGINAL_COLOR, by_speed);
@@ -407,7 +407,7 @@ fn draw_overlays(
             if let Some(wp) = m.get(i) {
                 gizmos
                     .sphere(
-                        Isometry3d::from_translation(to_bevy([wp[0], wp[1], wp[2]])),
+                        Isometry3d::from_translation(to_bevy(wp.position)),
                         1.7 * marker,
                         ADJUSTED_COLOR,
                     )
@@ -427,7 +427,7 @@ fn draw_overlays(
             let p = traj.sample_at_time(&times, t % total);
             gizmos
                 .sphere(
-                    Isometry3d::from_translation(to_bevy([p[0], p[1], p[2]])),
+                    Isometry3d::from_translation(to_bevy(p.position)),
                     2.0 * marker,
                     color,
                 )

@@ -6,7 +6,10 @@ fn scene(objects: Vec<SceneObject>, platform: Platform) -> Scene {
     Scene {
         name: "t".into(),
         objects,
-        trajectory: TrajectorySpec::Waypoints(vec![[0.0; 4], [1.0, 0.0, 0.0, 0.0]]),
+        trajectory: TrajectorySpec::Waypoints(vec![
+            Waypoint::default(),
+            Waypoint::new([1.0, 0.0, 0.0], 0.0),
+        ]),
         workspace: Workspace {
             min: [-1.0, -1.0, 0.0],
             max: [1.0, 1.0, 1.0],
@@ -28,19 +31,15 @@ fn object(name: &str, p: [f64; 3], shape: Shape) -> SceneObject {
 }
 
 fn line(a: [f64; 3], b: [f64; 3], n: usize, v: f64) -> Trajectory {
-    Trajectory::new(
-        (0..n)
-            .map(|i| {
-                let t = i as f64 / (n - 1) as f64;
-                [
-                    a[0] + t * (b[0] - a[0]),
-                    a[1] + t * (b[1] - a[1]),
-                    a[2] + t * (b[2] - a[2]),
-                    v,
-                ]
-            })
-            .collect(),
-    )
+    Trajectory::from_rows((0..n).map(|i| {
+        let t = i as f64 / (n - 1) as f64;
+        [
+            a[0] + t * (b[0] - a[0]),
+            a[1] + t * (b[1] - a[1]),
+            a[2] + t * (b[2] - a[2]),
+            v,
+        ]
+    }))
 }
 
 #[test]
@@ -59,11 +58,11 @@ fn prediction_through_an_obstacle_stops_at_its_clearance() {
     let original = line([-0.5, 0.0, 0.5], [0.5, 0.0, 0.5], 11, 0.5);
     let mut predicted = original.clone();
     for w in &mut predicted.waypoints[1..] {
-        w[1] += 0.3; // straight into the box
+        w.position[1] += 0.3; // straight into the box
     }
     let out = k.satisfy(&original, &predicted);
     assert_eq!(out.trajectory.waypoints[0], original.waypoints[0]);
-    let mid = out.trajectory.waypoints[5];
+    let mid = out.trajectory.waypoints[5].position;
     // Stopped in front of the box: box face at y = 0.2, clearance 0.05.
     assert!(mid[1] < 0.15 + 1e-3 && mid[1] > 0.1, "{mid:?}");
     assert!(out.adjusted.contains(&5));
@@ -99,9 +98,9 @@ fn speed_is_clamped_to_the_limits() {
     let k = Admissible::from_scene(&s);
     let original = line([-0.5, 0.0, 0.5], [0.5, 0.0, 0.5], 5, 0.5);
     let mut predicted = original.clone();
-    predicted.waypoints[2][3] = 3.0;
+    predicted.waypoints[2].speed = 3.0;
     let out = k.satisfy(&original, &predicted);
-    assert_eq!(out.trajectory.waypoints[2][3], 1.0);
+    assert_eq!(out.trajectory.waypoints[2].speed, 1.0);
     assert_eq!(out.adjusted, vec![2]);
 }
 
@@ -139,7 +138,7 @@ prop_compose! {
     ) -> (Scene, Trajectory, Trajectory) {
         let mut original = line([a.0, a.1, a.2], [b.0, b.1, b.2], 20, 0.5);
         if let Platform::Ground { height } = platform {
-            for w in &mut original.waypoints { w[2] = height; }
+            for w in &mut original.waypoints { w.position[2] = height; }
         }
         let objects: Vec<SceneObject> = objs.iter().enumerate().map(|(i, (p, s))| object(&format!("o{i}"), [p.0, p.1, p.2], *s)).collect();
         let mut s = scene(objects, platform);
@@ -150,10 +149,10 @@ prop_compose! {
             s.objects.push(o);
             let k = Admissible::from_scene(&s);
             let ok = original.waypoints.iter().all(|w| k.waypoint_ok(w))
-                && original.waypoints.windows(2).all(|w| k.segment_clear(position(&w[0]), position(&w[1])));
+                && original.waypoints.windows(2).all(|w| k.segment_clear(w[0].position, w[1].position));
             if !ok { s.objects.pop(); }
         }
-        let predicted = Trajectory::new(original.waypoints.iter().zip(&noise).map(|(w, n)| [w[0] + n.0, w[1] + n.1, w[2] + n.2, n.3]).collect());
+        let predicted = Trajectory::new(original.waypoints.iter().zip(&noise).map(|(w, n)| Waypoint::new([w.position[0] + n.0, w.position[1] + n.1, w.position[2] + n.2], n.3)).collect());
         (s, original, predicted)
     }
 }
@@ -166,13 +165,13 @@ proptest! {
         let out = k.satisfy(&original, &predicted);
         prop_assert_eq!(out.trajectory.waypoints[0], original.waypoints[0]);
         for w in &out.trajectory.waypoints {
-            prop_assert!(k.waypoint_ok(w), "waypoint {:?} not admissible: {:?}", w, k.position_violations(position(w)));
+            prop_assert!(k.waypoint_ok(w), "waypoint {:?} not admissible: {:?}", w, k.position_violations(w.position));
             if let Platform::Ground { height } = s.platform {
-                prop_assert!((w[2] - height).abs() < 1e-12);
+                prop_assert!((w.position[2] - height).abs() < 1e-12);
             }
         }
         for w in out.trajectory.waypoints.windows(2) {
-            prop_assert!(k.segment_clear(position(&w[0]), position(&w[1])));
+            prop_assert!(k.segment_clear(w[0].position, w[1].position));
         }
     }
 
@@ -184,7 +183,7 @@ proptest! {
         let out = k.satisfy(&original, &predicted);
         for i in 1..original.len() {
             let mut p = predicted.waypoints[i];
-            if let Platform::Ground { height } = s.platform { p[2] = height; }
+            if let Platform::Ground { height } = s.platform { p.position[2] = height; }
             if k.waypoint_ok(&p) {
                 prop_assert_eq!(out.alphas[i], 1.0);
                 prop_assert_eq!(out.trajectory.waypoints[i], p);
@@ -207,8 +206,8 @@ fn fully_admissible_prediction_is_returned_unchanged() {
     let original = line([-0.5, 0.0, 0.5], [0.5, 0.0, 0.5], 11, 0.5);
     let mut predicted = original.clone();
     for w in &mut predicted.waypoints[1..] {
-        w[1] -= 0.1;
-        w[3] = 0.7;
+        w.position[1] -= 0.1;
+        w.speed = 0.7;
     }
     let out = k.satisfy(&original, &predicted);
     assert_eq!(out.trajectory.waypoints[1..], predicted.waypoints[1..]);

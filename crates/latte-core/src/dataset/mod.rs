@@ -13,9 +13,9 @@ use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
+use crate::geometry::{field, spline};
 use crate::metrics::{MetricsMean, sample_metrics};
 use crate::trajectory::{FRAME_HALF_SPAN, MODEL_WAYPOINTS, ModelFrame, Trajectory, Waypoint};
-use crate::geometry::{field, spline};
 use crate::vocab;
 pub use crate::vocab::{ChangeType, Field, Label};
 
@@ -134,14 +134,10 @@ pub fn base_trajectory(rng: &mut impl Rng) -> Trajectory {
             stage2
                 .iter()
                 .zip(&speed2)
-                .map(|(p, &v)| [p[0], p[1], p[2], v])
+                .map(|(p, &v)| Waypoint::new(*p, v))
                 .collect(),
         );
-        if traj
-            .waypoints
-            .iter()
-            .any(|w| w.iter().any(|c| !c.is_finite()))
-        {
+        if traj.waypoints.iter().any(|w| !w.is_finite()) {
             continue;
         }
         return ModelFrame::fit(&traj).to_model(&traj);
@@ -200,7 +196,7 @@ pub fn generate_sample(rng: &mut impl Rng, cfg: &GeneratorConfig) -> (Sample, La
         let ok = output
             .waypoints
             .iter()
-            .flatten()
+            .flat_map(|w| w.to_array())
             .all(|v| v.is_finite() && v.abs() <= cfg.filter_limit);
         if !ok {
             continue;
@@ -308,8 +304,8 @@ fn validate_sample(s: &Sample) -> Result<()> {
         .input_traj
         .iter()
         .chain(&s.output_traj)
-        .flatten()
-        .chain(s.obj_poses.iter().flatten())
+        .flat_map(|w| w.to_array())
+        .chain(s.obj_poses.iter().flatten().copied())
         .all(|v| v.is_finite());
     if !finite || !s.locality_factor.is_finite() {
         bail!("non-finite number in the sample");

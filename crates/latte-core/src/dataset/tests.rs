@@ -9,7 +9,7 @@ fn relaxed(
     let mut rng = sample_rng(seed, 0);
     let input = base_trajectory(&mut rng);
     // One object on the path's midpoint, offset a little, so locality matters.
-    let mid = input.waypoints[20];
+    let mid = input.waypoints[20].position;
     let objects = vec![[mid[0] + 0.08, mid[1], mid[2]], [0.25, 0.25, 0.25]];
     let lf = 0.4;
     let _ = label_text;
@@ -18,7 +18,7 @@ fn relaxed(
 }
 
 fn mean_channel(t: &Trajectory, c: usize) -> f64 {
-    t.waypoints.iter().map(|w| w[c]).sum::<f64>() / t.len() as f64
+    t.waypoints.iter().map(|w| w.to_array()[c]).sum::<f64>() / t.len() as f64
 }
 
 #[test]
@@ -28,8 +28,8 @@ fn speed_commands_never_move_positions_and_others_never_change_speed() {
         let (s, _) = generate_sample(&mut sample_rng(7, i), &cfg);
         for (a, b) in s.input_traj.iter().zip(&s.output_traj) {
             match s.change_type {
-                ChangeType::Speed => assert_eq!(&a[..3], &b[..3], "{}", s.text),
-                _ => assert_eq!(a[3], b[3], "{}", s.text),
+                ChangeType::Speed => assert_eq!(a.position, b.position, "{}", s.text),
+                _ => assert_eq!(a.speed, b.speed, "{}", s.text),
             }
         }
         assert_eq!(
@@ -38,7 +38,12 @@ fn speed_commands_never_move_positions_and_others_never_change_speed() {
             s.text
         );
         assert_eq!(s.input_traj.len(), 40);
-        assert!(s.output_traj.iter().flatten().all(|v| v.abs() <= 0.78));
+        assert!(
+            s.output_traj
+                .iter()
+                .flat_map(|w| w.to_array())
+                .all(|v| v.abs() <= 0.78)
+        );
     }
 }
 
@@ -67,14 +72,14 @@ fn cartesian_directions() {
 fn mean_distance_within(input: &Trajectory, out: &Trajectory, p: [f64; 3], lf: f64) -> (f64, f64) {
     let idx: Vec<usize> = (1..input.len())
         .filter(|&k| {
-            let d = distance3(crate::trajectory::position(&input.waypoints[k]), p);
+            let d = distance3(input.waypoints[k].position, p);
             d > 0.05 && d < lf
         })
         .collect();
     assert!(!idx.is_empty());
     let mean = |t: &Trajectory| {
         idx.iter()
-            .map(|&k| distance3(crate::trajectory::position(&t.waypoints[k]), p))
+            .map(|&k| distance3(t.waypoints[k].position, p))
             .sum::<f64>()
             / idx.len() as f64
     };
@@ -114,6 +119,7 @@ fn max_change(a: &Trajectory, b: &Trajectory, channels: std::ops::Range<usize>) 
         .iter()
         .zip(&b.waypoints)
         .map(|(p, q)| {
+            let (p, q) = (p.to_array(), q.to_array());
             channels
                 .clone()
                 .map(|c| (p[c] - q[c]).powi(2))
@@ -219,8 +225,8 @@ fn jsonl_round_trip_and_errors_name_the_line() {
         for (p, q) in a
             .output_traj
             .iter()
-            .flatten()
-            .zip(b.output_traj.iter().flatten())
+            .flat_map(|w| w.to_array())
+            .zip(b.output_traj.iter().flat_map(|w| w.to_array()))
         {
             assert!((p - q).abs() <= 1e-15 * q.abs().max(1e-300), "{p} vs {q}");
         }

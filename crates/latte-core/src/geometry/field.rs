@@ -1,8 +1,8 @@
 //! The hand-made vector fields (paper §III-D) and the elastic-band relaxation that turns a field
 //! into the ground-truth modified trajectory (paper §III-D), in the model frame.
 
+use crate::trajectory::{Trajectory, Waypoint, distance3, norm3};
 use crate::vocab::Field;
-use crate::trajectory::{Trajectory, Waypoint, norm3};
 
 /// Net per-iteration step constants of the reference (CHANGE_WEIGHT · w_ext folded in).
 pub const REPEL_GAIN: f64 = 0.005;
@@ -14,9 +14,9 @@ pub const BEND_K: f64 = 0.5;
 pub const ANCHOR_K: f64 = -0.05;
 pub const DEFAULT_ITERATIONS: usize = 1000;
 
-/// External force on one waypoint at position `x` (speed in slot 3).
+/// External force `[x, y, z, v]` on one waypoint at position `x`.
 #[inline]
-pub fn external_force(field: &Field, x: [f64; 3], objects: &[[f64; 3]], locality: f64) -> Waypoint {
+pub fn external_force(field: &Field, x: [f64; 3], objects: &[[f64; 3]], locality: f64) -> [f64; 4] {
     match *field {
         Field::Repel {
             object,
@@ -40,10 +40,7 @@ pub fn external_force(field: &Field, x: [f64; 3], objects: &[[f64; 3]], locality
         } => {
             let falloff = match object {
                 Some(o) => {
-                    let p = objects[o];
-                    let dist =
-                        ((x[0] - p[0]).powi(2) + (x[1] - p[1]).powi(2) + (x[2] - p[2]).powi(2))
-                            .sqrt();
+                    let dist = distance3(x, objects[o]);
                     (1.0 - dist / locality).max(0.0)
                 }
                 None => 1.0,
@@ -75,15 +72,13 @@ pub fn relax(
         return input.clone();
     }
     let seg_len = |x: &[Waypoint], j: usize| -> ([f64; 3], f64) {
-        let d = [
-            x[j + 1][0] - x[j][0],
-            x[j + 1][1] - x[j][1],
-            x[j + 1][2] - x[j][2],
-        ];
+        let (a, b) = (x[j].position, x[j + 1].position);
+        let d = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
         (d, norm3(d))
     };
     let bend = |x: &[Waypoint], i: usize| -> [f64; 3] {
-        std::array::from_fn(|c| 0.5 * (x[i - 1][c] + x[i + 1][c]) - x[i][c])
+        let (a, p, b) = (x[i - 1].position, x[i].position, x[i + 1].position);
+        std::array::from_fn(|c| 0.5 * (a[c] + b[c]) - p[c])
     };
     let rest_len: Vec<f64> = (0..n - 1).map(|j| seg_len(&x, j).1).collect();
     let rest_bend: Vec<f64> = (1..n - 1).map(|i| norm3(bend(&x, i))).collect();
@@ -94,14 +89,14 @@ pub fn relax(
         // exactly zero, so positions never move and each step adds the same speed change:
         // the iteration reduces to one multiplication (identical up to rounding).
         for i in 1..n {
-            let f = external_force(field, [x[i][0], x[i][1], x[i][2]], objects, locality);
-            x[i][3] += iterations as f64 * mean_len * f[3];
+            let f = external_force(field, x[i].position, objects, locality);
+            x[i].speed += iterations as f64 * mean_len * f[3];
         }
         return Trajectory::new(x);
     }
 
     // Structure-of-arrays state so the per-iteration loops are simple and vectorise.
-    let mut p: [Vec<f64>; 3] = std::array::from_fn(|c| x.iter().map(|w| w[c]).collect());
+    let mut p: [Vec<f64>; 3] = std::array::from_fn(|c| x.iter().map(|w| w.position[c]).collect());
     let p0 = p.clone();
     let mut d: [Vec<f64>; 3] = std::array::from_fn(|_| vec![0.0; n - 1]);
     let mut ks = vec![0.0; n - 1];
@@ -197,9 +192,7 @@ pub fn relax(
         }
     }
     for (i, w) in x.iter_mut().enumerate() {
-        for c in 0..3 {
-            w[c] = p[c][i];
-        }
+        w.position = std::array::from_fn(|c| p[c][i]);
     }
     Trajectory::new(x)
 }

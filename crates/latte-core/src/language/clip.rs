@@ -53,15 +53,6 @@ impl Clip {
         })
     }
 
-    pub fn from_parts(model: ClipModel, tokenizer: Tokenizer, config: ClipConfig) -> Self {
-        Self {
-            model,
-            tokenizer,
-            config,
-            device: Device::Cpu,
-        }
-    }
-
     pub fn image_size(&self) -> usize {
         self.config.image_size
     }

@@ -33,16 +33,6 @@ pub struct Grounding {
     pub referred: Option<usize>,
 }
 
-impl Grounding {
-    /// The probabilities padded with zeros to `slots` (absent objects get nothing).
-    pub fn padded_probs(&self, slots: usize) -> Vec<f32> {
-        let mut p = self.probs.clone();
-        p.resize(slots.max(p.len()), 0.0);
-        p.truncate(slots);
-        p
-    }
-}
-
 pub fn softmax(scores: &[f32], temperature: f32) -> Vec<f32> {
     if scores.is_empty() {
         return vec![];

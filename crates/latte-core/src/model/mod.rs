@@ -91,6 +91,7 @@ pub fn make_batch(inputs: &[&ModelInput], cfg: &ModelConfig, device: &Device) ->
             }
         }
         for (i, w) in inp.waypoints.iter().enumerate() {
+            let w = w.to_array();
             for c in 0..4 {
                 waypoints[(r * n + i) * 4 + c] = w[c] as f32;
             }
@@ -248,9 +249,13 @@ impl LoadedModel {
         let out = on_inference_pool(inputs.len(), run)?;
         let out: Vec<Vec<Waypoint>> = out
             .into_iter()
-            .map(|s| s.into_iter().map(|w| [w[0], w[1], w[2], w[3]]).collect())
+            .map(|s| {
+                s.into_iter()
+                    .map(|w| Waypoint::from_array([w[0], w[1], w[2], w[3]]))
+                    .collect()
+            })
             .collect();
-        if out.iter().flatten().flatten().any(|v| !v.is_finite()) {
+        if out.iter().flatten().any(|w| !w.is_finite()) {
             bail!("{}: the model produced non-finite waypoints", self.name);
         }
         Ok(out)

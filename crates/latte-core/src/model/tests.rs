@@ -228,7 +228,7 @@ fn a_small_set_can_be_overfitted() {
     let b = make_batch(&refs, &cfg, &Device::Cpu).unwrap();
     let target: Vec<f32> = data
         .iter()
-        .flat_map(|d| d.1.iter().flat_map(|w| w.map(|x| x as f32)))
+        .flat_map(|d| d.1.iter().flat_map(|w| w.to_array().map(|x| x as f32)))
         .collect();
     let target = Tensor::from_vec(target, (32, 40, 4), &Device::Cpu).unwrap();
     let naive = network::mse(&b.waypoints, &target)
@@ -265,7 +265,7 @@ fn outputs_are_finite_for_extreme_inputs() {
             locality: 0.9,
             grounding: vec![1.0, 0.0],
             objects: vec![[1e4, -1e4, 1e4], [0.0, 0.0, 0.0]],
-            waypoints: vec![[0.1, 0.1, 0.1, 0.0]; 40], // every segment of zero length
+            waypoints: vec![Waypoint::new([0.1; 3], 0.0); 40], // every segment of zero length
         };
         let none = ModelInput {
             objects: vec![],

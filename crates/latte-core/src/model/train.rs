@@ -70,7 +70,11 @@ pub fn prepare(
     );
     texts.sort_unstable();
     texts.dedup();
-    progress.begin(&format!("embedding {what}"), texts.len() as u64, Unit::Items);
+    progress.begin(
+        &format!("embedding {what}"),
+        texts.len() as u64,
+        Unit::Items,
+    );
     let embedded = texts.chunks(256).try_for_each(|chunk| {
         grounder.encoder.encode_batch(chunk)?;
         progress.advance(chunk.len() as u64);
@@ -112,13 +116,10 @@ fn augment(p: &Prepared, rng: &mut impl Rng, shift: f64, scale: f64) -> Prepared
     };
     let n = p.input.waypoints.len() as f64;
     let c: [f64; 3] =
-        std::array::from_fn(|a| p.input.waypoints.iter().map(|w| w[a]).sum::<f64>() / n);
+        std::array::from_fn(|a| p.input.waypoints.iter().map(|w| w.position[a]).sum::<f64>() / n);
     let map =
         |x: [f64; 3]| -> [f64; 3] { std::array::from_fn(|a| c[a] + k * (x[a] - c[a]) + d[a]) };
-    let map_w = |w: &Waypoint| -> Waypoint {
-        let q = map([w[0], w[1], w[2]]);
-        [q[0], q[1], q[2], w[3]]
-    };
+    let map_w = |w: &Waypoint| Waypoint::new(map(w.position), w.speed);
     Prepared {
         input: ModelInput {
             objects: p.input.objects.iter().map(|&o| map(o)).collect(),
@@ -133,7 +134,7 @@ fn targets(items: &[&Prepared], device: &Device) -> Result<Tensor> {
     let n = items[0].target.len();
     let v: Vec<f32> = items
         .iter()
-        .flat_map(|p| p.target.iter().flat_map(|w| w.map(|x| x as f32)))
+        .flat_map(|p| p.target.iter().flat_map(|w| w.to_array().map(|x| x as f32)))
         .collect();
     Ok(Tensor::from_vec(v, (items.len(), n, 4), device)?)
 }
@@ -345,7 +346,12 @@ impl<'a> Trainer<'a> {
     }
 
     /// One optimiser step on the samples `batch` (indices into the training set).
-    fn step(&mut self, batch: &[usize], rng: &mut impl Rng, observer: &mut dyn TrainObserver) -> Result<()> {
+    fn step(
+        &mut self,
+        batch: &[usize],
+        rng: &mut impl Rng,
+        observer: &mut dyn TrainObserver,
+    ) -> Result<()> {
         let opts = self.opts;
         let items: Vec<Prepared> = batch
             .iter()

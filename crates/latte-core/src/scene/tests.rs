@@ -167,31 +167,26 @@ fn shipped_scenes_load() {
     }
     assert!(n >= 4);
     for name in ["tabletop", "room", "floor", "kitchen"] {
-        let s =
-            Scene::load(&scenes_dir().join(format!("{name}.ron")))
-                .unwrap()
-                .scene;
+        let s = Scene::load(&scenes_dir().join(format!("{name}.ron")))
+            .unwrap()
+            .scene;
         let k = crate::constraints::Admissible::from_scene(&s);
         let t = s.trajectory();
         for (i, w) in t.waypoints.iter().enumerate() {
             assert!(
                 k.waypoint_ok(w),
                 "{name}: original waypoint {i} {w:?}: {:?}",
-                k.position_violations(crate::trajectory::position(w))
+                k.position_violations(w.position)
             );
         }
         for w in t.waypoints.windows(2) {
             assert!(
-                k.segment_clear(
-                    crate::trajectory::position(&w[0]),
-                    crate::trajectory::position(&w[1])
-                ),
+                k.segment_clear(w[0].position, w[1].position),
                 "{name}: segment crosses an obstacle"
             );
         }
     }
-    let kitchen =
-        Scene::load(&scenes_dir().join("kitchen.ron")).unwrap();
+    let kitchen = Scene::load(&scenes_dir().join("kitchen.ron")).unwrap();
     assert!(kitchen.scene.objects.len() >= 12);
 }
 
@@ -202,7 +197,9 @@ fn scenes_dir() -> std::path::PathBuf {
 
 #[test]
 fn the_builtin_default_scene_is_the_shipped_tabletop() {
-    let shipped = Scene::load(&scenes_dir().join(DEFAULT_SCENE_FILE)).unwrap().scene;
+    let shipped = Scene::load(&scenes_dir().join(DEFAULT_SCENE_FILE))
+        .unwrap()
+        .scene;
     let builtin = Scene::parse(BUILTIN_TABLETOP, Path::new(DEFAULT_SCENE_FILE)).unwrap();
     assert_eq!(builtin, shipped);
 }
