@@ -31,11 +31,29 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
+        // The reader went away (`latte … | head`): stop quietly, as a pipe-killed tool would.
+        Err(e) if is_broken_pipe(&e) => ExitCode::from(141),
         Err(e) => {
             eprintln!("latte: error: {e:#}");
             ExitCode::from(1)
         }
     }
+}
+
+fn is_broken_pipe(e: &anyhow::Error) -> bool {
+    e.chain().any(|c| {
+        c.downcast_ref::<std::io::Error>()
+            .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
+    })
+}
+
+/// Writes `text` and a newline to standard output; a full disk or a closed pipe is an error
+/// (println! would panic).
+fn say(text: impl std::fmt::Display) -> Result<()> {
+    let mut out = std::io::stdout().lock();
+    writeln!(out, "{text}")
+        .and_then(|()| out.flush())
+        .context("cannot write to standard output")
 }
 
 /// Process-wide settings that must be in place before any thread starts.
@@ -87,14 +105,14 @@ fn run(cli: Cli) -> Result<()> {
         Some(Command::Eval(e)) => eval(e, &models_dir),
         Some(Command::Models(ModelsCommand::Fetch { clip })) => {
             for line in models::fetch(&models_dir, clip, &Bars::default())? {
-                println!("{line}");
+                say(line)?;
             }
             Ok(())
         }
         Some(Command::Models(ModelsCommand::List)) => {
-            println!("models directory: {}", models_dir.display());
+            say(format!("models directory: {}", models_dir.display()))?;
             for line in models::list(&models_dir) {
-                println!("{line}");
+                say(line)?;
             }
             Ok(())
         }
@@ -144,6 +162,11 @@ fn apply(a: &ApplyArgs, models_dir: &Path) -> Result<()> {
     for w in &loaded.warnings {
         eprintln!("latte: warning: {w}");
     }
+    for (flag, out) in [("--out", &a.out), ("--export", &a.export)] {
+        if let Some(out) = out {
+            latte_core::durable::refuse_overwrite(out, &[a.scene.as_path()], flag)?;
+        }
+    }
     let pipeline = Pipeline::load(models_dir, &a.edit.model_source(), a.edit.engine)?;
     let edit = pipeline.edit(&EditRequest {
         scene: &loaded.scene,
@@ -154,9 +177,8 @@ fn apply(a: &ApplyArgs, models_dir: &Path) -> Result<()> {
     })?;
     let json = serde_json::to_string_pretty(&edit.report())?;
     match &a.out {
-        Some(p) => std::fs::write(p, json + "\n")
-            .with_context(|| format!("cannot write {}", p.display()))?,
-        None => println!("{json}"),
+        Some(p) => latte_core::durable::write(p, (json + "\n").as_bytes())?,
+        None => say(json)?,
     }
     if let Some(p) = &a.export {
         latte_core::pipeline::write_export(p, &edit.modified.waypoints)?;
@@ -169,15 +191,14 @@ fn generator_config(
     iterations: usize,
     names: NameSet,
 ) -> Result<GeneratorConfig> {
-    if max_objects < 2 {
-        bail!("--max-objects must be at least 2");
-    }
-    Ok(GeneratorConfig {
+    let cfg = GeneratorConfig {
         max_objects,
         iterations,
         names,
         ..Default::default()
-    })
+    };
+    cfg.validate()?;
+    Ok(cfg)
 }
 
 fn dataset_generate(
@@ -208,25 +229,24 @@ fn dataset_stats(file: &Path, json: bool) -> Result<()> {
     let data = dataset::read_jsonl(file)?;
     let stats = dataset::stats(&data);
     if json {
-        println!("{}", serde_json::to_string_pretty(&stats)?);
-        return Ok(());
+        return say(serde_json::to_string_pretty(&stats)?);
     }
-    println!("{}: {} samples", file.display(), stats.samples);
+    let mut text = format!("{}: {} samples\n", file.display(), stats.samples);
     for (k, v) in &stats.counts {
-        println!("  {k:10} {v}");
+        text += &format!("  {k:10} {v}\n");
     }
     let row = |name: &str, m: &Metrics| {
-        println!(
-            "  {name:10} MSE {:.5}  MAE {:.4}  DTW {:.3}  DFD {:.4}",
+        format!(
+            "  {name:10} MSE {:.5}  MAE {:.4}  DTW {:.3}  DFD {:.4}\n",
             m.mse, m.mae, m.dtw, m.dfd
         )
     };
-    println!("naive copy:");
-    row("overall", &stats.naive);
+    text += "naive copy:\n";
+    text += &row("overall", &stats.naive);
     for (k, m) in &stats.naive_by_type {
-        row(k, m);
+        text += &row(k, m);
     }
-    Ok(())
+    say(text.trim_end())
 }
 
 /// Raw `latte train` arguments → the trainer's options.
@@ -271,6 +291,7 @@ fn train_options(t: TrainArgs) -> Result<model::train::TrainOptions> {
 fn train(t: TrainArgs, models_dir: &Path) -> Result<()> {
     let log_rrd = t.log_rrd.clone();
     let opts = train_options(t)?;
+    opts.validate()?;
     let encoder = language::load_sentence_encoder(models_dir)?;
     let mut reporter = TrainReporter::new(log_rrd.as_deref())?;
     model::train::train(&opts, encoder, &mut reporter)?;
@@ -278,6 +299,9 @@ fn train(t: TrainArgs, models_dir: &Path) -> Result<()> {
 }
 
 fn eval(e: EvalArgs, models_dir: &Path) -> Result<()> {
+    if e.limit == Some(0) {
+        bail!("--limit must be at least 1");
+    }
     let mut data = dataset::read_jsonl(&e.data)?;
     if let Some(n) = e.limit {
         data.truncate(n);
@@ -292,18 +316,16 @@ fn eval(e: EvalArgs, models_dir: &Path) -> Result<()> {
     let models: Vec<LoadedModel> = sources.iter().map(|s| s.load()).collect::<Result<_>>()?;
     let report = model::eval::evaluate(&data, &models, &grounder, &Bars::default())?;
     if e.json {
-        println!("{}", serde_json::to_string_pretty(&report)?);
+        say(serde_json::to_string_pretty(&report)?)
     } else {
-        print!("{}", model::eval::format_table(&report));
+        say(model::eval::format_table(&report).trim_end())
     }
-    Ok(())
 }
 
 fn bench(json: bool, models_dir: &Path) -> Result<()> {
     let report = bench::run(models_dir)?;
     if json {
-        println!("{}", serde_json::to_string_pretty(&report)?);
-        return Ok(());
+        return say(serde_json::to_string_pretty(&report)?);
     }
     let mut out = std::io::stdout().lock();
     for r in &report {

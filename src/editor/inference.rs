@@ -16,6 +16,8 @@ use super::{Document, Session};
 
 pub struct Job {
     pub id: u64,
+    /// The document revision the job was computed for; a result for another one is stale.
+    pub revision: u64,
     pub scene: Scene,
     pub scene_dir: Option<PathBuf>,
     pub command: String,
@@ -31,6 +33,7 @@ pub enum Reply {
     Failed(String),
     Done {
         id: u64,
+        revision: u64,
         command: String,
         result: Result<Edit, String>,
     },
@@ -57,6 +60,7 @@ impl Inference {
         self.latest_sent = self.next_id;
         let _ = self.tx.send(Job {
             id: self.next_id,
+            revision: doc.revision,
             scene: doc.scene.clone(),
             scene_dir: doc.path.parent().map(PathBuf::from),
             command: command.into(),
@@ -105,7 +109,10 @@ fn worker(models_dir: PathBuf, model: ModelSource, jobs: Receiver<Job>, replies:
         }
     }
     // The field engine needs only the encoder, so a missing model is not fatal here.
-    let pipeline = match Pipeline::load(&models_dir, &model, Engine::Field) {
+    let loaded = guarded(|| {
+        Pipeline::load(&models_dir, &model, Engine::Field).map_err(|e| format!("{e:#}"))
+    });
+    let pipeline = match loaded {
         Ok(p) => {
             let _ = replies.send(Reply::Ready {
                 model: p.model.as_ref().map(|m| m.name.clone()),
@@ -113,7 +120,7 @@ fn worker(models_dir: PathBuf, model: ModelSource, jobs: Receiver<Job>, replies:
             p
         }
         Err(e) => {
-            let _ = replies.send(Reply::Failed(format!("{e:#}")));
+            let _ = replies.send(Reply::Failed(e));
             return;
         }
     };
@@ -121,18 +128,21 @@ fn worker(models_dir: PathBuf, model: ModelSource, jobs: Receiver<Job>, replies:
         while let Ok(newer) = jobs.try_recv() {
             job = newer;
         }
-        let result = pipeline
-            .edit(&EditRequest {
-                scene: &job.scene,
-                command: &job.command,
-                locality: job.locality,
-                engine: job.engine,
-                images_dir: job.scene_dir.as_deref(),
-            })
-            .map_err(|e| format!("{e:#}"));
+        let result = guarded(|| {
+            pipeline
+                .edit(&EditRequest {
+                    scene: &job.scene,
+                    command: &job.command,
+                    locality: job.locality,
+                    engine: job.engine,
+                    images_dir: job.scene_dir.as_deref(),
+                })
+                .map_err(|e| format!("{e:#}"))
+        });
         if replies
             .send(Reply::Done {
                 id: job.id,
+                revision: job.revision,
                 command: job.command,
                 result,
             })
@@ -143,7 +153,22 @@ fn worker(models_dir: PathBuf, model: ModelSource, jobs: Receiver<Job>, replies:
     }
 }
 
-fn receive(mut inf: ResMut<Inference>, mut session: ResMut<Session>) {
+/// Runs `work`, turning a panic into an error the UI shows: the worker keeps serving and the
+/// UI never waits for a reply that will not come.
+fn guarded<T>(work: impl FnOnce() -> Result<T, String>) -> Result<T, String> {
+    std::panic::catch_unwind(std::panic::AssertUnwindSafe(work)).unwrap_or_else(|panic| {
+        let what = panic
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| panic.downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "unknown cause".into());
+        Err(format!(
+            "inference failed inside latte ({what}); nothing was changed. Please report it"
+        ))
+    })
+}
+
+fn receive(mut inf: ResMut<Inference>, doc: Res<Document>, mut session: ResMut<Session>) {
     let replies: Vec<Reply> = inf
         .rx
         .lock()
@@ -172,6 +197,7 @@ fn receive(mut inf: ResMut<Inference>, mut session: ResMut<Session>) {
             }
             Reply::Done {
                 id,
+                revision,
                 command,
                 result,
             } => {
@@ -179,6 +205,11 @@ fn receive(mut inf: ResMut<Inference>, mut session: ResMut<Session>) {
                     continue;
                 }
                 inf.latest_shown = id;
+                // Computed for a scene that has changed since (a drag, an undo, an open): the
+                // preview re-runs on the current one instead.
+                if revision != doc.revision {
+                    continue;
+                }
                 match result {
                     Ok(r) => show_result(&mut session, command, r),
                     // The command text and the scene stay as they were.

@@ -131,10 +131,13 @@ impl Document {
         self.touched();
     }
 
-    /// Replaces the document with the scene at `path`; on failure nothing changes.
+    /// Replaces the document with the scene at `path`; on failure nothing changes. The undo
+    /// history belongs to the old file and goes with it, so an undo can never put the old
+    /// scene under the new file's name.
     pub fn open(&mut self, path: &Path) -> Result<Vec<String>, SceneError> {
         let l = Scene::load(path)?;
-        self.checkpoint();
+        self.undo.clear();
+        self.redo.clear();
         self.scene = l.scene.clone();
         self.saved = Some(l.scene);
         self.path = path.into();
@@ -153,7 +156,7 @@ impl Document {
         }
         self.scene
             .save(&self.path)
-            .map_err(|e| format!("{}: cannot save: {e}", self.path.display()))?;
+            .map_err(|e| format!("{}: cannot save: {e:#}", self.path.display()))?;
         self.saved = Some(self.scene.clone());
         Ok(())
     }
@@ -489,5 +492,62 @@ impl Plugin for FastEguiShader {
             .world_mut()
             .resource_mut::<Assets<bevy::shader::Shader>>()
             .insert(bevy_egui::render::EGUI_SHADER_HANDLE.id(), shader);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn scene_file(dir: &Path, name: &str, scene_name: &str) -> PathBuf {
+        let mut scene = empty_scene();
+        scene.name = scene_name.into();
+        let path = dir.join(name);
+        scene.save(&path).unwrap();
+        path
+    }
+
+    #[test]
+    fn opening_a_file_starts_its_own_history() {
+        let dir = tempfile::tempdir().unwrap();
+        let (a, b) = (
+            scene_file(dir.path(), "a.ron", "A"),
+            scene_file(dir.path(), "b.ron", "B"),
+        );
+        let (mut doc, _, error) = Document::new(Scene::load(&a), a.clone());
+        assert!(error.is_none());
+        doc.set_trajectory(vec![Waypoint::new([0.0; 3], 0.2), Waypoint::new([0.3, 0.0, 0.2], 0.2)]);
+        assert!(doc.can_undo());
+        doc.open(&b).unwrap();
+        assert!(!doc.undo(), "undo after Open must not bring back a.ron's scene");
+        assert_eq!((doc.scene.name.as_str(), doc.path.as_path()), ("B", b.as_path()));
+        doc.save().unwrap();
+        assert_eq!(Scene::load(&b).unwrap().scene.name, "B");
+        assert_eq!(Scene::load(&a).unwrap().scene.name, "A");
+    }
+
+    #[test]
+    fn a_scene_that_failed_to_load_is_never_overwritten() {
+        let dir = tempfile::tempdir().unwrap();
+        let broken = dir.path().join("broken.ron");
+        std::fs::write(&broken, "(name: ").unwrap();
+        let (mut doc, _, error) = Document::new(Scene::load(&broken), broken.clone());
+        assert!(error.is_some());
+        assert!(doc.save().is_err());
+        assert_eq!(std::fs::read_to_string(&broken).unwrap(), "(name: ");
+    }
+
+    #[test]
+    fn the_cached_original_follows_every_change() {
+        let dir = tempfile::tempdir().unwrap();
+        let a = scene_file(dir.path(), "a.ron", "A");
+        let (mut doc, _, _) = Document::new(Scene::load(&a), a);
+        let revision = doc.revision;
+        let new = vec![Waypoint::new([0.0; 3], 0.3), Waypoint::new([0.1, 0.0, 0.2], 0.3)];
+        doc.set_trajectory(new.clone());
+        assert_eq!(doc.original.waypoints, new);
+        assert!(doc.revision > revision);
+        assert!(doc.undo());
+        assert_eq!(doc.original, doc.scene.trajectory());
     }
 }

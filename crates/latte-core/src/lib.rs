@@ -9,6 +9,7 @@
 
 pub mod constraints;
 pub mod dataset;
+pub mod durable;
 pub mod field_engine;
 pub mod geometry;
 pub mod language;

@@ -181,6 +181,9 @@ struct Framed {
 
 impl Pipeline {
     pub fn new(encoder: Arc<SentenceEncoder>, model: Option<Arc<LoadedModel>>) -> Result<Self> {
+        if let Some(m) = &model {
+            check_model_fits_encoder(m, &encoder)?;
+        }
         let field = FieldEngine::new(&encoder)?;
         Ok(Self {
             grounder: Grounder::new(encoder),
@@ -343,6 +346,28 @@ impl Pipeline {
     }
 }
 
+/// A model reads the embeddings of the encoder it was trained with; any other one is refused.
+fn check_model_fits_encoder(model: &LoadedModel, encoder: &SentenceEncoder) -> Result<()> {
+    let card = &model.card;
+    if card.sentence_encoder != encoder.model_id() {
+        bail!(
+            "{}: the model card says it was trained on {} embeddings, but the sentence encoder is {}",
+            model.source,
+            card.sentence_encoder,
+            encoder.model_id()
+        );
+    }
+    if card.config.text_dim != encoder.dim() {
+        bail!(
+            "{}: the model card expects {}-d sentence embeddings, the encoder gives {}",
+            model.source,
+            card.config.text_dim,
+            encoder.dim()
+        );
+    }
+    Ok(())
+}
+
 fn check_locality(locality: f64) -> Result<()> {
     if !(0.0..=1.5).contains(&locality) || !locality.is_finite() {
         bail!("--locality {locality} is outside [0, 1.5]; 0.3–0.9 is the trained range");
@@ -411,5 +436,5 @@ pub fn write_export(path: &std::path::Path, waypoints: &[Waypoint]) -> Result<()
         )?,
         _ => bail!("{}: export as .csv or .json", path.display()),
     };
-    std::fs::write(path, text).with_context(|| format!("cannot write {}", path.display()))
+    crate::durable::write(path, text.as_bytes())
 }

@@ -36,7 +36,11 @@ pub struct SceneObject {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub image: Option<PathBuf>,
     /// Display colour, sRGB in [0, 1].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "unit_color"
+    )]
     pub color: Option<[f32; 3]>,
 }
 
@@ -76,6 +80,7 @@ impl Shape {
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub enum TrajectorySpec {
     /// Explicit `(x, y, z, v)` waypoints.
     Waypoints(#[serde(deserialize_with = "waypoint_list")] Vec<Waypoint>),
@@ -190,6 +195,18 @@ fn finite3<'de, D: Deserializer<'de>>(d: D) -> Result<[f64; 3], D::Error> {
     let v = <[f64; 3]>::deserialize(d)?;
     check_finite(&v)?;
     Ok(v)
+}
+
+fn unit_color<'de, D: Deserializer<'de>>(d: D) -> Result<Option<[f32; 3]>, D::Error> {
+    let Some(c) = Option::<[f32; 3]>::deserialize(d)? else {
+        return Ok(None);
+    };
+    if let Some(x) = c.iter().find(|x| !(0.0..=1.0).contains(*x)) {
+        return Err(D::Error::custom(format!(
+            "colour components are sRGB in [0, 1], got {x}"
+        )));
+    }
+    Ok(Some(c))
 }
 
 fn non_negative3<'de, D: Deserializer<'de>>(d: D) -> Result<[f64; 3], D::Error> {
@@ -419,28 +436,10 @@ impl Scene {
         }
     }
 
-    /// Writes the scene atomically: a temporary file next to the target, then a rename, so a
-    /// failure never leaves a half-written scene.
-    pub fn save(&self, path: &Path) -> std::io::Result<()> {
-        let text = self.to_text(path);
-        let dir = path
-            .parent()
-            .filter(|p| !p.as_os_str().is_empty())
-            .unwrap_or(Path::new("."));
-        let tmp = dir.join(format!(
-            ".{}.tmp-{}",
-            path.file_name().and_then(|n| n.to_str()).unwrap_or("scene"),
-            std::process::id()
-        ));
-        {
-            use std::io::Write;
-            let mut f = std::fs::File::create(&tmp)?;
-            f.write_all(text.as_bytes())?;
-            f.sync_all()?;
-        }
-        std::fs::rename(&tmp, path).inspect_err(|_| {
-            let _ = std::fs::remove_file(&tmp);
-        })
+    /// Writes the scene durably (see [`crate::durable`]): a failure never leaves a
+    /// half-written scene, a link stays a link, a read-only file is refused.
+    pub fn save(&self, path: &Path) -> anyhow::Result<()> {
+        crate::durable::write(path, self.to_text(path).as_bytes())
     }
 
     /// The original trajectory as waypoints (via points become a smooth path of

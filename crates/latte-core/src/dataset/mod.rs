@@ -3,7 +3,7 @@
 //! is in the model frame. Samples are written as JSON Lines, the project's interchange format.
 
 use std::collections::BTreeMap;
-use std::io::{BufRead, BufWriter, Write};
+use std::io::BufRead;
 use std::path::Path;
 
 use anyhow::{Context, Result, bail};
@@ -59,6 +59,34 @@ pub struct GeneratorConfig {
     pub names: NameSet,
     /// Samples with any output value beyond this are redrawn (the reference's ±0.78 filter).
     pub filter_limit: f64,
+}
+
+impl GeneratorConfig {
+    /// The options checked against the name lists, each error naming the flag.
+    pub fn validate(&self) -> Result<()> {
+        let names = match self.names {
+            NameSet::Train => train_names().len(),
+            NameSet::Heldout => heldout_names().len(),
+        };
+        if self.min_objects < 2 || self.min_objects > self.max_objects {
+            bail!(
+                "--max-objects {} must be at least 2 (and at least the minimum, {})",
+                self.max_objects,
+                self.min_objects
+            );
+        }
+        if self.max_objects > names {
+            bail!(
+                "--max-objects {} is more than the {names} distinct names of the {} list",
+                self.max_objects,
+                crate::Choice::name(self.names)
+            );
+        }
+        if !(self.filter_limit.is_finite() && self.filter_limit > 0.0) {
+            bail!("the filter limit {} must be positive", self.filter_limit);
+        }
+        Ok(())
+    }
 }
 
 impl Default for GeneratorConfig {
@@ -245,18 +273,13 @@ pub fn generate(
 }
 
 pub fn write_jsonl(path: &Path, samples: &[Sample]) -> Result<()> {
-    let tmp = path.with_extension("jsonl.tmp");
-    let file =
-        std::fs::File::create(&tmp).with_context(|| format!("cannot create {}", tmp.display()))?;
-    let mut w = BufWriter::new(file);
-    for s in samples {
-        serde_json::to_writer(&mut w, s)?;
-        w.write_all(b"\n")?;
-    }
-    w.flush()?;
-    drop(w);
-    std::fs::rename(&tmp, path).with_context(|| format!("cannot write {}", path.display()))?;
-    Ok(())
+    crate::durable::write_with(path, |w| {
+        for s in samples {
+            serde_json::to_writer(&mut *w, s)?;
+            w.write_all(b"\n")?;
+        }
+        Ok(())
+    })
 }
 
 /// Reads a JSON Lines dataset, checking every sample's shape; errors name file and line.
@@ -285,6 +308,9 @@ pub fn read_jsonl(path: &Path) -> Result<Vec<Sample>> {
     Ok(out)
 }
 
+/// The largest magnitude a dataset value may have (the model frame spans ±0.3).
+pub const MAX_MODEL_FRAME_VALUE: f64 = 1000.0;
+
 fn validate_sample(s: &Sample) -> Result<()> {
     if s.obj_names.len() != s.obj_poses.len() {
         bail!(
@@ -309,6 +335,21 @@ fn validate_sample(s: &Sample) -> Result<()> {
         .all(|v| v.is_finite());
     if !finite || !s.locality_factor.is_finite() {
         bail!("non-finite number in the sample");
+    }
+    // Samples live in the model frame (the generator keeps every value within ±0.78); values
+    // far outside it are not a trajectory in that frame and would overflow the metrics.
+    let largest = s
+        .input_traj
+        .iter()
+        .chain(&s.output_traj)
+        .flat_map(|w| w.to_array())
+        .chain(s.obj_poses.iter().flatten().copied())
+        .chain([s.locality_factor])
+        .fold(0.0f64, |m, v| m.max(v.abs()));
+    if largest > MAX_MODEL_FRAME_VALUE {
+        bail!(
+            "a value of magnitude {largest:e} is far outside the model frame (|v| ≤ {MAX_MODEL_FRAME_VALUE}); samples are normalised as in the paper"
+        );
     }
     Ok(())
 }

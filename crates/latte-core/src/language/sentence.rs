@@ -46,6 +46,33 @@ pub enum Backend {
 /// Files a sentence-encoder directory must hold.
 pub const SENTENCE_FILES: [&str; 3] = ["config.json", "tokenizer.json", "model.safetensors"];
 
+/// Sizes a forward pass divides by or allocates from, checked before any weight is read.
+fn check_bert_config(c: &Config) -> Result<()> {
+    for (field, value) in [
+        ("vocab_size", c.vocab_size),
+        ("hidden_size", c.hidden_size),
+        ("num_hidden_layers", c.num_hidden_layers),
+        ("num_attention_heads", c.num_attention_heads),
+        ("intermediate_size", c.intermediate_size),
+        ("max_position_embeddings", c.max_position_embeddings),
+    ] {
+        if value == 0 {
+            bail!("{field} is 0; it must be positive (all-MiniLM-L6-v2 has a config with 384 hidden units and 12 heads)");
+        }
+    }
+    if !c.hidden_size.is_multiple_of(c.num_attention_heads) {
+        bail!(
+            "hidden_size {} is not a multiple of num_attention_heads {}",
+            c.hidden_size,
+            c.num_attention_heads
+        );
+    }
+    if !(c.layer_norm_eps.is_finite() && c.layer_norm_eps > 0.0) {
+        bail!("layer_norm_eps {} must be a small positive number", c.layer_norm_eps);
+    }
+    Ok(())
+}
+
 impl SentenceEncoder {
     /// The backend [`Self::load`] picks on this CPU.
     pub fn default_backend() -> Backend {
@@ -82,6 +109,8 @@ impl SentenceEncoder {
             dir.join("config.json"),
         )?)
         .with_context(|| format!("{}: not a BERT config", dir.join("config.json").display()))?;
+        check_bert_config(&config)
+            .with_context(|| format!("{}: not a usable BERT config", dir.join("config.json").display()))?;
         let weights = candle_core::safetensors::load(dir.join("model.safetensors"), &device)
             .with_context(|| {
                 format!(

@@ -74,6 +74,51 @@ pub struct ModelConfig {
 pub const QUERY_DIM: usize = 10;
 
 impl ModelConfig {
+    /// The sizes the network divides by or allocates from, checked before it is built (a
+    /// model card with `"heads": 0` is an error, not a panic).
+    pub fn validate(&self) -> anyhow::Result<()> {
+        for (field, value) in [
+            ("d_model", self.d_model),
+            ("heads", self.heads),
+            ("dec_layers", self.dec_layers),
+            ("dff", self.dff),
+            ("feature_tokens", self.feature_tokens),
+            ("head_hidden", self.head_hidden),
+            ("head_layers", self.head_layers),
+            ("max_objects", self.max_objects),
+            ("text_dim", self.text_dim),
+        ] {
+            if value == 0 {
+                anyhow::bail!("config.{field} is 0; it must be positive");
+            }
+        }
+        if !self.d_model.is_multiple_of(self.heads) {
+            anyhow::bail!(
+                "config.d_model {} is not a multiple of config.heads {}",
+                self.d_model,
+                self.heads
+            );
+        }
+        // Positions index waypoints (40) and, with the reference's ordered objects, the objects
+        // after them; the table must hold them all.
+        let needed = crate::trajectory::MODEL_WAYPOINTS + self.max_objects;
+        if self.position_table < needed {
+            anyhow::bail!(
+                "config.position_table {} is smaller than the {needed} positions the model uses",
+                self.position_table
+            );
+        }
+        for (field, value) in [("d_model", self.d_model), ("dff", self.dff), ("head_hidden", self.head_hidden)] {
+            if value > 1 << 16 {
+                anyhow::bail!("config.{field} {value} is implausibly large (at most 65536)");
+            }
+        }
+        if self.enc_layers > 64 || self.dec_layers > 64 || self.head_layers > 64 || self.max_objects > 256 {
+            anyhow::bail!("the model card's layer or object counts are implausibly large");
+        }
+        Ok(())
+    }
+
     pub fn feature_dim(&self) -> usize {
         self.text_dim + 1 + self.max_objects + 3 * self.max_objects
     }

@@ -91,6 +91,9 @@ pub fn evaluate(
     grounder: &Grounder,
     progress: &dyn crate::Progress,
 ) -> Result<EvalReport> {
+    if samples.is_empty() {
+        anyhow::bail!("there are no samples to evaluate (is --limit 0?)");
+    }
     let accuracy = target_accuracy(samples, grounder)?;
     let mut rows = vec![row(
         "naive",

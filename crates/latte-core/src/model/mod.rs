@@ -227,6 +227,9 @@ impl LoadedModel {
     }
 
     fn build(name: String, source: ModelSource, card: ModelCard, vb: VarBuilder) -> Result<Self> {
+        card.config
+            .validate()
+            .with_context(|| format!("{source}: the model card does not describe a usable model"))?;
         let net = Latte::new(vb, &card.config)
             .with_context(|| format!("{source}: weights do not fit the model card"))?;
         Ok(Self {
@@ -280,19 +283,47 @@ fn on_inference_pool<R: Send>(batch: usize, run: impl FnOnce() -> R + Send) -> R
 }
 
 /// Saves weights and card atomically.
-pub fn save(varmap: &VarMap, card: &ModelCard, path: &Path) -> Result<()> {
-    if let Some(dir) = path.parent() {
-        std::fs::create_dir_all(dir)?;
+/// Fails unless `path` names weights as `NAME.safetensors` (their card goes beside them as
+/// `NAME.json`, so any other name would put the card over the weights).
+pub fn check_weights_path(path: &Path, flag: &str) -> Result<()> {
+    if path.extension().and_then(|e| e.to_str()) != Some("safetensors") {
+        bail!(
+            "{flag} {}: model weights are written as NAME.safetensors (the model card goes beside them as NAME.json)",
+            path.display()
+        );
     }
-    let tmp = path.with_extension("safetensors.tmp");
-    varmap
-        .save(&tmp)
-        .with_context(|| format!("cannot write {}", tmp.display()))?;
-    let card_tmp = path.with_extension("json.tmp");
-    std::fs::write(&card_tmp, serde_json::to_string_pretty(card)?)?;
-    std::fs::rename(&tmp, path)?;
-    std::fs::rename(&card_tmp, card_path(path))?;
     Ok(())
+}
+
+/// Saves weights and card durably, as one step as far as a file system allows: both are
+/// written and synced to temporary files first, then renamed, weights before card.
+pub fn save(varmap: &VarMap, card: &ModelCard, path: &Path) -> Result<()> {
+    check_weights_path(path, "the model path")?;
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir)
+            .with_context(|| format!("cannot create {}", dir.display()))?;
+    }
+    let weights = crate::durable::resolve(path)?;
+    let card_file = crate::durable::resolve(&card_path(path))?;
+    let (weights_tmp, card_tmp) = (
+        crate::durable::temporary_path(&weights),
+        crate::durable::temporary_path(&card_file),
+    );
+    let staged = (|| -> Result<()> {
+        varmap
+            .save(&weights_tmp)
+            .with_context(|| format!("cannot write {}", weights_tmp.display()))?;
+        std::fs::File::open(&weights_tmp)?.sync_all()?;
+        let mut f = std::fs::File::create(&card_tmp)?;
+        std::io::Write::write_all(&mut f, serde_json::to_string_pretty(card)?.as_bytes())?;
+        f.sync_all()?;
+        crate::durable::commit_pair((&weights_tmp, &weights), (&card_tmp, &card_file))
+    })();
+    if staged.is_err() {
+        let _ = std::fs::remove_file(&weights_tmp);
+        let _ = std::fs::remove_file(&card_tmp);
+    }
+    staged.with_context(|| format!("{}: the model was not saved", path.display()))
 }
 
 fn parse_card(text: &str, what: &str) -> Result<ModelCard> {

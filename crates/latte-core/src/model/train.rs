@@ -48,6 +48,47 @@ pub struct TrainOptions {
     pub command_line: String,
 }
 
+impl TrainOptions {
+    /// Every option checked before any work, each error naming the flag and the fix.
+    pub fn validate(&self) -> Result<()> {
+        super::check_weights_path(&self.out, "--out")?;
+        crate::durable::refuse_overwrite(&self.out, &[self.data.as_path(), self.val.as_path()], "--out")?;
+        for (flag, value) in [
+            ("--batch-size", self.batch_size),
+            ("--eval-every", self.eval_every),
+            ("--val-samples", self.val_samples),
+            ("--epochs", self.max_epochs),
+        ] {
+            if value == 0 {
+                bail!("{flag} must be at least 1");
+            }
+        }
+        let positive = |flag: &str, v: f64| -> Result<()> {
+            if !(v.is_finite() && v > 0.0) {
+                bail!("{flag} {v:?} must be a positive number");
+            }
+            Ok(())
+        };
+        positive("--lr", self.lr)?;
+        positive("--huber-delta", self.huber_delta)?;
+        positive("--minutes", self.minutes)?;
+        positive("--checkpoint-minutes", self.checkpoint_minutes)?;
+        if !(self.weight_decay.is_finite() && (0.0..1.0).contains(&self.weight_decay)) {
+            bail!("--weight-decay {:?} must be in [0, 1)", self.weight_decay);
+        }
+        // The model frame is 0.6 wide: larger shifts or scales move data out of it.
+        if !(self.shift.is_finite() && (0.0..=0.3).contains(&self.shift)) {
+            bail!("--shift {:?} must be in [0, 0.3] (model-frame units)", self.shift);
+        }
+        if !(self.scale.is_finite() && (0.0..=0.5).contains(&self.scale)) {
+            bail!("--scale {:?} must be in [0, 0.5]", self.scale);
+        }
+        self.config
+            .validate()
+            .context("the preset's configuration is not usable")
+    }
+}
+
 /// One training pair: inputs and the target trajectory, in the model frame.
 #[derive(Clone, Debug)]
 pub struct Prepared {
@@ -197,8 +238,20 @@ pub trait TrainObserver: Progress {
 
 impl TrainObserver for () {}
 
-fn checkpoint_path(out: &Path) -> PathBuf {
-    out.with_extension("checkpoint.safetensors")
+/// The checkpoint manifest beside `--out`: it names the weights file it belongs to and that
+/// file's digest, so weights and training state can never disagree. Weights of each checkpoint
+/// go to a new file; the manifest is replaced after them, and only then the old weights removed,
+/// so a kill at any moment leaves a complete checkpoint.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+struct CheckpointManifest {
+    /// File name of the weights, in the manifest's folder.
+    weights: String,
+    weights_sha256: String,
+    state: TrainState,
+}
+
+fn manifest_path(out: &Path) -> PathBuf {
+    out.with_extension("checkpoint.json")
 }
 
 /// Warm-up, then reduce-on-plateau: the learning rate of the next step.
@@ -231,6 +284,7 @@ impl<'a> Trainer<'a> {
         encoder: std::sync::Arc<SentenceEncoder>,
         observer: &mut dyn TrainObserver,
     ) -> Result<Self> {
+        opts.validate()?;
         let device = Device::Cpu;
         let cfg = &opts.config;
         if cfg.text_dim != encoder.dim() {
@@ -295,20 +349,34 @@ impl<'a> Trainer<'a> {
         out: &Path,
         observer: &mut dyn TrainObserver,
     ) -> Result<Option<TrainState>> {
-        let ckpt = checkpoint_path(out);
-        let state_file = ckpt.with_extension("json");
-        if !(ckpt.exists() && state_file.exists()) {
+        let manifest_file = manifest_path(out);
+        if !manifest_file.exists() {
             observer.note(&format!(
                 "nothing to resume at {}; starting fresh",
-                ckpt.display()
+                manifest_file.display()
             ));
             return Ok(None);
         }
+        let manifest: CheckpointManifest =
+            serde_json::from_str(&std::fs::read_to_string(&manifest_file)?).with_context(|| {
+                format!(
+                    "{}: not a latte checkpoint manifest; delete it to start fresh",
+                    manifest_file.display()
+                )
+            })?;
+        let weights = manifest_file.with_file_name(&manifest.weights);
+        let digest = crate::durable::sha256_file(&weights)?;
+        if digest != manifest.weights_sha256 {
+            bail!(
+                "{}: its SHA-256 does not match {} (the file was changed or cut short); delete both to start fresh",
+                weights.display(),
+                manifest_file.display()
+            );
+        }
         let mut vm = varmap.clone();
-        vm.load(&ckpt)
-            .with_context(|| format!("cannot resume from {}", ckpt.display()))?;
-        let state: TrainState = serde_json::from_str(&std::fs::read_to_string(&state_file)?)
-            .with_context(|| format!("{}: not a training state", state_file.display()))?;
+        vm.load(&weights)
+            .with_context(|| format!("cannot resume from {}", weights.display()))?;
+        let state = manifest.state;
         observer.note(&format!(
             "resumed at step {} (optimizer moments restart)",
             state.step
@@ -402,12 +470,33 @@ impl<'a> Trainer<'a> {
     /// Saves weights and state beside `--out`, for `--resume`.
     fn checkpoint(&mut self, wall_seconds: f64) -> Result<()> {
         self.state.wall_seconds = wall_seconds;
-        let ckpt = checkpoint_path(&self.opts.out);
-        self.varmap.save(&ckpt)?;
-        std::fs::write(
-            ckpt.with_extension("json"),
-            serde_json::to_string_pretty(&self.state)?,
+        let out = &self.opts.out;
+        let manifest_file = manifest_path(out);
+        let previous: Option<CheckpointManifest> = std::fs::read_to_string(&manifest_file)
+            .ok()
+            .and_then(|t| serde_json::from_str(&t).ok());
+        let weights = out.with_extension(format!("checkpoint-{}.safetensors", self.state.step));
+        let tmp = crate::durable::temporary_path(&weights);
+        self.varmap
+            .save(&tmp)
+            .with_context(|| format!("cannot write {}", tmp.display()))?;
+        std::fs::File::open(&tmp)?.sync_all()?;
+        std::fs::rename(&tmp, &weights)?;
+        let manifest = CheckpointManifest {
+            weights: weights
+                .file_name()
+                .map(|n| n.to_string_lossy().into_owned())
+                .unwrap_or_default(),
+            weights_sha256: crate::durable::sha256_file(&weights)?,
+            state: self.state.clone(),
+        };
+        crate::durable::write(
+            &manifest_file,
+            serde_json::to_string_pretty(&manifest)?.as_bytes(),
         )?;
+        if let Some(old) = previous.filter(|p| p.weights != manifest.weights) {
+            let _ = std::fs::remove_file(manifest_file.with_file_name(old.weights));
+        }
         Ok(())
     }
 
@@ -421,9 +510,9 @@ impl<'a> Trainer<'a> {
             save(&self.varmap, &self.card(), &self.opts.out)?;
         } else {
             // The best weights stay (same config).
-            std::fs::write(
-                super::card_path(&self.opts.out),
-                serde_json::to_string_pretty(&self.card())?,
+            crate::durable::write(
+                &super::card_path(&self.opts.out),
+                serde_json::to_string_pretty(&self.card())?.as_bytes(),
             )?;
         }
         Ok(())

@@ -1,0 +1,211 @@
+//! Durable writes: every file latte writes goes through here, so a crash, a kill or a full disk
+//! leaves either the old file or the new one, never half of one, and no output replaces an input.
+//!
+//! The bytes go to a temporary file in the target's folder, are flushed to disk (fsync), and
+//! the temporary file is renamed over the target; the folder is then synced so the rename itself
+//! survives a power loss. A symbolic link is followed (the file it points at is replaced, the
+//! link stays), and a read-only target is refused rather than silently replaced.
+
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result, bail};
+
+/// Writes `bytes` to `path` durably.
+pub fn write(path: &Path, bytes: &[u8]) -> Result<()> {
+    write_with(path, |w| w.write_all(bytes).map_err(Into::into))
+}
+
+/// Writes what `fill` produces to `path` durably (for large outputs written piece by piece).
+pub fn write_with(path: &Path, fill: impl FnOnce(&mut dyn Write) -> Result<()>) -> Result<()> {
+    let target = resolve(path)?;
+    let tmp = temporary_path(&target);
+    let written = (|| -> Result<()> {
+        let file =
+            File::create(&tmp).with_context(|| format!("cannot create {}", tmp.display()))?;
+        let mut w = BufWriter::new(file);
+        fill(&mut w)?;
+        let file = w
+            .into_inner()
+            .map_err(|e| e.into_error())
+            .with_context(|| format!("cannot write {}", target.display()))?;
+        file.sync_all()
+            .with_context(|| format!("cannot write {} to disk", target.display()))?;
+        std::fs::rename(&tmp, &target)
+            .with_context(|| format!("cannot replace {}", target.display()))?;
+        sync_folder(&target);
+        Ok(())
+    })();
+    if written.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    written.with_context(|| format!("{}: nothing was changed", path.display()))
+}
+
+/// Renames the already durable temporary files `from[i]` onto `to[i]` in order (used where two
+/// files form one unit, such as weights and their card).
+pub fn commit_pair(first: (&Path, &Path), second: (&Path, &Path)) -> Result<()> {
+    for (from, to) in [first, second] {
+        std::fs::rename(from, to)
+            .with_context(|| format!("cannot replace {}", to.display()))?;
+        sync_folder(to);
+    }
+    Ok(())
+}
+
+/// The file a write to `path` replaces: the target of a symbolic link, checked writable.
+pub fn resolve(path: &Path) -> Result<PathBuf> {
+    if path.as_os_str().is_empty() {
+        bail!("an output path is empty");
+    }
+    let target = match std::fs::symlink_metadata(path) {
+        Ok(m) if m.file_type().is_symlink() => std::fs::canonicalize(path)
+            .with_context(|| format!("{}: the link points nowhere", path.display()))?,
+        _ => path.to_path_buf(),
+    };
+    match std::fs::metadata(&target) {
+        Ok(m) if m.is_dir() => bail!(
+            "{} is a folder; name a file to write",
+            target.display()
+        ),
+        Ok(m) if m.permissions().readonly() => bail!(
+            "{} is read-only; make it writable or write somewhere else",
+            target.display()
+        ),
+        _ => {}
+    }
+    if let Some(dir) = target.parent().filter(|d| !d.as_os_str().is_empty())
+        && !dir.is_dir()
+    {
+        bail!(
+            "{}: the folder {} does not exist",
+            target.display(),
+            dir.display()
+        );
+    }
+    Ok(target)
+}
+
+/// A temporary file beside `target` (same folder, so the rename cannot cross file systems).
+pub fn temporary_path(target: &Path) -> PathBuf {
+    let name = target
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "latte".into());
+    target.with_file_name(format!(".{name}.tmp-{}", std::process::id()))
+}
+
+/// Fails when `output` is the same file as any of `inputs` (an output never replaces an input).
+pub fn refuse_overwrite(output: &Path, inputs: &[&Path], flag: &str) -> Result<()> {
+    let Ok(out) = std::fs::canonicalize(output) else {
+        return Ok(()); // does not exist yet
+    };
+    for input in inputs {
+        if std::fs::canonicalize(input).is_ok_and(|i| i == out) {
+            bail!(
+                "{flag} {} is also an input; write the output to another file",
+                output.display()
+            );
+        }
+    }
+    Ok(())
+}
+
+/// The SHA-256 of a file, as lowercase hex.
+pub fn sha256_file(path: &Path) -> Result<String> {
+    use sha2::{Digest, Sha256};
+    use std::io::Read;
+    let mut f = File::open(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let mut h = Sha256::new();
+    let mut buf = vec![0u8; 1 << 16];
+    loop {
+        let n = f.read(&mut buf)?;
+        if n == 0 {
+            break;
+        }
+        h.update(&buf[..n]);
+    }
+    Ok(format!("{:x}", h.finalize()))
+}
+
+/// Makes a finished rename durable; where a folder cannot be opened or synced (some file
+/// systems), the rename has still happened.
+fn sync_folder(path: &Path) {
+    let dir = path
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    if let Ok(d) = File::open(dir) {
+        let _ = d.sync_all();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn replaces_the_file_and_leaves_no_temporary() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("a.txt");
+        write(&p, b"one").unwrap();
+        write(&p, b"two").unwrap();
+        assert_eq!(std::fs::read(&p).unwrap(), b"two");
+        let names: Vec<_> = std::fs::read_dir(dir.path()).unwrap().collect();
+        assert_eq!(names.len(), 1, "a temporary file was left behind");
+    }
+
+    #[test]
+    fn a_failed_fill_keeps_the_old_file() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("a.txt");
+        write(&p, b"good").unwrap();
+        let err = write_with(&p, |w| {
+            w.write_all(b"half")?;
+            bail!("disk full")
+        })
+        .unwrap_err();
+        assert!(format!("{err:#}").contains("nothing was changed"), "{err:#}");
+        assert_eq!(std::fs::read(&p).unwrap(), b"good");
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+    }
+
+    #[test]
+    fn a_symlink_stays_a_symlink() {
+        let dir = tempfile::tempdir().unwrap();
+        let real = dir.path().join("real.txt");
+        let link = dir.path().join("link.txt");
+        std::fs::write(&real, b"old").unwrap();
+        std::os::unix::fs::symlink(&real, &link).unwrap();
+        write(&link, b"new").unwrap();
+        assert!(std::fs::symlink_metadata(&link).unwrap().file_type().is_symlink());
+        assert_eq!(std::fs::read(&real).unwrap(), b"new");
+    }
+
+    #[test]
+    fn read_only_targets_folders_and_missing_folders_are_refused() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("ro.txt");
+        std::fs::write(&p, b"keep").unwrap();
+        let mut perm = std::fs::metadata(&p).unwrap().permissions();
+        perm.set_readonly(true);
+        std::fs::set_permissions(&p, perm).unwrap();
+        let err = write(&p, b"x").unwrap_err();
+        assert!(format!("{err:#}").contains("read-only"), "{err:#}");
+        assert_eq!(std::fs::read(&p).unwrap(), b"keep");
+        assert!(format!("{:#}", write(dir.path(), b"x").unwrap_err()).contains("is a folder"));
+        let missing = dir.path().join("no/such/dir/f.txt");
+        assert!(format!("{:#}", write(&missing, b"x").unwrap_err()).contains("does not exist"));
+    }
+
+    #[test]
+    fn an_output_that_is_an_input_is_refused() {
+        let dir = tempfile::tempdir().unwrap();
+        let scene = dir.path().join("s.ron");
+        std::fs::write(&scene, b"scene").unwrap();
+        let same = dir.path().join(".").join("s.ron");
+        assert!(refuse_overwrite(&same, &[&scene], "--out").is_err());
+        assert!(refuse_overwrite(&dir.path().join("r.json"), &[&scene], "--out").is_ok());
+    }
+}
