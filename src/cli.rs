@@ -231,6 +231,8 @@ pub enum ModelsCommand {
     },
     /// Show which model files are present and where.
     List,
+    /// Check the installed model files against their pinned SHA-256 digests.
+    Verify,
 }
 
 #[derive(Args, Debug)]

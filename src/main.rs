@@ -116,7 +116,37 @@ fn run(cli: Cli) -> Result<()> {
             }
             Ok(())
         }
+        Some(Command::Models(ModelsCommand::Verify)) => models_verify(&models_dir),
         Some(Command::Bench(b)) => bench(b.json, &models_dir),
+    }
+}
+
+/// Every installed file of the sentence encoder against its pinned digest; exit 1 on a mismatch.
+fn models_verify(models_dir: &Path) -> Result<()> {
+    let spec = &models::SENTENCE_ENCODER;
+    match models::verify(spec, models_dir) {
+        Ok(lines) => {
+            for l in lines {
+                say(l)?;
+            }
+            Ok(())
+        }
+        Err(lines) => {
+            for l in &lines {
+                say(l)?;
+            }
+            bail!(
+                "{} is not installed as pinned; run `latte models fetch`",
+                spec.repo
+            )
+        }
+    }
+}
+
+/// A sentence encoder that runs without its on-disk cache says why.
+fn warn_about_cache(encoder: &language::SentenceEncoder) {
+    if let Some(problem) = encoder.cache_problem() {
+        eprintln!("latte: warning: {problem}");
     }
 }
 
@@ -168,6 +198,7 @@ fn apply(a: &ApplyArgs, models_dir: &Path) -> Result<()> {
         }
     }
     let pipeline = Pipeline::load(models_dir, &a.edit.model_source(), a.edit.engine)?;
+    warn_about_cache(&pipeline.grounder.encoder);
     let edit = pipeline.edit(&EditRequest {
         scene: &loaded.scene,
         command: &a.command,
@@ -293,6 +324,7 @@ fn train(t: TrainArgs, models_dir: &Path) -> Result<()> {
     let opts = train_options(t)?;
     opts.validate()?;
     let encoder = language::load_sentence_encoder(models_dir)?;
+    warn_about_cache(&encoder);
     let mut reporter = TrainReporter::new(log_rrd.as_deref())?;
     model::train::train(&opts, encoder, &mut reporter)?;
     reporter.finish()
@@ -307,6 +339,7 @@ fn eval(e: EvalArgs, models_dir: &Path) -> Result<()> {
         data.truncate(n);
     }
     let encoder = language::load_sentence_encoder(models_dir)?;
+    warn_about_cache(&encoder);
     let grounder = language::Grounder::new(encoder);
     let sources: Vec<ModelSource> = if e.models.is_empty() {
         vec![ModelSource::BuiltIn]

@@ -56,7 +56,11 @@ fn standard_output_errors_end_cleanly() {
     drop(child.stdout.take());
     let out = child.wait_with_output().unwrap();
     assert_eq!(out.status.code(), Some(141), "{out:?}");
-    assert!(out.stderr.is_empty(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
 }
 
 #[test]
@@ -92,10 +96,7 @@ fn training_flags_out_of_range_are_errors_that_name_the_flag() {
         &["NAME.safetensors"],
     );
     // The output would replace the training data.
-    fails_with(
-        &mut train(&["--out", data.to_str().unwrap()]),
-        &["--out"],
-    );
+    fails_with(&mut train(&["--out", data.to_str().unwrap()]), &["--out"]);
     assert!(std::fs::metadata(&data).unwrap().len() > 0);
 }
 
@@ -104,7 +105,15 @@ fn dataset_and_eval_options_are_checked() {
     let dir = fresh_dir("hostile-dataset");
     fails_with(
         latte()
-            .args(["dataset", "generate", "--samples", "5", "--max-objects", "400", "--out"])
+            .args([
+                "dataset",
+                "generate",
+                "--samples",
+                "5",
+                "--max-objects",
+                "400",
+                "--out",
+            ])
             .arg(dir.join("x.jsonl")),
         &["--max-objects", "336"],
     );
@@ -135,7 +144,14 @@ fn apply_never_writes_over_its_scene() {
     for flag in ["--out", "--export"] {
         fails_with(
             latte()
-                .args(["apply", "--engine", "field", "--command", "go left", "--scene"])
+                .args([
+                    "apply",
+                    "--engine",
+                    "field",
+                    "--command",
+                    "go left",
+                    "--scene",
+                ])
                 .arg(&scene)
                 .arg(flag)
                 .arg(dir.join(".").join("s.ron")),
@@ -157,8 +173,16 @@ fn broken_scene_fields_are_named() {
         &text[end..]
     );
     for (name, broken, field) in [
-        ("colour-range.ron", text.replacen("Some((0.90, 0.90", "Some((0.90, 2.0", 1), "objects[0].color"),
-        ("colour-nan.ron", text.replacen("Some((0.90, 0.90", "Some((NaN, 0.90", 1), "objects[0].color"),
+        (
+            "colour-range.ron",
+            text.replacen("Some((0.90, 0.90", "Some((0.90, 2.0", 1),
+            "objects[0].color",
+        ),
+        (
+            "colour-nan.ron",
+            text.replacen("Some((0.90, 0.90", "Some((NaN, 0.90", 1),
+            "objects[0].color",
+        ),
         ("via.ron", via, "trajectory.Via.sped"),
     ] {
         assert_ne!(broken, text, "{name}: the test's edit did not apply");
@@ -166,7 +190,14 @@ fn broken_scene_fields_are_named() {
         std::fs::write(&path, broken).unwrap();
         fails_with(
             latte()
-                .args(["apply", "--engine", "field", "--command", "go left", "--scene"])
+                .args([
+                    "apply",
+                    "--engine",
+                    "field",
+                    "--command",
+                    "go left",
+                    "--scene",
+                ])
                 .arg(&path),
             &[name, field],
         );
@@ -180,7 +211,11 @@ fn broken_model_files_are_errors_not_panics() {
     let scene = root().join("scenes/tabletop.ron");
     // A model card with zero attention heads.
     let weights = dir.join("m.safetensors");
-    std::fs::copy(root().join("assets/models/latte-small.safetensors"), &weights).unwrap();
+    std::fs::copy(
+        root().join("assets/models/latte-small.safetensors"),
+        &weights,
+    )
+    .unwrap();
     let card = std::fs::read_to_string(root().join("assets/models/latte-small.json")).unwrap();
     let mut card: serde_json::Value = serde_json::from_str(&card).unwrap();
     card["config"]["heads"] = serde_json::json!(0);
@@ -208,7 +243,14 @@ fn broken_model_files_are_errors_not_panics() {
     std::fs::write(copy.join("config.json"), config.to_string()).unwrap();
     fails_with(
         latte()
-            .args(["apply", "--engine", "field", "--command", "go left", "--scene"])
+            .args([
+                "apply",
+                "--engine",
+                "field",
+                "--command",
+                "go left",
+                "--scene",
+            ])
             .arg(&scene)
             .arg("--models-dir")
             .arg(&models),
@@ -225,8 +267,18 @@ fn checkpoints_resume_and_a_damaged_one_is_refused() {
     let train = |extra: &[&str]| {
         let mut c = latte();
         c.args([
-            "train", "--minutes", "0.04", "--checkpoint-minutes", "0.002", "--eval-every", "2",
-            "--batch-size", "8", "--val-samples", "8", "--data",
+            "train",
+            "--minutes",
+            "0.04",
+            "--checkpoint-minutes",
+            "0.002",
+            "--eval-every",
+            "2",
+            "--batch-size",
+            "8",
+            "--val-samples",
+            "8",
+            "--data",
         ])
         .arg(&data)
         .arg("--val")

@@ -516,11 +516,20 @@ mod tests {
         );
         let (mut doc, _, error) = Document::new(Scene::load(&a), a.clone());
         assert!(error.is_none());
-        doc.set_trajectory(vec![Waypoint::new([0.0; 3], 0.2), Waypoint::new([0.3, 0.0, 0.2], 0.2)]);
+        doc.set_trajectory(vec![
+            Waypoint::new([0.0; 3], 0.2),
+            Waypoint::new([0.3, 0.0, 0.2], 0.2),
+        ]);
         assert!(doc.can_undo());
         doc.open(&b).unwrap();
-        assert!(!doc.undo(), "undo after Open must not bring back a.ron's scene");
-        assert_eq!((doc.scene.name.as_str(), doc.path.as_path()), ("B", b.as_path()));
+        assert!(
+            !doc.undo(),
+            "undo after Open must not bring back a.ron's scene"
+        );
+        assert_eq!(
+            (doc.scene.name.as_str(), doc.path.as_path()),
+            ("B", b.as_path())
+        );
         doc.save().unwrap();
         assert_eq!(Scene::load(&b).unwrap().scene.name, "B");
         assert_eq!(Scene::load(&a).unwrap().scene.name, "A");
@@ -543,7 +552,10 @@ mod tests {
         let a = scene_file(dir.path(), "a.ron", "A");
         let (mut doc, _, _) = Document::new(Scene::load(&a), a);
         let revision = doc.revision;
-        let new = vec![Waypoint::new([0.0; 3], 0.3), Waypoint::new([0.1, 0.0, 0.2], 0.3)];
+        let new = vec![
+            Waypoint::new([0.0; 3], 0.3),
+            Waypoint::new([0.1, 0.0, 0.2], 0.3),
+        ];
         doc.set_trajectory(new.clone());
         assert_eq!(doc.original.waypoints, new);
         assert!(doc.revision > revision);

@@ -47,8 +47,7 @@ pub fn write_with(path: &Path, fill: impl FnOnce(&mut dyn Write) -> Result<()>) 
 /// files form one unit, such as weights and their card).
 pub fn commit_pair(first: (&Path, &Path), second: (&Path, &Path)) -> Result<()> {
     for (from, to) in [first, second] {
-        std::fs::rename(from, to)
-            .with_context(|| format!("cannot replace {}", to.display()))?;
+        std::fs::rename(from, to).with_context(|| format!("cannot replace {}", to.display()))?;
         sync_folder(to);
     }
     Ok(())
@@ -65,10 +64,7 @@ pub fn resolve(path: &Path) -> Result<PathBuf> {
         _ => path.to_path_buf(),
     };
     match std::fs::metadata(&target) {
-        Ok(m) if m.is_dir() => bail!(
-            "{} is a folder; name a file to write",
-            target.display()
-        ),
+        Ok(m) if m.is_dir() => bail!("{} is a folder; name a file to write", target.display()),
         Ok(m) if m.permissions().readonly() => bail!(
             "{} is read-only; make it writable or write somewhere else",
             target.display()
@@ -166,7 +162,10 @@ mod tests {
             bail!("disk full")
         })
         .unwrap_err();
-        assert!(format!("{err:#}").contains("nothing was changed"), "{err:#}");
+        assert!(
+            format!("{err:#}").contains("nothing was changed"),
+            "{err:#}"
+        );
         assert_eq!(std::fs::read(&p).unwrap(), b"good");
         assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
     }
@@ -179,7 +178,12 @@ mod tests {
         std::fs::write(&real, b"old").unwrap();
         std::os::unix::fs::symlink(&real, &link).unwrap();
         write(&link, b"new").unwrap();
-        assert!(std::fs::symlink_metadata(&link).unwrap().file_type().is_symlink());
+        assert!(
+            std::fs::symlink_metadata(&link)
+                .unwrap()
+                .file_type()
+                .is_symlink()
+        );
         assert_eq!(std::fs::read(&real).unwrap(), b"new");
     }
 

@@ -4,7 +4,7 @@
 //! pass is [`RowBert`] where the CPU has AVX2/FMA, else candle-transformers' `bert` ([`Backend`]).
 
 use std::collections::HashMap;
-use std::io::{Read, Write};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 
@@ -27,6 +27,7 @@ pub struct SentenceEncoder {
     dim: usize,
     memory: Mutex<HashMap<String, Embedding>>,
     disk: Option<Mutex<DiskCache>>,
+    cache_problem: Option<String>,
 }
 
 enum Forward {
@@ -57,7 +58,9 @@ fn check_bert_config(c: &Config) -> Result<()> {
         ("max_position_embeddings", c.max_position_embeddings),
     ] {
         if value == 0 {
-            bail!("{field} is 0; it must be positive (all-MiniLM-L6-v2 has a config with 384 hidden units and 12 heads)");
+            bail!(
+                "{field} is 0; it must be positive (all-MiniLM-L6-v2 has a config with 384 hidden units and 12 heads)"
+            );
         }
     }
     if !c.hidden_size.is_multiple_of(c.num_attention_heads) {
@@ -68,7 +71,10 @@ fn check_bert_config(c: &Config) -> Result<()> {
         );
     }
     if !(c.layer_norm_eps.is_finite() && c.layer_norm_eps > 0.0) {
-        bail!("layer_norm_eps {} must be a small positive number", c.layer_norm_eps);
+        bail!(
+            "layer_norm_eps {} must be a small positive number",
+            c.layer_norm_eps
+        );
     }
     Ok(())
 }
@@ -109,8 +115,12 @@ impl SentenceEncoder {
             dir.join("config.json"),
         )?)
         .with_context(|| format!("{}: not a BERT config", dir.join("config.json").display()))?;
-        check_bert_config(&config)
-            .with_context(|| format!("{}: not a usable BERT config", dir.join("config.json").display()))?;
+        check_bert_config(&config).with_context(|| {
+            format!(
+                "{}: not a usable BERT config",
+                dir.join("config.json").display()
+            )
+        })?;
         let weights = candle_core::safetensors::load(dir.join("model.safetensors"), &device)
             .with_context(|| {
                 format!(
@@ -133,12 +143,15 @@ impl SentenceEncoder {
                 ..Default::default()
             }))
             .map_err(|e| anyhow::anyhow!("{e}"))?;
-        let disk = match cache_dir {
-            Some(d) => Some(Mutex::new(DiskCache::open(
-                &d.join(format!("{}.bin", sanitize(model_id))),
-                config.hidden_size,
-            )?)),
-            None => None,
+        // Keyed by the encoder's own files, so another model under the same name never reads
+        // these embeddings. The cache only saves time: when it cannot be used, latte runs
+        // without it and says why.
+        let (disk, cache_problem) = match cache_dir {
+            Some(d) => match open_cache(d, dir, model_id, config.hidden_size) {
+                Ok(c) => (Some(Mutex::new(c)), None),
+                Err(e) => (None, Some(format!("the embedding cache is off: {e:#}"))),
+            },
+            None => (None, None),
         };
         Ok(Self {
             forward,
@@ -148,7 +161,13 @@ impl SentenceEncoder {
             dim: config.hidden_size,
             memory: Mutex::new(HashMap::new()),
             disk,
+            cache_problem,
         })
+    }
+
+    /// Why the on-disk cache is not in use, when it should be.
+    pub fn cache_problem(&self) -> Option<&str> {
+        self.cache_problem.as_deref()
     }
 
     pub fn dim(&self) -> usize {
@@ -314,6 +333,19 @@ pub fn cosine(a: &[f32], b: &[f32]) -> f32 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
+/// The cache file for the encoder in `model_dir`: its name carries a digest of the encoder's
+/// config and weights.
+fn open_cache(cache_dir: &Path, model_dir: &Path, model_id: &str, dim: usize) -> Result<DiskCache> {
+    use sha2::{Digest, Sha256};
+    let mut h = Sha256::new();
+    for f in SENTENCE_FILES {
+        h.update(super::models::file_digest(&model_dir.join(f))?.as_bytes());
+    }
+    let key = format!("{:x}", h.finalize());
+    let path = cache_dir.join(format!("{}-{}.bin", sanitize(model_id), &key[..16]));
+    DiskCache::open(&path, dim)
+}
+
 fn sanitize(id: &str) -> String {
     id.chars()
         .map(|c| {
@@ -326,7 +358,11 @@ fn sanitize(id: &str) -> String {
         .collect()
 }
 
-/// Append-only file of `(text, embedding)` records: `u32` text length, UTF-8 text, `dim` f32s.
+/// The on-disk embedding cache: a header (magic, width), then records of
+/// `[text length u32][text][width × f32][first 8 bytes of the record's SHA-256]`. On open, a
+/// record that is torn, fails its checksum, holds a non-finite value or is not unit length ends
+/// the readable part; the file is then rewritten with the good records before anything is
+/// appended, so damage never spreads.
 struct DiskCache {
     path: PathBuf,
     dim: usize,
@@ -334,41 +370,103 @@ struct DiskCache {
     file: Option<std::fs::File>,
 }
 
+const CACHE_MAGIC: &[u8; 8] = b"LATTEEC2";
+
+fn record_checksum(body: &[u8]) -> [u8; 8] {
+    use sha2::{Digest, Sha256};
+    let d = Sha256::digest(body);
+    d[..8].try_into().expect("a SHA-256 has 32 bytes")
+}
+
+fn encode_record(text: &str, e: &[f32]) -> Vec<u8> {
+    let mut rec = Vec::with_capacity(4 + text.len() + 4 * e.len() + 8);
+    rec.extend_from_slice(&(text.len() as u32).to_le_bytes());
+    rec.extend_from_slice(text.as_bytes());
+    for v in e {
+        rec.extend_from_slice(&v.to_le_bytes());
+    }
+    let sum = record_checksum(&rec);
+    rec.extend_from_slice(&sum);
+    rec
+}
+
+fn cache_header(dim: usize) -> Vec<u8> {
+    let mut h = CACHE_MAGIC.to_vec();
+    h.extend_from_slice(&(dim as u32).to_le_bytes());
+    h
+}
+
+/// The good records of a cache file's bytes, and whether everything in it was good.
+fn decode_records(bytes: &[u8], dim: usize) -> (Vec<(String, Embedding)>, bool) {
+    let header = cache_header(dim);
+    if !bytes.starts_with(&header) {
+        return (Vec::new(), bytes.is_empty());
+    }
+    let mut out = Vec::new();
+    let mut at = header.len();
+    while at < bytes.len() {
+        let Some(n) = bytes
+            .get(at..at + 4)
+            .map(|b| u32::from_le_bytes(b.try_into().expect("4 bytes")) as usize)
+        else {
+            return (out, false);
+        };
+        let body_end = at + 4 + n + 4 * dim;
+        let Some(body) = bytes.get(at..body_end) else {
+            return (out, false);
+        };
+        let Some(sum) = bytes.get(body_end..body_end + 8) else {
+            return (out, false);
+        };
+        if sum != record_checksum(body) {
+            return (out, false);
+        }
+        let Ok(text) = std::str::from_utf8(&body[4..4 + n]) else {
+            return (out, false);
+        };
+        let v: Vec<f32> = body[4 + n..]
+            .chunks_exact(4)
+            .map(|c| f32::from_le_bytes(c.try_into().expect("4 bytes")))
+            .collect();
+        let norm = v.iter().map(|x| x * x).sum::<f32>().sqrt();
+        if !v.iter().all(|x| x.is_finite()) || (norm - 1.0).abs() > 1e-3 {
+            return (out, false);
+        }
+        out.push((text.to_string(), Arc::new(v)));
+        at = body_end + 8;
+    }
+    (out, true)
+}
+
 impl DiskCache {
     fn open(path: &Path, dim: usize) -> Result<Self> {
-        let mut entries = HashMap::new();
-        if let Ok(mut f) = std::fs::File::open(path) {
-            let mut bytes = Vec::new();
-            f.read_to_end(&mut bytes)?;
-            let mut at = 0;
-            // A torn last record (a crash mid-write) is ignored.
-            while at + 4 <= bytes.len() {
-                let n = u32::from_le_bytes(bytes[at..at + 4].try_into().unwrap()) as usize;
-                let end = at + 4 + n + 4 * dim;
-                if end > bytes.len() {
-                    break;
-                }
-                let Ok(text) = std::str::from_utf8(&bytes[at + 4..at + 4 + n]) else {
-                    break;
-                };
-                let v: Vec<f32> = bytes[at + 4 + n..end]
-                    .chunks_exact(4)
-                    .map(|c| f32::from_le_bytes(c.try_into().unwrap()))
-                    .collect();
-                entries.insert(text.to_string(), Arc::new(v));
-                at = end;
+        let bytes = match std::fs::read(path) {
+            Ok(b) => b,
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => Vec::new(),
+            Err(e) => return Err(e).with_context(|| format!("cannot read {}", path.display())),
+        };
+        let (records, clean) = decode_records(&bytes, dim);
+        if !clean {
+            // Keep what is good and drop the rest, before any append lands after damage.
+            let mut good = cache_header(dim);
+            for (t, e) in &records {
+                good.extend(encode_record(t, e));
             }
+            crate::durable::write(path, &good)?;
         }
         Ok(Self {
             path: path.into(),
             dim,
-            entries,
+            entries: records.into_iter().collect(),
             file: None,
         })
     }
 
     fn insert(&mut self, text: &str, e: Embedding) {
-        if self.entries.contains_key(text) || e.len() != self.dim {
+        if self.entries.contains_key(text)
+            || e.len() != self.dim
+            || !e.iter().all(|x| x.is_finite())
+        {
             return;
         }
         if self.file.is_none() {
@@ -380,17 +478,117 @@ impl DiskCache {
                 .append(true)
                 .open(&self.path)
                 .ok();
+            if let Some(f) = self.file.as_mut()
+                && f.metadata().is_ok_and(|m| m.len() == 0)
+            {
+                let _ = f.write_all(&cache_header(self.dim));
+            }
         }
         if let Some(f) = self.file.as_mut() {
-            let mut rec = Vec::with_capacity(4 + text.len() + 4 * e.len());
-            rec.extend_from_slice(&(text.len() as u32).to_le_bytes());
-            rec.extend_from_slice(text.as_bytes());
-            for v in e.iter() {
-                rec.extend_from_slice(&v.to_le_bytes());
-            }
             // The cache is an optimisation: a failed write only costs a recomputation later.
-            let _ = f.write_all(&rec);
+            let _ = f.write_all(&encode_record(text, &e));
         }
         self.entries.insert(text.to_string(), e);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn unit(dim: usize, k: usize) -> Embedding {
+        let mut v = vec![0.0; dim];
+        v[k % dim] = 1.0;
+        Arc::new(v)
+    }
+
+    fn cache_with(path: &Path, texts: &[&str]) {
+        let mut c = DiskCache::open(path, 4).unwrap();
+        for (k, t) in texts.iter().enumerate() {
+            c.insert(t, unit(4, k));
+        }
+    }
+
+    #[test]
+    fn records_round_trip() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("c.bin");
+        cache_with(&p, &["go left", "stay away"]);
+        let c = DiskCache::open(&p, 4).unwrap();
+        assert_eq!(c.entries.len(), 2);
+        assert_eq!(c.entries["stay away"], unit(4, 1));
+    }
+
+    #[test]
+    fn a_torn_or_damaged_record_is_dropped_and_the_file_repaired() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("c.bin");
+        cache_with(&p, &["one", "two", "three"]);
+        let good = std::fs::read(&p).unwrap();
+        // Torn last record: the first two survive, and appends land after a clean end.
+        std::fs::write(&p, &good[..good.len() - 5]).unwrap();
+        let mut c = DiskCache::open(&p, 4).unwrap();
+        assert_eq!(c.entries.len(), 2);
+        c.insert("four", unit(4, 3));
+        drop(c);
+        let c = DiskCache::open(&p, 4).unwrap();
+        assert_eq!(c.entries.len(), 3, "{:?}", c.entries.keys());
+        assert!(c.entries.contains_key("four"));
+        // A flipped bit inside the second record's vector fails its checksum.
+        let mut bytes = good.clone();
+        let second = cache_header(4).len() + encode_record("one", &unit(4, 0)).len();
+        bytes[second + 4 + 3 + 2] ^= 0x40;
+        std::fs::write(&p, &bytes).unwrap();
+        let c = DiskCache::open(&p, 4).unwrap();
+        assert_eq!(c.entries.len(), 1);
+        assert!(c.entries.contains_key("one"));
+    }
+
+    #[test]
+    fn non_finite_and_non_unit_vectors_are_never_read_back() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("c.bin");
+        let mut bytes = cache_header(4);
+        bytes.extend(encode_record("ok", &unit(4, 0)));
+        bytes.extend(encode_record("nan", &[f32::NAN, 0.0, 0.0, 0.0]));
+        bytes.extend(encode_record("huge", &[1e33, 0.0, 0.0, 0.0]));
+        std::fs::write(&p, &bytes).unwrap();
+        let c = DiskCache::open(&p, 4).unwrap();
+        assert_eq!(c.entries.keys().collect::<Vec<_>>(), vec!["ok"]);
+        // A file from another format or width is not read as embeddings.
+        std::fs::write(&p, b"old format bytes").unwrap();
+        assert!(DiskCache::open(&p, 4).unwrap().entries.is_empty());
+    }
+
+    #[test]
+    fn a_cache_path_that_cannot_be_read_is_an_error_not_garbage() {
+        let dir = tempfile::tempdir().unwrap();
+        assert!(DiskCache::open(dir.path(), 4).is_err());
+    }
+}
+
+#[cfg(test)]
+mod fuzz {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        /// Whatever bytes a cache file holds, opening it never panics and yields only unit vectors.
+        #[test]
+        fn any_cache_bytes_open_to_unit_vectors(
+            tail in proptest::collection::vec(any::<u8>(), 0..400),
+            with_header in any::<bool>(),
+        ) {
+            let dir = tempfile::tempdir().unwrap();
+            let p = dir.path().join("c.bin");
+            let mut bytes = if with_header { cache_header(4) } else { Vec::new() };
+            bytes.extend(tail);
+            std::fs::write(&p, &bytes).unwrap();
+            let c = DiskCache::open(&p, 4).unwrap();
+            for e in c.entries.values() {
+                let norm = e.iter().map(|x| x * x).sum::<f32>().sqrt();
+                prop_assert!(e.len() == 4 && (norm - 1.0).abs() <= 1e-3);
+            }
+        }
     }
 }

@@ -108,12 +108,20 @@ impl ModelConfig {
                 self.position_table
             );
         }
-        for (field, value) in [("d_model", self.d_model), ("dff", self.dff), ("head_hidden", self.head_hidden)] {
+        for (field, value) in [
+            ("d_model", self.d_model),
+            ("dff", self.dff),
+            ("head_hidden", self.head_hidden),
+        ] {
             if value > 1 << 16 {
                 anyhow::bail!("config.{field} {value} is implausibly large (at most 65536)");
             }
         }
-        if self.enc_layers > 64 || self.dec_layers > 64 || self.head_layers > 64 || self.max_objects > 256 {
+        if self.enc_layers > 64
+            || self.dec_layers > 64
+            || self.head_layers > 64
+            || self.max_objects > 256
+        {
             anyhow::bail!("the model card's layer or object counts are implausibly large");
         }
         Ok(())

@@ -227,9 +227,9 @@ impl LoadedModel {
     }
 
     fn build(name: String, source: ModelSource, card: ModelCard, vb: VarBuilder) -> Result<Self> {
-        card.config
-            .validate()
-            .with_context(|| format!("{source}: the model card does not describe a usable model"))?;
+        card.config.validate().with_context(|| {
+            format!("{source}: the model card does not describe a usable model")
+        })?;
         let net = Latte::new(vb, &card.config)
             .with_context(|| format!("{source}: weights do not fit the model card"))?;
         Ok(Self {
@@ -300,8 +300,7 @@ pub fn check_weights_path(path: &Path, flag: &str) -> Result<()> {
 pub fn save(varmap: &VarMap, card: &ModelCard, path: &Path) -> Result<()> {
     check_weights_path(path, "the model path")?;
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir)
-            .with_context(|| format!("cannot create {}", dir.display()))?;
+        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     }
     let weights = crate::durable::resolve(path)?;
     let card_file = crate::durable::resolve(&card_path(path))?;

@@ -52,7 +52,11 @@ impl TrainOptions {
     /// Every option checked before any work, each error naming the flag and the fix.
     pub fn validate(&self) -> Result<()> {
         super::check_weights_path(&self.out, "--out")?;
-        crate::durable::refuse_overwrite(&self.out, &[self.data.as_path(), self.val.as_path()], "--out")?;
+        crate::durable::refuse_overwrite(
+            &self.out,
+            &[self.data.as_path(), self.val.as_path()],
+            "--out",
+        )?;
         for (flag, value) in [
             ("--batch-size", self.batch_size),
             ("--eval-every", self.eval_every),
@@ -78,7 +82,10 @@ impl TrainOptions {
         }
         // The model frame is 0.6 wide: larger shifts or scales move data out of it.
         if !(self.shift.is_finite() && (0.0..=0.3).contains(&self.shift)) {
-            bail!("--shift {:?} must be in [0, 0.3] (model-frame units)", self.shift);
+            bail!(
+                "--shift {:?} must be in [0, 0.3] (model-frame units)",
+                self.shift
+            );
         }
         if !(self.scale.is_finite() && (0.0..=0.5).contains(&self.scale)) {
             bail!("--scale {:?} must be in [0, 0.5]", self.scale);
