@@ -228,6 +228,39 @@ fn broken_model_files_are_errors_not_panics() {
             .arg(&weights),
         &["m.safetensors", "config.heads"],
     );
+    // Cards that misstate what the weights are.
+    let honest: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(root().join("assets/models/latte-small.json")).unwrap(),
+    )
+    .unwrap();
+    for (field, lie, named) in [
+        ("decoder", serde_json::json!("autoregressive"), "query_lift"),
+        ("feature_tokens", serde_json::json!(2), "feature"),
+    ] {
+        let mut card = honest.clone();
+        assert_ne!(card["config"][field], lie);
+        card["config"][field] = lie;
+        std::fs::write(dir.join("m.json"), card.to_string()).unwrap();
+        fails_with(
+            latte()
+                .args(["apply", "--command", "go left", "--scene"])
+                .arg(&scene)
+                .arg("--model")
+                .arg(&weights),
+            &["do not match the model card", named],
+        );
+    }
+    let mut card = honest.clone();
+    card["sentence_encoder"] = serde_json::json!("someone/else");
+    std::fs::write(dir.join("m.json"), card.to_string()).unwrap();
+    fails_with(
+        latte()
+            .args(["apply", "--command", "go left", "--scene"])
+            .arg(&scene)
+            .arg("--model")
+            .arg(&weights),
+        &["someone/else"],
+    );
     // An encoder whose config has no hidden units.
     let installed = latte_core::language::models::models_dir(None)
         .join("sentence-transformers/all-MiniLM-L6-v2");

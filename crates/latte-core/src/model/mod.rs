@@ -204,6 +204,11 @@ impl LoadedModel {
             );
         }
         // SAFETY: the weights file is mapped read-only and not modified while in use.
+        let file = unsafe { candle_core::safetensors::MmapedSafetensors::new(path) }
+            .with_context(|| format!("{}: cannot read the weights", path.display()))?;
+        check_tensors(&card.config, tensor_shapes(file.tensors()))
+            .with_context(|| format!("{}: the weights do not match the model card", path.display()))?;
+        // SAFETY: as above.
         let vb = unsafe { VarBuilder::from_mmaped_safetensors(&[path], DType::F32, &Device::Cpu) }
             .with_context(|| format!("{}: cannot read the weights", path.display()))?;
         let name = path
@@ -217,6 +222,10 @@ impl LoadedModel {
     /// The model compiled into latte.
     pub fn builtin() -> Result<Self> {
         let card = parse_card(BUILTIN_CARD, "the built-in model card")?;
+        let file = candle_core::safetensors::SliceSafetensors::new(BUILTIN_WEIGHTS)
+            .context("the built-in model's weights cannot be read")?;
+        check_tensors(&card.config, tensor_shapes(file.tensors()))
+            .context("the built-in model's weights do not match its card")?;
         let vb = VarBuilder::from_buffered_safetensors(
             BUILTIN_WEIGHTS.to_vec(),
             DType::F32,
@@ -323,6 +332,58 @@ pub fn save(varmap: &VarMap, card: &ModelCard, path: &Path) -> Result<()> {
         let _ = std::fs::remove_file(&card_tmp);
     }
     staged.with_context(|| format!("{}: the model was not saved", path.display()))
+}
+
+/// Name → shape of every tensor in a weights file.
+fn tensor_shapes(
+    views: Vec<(String, safetensors::tensor::TensorView<'_>)>,
+) -> std::collections::BTreeMap<String, Vec<usize>> {
+    views
+        .into_iter()
+        .map(|(name, v)| (name, v.shape().to_vec()))
+        .collect()
+}
+
+/// The weights hold exactly the tensors a network of `config` has, with the same shapes: a card
+/// that misstates the decoder, the feature tokens or a size is caught here, not by a silent
+/// load of half the weights.
+fn check_tensors(
+    config: &ModelConfig,
+    found: std::collections::BTreeMap<String, Vec<usize>>,
+) -> Result<()> {
+    config.validate()?;
+    let vm = VarMap::new();
+    Latte::new(VarBuilder::from_varmap(&vm, DType::F32, &Device::Cpu), config)?;
+    let expected: std::collections::BTreeMap<String, Vec<usize>> = vm
+        .data()
+        .lock()
+        .map_err(|_| anyhow::anyhow!("the parameter map is poisoned"))?
+        .iter()
+        .map(|(k, v)| (k.clone(), v.dims().to_vec()))
+        .collect();
+    let missing: Vec<&String> = expected.keys().filter(|k| !found.contains_key(*k)).collect();
+    let extra: Vec<&String> = found.keys().filter(|k| !expected.contains_key(*k)).collect();
+    let reshaped: Vec<String> = expected
+        .iter()
+        .filter_map(|(k, shape)| {
+            let got = found.get(k)?;
+            (got != shape).then(|| format!("{k} is {got:?}, the card implies {shape:?}"))
+        })
+        .collect();
+    if !(missing.is_empty() && extra.is_empty() && reshaped.is_empty()) {
+        bail!(
+            "the card ({:?} decoder, {} feature tokens, d_model {}) does not describe these weights: missing {missing:?}, not in the card {extra:?}{}",
+            config.decoder,
+            config.feature_tokens,
+            config.d_model,
+            if reshaped.is_empty() {
+                String::new()
+            } else {
+                format!(", {}", reshaped.join(", "))
+            }
+        );
+    }
+    Ok(())
 }
 
 fn parse_card(text: &str, what: &str) -> Result<ModelCard> {
