@@ -143,10 +143,11 @@ fn models_verify(models_dir: &Path) -> Result<()> {
     }
 }
 
-/// A sentence encoder that runs without its on-disk cache says why.
-fn warn_about_cache(encoder: &language::SentenceEncoder) {
-    if let Some(problem) = encoder.cache_problem() {
-        eprintln!("latte: warning: {problem}");
+/// What the user should know about the sentence encoder (its cache is off, its files are not
+/// the pinned ones).
+fn warn_about_encoder(encoder: &language::SentenceEncoder) {
+    for w in encoder.warnings() {
+        eprintln!("latte: warning: {w}");
     }
 }
 
@@ -198,7 +199,7 @@ fn apply(a: &ApplyArgs, models_dir: &Path) -> Result<()> {
         }
     }
     let pipeline = Pipeline::load(models_dir, &a.edit.model_source(), a.edit.engine)?;
-    warn_about_cache(&pipeline.grounder.encoder);
+    warn_about_encoder(&pipeline.grounder.encoder);
     let edit = pipeline.edit(&EditRequest {
         scene: &loaded.scene,
         command: &a.command,
@@ -324,7 +325,7 @@ fn train(t: TrainArgs, models_dir: &Path) -> Result<()> {
     let opts = train_options(t)?;
     opts.validate()?;
     let encoder = language::load_sentence_encoder(models_dir)?;
-    warn_about_cache(&encoder);
+    warn_about_encoder(&encoder);
     let mut reporter = TrainReporter::new(log_rrd.as_deref())?;
     model::train::train(&opts, encoder, &mut reporter)?;
     reporter.finish()
@@ -339,7 +340,7 @@ fn eval(e: EvalArgs, models_dir: &Path) -> Result<()> {
         data.truncate(n);
     }
     let encoder = language::load_sentence_encoder(models_dir)?;
-    warn_about_cache(&encoder);
+    warn_about_encoder(&encoder);
     let grounder = language::Grounder::new(encoder);
     let sources: Vec<ModelSource> = if e.models.is_empty() {
         vec![ModelSource::BuiltIn]

@@ -289,6 +289,33 @@ fn broken_model_files_are_errors_not_panics() {
             .arg(&models),
         &["config.json", "hidden_size"],
     );
+    // Weights of the right format and shapes, all zero: they load, but cannot embed.
+    let bytes = std::fs::read(installed.join("model.safetensors")).unwrap();
+    let header_len = u64::from_le_bytes(bytes[..8].try_into().unwrap()) as usize;
+    let mut zeroed = bytes[..8 + header_len].to_vec();
+    zeroed.resize(bytes.len(), 0);
+    std::fs::write(
+        copy.join("config.json"),
+        std::fs::read(installed.join("config.json")).unwrap(),
+    )
+    .unwrap();
+    std::fs::remove_file(copy.join("model.safetensors")).unwrap();
+    std::fs::write(copy.join("model.safetensors"), zeroed).unwrap();
+    fails_with(
+        latte()
+            .args([
+                "apply",
+                "--engine",
+                "field",
+                "--command",
+                "go left",
+                "--scene",
+            ])
+            .arg(&scene)
+            .arg("--models-dir")
+            .arg(&models),
+        &["degenerate embeddings", "latte models verify"],
+    );
 }
 
 #[test]
@@ -349,4 +376,50 @@ fn checkpoints_resume_and_a_damaged_one_is_refused() {
     let bytes = std::fs::read(&weights).unwrap();
     std::fs::write(&weights, &bytes[..bytes.len() / 2]).unwrap();
     fails_with(&mut train(&["--resume"]), &["SHA-256", "checkpoint"]);
+}
+
+#[test]
+fn a_failed_recording_writes_nothing_and_never_replaces_the_scene() {
+    let dir = fresh_dir("hostile-record");
+    let scene = dir.join("s.ron");
+    std::fs::copy(root().join("scenes/tabletop.ron"), &scene).unwrap();
+    let out = dir.join("r.rrd");
+    let record = |command: &str, out: &Path| {
+        let mut c = latte();
+        c.args([
+            "record",
+            "--engine",
+            "field",
+            "--no-render",
+            "--command",
+            "go left",
+            "--command",
+        ])
+        .arg(command)
+        .arg("--scene")
+        .arg(&scene)
+        .arg("--out")
+        .arg(out);
+        c
+    };
+    fails_with(
+        &mut record("   ", &out),
+        &["command is empty", "nothing was written"],
+    );
+    let left: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(
+        left,
+        vec![std::ffi::OsString::from("s.ron")],
+        "partial files were left"
+    );
+    fails_with(&mut record("go right", &scene), &["--out", "also an input"]);
+    assert_eq!(
+        std::fs::read(&scene).unwrap(),
+        std::fs::read(root().join("scenes/tabletop.ron")).unwrap()
+    );
+    run_ok(&mut record("go right", &out));
+    assert!(std::fs::metadata(&out).unwrap().len() > 0);
 }

@@ -283,18 +283,62 @@ pub struct RecordOptions {
 
 pub fn run(opts: &RecordOptions) -> Result<()> {
     let start = std::time::Instant::now();
+    for (flag, out) in [
+        ("--out", Some(&opts.out)),
+        ("--screenshot", opts.screenshot.as_ref()),
+    ] {
+        if let Some(out) = out {
+            latte_core::durable::refuse_overwrite(out, &[opts.scene.as_path()], flag)?;
+        }
+    }
     let loaded = Scene::load(&opts.scene)?;
     for w in &loaded.warnings {
         eprintln!("latte: warning: {w}");
     }
     let mut scene = loaded.scene;
     let pipeline = Pipeline::load(&opts.models_dir, &opts.model, opts.engine)?;
+    // The recording grows in a temporary file and replaces --out only when it is complete.
+    let target = latte_core::durable::resolve(&opts.out)?;
+    let partial = latte_core::durable::temporary_path(&target);
+    let recorded = record_steps(opts, &pipeline, &mut scene, &partial);
+    let finished = recorded.and_then(|last_image| {
+        std::fs::File::open(&partial)?.sync_all()?;
+        std::fs::rename(&partial, &target)
+            .with_context(|| format!("cannot replace {}", target.display()))?;
+        Ok(last_image)
+    });
+    let last_image = match finished {
+        Ok(img) => img,
+        Err(e) => {
+            let _ = std::fs::remove_file(&partial);
+            return Err(e.context(format!("{}: nothing was written", opts.out.display())));
+        }
+    };
+    if let (Some(path), Some(img)) = (&opts.screenshot, &last_image) {
+        save_png(path, img)?;
+    }
+    eprintln!(
+        "latte: recorded {} step(s) in {:.2} s → {}",
+        opts.commands.len(),
+        start.elapsed().as_secs_f64(),
+        opts.out.display()
+    );
+    Ok(())
+}
+
+/// Applies each command, logging it to a recording at `path`; returns the last rendered view.
+fn record_steps(
+    opts: &RecordOptions,
+    pipeline: &Pipeline,
+    scene: &mut Scene,
+    path: &Path,
+) -> Result<Option<image::RgbaImage>> {
     let rec = rerun::RecordingStreamBuilder::new("latte")
-        .save(&opts.out)
-        .with_context(|| format!("cannot write {}", opts.out.display()))?;
-    log_scene(&rec, &scene)?;
+        .save(path)
+        .with_context(|| format!("cannot write {}", path.display()))?;
+    log_scene(&rec, scene)?;
     let mut renderer = if opts.render {
-        Some(OffscreenRenderer::new(&scene)?)
+        Some(OffscreenRenderer::new(scene)?)
     } else {
         None
     };
@@ -302,7 +346,7 @@ pub fn run(opts: &RecordOptions) -> Result<()> {
     for (step, command) in opts.commands.iter().enumerate() {
         rec.set_time_sequence("step", step as i64);
         let edit = pipeline.edit(&EditRequest {
-            scene: &scene,
+            scene,
             command,
             locality: opts.locality,
             engine: opts.engine,
@@ -339,22 +383,16 @@ pub fn run(opts: &RecordOptions) -> Result<()> {
         scene.trajectory = TrajectorySpec::Waypoints(edit.modified.waypoints);
     }
     rec.flush_blocking()?;
-    if let (Some(path), Some(img)) = (&opts.screenshot, &last_image) {
-        save_png(path, img)?;
-    }
-    eprintln!(
-        "latte: recorded {} step(s) in {:.2} s → {}",
-        opts.commands.len(),
-        start.elapsed().as_secs_f64(),
-        opts.out.display()
-    );
-    Ok(())
+    Ok(last_image)
 }
 
+/// Writes `img` as PNG, durably.
 pub fn save_png(path: &Path, img: &image::RgbaImage) -> Result<()> {
-    if let Some(d) = path.parent() {
+    if let Some(d) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(d).ok();
     }
-    img.save(path)
-        .with_context(|| format!("cannot write {}", path.display()))
+    let mut png = Vec::new();
+    img.write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
+        .context("cannot encode the PNG")?;
+    latte_core::durable::write(path, &png)
 }

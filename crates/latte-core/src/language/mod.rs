@@ -26,10 +26,14 @@ pub fn load_sentence_encoder(models_dir: &Path) -> Result<Arc<SentenceEncoder>> 
         Ok("candle") => Backend::Candle,
         Ok(other) => bail!("LATTE_SENTENCE_BACKEND={other:?}: use `row-kernels` or `candle`"),
     };
-    Ok(Arc::new(SentenceEncoder::load_with(
-        &dir,
-        models::SENTENCE_ENCODER.repo,
-        Some(&cache),
-        backend,
-    )?))
+    let mut encoder =
+        SentenceEncoder::load_with(&dir, models::SENTENCE_ENCODER.repo, Some(&cache), backend)?;
+    if !models::matches_pins(&models::SENTENCE_ENCODER, models_dir)? {
+        encoder.add_warning(format!(
+            "{} holds files that are not the pinned {} (see `latte models verify`)",
+            dir.display(),
+            models::SENTENCE_ENCODER.repo
+        ));
+    }
+    Ok(Arc::new(encoder))
 }

@@ -27,7 +27,9 @@ pub struct SentenceEncoder {
     dim: usize,
     memory: Mutex<HashMap<String, Embedding>>,
     disk: Option<Mutex<DiskCache>>,
-    cache_problem: Option<String>,
+    /// What the user should know about this encoder (its cache is off, its files are not the
+    /// pinned ones).
+    warnings: Vec<String>,
 }
 
 enum Forward {
@@ -146,14 +148,14 @@ impl SentenceEncoder {
         // Keyed by the encoder's own files, so another model under the same name never reads
         // these embeddings. The cache only saves time: when it cannot be used, latte runs
         // without it and says why.
-        let (disk, cache_problem) = match cache_dir {
+        let (disk, cache_warning) = match cache_dir {
             Some(d) => match open_cache(d, dir, model_id, config.hidden_size) {
                 Ok(c) => (Some(Mutex::new(c)), None),
                 Err(e) => (None, Some(format!("the embedding cache is off: {e:#}"))),
             },
             None => (None, None),
         };
-        Ok(Self {
+        Self {
             forward,
             tokenizer,
             device,
@@ -161,13 +163,35 @@ impl SentenceEncoder {
             dim: config.hidden_size,
             memory: Mutex::new(HashMap::new()),
             disk,
-            cache_problem,
-        })
+            warnings: cache_warning.into_iter().collect(),
+        }
+        .checked()
     }
 
-    /// Why the on-disk cache is not in use, when it should be.
-    pub fn cache_problem(&self) -> Option<&str> {
-        self.cache_problem.as_deref()
+    /// Refuses weights that load but cannot embed (zeroed or scrambled files): two different
+    /// commands must give finite, unit-length and different vectors.
+    fn checked(self) -> Result<Self> {
+        let probe = self.encode_uncached(&["stay further away from the cup", "go a lot faster"])?;
+        let unit = |v: &[f32]| {
+            v.iter().all(|x| x.is_finite())
+                && (v.iter().map(|x| x * x).sum::<f32>().sqrt() - 1.0).abs() < 1e-3
+        };
+        if !probe.iter().all(|v| unit(v)) || cosine(&probe[0], &probe[1]) > 0.99 {
+            bail!(
+                "the sentence encoder's weights load but produce degenerate embeddings; run `latte models verify` and `latte models fetch`"
+            );
+        }
+        Ok(self)
+    }
+
+    /// Tells the user something about this encoder, with its other warnings.
+    pub fn add_warning(&mut self, warning: String) {
+        self.warnings.push(warning);
+    }
+
+    /// What the user should know about this encoder (see [`Self::add_warning`]).
+    pub fn warnings(&self) -> &[String] {
+        &self.warnings
     }
 
     pub fn dim(&self) -> usize {

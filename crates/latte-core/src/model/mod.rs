@@ -206,8 +206,12 @@ impl LoadedModel {
         // SAFETY: the weights file is mapped read-only and not modified while in use.
         let file = unsafe { candle_core::safetensors::MmapedSafetensors::new(path) }
             .with_context(|| format!("{}: cannot read the weights", path.display()))?;
-        check_tensors(&card.config, tensor_shapes(file.tensors()))
-            .with_context(|| format!("{}: the weights do not match the model card", path.display()))?;
+        check_tensors(&card.config, tensor_shapes(file.tensors())).with_context(|| {
+            format!(
+                "{}: the weights do not match the model card",
+                path.display()
+            )
+        })?;
         // SAFETY: as above.
         let vb = unsafe { VarBuilder::from_mmaped_safetensors(&[path], DType::F32, &Device::Cpu) }
             .with_context(|| format!("{}: cannot read the weights", path.display()))?;
@@ -353,7 +357,10 @@ fn check_tensors(
 ) -> Result<()> {
     config.validate()?;
     let vm = VarMap::new();
-    Latte::new(VarBuilder::from_varmap(&vm, DType::F32, &Device::Cpu), config)?;
+    Latte::new(
+        VarBuilder::from_varmap(&vm, DType::F32, &Device::Cpu),
+        config,
+    )?;
     let expected: std::collections::BTreeMap<String, Vec<usize>> = vm
         .data()
         .lock()
@@ -361,8 +368,14 @@ fn check_tensors(
         .iter()
         .map(|(k, v)| (k.clone(), v.dims().to_vec()))
         .collect();
-    let missing: Vec<&String> = expected.keys().filter(|k| !found.contains_key(*k)).collect();
-    let extra: Vec<&String> = found.keys().filter(|k| !expected.contains_key(*k)).collect();
+    let missing: Vec<&String> = expected
+        .keys()
+        .filter(|k| !found.contains_key(*k))
+        .collect();
+    let extra: Vec<&String> = found
+        .keys()
+        .filter(|k| !expected.contains_key(*k))
+        .collect();
     let reshaped: Vec<String> = expected
         .iter()
         .filter_map(|(k, shape)| {
