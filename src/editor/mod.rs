@@ -281,6 +281,7 @@ fn empty_scene() -> Scene {
         platform: Platform::Drone { min_altitude: 0.0 },
         clearance: 0.02,
         speed_limits: Default::default(),
+        fixed: Default::default(),
     }
 }
 

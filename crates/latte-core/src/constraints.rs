@@ -30,6 +30,10 @@ struct Obstacle {
 
 /// The admissible region of one scene.
 pub struct Admissible {
+    /// Where the f32 shape queries are centred (scene units).
+    origin: [f64; 3],
+    /// The scene's clearance (metres).
+    clearance: f64,
     workspace: Workspace,
     platform: Platform,
     speed: SpeedLimits,
@@ -53,6 +57,17 @@ fn v3(p: [f64; 3]) -> Vector {
     Vector::new(p[0] as f32, p[1] as f32, p[2] as f32)
 }
 
+/// `p` relative to `origin`, in f32 (the difference is taken in f64).
+fn local(origin: [f64; 3], p: [f64; 3]) -> Vector {
+    v3(std::array::from_fn(|c| p[c] - origin[c]))
+}
+
+/// The scene's centre: shape queries run in f32 relative to it, so a scene far from the
+/// origin keeps the precision of one near it.
+fn scene_origin(scene: &Scene) -> [f64; 3] {
+    scene.workspace.center()
+}
+
 /// Result of post-processing.
 #[derive(Clone, Debug, Serialize)]
 pub struct Adjusted {
@@ -67,6 +82,7 @@ pub struct Adjusted {
 impl Admissible {
     pub fn from_scene(scene: &Scene) -> Self {
         let c = scene.clearance.max(0.0) as f32;
+        let origin = scene_origin(scene);
         let obstacles = scene
             .objects
             .iter()
@@ -92,17 +108,32 @@ impl Admissible {
                     name: o.name.clone(),
                     center: o.position,
                     reach: o.shape.bounding_radius() + scene.clearance.max(0.0) + 1e-3,
-                    pose: Pose::new(v3(o.position), rotation),
+                    pose: Pose::new(local(origin, o.position), rotation),
                     inflated,
                 }
             })
             .collect();
         Self {
+            origin,
+            clearance: scene.clearance.max(0.0),
             workspace: scene.workspace,
             platform: scene.platform,
             speed: scene.speed_limits,
             obstacles,
         }
+    }
+
+    /// Distance from `p` to the nearest object's surface (not grown by the clearance); `None`
+    /// without objects.
+    pub fn clearance(&self, p: [f64; 3]) -> Option<f64> {
+        self.obstacles
+            .iter()
+            .map(|o| {
+                o.inflated
+                    .distance_to_point(&o.pose, local(self.origin, p), true) as f64
+                    + self.clearance
+            })
+            .reduce(f64::min)
     }
 
     /// Why a position is outside K (empty when admissible).
@@ -130,7 +161,7 @@ impl Admissible {
         }
         for o in &self.obstacles {
             if crate::trajectory::distance3(p, o.center) <= o.reach
-                && o.inflated.contains_point(&o.pose, v3(p))
+                && o.inflated.contains_point(&o.pose, local(self.origin, p))
             {
                 out.push(format!("within the clearance of the {}", o.name));
             }
@@ -139,7 +170,7 @@ impl Admissible {
     }
 
     pub fn speed_ok(&self, v: f64) -> bool {
-        v >= self.speed.min - 1e-12 && v <= self.speed.max + 1e-12
+        v >= self.speed.min.unwrap_or(0.0) - 1e-12 && v <= self.speed.max + 1e-12
     }
 
     pub fn waypoint_ok(&self, w: &Waypoint) -> bool {
@@ -157,7 +188,7 @@ impl Admissible {
         if near.is_empty() {
             return true;
         }
-        let seg = SharedShape::segment(v3(a), v3(b));
+        let seg = SharedShape::segment(local(self.origin, a), local(self.origin, b));
         near.iter().all(|o| {
             !intersection_test(&Pose::IDENTITY, &*seg, &o.pose, &*o.inflated)
                 .map(|i| i.intersecting)
@@ -202,7 +233,7 @@ impl Admissible {
             }
             Platform::Ground { .. } => {}
         }
-        let ray = Ray::new(v3(o), v3(d));
+        let ray = Ray::new(local(self.origin, o), v3(d));
         for ob in self
             .obstacles
             .iter()
@@ -335,7 +366,10 @@ impl Admissible {
             } else {
                 target[i]
                     .speed
-                    .clamp(self.speed.min.min(o.speed), self.speed.max.max(o.speed))
+                    .clamp(
+                        self.speed.min.unwrap_or(0.0).min(o.speed),
+                        self.speed.max.max(o.speed),
+                    )
             };
             let w = Waypoint::new(p, v);
             if alphas[i] < 1.0 || v != target[i].speed {

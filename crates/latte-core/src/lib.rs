@@ -10,6 +10,7 @@
 pub mod constraints;
 pub mod dataset;
 pub mod durable;
+pub mod execution;
 pub mod field_engine;
 pub mod geometry;
 pub mod language;

@@ -10,6 +10,7 @@ use serde::Serialize;
 
 use crate::Choice;
 use crate::constraints::Admissible;
+use crate::execution::{self, WaypointFeasibility};
 use crate::field_engine::{FieldEngine, Reading};
 use crate::language::{Grounder, Grounding, SentenceEncoder};
 use crate::model::{LoadedModel, ModelInput, ModelSource};
@@ -76,6 +77,8 @@ pub struct Edit {
     pub warnings: Vec<String>,
     /// What the field engine understood (none for the model, or when it understood nothing).
     pub reading: Option<Reading>,
+    /// What each waypoint of `modified` asks of the robot.
+    pub feasibility: Vec<WaypointFeasibility>,
 }
 
 impl Edit {
@@ -116,6 +119,7 @@ impl Edit {
             adjusted: self.adjusted.clone(),
             warnings: self.warnings.clone(),
             understood: self.understood(),
+            feasibility: self.feasibility.clone(),
         }
     }
 }
@@ -141,6 +145,8 @@ pub struct EditReport {
     pub adjusted: Vec<usize>,
     pub warnings: Vec<String>,
     pub understood: Option<String>,
+    /// Per waypoint of `modified`: time, speed, acceleration, clearance, active limit.
+    pub feasibility: Vec<WaypointFeasibility>,
 }
 
 /// Checks a command before any work: empty, too long, or without words is a clear error.
@@ -268,7 +274,11 @@ impl Pipeline {
                 req.engine.name()
             );
         }
-        let adjusted = Admissible::from_scene(req.scene).satisfy(&framed.original, &predicted);
+        // What a robot can follow: blended in from the fixed ends and evenly spaced, then
+        // inside the admissible region, then timed within the speed limits.
+        let shaped = execution::hand_over(&framed.original, &predicted, req.scene.fixed);
+        let region = Admissible::from_scene(req.scene);
+        let adjusted = region.satisfy(&framed.original, &shaped);
         warnings.extend(adjusted.warnings.iter().cloned());
         if !adjusted.adjusted.is_empty() {
             warnings.push(format!(
@@ -276,6 +286,16 @@ impl Pipeline {
                 adjusted.adjusted.len()
             ));
         }
+        let limits = req.scene.limits(&framed.original);
+        let (modified, timing_warnings) =
+            execution::retime(&adjusted.trajectory, &framed.original, &limits);
+        warnings.extend(timing_warnings);
+        let feasibility = execution::feasibility(
+            &modified,
+            &limits,
+            |p| region.clearance(p),
+            req.scene.clearance,
+        );
         Ok(Edit {
             command: command.to_string(),
             locality: req.locality,
@@ -284,10 +304,11 @@ impl Pipeline {
             grounding,
             original: framed.original,
             predicted,
-            modified: adjusted.trajectory,
+            modified,
             adjusted: adjusted.adjusted,
             warnings,
             reading,
+            feasibility,
         })
     }
 

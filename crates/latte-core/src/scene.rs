@@ -23,6 +23,13 @@ pub struct Scene {
     pub clearance: f64,
     #[serde(default)]
     pub speed_limits: SpeedLimits,
+    /// Which ends of the trajectory stay put (default: the start).
+    #[serde(default, skip_serializing_if = "is_default_fixed")]
+    pub fixed: crate::execution::Fixed,
+}
+
+fn is_default_fixed(f: &crate::execution::Fixed) -> bool {
+    *f == crate::execution::Fixed::default()
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -136,6 +143,24 @@ pub enum Platform {
 }
 
 impl Platform {
+    /// Acceleration and jerk a platform of this kind handles when the scene names none
+    /// (conservative figures for a tabletop arm, a small quadrotor and a wheeled or legged base).
+    pub fn default_max_acceleration(&self) -> f64 {
+        match self {
+            Platform::Manipulator { .. } => 1.0,
+            Platform::Drone { .. } => 3.0,
+            Platform::Ground { .. } => 0.5,
+        }
+    }
+
+    pub fn default_max_jerk(&self) -> f64 {
+        match self {
+            Platform::Manipulator { .. } => 10.0,
+            Platform::Drone { .. } => 20.0,
+            Platform::Ground { .. } => 5.0,
+        }
+    }
+
     pub fn kind(&self) -> &'static str {
         match self {
             Platform::Manipulator { .. } => "manipulator",
@@ -148,16 +173,66 @@ impl Platform {
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SpeedLimits {
-    #[serde(deserialize_with = "non_negative")]
-    pub min: f64,
+    /// The speed floor between start and goal; not given: 10 % of the original's mean speed.
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        serialize_with = "bare_option",
+        deserialize_with = "non_negative_option"
+    )]
+    pub min: Option<f64>,
     #[serde(deserialize_with = "non_negative")]
     pub max: f64,
+    /// m/s²; not given: the platform's default (see [`Platform::default_max_acceleration`]).
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        serialize_with = "bare_option",
+        deserialize_with = "positive_option"
+    )]
+    pub max_acceleration: Option<f64>,
+    /// m/s³; not given: the platform's default.
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        serialize_with = "bare_option",
+        deserialize_with = "positive_option"
+    )]
+    pub max_jerk: Option<f64>,
 }
 
 impl Default for SpeedLimits {
     fn default() -> Self {
-        Self { min: 0.0, max: 1.0 }
+        Self {
+            min: None,
+            max: 1.0,
+            max_acceleration: None,
+            max_jerk: None,
+        }
     }
+}
+
+/// The share of the original's mean speed that is the default speed floor.
+pub const DEFAULT_FLOOR_SHARE: f64 = 0.1;
+
+/// An optional number is written bare (`min: 0.05`), as before it was optional; absent is `None`.
+fn non_negative_option<'de, D: Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
+    non_negative(d).map(Some)
+}
+
+fn bare_option<S: serde::Serializer>(v: &Option<f64>, s: S) -> Result<S::Ok, S::Error> {
+    match v {
+        Some(x) => s.serialize_f64(*x),
+        None => s.serialize_none(),
+    }
+}
+
+fn positive_option<'de, D: Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
+    let v = non_negative_option(d)?;
+    if v == Some(0.0) {
+        return Err(D::Error::custom("must be positive, got 0"));
+    }
+    Ok(v)
 }
 
 fn default_clearance() -> f64 {
@@ -416,10 +491,12 @@ impl Scene {
                 w.min, w.max
             ));
         }
-        if self.speed_limits.min > self.speed_limits.max {
+        if let Some(min) = self.speed_limits.min
+            && min > self.speed_limits.max
+        {
             return err(format!(
-                "speed_limits: min {} is above max {}",
-                self.speed_limits.min, self.speed_limits.max
+                "speed_limits: min {min} is above max {}",
+                self.speed_limits.max
             ));
         }
         Ok(())
@@ -440,6 +517,20 @@ impl Scene {
     /// half-written scene, a link stays a link, a read-only file is refused.
     pub fn save(&self, path: &Path) -> anyhow::Result<()> {
         crate::durable::write(path, self.to_text(path).as_bytes())
+    }
+
+    /// What the robot can do: the speed floor (given, or a share of `original`'s mean speed),
+    /// the maximum speed, and the acceleration and jerk limits (given, or the platform's).
+    pub fn limits(&self, original: &Trajectory) -> crate::execution::Limits {
+        let l = &self.speed_limits;
+        let mean = original.waypoints.iter().map(|w| w.speed).sum::<f64>()
+            / original.len().max(1) as f64;
+        crate::execution::Limits {
+            speed_floor: l.min.unwrap_or(DEFAULT_FLOOR_SHARE * mean).min(l.max),
+            max_speed: l.max,
+            max_acceleration: Some(l.max_acceleration.unwrap_or(self.platform.default_max_acceleration())),
+            max_jerk: Some(l.max_jerk.unwrap_or(self.platform.default_max_jerk())),
+        }
     }
 
     /// The original trajectory as waypoints (via points become a smooth path of

@@ -16,7 +16,13 @@ fn scene(objects: Vec<SceneObject>, platform: Platform) -> Scene {
         },
         platform,
         clearance: 0.05,
-        speed_limits: SpeedLimits { min: 0.0, max: 1.0 },
+        speed_limits: SpeedLimits {
+            min: Some(0.0),
+            max: 1.0,
+            max_acceleration: None,
+            max_jerk: None,
+        },
+        fixed: Default::default(),
     }
 }
 
