@@ -68,6 +68,20 @@ fn scene_origin(scene: &Scene) -> [f64; 3] {
     scene.workspace.center()
 }
 
+/// How much a waypoint's step α may differ from its neighbour's.
+const ALPHA_SLOPE: f64 = 0.1;
+
+/// Caps every value by each neighbour's plus `slope`, so the sequence changes by at most
+/// `slope` per step and is nowhere above the input.
+fn lipschitz_envelope(values: &mut [f64], slope: f64) {
+    for i in 1..values.len() {
+        values[i] = values[i].min(values[i - 1] + slope);
+    }
+    for i in (0..values.len().saturating_sub(1)).rev() {
+        values[i] = values[i].min(values[i + 1] + slope);
+    }
+}
+
 /// Result of post-processing.
 #[derive(Clone, Debug, Serialize)]
 pub struct Adjusted {
@@ -319,39 +333,52 @@ impl Admissible {
             let m = target[i].position;
             std::array::from_fn(|c| o[c] + alpha * (m[c] - o[c]))
         };
-        // Segments: shrink both ends toward the original until the segment is clear. The
-        // original segment is clear when its ends are admissible, so this terminates.
-        for _pass in 0..64 {
-            let mut changed = false;
-            for j in 0..n - 1 {
-                let (a, b) = (at(j, alphas[j], &target), at(j + 1, alphas[j + 1], &target));
-                if self.segment_clear(a, b) {
-                    continue;
-                }
-                if alphas[j] == 0.0 && alphas[j + 1] == 0.0 {
-                    if !original_bad[j] && !original_bad[j + 1] {
-                        warnings.push(format!(
-                            "original segment {j}–{} crosses an obstacle; kept as it is",
-                            j + 1
-                        ));
+        // Steps change gradually along the path (a waypoint held back much more than its
+        // neighbour would kink the path): every α is capped by its neighbours' plus a slope.
+        // Lowering an α is always safe for the waypoint itself, since its whole path of travel
+        // up to the limit was checked; the segments are checked after.
+        for _round in 0..4 {
+            lipschitz_envelope(&mut alphas[1..], ALPHA_SLOPE);
+            let mut any_change = false;
+            // Segments: shrink both ends toward the original until the segment is clear. The
+            // original segment is clear when its ends are admissible, so this terminates.
+            for _pass in 0..64 {
+                let mut changed = false;
+                for j in 0..n - 1 {
+                    let (a, b) = (at(j, alphas[j], &target), at(j + 1, alphas[j + 1], &target));
+                    if self.segment_clear(a, b) {
+                        continue;
                     }
-                    continue;
-                }
-                for k in [j, j + 1] {
-                    if k > 0 {
-                        alphas[k] = if alphas[k] < 1e-3 {
-                            0.0
-                        } else {
-                            alphas[k] * 0.5
-                        };
+                    if alphas[j] == 0.0 && alphas[j + 1] == 0.0 {
+                        if !original_bad[j] && !original_bad[j + 1] {
+                            warnings.push(format!(
+                                "original segment {j}–{} crosses an obstacle; kept as it is",
+                                j + 1
+                            ));
+                        }
+                        continue;
                     }
+                    for k in [j, j + 1] {
+                        if k > 0 {
+                            alphas[k] = if alphas[k] < 1e-3 {
+                                0.0
+                            } else {
+                                alphas[k] * 0.5
+                            };
+                        }
+                    }
+                    changed = true;
                 }
-                changed = true;
+                any_change |= changed;
+                if !changed {
+                    break;
+                }
             }
-            if !changed {
+            if !any_change {
                 break;
             }
         }
+        warnings.dedup();
         let mut out = Vec::with_capacity(n);
         let mut adjusted = Vec::new();
         for i in 0..n {
@@ -364,12 +391,10 @@ impl Admissible {
             let v = if original_bad[i] {
                 o.speed
             } else {
-                target[i]
-                    .speed
-                    .clamp(
-                        self.speed.min.unwrap_or(0.0).min(o.speed),
-                        self.speed.max.max(o.speed),
-                    )
+                target[i].speed.clamp(
+                    self.speed.min.unwrap_or(0.0).min(o.speed),
+                    self.speed.max.max(o.speed),
+                )
             };
             let w = Waypoint::new(p, v);
             if alphas[i] < 1.0 || v != target[i].speed {

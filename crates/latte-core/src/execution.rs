@@ -36,7 +36,7 @@ impl Default for Fixed {
 
 /// The share of the path length over which a change blends in from a fixed end.
 pub const BLEND_FRACTION: f64 = 0.15;
-/// Width (in waypoints) of the Gaussian that smooths the change along the path.
+/// Width (in waypoints) of the Gaussian that first smooths the change along the path.
 pub const SMOOTHING_SIGMA: f64 = 1.5;
 
 /// `predicted` reshaped so a robot can follow it: its change from `original` (position and
@@ -48,6 +48,29 @@ pub fn hand_over(original: &Trajectory, predicted: &Trajectory, fixed: Fixed) ->
     if n < 3 || predicted.len() != n || original == predicted {
         return predicted.clone();
     }
+    // Smooth just enough: the least smoothing whose result turns no more sharply than the
+    // original does (with a margin), so a change keeps as much of its detail as it can.
+    let bound = TURN_FACTOR * sharpest_turn_deg(original) + TURN_MARGIN_DEG;
+    let mut out = predicted.clone();
+    for sigma in SMOOTHING_SIGMAS {
+        out = blend(original, predicted, fixed, sigma);
+        if sharpest_turn_deg(&out) <= bound {
+            break;
+        }
+    }
+    out
+}
+
+/// Smoothing widths tried in turn (waypoints).
+const SMOOTHING_SIGMAS: [f64; 6] = [SMOOTHING_SIGMA, 2.5, 4.0, 6.0, 9.0, 14.0];
+/// A reshaped path may turn at most this factor of the original's sharpest turn…
+pub const TURN_FACTOR: f64 = 1.5;
+/// …plus this many degrees (the smoothing aims below the acceptance bound of 10°, leaving room
+/// for post-processing).
+const TURN_MARGIN_DEG: f64 = 5.0;
+
+fn blend(original: &Trajectory, predicted: &Trajectory, fixed: Fixed, sigma: f64) -> Trajectory {
+    let n = original.len();
     let delta: Vec<[f64; 4]> = original
         .waypoints
         .iter()
@@ -57,7 +80,7 @@ pub fn hand_over(original: &Trajectory, predicted: &Trajectory, fixed: Fixed) ->
             std::array::from_fn(|c| p[c] - o[c])
         })
         .collect();
-    let smoothed = gaussian_smooth(&delta, SMOOTHING_SIGMA);
+    let smoothed = gaussian_smooth(&delta, sigma);
     let s = original.arc_lengths();
     let total = s[n - 1].max(1e-12);
     let ramp = |d: f64| smoothstep((d / (BLEND_FRACTION * total)).clamp(0.0, 1.0));
@@ -298,7 +321,10 @@ pub fn feasibility(
     (0..n)
         .map(|i| {
             let w = t.waypoints[i];
-            let acceleration = acc.get(i.min(acc.len().saturating_sub(1))).copied().unwrap_or(0.0);
+            let acceleration = acc
+                .get(i.min(acc.len().saturating_sub(1)))
+                .copied()
+                .unwrap_or(0.0);
             let clearance = clearance_at(w.position);
             let near = |v: f64, limit: f64| (v - limit).abs() <= 1e-6 * limit.max(1e-3);
             let limit = if near(w.speed, limits.max_speed) {
@@ -330,7 +356,9 @@ pub fn feasibility(
 pub fn peak_acceleration_and_jerk(t: &Trajectory) -> (f64, f64) {
     let (_, acc) = segment_timing(&t.waypoints);
     let a = acc.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    let j = jerks(&t.waypoints).iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let j = jerks(&t.waypoints)
+        .iter()
+        .fold(0.0f64, |m, v| m.max(v.abs()));
     (a, j)
 }
 
@@ -352,11 +380,22 @@ mod tests {
         assert!(sharpest_turn_deg(&predicted) > 60.0);
         let out = hand_over(&original, &predicted, Fixed::default());
         assert_eq!(out.waypoints[0], original.waypoints[0]);
-        assert!(sharpest_turn_deg(&out) < 25.0, "{}", sharpest_turn_deg(&out));
+        assert!(
+            sharpest_turn_deg(&out) < 25.0,
+            "{}",
+            sharpest_turn_deg(&out)
+        );
         assert!(segment_ratio(&out) < 1.2, "{}", segment_ratio(&out));
         // The change is all there past the blend.
         assert!((out.waypoints[30].position[1] - 0.3).abs() < 0.02);
-        let both = hand_over(&original, &predicted, Fixed { start: true, goal: true });
+        let both = hand_over(
+            &original,
+            &predicted,
+            Fixed {
+                start: true,
+                goal: true,
+            },
+        );
         assert_eq!(both.waypoints[39], original.waypoints[39]);
     }
 
@@ -405,7 +444,13 @@ mod tests {
         assert!(a <= 0.5 + 1e-9, "acceleration {a}");
         assert!(j <= 2.0 + 1e-9, "jerk {j}");
         assert!(!warnings.is_empty());
-        assert!(out.waypoints.iter().skip(1).take(38).all(|w| w.speed >= 0.02 - 1e-12));
+        assert!(
+            out.waypoints
+                .iter()
+                .skip(1)
+                .take(38)
+                .all(|w| w.speed >= 0.02 - 1e-12)
+        );
     }
 
     #[test]

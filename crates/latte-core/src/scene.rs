@@ -523,12 +523,15 @@ impl Scene {
     /// the maximum speed, and the acceleration and jerk limits (given, or the platform's).
     pub fn limits(&self, original: &Trajectory) -> crate::execution::Limits {
         let l = &self.speed_limits;
-        let mean = original.waypoints.iter().map(|w| w.speed).sum::<f64>()
-            / original.len().max(1) as f64;
+        let mean =
+            original.waypoints.iter().map(|w| w.speed).sum::<f64>() / original.len().max(1) as f64;
         crate::execution::Limits {
             speed_floor: l.min.unwrap_or(DEFAULT_FLOOR_SHARE * mean).min(l.max),
             max_speed: l.max,
-            max_acceleration: Some(l.max_acceleration.unwrap_or(self.platform.default_max_acceleration())),
+            max_acceleration: Some(
+                l.max_acceleration
+                    .unwrap_or(self.platform.default_max_acceleration()),
+            ),
             max_jerk: Some(l.max_jerk.unwrap_or(self.platform.default_max_jerk())),
         }
     }

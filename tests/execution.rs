@@ -1,0 +1,94 @@
+//! Output a robot can run, over the shipped scenes and a command of every change type, with
+//! both engines: no kink at the start, even spacing, no stall before the goal, acceleration and
+//! jerk within the scene's limits, and every waypoint and segment still admissible.
+
+mod common;
+
+use common::*;
+use latte_core::constraints::Admissible;
+use latte_core::execution::{peak_acceleration_and_jerk, segment_ratio, sharpest_turn_deg};
+use latte_core::model::LoadedModel;
+use latte_core::pipeline::{EditRequest, Engine, Pipeline};
+
+const COMMANDS: [&str; 12] = [
+    "stay further away from the {obj}",
+    "get closer to the {obj}",
+    "go much slower near the {obj}",
+    "go faster near the {obj}",
+    "walk a lot slower",
+    "go faster",
+    "go to the left",
+    "go to the right",
+    "stay more to the front",
+    "go back",
+    "go higher",
+    "go lower",
+];
+
+#[test]
+fn every_edit_is_smooth_evenly_spaced_and_within_the_limits() {
+    let model = std::sync::Arc::new(LoadedModel::builtin().unwrap());
+    let pipeline = Pipeline::new(encoder(), Some(model)).unwrap();
+    let (mut runs, mut worst_turn, mut worst_ratio) = (0, 0.0f64, 0.0f64);
+    for name in ["tabletop", "room", "floor", "kitchen"] {
+        let scene = scene(name);
+        let region = Admissible::from_scene(&scene);
+        let object = &scene.objects[scene.objects.len() / 2].name;
+        for template in COMMANDS {
+            let command = template.replace("{obj}", object);
+            for engine in [Engine::Model, Engine::Field] {
+                let edit = pipeline
+                    .edit(&EditRequest {
+                        engine,
+                        ..EditRequest::new(&scene, &command)
+                    })
+                    .unwrap();
+                let what = format!("{name}: {command:?} ({engine:?})");
+                let (o, m) = (&edit.original, &edit.modified);
+                let (turn_o, turn_m) = (sharpest_turn_deg(o), sharpest_turn_deg(m));
+                assert!(
+                    turn_m <= 1.5 * turn_o + 10.0,
+                    "{what}: sharpest turn {turn_o:.1}° → {turn_m:.1}° (engine output {:.1}°, adjusted {:?})",
+                    sharpest_turn_deg(&edit.predicted),
+                    edit.adjusted
+                );
+                let (ratio_o, ratio_m) = (segment_ratio(o), segment_ratio(m));
+                assert!(
+                    ratio_m <= 2.0 * ratio_o,
+                    "{what}: segment ratio {ratio_o:.2} → {ratio_m:.2}"
+                );
+                let limits = scene.limits(o);
+                let n = m.len();
+                for (i, w) in m.waypoints.iter().enumerate().take(n - 1).skip(1) {
+                    let floor = limits.speed_floor.min(o.waypoints[i].speed);
+                    assert!(
+                        w.speed >= floor - 1e-12,
+                        "{what}: waypoint {i} at {} m/s",
+                        w.speed
+                    );
+                    assert!(region.waypoint_ok(w), "{what}: waypoint {i} outside K");
+                }
+                for s in m.waypoints.windows(2) {
+                    assert!(region.segment_clear(s[0].position, s[1].position), "{what}");
+                }
+                let (a, j) = peak_acceleration_and_jerk(m);
+                assert!(
+                    a <= limits.max_acceleration.unwrap() + 1e-9,
+                    "{what}: acceleration {a}"
+                );
+                assert!(j <= limits.max_jerk.unwrap() * 1.001, "{what}: jerk {j}");
+                assert_eq!(edit.feasibility.len(), n);
+                assert!(
+                    edit.feasibility.windows(2).all(|f| f[1].time > f[0].time),
+                    "{what}"
+                );
+                worst_turn = worst_turn.max(turn_m - 1.5 * turn_o);
+                worst_ratio = worst_ratio.max(ratio_m / ratio_o);
+                runs += 1;
+            }
+        }
+    }
+    println!(
+        "{runs} runs: sharpest turn at most 1.5×original {worst_turn:+.1}°, segment ratio at most {worst_ratio:.2}× the original's"
+    );
+}
