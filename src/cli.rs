@@ -7,8 +7,30 @@ use clap::{Args, Parser, Subcommand};
 
 use latte_core::Choice;
 use latte_core::dataset::NameSet;
+use latte_core::export::{ExportFormat, GeoOrigin};
 use latte_core::model::{DecoderKind, ModelSource};
 use latte_core::pipeline::{DEFAULT_LOCALITY, Engine};
+
+fn parse_home(text: &str) -> Result<GeoOrigin, String> {
+    let v: Vec<f64> = text
+        .split(',')
+        .map(|p| p.trim().parse::<f64>().map_err(|e| format!("{p:?}: {e}")))
+        .collect::<Result<_, _>>()?;
+    match v[..] {
+        [latitude, longitude, altitude]
+            if (-90.0..=90.0).contains(&latitude)
+                && (-180.0..=180.0).contains(&longitude)
+                && altitude.is_finite() =>
+        {
+            Ok(GeoOrigin {
+                latitude,
+                longitude,
+                altitude,
+            })
+        }
+        _ => Err("give LAT,LON,ALT with latitude in [-90, 90] and longitude in [-180, 180]".into()),
+    }
+}
 
 /// A value parser for one of latte-core's named choices (its names are the possible values).
 fn choice<T: Choice + Clone + Send + Sync>() -> impl TypedValueParser<Value = T> {
@@ -100,9 +122,17 @@ pub struct ApplyArgs {
     /// Write the JSON here instead of standard output.
     #[arg(long, value_name = "FILE")]
     pub out: Option<PathBuf>,
-    /// Also write the final trajectory with time stamps (t, x, y, z, v) as .csv or .json.
+    /// Also write the final trajectory for a controller: .csv / .json (t, x, y, z, v), .yaml
+    /// (ROS 2 MultiDOFJointTrajectory), .path.yaml (ROS 2 Path) or .plan (QGroundControl).
     #[arg(long, value_name = "FILE")]
     pub export: Option<PathBuf>,
+    /// The export's format when its file name does not say.
+    #[arg(long, value_parser = choice::<ExportFormat>(), requires = "export")]
+    pub export_format: Option<ExportFormat>,
+    /// For .plan exports: where the scene's origin is, as LAT,LON,ALT (degrees, metres AMSL;
+    /// default PX4's simulation home 47.397742,8.545594,488).
+    #[arg(long, value_name = "LAT,LON,ALT", value_parser = parse_home, requires = "export")]
+    pub home: Option<GeoOrigin>,
 }
 
 #[derive(Args, Debug)]

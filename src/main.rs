@@ -213,7 +213,22 @@ fn apply(a: &ApplyArgs, models_dir: &Path) -> Result<()> {
         None => say(json)?,
     }
     if let Some(p) = &a.export {
-        latte_core::pipeline::write_export(p, &edit.modified.waypoints)?;
+        let mut opts = latte_core::export::ExportOptions::for_path(p).or_else(|e| {
+            a.export_format
+                .map(|format| latte_core::export::ExportOptions {
+                    format,
+                    frame_id: "latte_scene".into(),
+                    home: latte_core::export::DEFAULT_HOME,
+                })
+                .ok_or(e)
+        })?;
+        if let Some(f) = a.export_format {
+            opts.format = f;
+        }
+        if let Some(h) = a.home {
+            opts.home = h;
+        }
+        latte_core::export::write(p, &edit.modified.waypoints, &opts)?;
     }
     Ok(())
 }

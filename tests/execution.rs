@@ -92,3 +92,84 @@ fn every_edit_is_smooth_evenly_spaced_and_within_the_limits() {
         "{runs} runs: sharpest turn at most 1.5×original {worst_turn:+.1}°, segment ratio at most {worst_ratio:.2}× the original's"
     );
 }
+
+/// `latte apply --export` writes what real controllers read, and the report says what each
+/// waypoint asks of the robot.
+#[test]
+fn apply_exports_for_controllers_and_reports_feasibility() {
+    encoder();
+    let dir = out_dir("exports");
+    let scene = root().join("scenes/room.ron");
+    let apply = |export: &std::path::Path, extra: &[&str]| {
+        let out = run_ok(
+            latte()
+                .args([
+                    "apply",
+                    "--engine",
+                    "field",
+                    "--command",
+                    "go higher",
+                    "--scene",
+                ])
+                .arg(&scene)
+                .arg("--export")
+                .arg(export)
+                .args(extra),
+        );
+        serde_json::from_slice::<serde_json::Value>(&out.stdout).unwrap()
+    };
+    let plan = dir.join("room.plan");
+    let report = apply(&plan, &["--home", "47.0,8.0,500"]);
+    let modified = report["modified"].as_array().unwrap();
+    let feasibility = report["feasibility"].as_array().unwrap();
+    assert_eq!(feasibility.len(), modified.len());
+    for f in feasibility {
+        for key in ["time", "speed", "acceleration", "clearance", "limit"] {
+            assert!(f.get(key).is_some(), "{key} missing: {f}");
+        }
+    }
+    let plan: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&plan).unwrap()).unwrap();
+    assert_eq!(plan["mission"]["plannedHomePosition"][0], 47.0);
+    let items = plan["mission"]["items"].as_array().unwrap();
+    let waypoints: Vec<_> = items.iter().filter(|i| i["command"] == 16).collect();
+    assert_eq!(waypoints.len(), modified.len());
+    let last = &waypoints[waypoints.len() - 1]["params"];
+    assert_eq!(last[6].as_f64(), modified[modified.len() - 1][2].as_f64());
+
+    let yaml = dir.join("room.yaml");
+    apply(&yaml, &[]);
+    let doc = &yaml_rust2::YamlLoader::load_from_str(&std::fs::read_to_string(&yaml).unwrap())
+        .unwrap()[0];
+    let points = doc["points"].as_vec().unwrap();
+    assert_eq!(points.len(), modified.len());
+    let t = |p: &yaml_rust2::Yaml| {
+        p["time_from_start"]["sec"].as_i64().unwrap() as f64
+            + p["time_from_start"]["nanosec"].as_i64().unwrap() as f64 * 1e-9
+    };
+    assert!(
+        points.windows(2).all(|w| t(&w[1]) > t(&w[0])),
+        "time must increase"
+    );
+    let last_time = feasibility[feasibility.len() - 1]["time"].as_f64().unwrap();
+    assert!((t(&points[points.len() - 1]) - last_time).abs() < 1e-6);
+    // A file name that names no format needs --export-format.
+    let odd = dir.join("room.traj");
+    let out = latte()
+        .args([
+            "apply",
+            "--engine",
+            "field",
+            "--command",
+            "go higher",
+            "--scene",
+        ])
+        .arg(&scene)
+        .arg("--export")
+        .arg(&odd)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    apply(&odd, &["--export-format", "ros2-path"]);
+    assert!(std::fs::read_to_string(&odd).unwrap().contains("poses:"));
+}

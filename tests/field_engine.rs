@@ -84,7 +84,9 @@ fn exports_have_time_stamps() {
     let scene = scene("tabletop");
     let r = field_edit(&pipeline, &scene, "go to the left").unwrap();
     let dir = out_dir("export");
-    latte_core::pipeline::write_export(&dir.join("t.csv"), &r.modified.waypoints).unwrap();
+    let csv = dir.join("t.csv");
+    let opts = latte_core::export::ExportOptions::for_path(&csv).unwrap();
+    latte_core::export::write(&csv, &r.modified.waypoints, &opts).unwrap();
     let text = std::fs::read_to_string(dir.join("t.csv")).unwrap();
     let rows: Vec<Vec<f64>> = text
         .lines()

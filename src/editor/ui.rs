@@ -198,7 +198,9 @@ fn toolbar(
                 .as_ref()
                 .map_or(&doc.original.waypoints, |r| &r.modified.waypoints);
             let path = std::path::PathBuf::from(state.export_path.trim());
-            match latte_core::pipeline::write_export(&path, wps) {
+            let written = latte_core::export::ExportOptions::for_path(&path)
+                .and_then(|opts| latte_core::export::write(&path, wps, &opts));
+            match written {
                 Ok(()) => session.status = format!("exported {}", path.display()),
                 Err(e) => session.error = Some(format!("{e:#}")),
             }

@@ -11,6 +11,7 @@ pub mod constraints;
 pub mod dataset;
 pub mod durable;
 pub mod execution;
+pub mod export;
 pub mod field_engine;
 pub mod geometry;
 pub mod language;

@@ -423,39 +423,3 @@ fn frame_scene(scene: &Scene, warnings: &mut Vec<String>) -> Framed {
         objects,
     }
 }
-
-/// The result trajectory as (t, x, y, z, v) rows for a controller.
-pub fn export_rows(waypoints: &[Waypoint], min_speed: f64) -> Vec<[f64; 5]> {
-    let t = Trajectory::new(waypoints.to_vec());
-    let times = t.timestamps(min_speed);
-    waypoints
-        .iter()
-        .zip(times)
-        .map(|(w, t)| {
-            let [x, y, z] = w.position;
-            [t, x, y, z, w.speed]
-        })
-        .collect()
-}
-
-/// Writes the export as CSV or JSON, by extension.
-pub fn write_export(path: &std::path::Path, waypoints: &[Waypoint]) -> Result<()> {
-    let rows = export_rows(waypoints, 1e-3);
-    let text = match path.extension().and_then(|e| e.to_str()) {
-        Some("csv") => {
-            let mut s = String::from("t,x,y,z,v\n");
-            for r in &rows {
-                s += &format!("{},{},{},{},{}\n", r[0], r[1], r[2], r[3], r[4]);
-            }
-            s
-        }
-        Some("json") => serde_json::to_string_pretty(
-            &rows
-                .iter()
-                .map(|r| serde_json::json!({"t": r[0], "x": r[1], "y": r[2], "z": r[3], "v": r[4]}))
-                .collect::<Vec<_>>(),
-        )?,
-        _ => bail!("{}: export as .csv or .json", path.display()),
-    };
-    crate::durable::write(path, text.as_bytes())
-}

@@ -225,3 +225,48 @@ fn fully_admissible_prediction_is_returned_unchanged() {
     assert_eq!(out.trajectory.waypoints[1..], predicted.waypoints[1..]);
     assert!(out.adjusted.is_empty());
 }
+
+/// The same case moved by `offset` in x and y (workspace, objects, arm base, trajectories).
+fn shifted(s: &Scene, t: &Trajectory, offset: f64) -> (Scene, Trajectory) {
+    let mv = |p: [f64; 3]| [p[0] + offset, p[1] + offset, p[2]];
+    let mut s = s.clone();
+    s.workspace.min = mv(s.workspace.min);
+    s.workspace.max = mv(s.workspace.max);
+    for o in &mut s.objects {
+        o.position = mv(o.position);
+    }
+    if let Platform::Manipulator { base, .. } = &mut s.platform {
+        *base = mv(*base);
+    }
+    let t = Trajectory::new(
+        t.waypoints
+            .iter()
+            .map(|w| Waypoint::new(mv(w.position), w.speed))
+            .collect(),
+    );
+    (s, t)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(60))]
+    /// Far from the origin the clearance still holds exactly: checked in f64 against spheres.
+    #[test]
+    fn clearance_holds_exactly_far_from_the_origin(
+        (s, original, predicted) in arb_case(),
+        offset in prop_oneof![Just(1e4), Just(1e6)],
+    ) {
+        let mut s = s;
+        s.objects.retain(|o| matches!(o.shape, Shape::Sphere { .. }));
+        let (s, original) = shifted(&s, &original, offset);
+        let (_, predicted) = shifted(&s, &predicted, offset);
+        let k = Admissible::from_scene(&s);
+        let out = k.satisfy(&original, &predicted);
+        for w in &out.trajectory.waypoints {
+            for o in &s.objects {
+                let Shape::Sphere { radius } = o.shape else { continue };
+                let gap = crate::trajectory::distance3(w.position, o.position) - radius;
+                prop_assert!(gap >= s.clearance - 1e-5, "{gap} < clearance {} at offset {offset}", s.clearance);
+            }
+        }
+    }
+}
