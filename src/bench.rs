@@ -11,6 +11,7 @@ use serde::Serialize;
 
 use latte_core::constraints::Admissible;
 use latte_core::dataset::{self, GeneratorConfig};
+use latte_core::execution;
 use latte_core::language::{self, Backend};
 use latte_core::model::{DecoderKind, Latte, LoadedModel, ModelCard, ModelConfig};
 use latte_core::pipeline::{EditRequest, Engine, Pipeline};
@@ -40,6 +41,22 @@ fn result(name: &str, value: f64, unit: &str, at_most: bool, target: f64) -> Ben
         },
     }
 }
+
+/// A command of every change type, on the kitchen's objects.
+const SMOOTHNESS_COMMANDS: [&str; 12] = [
+    "stay further away from the kettle",
+    "get closer to the kettle",
+    "go much slower near the toaster",
+    "go faster near the toaster",
+    "walk a lot slower",
+    "go faster",
+    "go to the left",
+    "go to the right",
+    "stay more to the front",
+    "go back",
+    "go higher",
+    "go lower",
+];
 
 /// One edit of `scene` with `engine` at the default locality.
 fn edit(pipeline: &Pipeline, scene: &Scene, command: &str, engine: Engine) -> Result<()> {
@@ -86,10 +103,13 @@ pub fn run(models_dir: &Path) -> Result<Vec<BenchResult>> {
         w.speed *= 1.5;
     }
     let region = Admissible::from_scene(&kitchen);
+    let limits = kitchen.limits(&original);
     out.push(result(
-        "post-processing, 40 waypoints, 14 objects",
+        "post-processing + re-timing, 40 waypoints, 14 objects",
         time_ms(200, || {
-            region.satisfy(&original, &predicted);
+            let shaped = execution::hand_over(&original, &predicted, kitchen.fixed);
+            let adjusted = region.satisfy(&original, &shaped);
+            execution::retime(&adjusted.trajectory, &original, &limits);
             Ok(())
         })?,
         "ms",
@@ -148,6 +168,23 @@ pub fn run(models_dir: &Path) -> Result<Vec<BenchResult>> {
         } else {
             40.0
         },
+    ));
+    // How smooth edits are: over a command of every change type on the kitchen scene, the
+    // worst excess of the sharpest turn over 1.5× the original's (the bound is +10°).
+    let mut excess = f64::NEG_INFINITY;
+    for command in SMOOTHNESS_COMMANDS {
+        let edit = pipeline.edit(&EditRequest::new(&kitchen, command))?;
+        excess = excess.max(
+            execution::sharpest_turn_deg(&edit.modified)
+                - execution::TURN_FACTOR * execution::sharpest_turn_deg(&edit.original),
+        );
+    }
+    out.push(result(
+        "sharpest turn − 1.5× original's, worst of 12 commands",
+        excess,
+        "degrees",
+        true,
+        10.0,
     ));
     let pipeline = Pipeline::new(encoder.clone(), None)?;
     out.push(result(

@@ -114,3 +114,42 @@ fn a_broken_scene_is_shown_and_the_editor_keeps_running() {
         });
     assert!(red.count() > 20, "no error shown in the status line");
 }
+
+#[test]
+fn the_feasibility_panel_draws_the_result_against_its_limits() {
+    let shot = out_dir("editor").join("feasibility.png");
+    let script = serde_json::json!({
+        "command": "go much slower near the laptop",
+        "engine": "field",
+        "feasibility": true,
+        "screenshot": shot,
+        "fps_frames": 10,
+    });
+    let out = Command::new("xvfb-run")
+        .args(["-a", "-s", "-screen 0 1280x720x24"])
+        .arg(env!("CARGO_BIN_EXE_latte"))
+        .arg(root().join("scenes/tabletop.ron"))
+        .env("LATTE_EDITOR_SCRIPT", script.to_string())
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let img = image::open(&shot).unwrap().to_rgba8();
+    // Blue series and orange limit lines in each of the three plots of the bottom panel.
+    let orange = |p: &image::Rgba<u8>| p[0] > 170 && (90..160).contains(&p[1]) && p[2] < 60;
+    for third in 0..3u32 {
+        let xs = third * 426..(third + 1) * 426;
+        let (mut o, mut b) = (0, 0);
+        for y in 520..690 {
+            for x in xs.clone() {
+                let p = img.get_pixel(x, y);
+                o += orange(p) as usize;
+                b += bluish(p) as usize;
+            }
+        }
+        assert!(o > 30 && b > 30, "plot {third}: orange {o}, blue {b}");
+    }
+}

@@ -210,6 +210,8 @@ pub struct UiState {
     pub export_path: String,
     pub color_by_speed: bool,
     pub plot_over_time: bool,
+    /// The bottom panel shows speed, acceleration and clearance against the limits.
+    pub show_feasibility: bool,
     pub selected: Option<usize>,
 }
 
@@ -327,6 +329,7 @@ impl Plugin for EditorPlugin {
             export_path: "trajectory.csv".into(),
             color_by_speed: false,
             plot_over_time: false,
+            show_feasibility: false,
             selected: None,
         })
         .insert_resource(doc)

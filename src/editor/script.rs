@@ -1,6 +1,6 @@
 //! A scripted session for tests and measurements, from `LATTE_EDITOR_SCRIPT` (JSON):
 //! `{"command": "...", "locality": 0.6, "engine": "field", "screenshot": "out.png",
-//!   "fps_frames": 120}`. It types the command, sets the locality, applies it, waits for the
+//!   "fps_frames": 120, "feasibility": true}`. It types the command, sets the locality, applies it, waits for the
 //! result (and says how long it took), measures the frame rate, takes a screenshot through
 //! Bevy's screenshot API and exits.
 
@@ -21,6 +21,9 @@ struct Script {
     command: Option<String>,
     locality: Option<f64>,
     engine: Option<Engine>,
+    /// Show the feasibility plots instead of the speed profiles.
+    #[serde(default)]
+    feasibility: bool,
     screenshot: PathBuf,
     #[serde(default = "default_fps_frames")]
     fps_frames: u32,
@@ -102,6 +105,7 @@ fn count_frames(mut run: ResMut<Run>, stage: Res<State<Stage>>, mut exit: Messag
 fn wait_ready(
     mut run: ResMut<Run>,
     doc: Res<Document>,
+    mut ui: ResMut<super::UiState>,
     mut session: ResMut<Session>,
     mut inf: ResMut<Inference>,
     mut next: ResMut<NextState<Stage>>,
@@ -115,6 +119,7 @@ fn wait_ready(
     if let Some(e) = run.script.engine {
         session.engine = e;
     }
+    ui.show_feasibility = run.script.feasibility;
     match run.script.command.clone() {
         Some(c) => {
             session.command = c;

@@ -63,7 +63,20 @@ pub fn panels(
     let profiles = egui::Panel::bottom("profiles")
         .exact_size(200.0)
         .show(&mut root, |ui| {
-            speed_profiles(ui, &doc, &session, &mut ui_state.plot_over_time)
+            let state = &mut *ui_state;
+            ui.horizontal(|ui| {
+                ui.radio_value(&mut state.show_feasibility, false, "speed profiles");
+                ui.radio_value(&mut state.show_feasibility, true, "feasibility");
+                ui.separator();
+                ui.label("over");
+                ui.radio_value(&mut state.plot_over_time, false, "path length");
+                ui.radio_value(&mut state.plot_over_time, true, "time");
+            });
+            if state.show_feasibility {
+                feasibility_plots(ui, &doc, &session, state.plot_over_time)
+            } else {
+                speed_profiles(ui, &doc, &session, state.plot_over_time)
+            }
         })
         .response
         .rect
@@ -332,13 +345,85 @@ pub fn apply_command(doc: &Document, session: &mut Session, inf: &mut Inference)
 
 /// Original and modified speed over path length (or time), side by side with a shared axis,
 /// and their difference.
-fn speed_profiles(ui: &mut egui::Ui, doc: &Document, session: &Session, over_time: &mut bool) {
+/// What the modified trajectory asks of the robot, against the scene's limits: speed (floor and
+/// maximum), acceleration (± the maximum) and clearance to the nearest object (the scene's
+/// clearance), side by side over path length or time.
+fn feasibility_plots(ui: &mut egui::Ui, doc: &Document, session: &Session, over_time: bool) {
+    let Some(r) = &session.result else {
+        ui.label("apply a command to see what the result asks of the robot");
+        return;
+    };
+    let x: Vec<f64> = if over_time {
+        r.feasibility.iter().map(|f| f.time).collect()
+    } else {
+        r.modified.arc_lengths()
+    };
+    let limits = doc.scene.limits(&r.original);
+    let xmax = x.last().copied().unwrap_or(1.0);
+    let line = |name: &str, ys: Vec<f64>| {
+        Line::new(
+            name.to_string(),
+            PlotPoints::from(x.iter().zip(ys).map(|(x, y)| [*x, y]).collect::<Vec<_>>()),
+        )
+    };
+    let level = |name: &str, y: f64| {
+        Line::new(
+            name.to_string(),
+            PlotPoints::from(vec![[0.0, y], [xmax, y]]),
+        )
+    };
+    let limit_color = egui::Color32::from_rgb(200, 120, 0);
+    let width = (ui.available_width() - 16.0) / 3.0;
+    let height = ui.available_height() - 4.0;
+    let xlabel = if over_time {
+        "time (s)"
+    } else {
+        "path length (m)"
+    };
+    let plot = |id: &str, ylabel: &str| {
+        Plot::new(id.to_string())
+            .show_background(false)
+            .link_axis("feasibility", [true, false])
+            .width(width)
+            .height(height)
+            .x_axis_label(xlabel)
+            .y_axis_label(ylabel.to_string())
+            .legend(Legend::default())
+    };
     ui.horizontal(|ui| {
-        ui.label("Speed profiles over");
-        ui.radio_value(over_time, false, "path length");
-        ui.radio_value(over_time, true, "time");
+        plot("feasibility-speed", "speed (m/s)").show(ui, |p| {
+            p.line(line("speed", r.feasibility.iter().map(|f| f.speed).collect()).color(BLUE));
+            p.line(level("floor", limits.speed_floor).color(limit_color));
+            p.line(level("max", limits.max_speed).color(limit_color));
+        });
+        plot("feasibility-acceleration", "acceleration (m/s²)").show(ui, |p| {
+            p.line(
+                line(
+                    "acceleration",
+                    r.feasibility.iter().map(|f| f.acceleration).collect(),
+                )
+                .color(BLUE),
+            );
+            if let Some(a) = limits.max_acceleration {
+                p.line(level("+max", a).color(limit_color));
+                p.line(level("−max", -a).color(limit_color));
+            }
+        });
+        plot("feasibility-clearance", "clearance (m)").show(ui, |p| {
+            let clearance: Vec<f64> = r
+                .feasibility
+                .iter()
+                .map(|f| f.clearance.unwrap_or(f64::NAN))
+                .collect();
+            if clearance.iter().any(|c| c.is_finite()) {
+                p.line(line("to the nearest object", clearance).color(BLUE));
+                p.line(level("scene clearance", doc.scene.clearance).color(limit_color));
+            }
+        });
     });
-    let over_time = *over_time;
+}
+
+fn speed_profiles(ui: &mut egui::Ui, doc: &Document, session: &Session, over_time: bool) {
     let series = |wps: &[Waypoint]| -> Vec<[f64; 2]> {
         let t = Trajectory::new(wps.to_vec());
         let x = if over_time {

@@ -177,6 +177,16 @@ pub fn log_result(rec: &rerun::RecordingStream, r: &Edit, step: i64) -> Result<(
         rec.set_time_sequence("waypoint", j as i64);
         rec.log("speed/original", &rerun::Scalars::single(o.speed))?;
         rec.log("speed/modified", &rerun::Scalars::single(m.speed))?;
+        if let Some(f) = r.feasibility.get(j) {
+            rec.log(
+                "feasibility/acceleration",
+                &rerun::Scalars::single(f.acceleration),
+            )?;
+            if let Some(c) = f.clearance {
+                rec.log("feasibility/clearance", &rerun::Scalars::single(c))?;
+            }
+            rec.log("feasibility/time", &rerun::Scalars::single(f.time))?;
+        }
     }
     rec.disable_timeline("waypoint");
     rec.set_time_sequence("step", step);
