@@ -42,22 +42,6 @@ fn result(name: &str, value: f64, unit: &str, at_most: bool, target: f64) -> Ben
     }
 }
 
-/// A command of every change type, on the kitchen's objects.
-const SMOOTHNESS_COMMANDS: [&str; 12] = [
-    "stay further away from the kettle",
-    "get closer to the kettle",
-    "go much slower near the toaster",
-    "go faster near the toaster",
-    "walk a lot slower",
-    "go faster",
-    "go to the left",
-    "go to the right",
-    "stay more to the front",
-    "go back",
-    "go higher",
-    "go lower",
-];
-
 /// One edit of `scene` with `engine` at the default locality.
 fn edit(pipeline: &Pipeline, scene: &Scene, command: &str, engine: Engine) -> Result<()> {
     pipeline.edit(&EditRequest {
@@ -172,8 +156,9 @@ pub fn run(models_dir: &Path) -> Result<Vec<BenchResult>> {
     // How smooth edits are: over a command of every change type on the kitchen scene, the
     // worst excess of the sharpest turn over 1.5× the original's (the bound is +10°).
     let mut excess = f64::NEG_INFINITY;
-    for command in SMOOTHNESS_COMMANDS {
-        let edit = pipeline.edit(&EditRequest::new(&kitchen, command))?;
+    for template in execution::COMMANDS_OF_EVERY_CHANGE {
+        let command = template.replace("{obj}", "kettle");
+        let edit = pipeline.edit(&EditRequest::new(&kitchen, &command))?;
         excess = excess.max(
             execution::sharpest_turn_deg(&edit.modified)
                 - execution::TURN_FACTOR * execution::sharpest_turn_deg(&edit.original),

@@ -16,6 +16,17 @@ fn bluish(p: &image::Rgba<u8>) -> bool {
     p[2] > 170 && p[0] < 90 && p[1] < 140
 }
 
+/// The editor on `scene` under Xvfb at 1280×720, driven by the scripted session `script`.
+fn run_editor(scene: &std::path::Path, script: &serde_json::Value) -> std::process::Output {
+    Command::new("xvfb-run")
+        .args(["-a", "-s", "-screen 0 1280x720x24"])
+        .arg(env!("CARGO_BIN_EXE_latte"))
+        .arg(scene)
+        .env("LATTE_EDITOR_SCRIPT", script.to_string())
+        .output()
+        .unwrap()
+}
+
 #[test]
 fn scripted_editor_session_renders_trajectories_and_panels() {
     if Command::new("xvfb-run").arg("--help").output().is_err() {
@@ -29,13 +40,7 @@ fn scripted_editor_session_renders_trajectories_and_panels() {
         "screenshot": shot,
         "fps_frames": 30,
     });
-    let out = Command::new("xvfb-run")
-        .args(["-a", "-s", "-screen 0 1280x720x24"])
-        .arg(env!("CARGO_BIN_EXE_latte"))
-        .arg(root().join("scenes/tabletop.ron"))
-        .env("LATTE_EDITOR_SCRIPT", script.to_string())
-        .output()
-        .unwrap();
+    let out = run_editor(&root().join("scenes/tabletop.ron"), &script);
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(
         out.status.success(),
@@ -91,13 +96,7 @@ fn a_broken_scene_is_shown_and_the_editor_keeps_running() {
     std::fs::write(&scene, "(name: \"x\", objects: [(name: \"cup\", position: (0.0, 0.0), shape: Sphere(radius: 0.1))]").unwrap();
     let shot = dir.join("broken.png");
     let script = serde_json::json!({"screenshot": shot, "fps_frames": 5});
-    let out = Command::new("xvfb-run")
-        .args(["-a", "-s", "-screen 0 1280x720x24"])
-        .arg(env!("CARGO_BIN_EXE_latte"))
-        .arg(&scene)
-        .env("LATTE_EDITOR_SCRIPT", script.to_string())
-        .output()
-        .unwrap();
+    let out = run_editor(&scene, &script);
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success(), "{stderr}");
     assert!(
@@ -125,13 +124,7 @@ fn the_feasibility_panel_draws_the_result_against_its_limits() {
         "screenshot": shot,
         "fps_frames": 10,
     });
-    let out = Command::new("xvfb-run")
-        .args(["-a", "-s", "-screen 0 1280x720x24"])
-        .arg(env!("CARGO_BIN_EXE_latte"))
-        .arg(root().join("scenes/tabletop.ron"))
-        .env("LATTE_EDITOR_SCRIPT", script.to_string())
-        .output()
-        .unwrap();
+    let out = run_editor(&root().join("scenes/tabletop.ron"), &script);
     assert!(
         out.status.success(),
         "{}",
@@ -152,4 +145,18 @@ fn the_feasibility_panel_draws_the_result_against_its_limits() {
         }
         assert!(o > 30 && b > 30, "plot {third}: orange {o}, blue {b}");
     }
+    // The modified path is coloured by clearance: bright green where it is far from objects
+    // (the axis arrows' corner, which has a green arrow of its own, is left out).
+    let green = (40..480)
+        .flat_map(|y| (340..1280).map(move |x| (x, y)))
+        .filter(|&(x, y)| !(x < 620 && y > 400))
+        .filter(|&(x, y)| {
+            let p = img.get_pixel(x, y);
+            p[1] > 170 && p[0] < 70 && p[2] < 70
+        })
+        .count();
+    assert!(
+        green > 40,
+        "path not coloured by clearance: {green} green pixels"
+    );
 }

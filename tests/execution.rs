@@ -10,21 +10,6 @@ use latte_core::execution::{peak_acceleration_and_jerk, segment_ratio, sharpest_
 use latte_core::model::LoadedModel;
 use latte_core::pipeline::{EditRequest, Engine, Pipeline};
 
-const COMMANDS: [&str; 12] = [
-    "stay further away from the {obj}",
-    "get closer to the {obj}",
-    "go much slower near the {obj}",
-    "go faster near the {obj}",
-    "walk a lot slower",
-    "go faster",
-    "go to the left",
-    "go to the right",
-    "stay more to the front",
-    "go back",
-    "go higher",
-    "go lower",
-];
-
 #[test]
 fn every_edit_is_smooth_evenly_spaced_and_within_the_limits() {
     let model = std::sync::Arc::new(LoadedModel::builtin().unwrap());
@@ -34,7 +19,7 @@ fn every_edit_is_smooth_evenly_spaced_and_within_the_limits() {
         let scene = scene(name);
         let region = Admissible::from_scene(&scene);
         let object = &scene.objects[scene.objects.len() / 2].name;
-        for template in COMMANDS {
+        for template in latte_core::execution::COMMANDS_OF_EVERY_CHANGE {
             let command = template.replace("{obj}", object);
             for engine in [Engine::Model, Engine::Field] {
                 let edit = pipeline

@@ -274,21 +274,22 @@ fn broken_model_files_are_errors_not_panics() {
     let mut config: serde_json::Value = serde_json::from_str(&config).unwrap();
     config["hidden_size"] = serde_json::json!(0);
     std::fs::write(copy.join("config.json"), config.to_string()).unwrap();
-    fails_with(
-        latte()
-            .args([
-                "apply",
-                "--engine",
-                "field",
-                "--command",
-                "go left",
-                "--scene",
-            ])
-            .arg(&scene)
-            .arg("--models-dir")
-            .arg(&models),
-        &["config.json", "hidden_size"],
-    );
+    let apply_with_models = || {
+        let mut c = latte();
+        c.args([
+            "apply",
+            "--engine",
+            "field",
+            "--command",
+            "go left",
+            "--scene",
+        ])
+        .arg(&scene)
+        .arg("--models-dir")
+        .arg(&models);
+        c
+    };
+    fails_with(&mut apply_with_models(), &["config.json", "hidden_size"]);
     // Weights of the right format and shapes, all zero: they load, but cannot embed.
     let bytes = std::fs::read(installed.join("model.safetensors")).unwrap();
     let header_len = u64::from_le_bytes(bytes[..8].try_into().unwrap()) as usize;
@@ -302,18 +303,7 @@ fn broken_model_files_are_errors_not_panics() {
     std::fs::remove_file(copy.join("model.safetensors")).unwrap();
     std::fs::write(copy.join("model.safetensors"), zeroed).unwrap();
     fails_with(
-        latte()
-            .args([
-                "apply",
-                "--engine",
-                "field",
-                "--command",
-                "go left",
-                "--scene",
-            ])
-            .arg(&scene)
-            .arg("--models-dir")
-            .arg(&models),
+        &mut apply_with_models(),
         &["degenerate embeddings", "latte models verify"],
     );
 }

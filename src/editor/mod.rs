@@ -209,6 +209,7 @@ pub struct UiState {
     pub open_path: String,
     pub export_path: String,
     pub color_by_speed: bool,
+    pub color_by_clearance: bool,
     pub plot_over_time: bool,
     /// The bottom panel shows speed, acceleration and clearance against the limits.
     pub show_feasibility: bool,
@@ -328,6 +329,7 @@ impl Plugin for EditorPlugin {
             open_path: doc.path.display().to_string(),
             export_path: "trajectory.csv".into(),
             color_by_speed: false,
+            color_by_clearance: false,
             plot_over_time: false,
             show_feasibility: false,
             selected: None,
@@ -414,6 +416,15 @@ fn sync_view(
     }
     view.highlight = result.and_then(|r| r.grounding.referred);
     view.color_by_speed = ui.color_by_speed;
+    let clearance = result.filter(|_| ui.color_by_clearance).map(|r| {
+        r.feasibility
+            .iter()
+            .map(|f| f.clearance.unwrap_or(f64::INFINITY))
+            .collect()
+    });
+    if view.modified_clearance != clearance {
+        view.modified_clearance = clearance;
+    }
     view.selected = ui.selected;
 }
 

@@ -21,7 +21,8 @@ struct Script {
     command: Option<String>,
     locality: Option<f64>,
     engine: Option<Engine>,
-    /// Show the feasibility plots instead of the speed profiles.
+    /// Show the feasibility plots instead of the speed profiles, and colour the modified path
+    /// by clearance.
     #[serde(default)]
     feasibility: bool,
     screenshot: PathBuf,
@@ -120,6 +121,7 @@ fn wait_ready(
         session.engine = e;
     }
     ui.show_feasibility = run.script.feasibility;
+    ui.color_by_clearance = run.script.feasibility;
     match run.script.command.clone() {
         Some(c) => {
             session.command = c;

@@ -220,6 +220,7 @@ fn toolbar(
         }
         ui.separator();
         ui.checkbox(&mut state.color_by_speed, "colour by speed");
+        ui.checkbox(&mut state.color_by_clearance, "colour by clearance");
         let label = if playback.playing { "Pause" } else { "Play" };
         if ui.button(label).clicked() {
             playback.playing = !playback.playing;

@@ -34,6 +34,23 @@ impl Default for Fixed {
     }
 }
 
+/// The commands the smoothness bounds are measured on (`tests/execution.rs`, `latte bench`): one
+/// of every change type; `{obj}` stands for an object of the scene.
+pub const COMMANDS_OF_EVERY_CHANGE: [&str; 12] = [
+    "stay further away from the {obj}",
+    "get closer to the {obj}",
+    "go much slower near the {obj}",
+    "go faster near the {obj}",
+    "walk a lot slower",
+    "go faster",
+    "go to the left",
+    "go to the right",
+    "stay more to the front",
+    "go back",
+    "go higher",
+    "go lower",
+];
+
 /// The share of the path length over which a change blends in from a fixed end.
 pub const BLEND_FRACTION: f64 = 0.15;
 /// Width (in waypoints) of the Gaussian that first smooths the change along the path.

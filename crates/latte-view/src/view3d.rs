@@ -34,6 +34,9 @@ pub struct ViewState {
     pub highlight: Option<usize>,
     pub selected: Option<usize>,
     pub color_by_speed: bool,
+    /// Distance to the nearest object at each waypoint of `modified`: when set, the modified
+    /// path is coloured by it (red at the scene's clearance, green from 4× the clearance on).
+    pub modified_clearance: Option<Vec<f64>>,
     /// Playback position in seconds along each path (None: no tip markers).
     pub playback: Option<f64>,
     pub revision: u64,
@@ -306,6 +309,22 @@ fn draw_path(gizmos: &mut Gizmos, wps: &[Waypoint], color: Color, by_speed: Opti
     }
 }
 
+/// Each segment coloured by its ends' mean distance to the nearest object: red at the scene's
+/// clearance, through yellow, to green at four times it and beyond.
+fn draw_by_clearance(gizmos: &mut Gizmos, wps: &[Waypoint], clearance: &[f64], minimum: f64) {
+    let far = 4.0 * minimum.max(1e-3);
+    for k in 0..wps.len().saturating_sub(1) {
+        let c = 0.5 * (clearance[k] + clearance[k + 1]);
+        let t = ((c - minimum) / (far - minimum)).clamp(0.0, 1.0) as f32;
+        let color = Color::srgb((2.0 * (1.0 - t)).min(1.0), (2.0 * t).min(1.0) * 0.8, 0.1);
+        gizmos.line(
+            to_bevy(wps[k].position),
+            to_bevy(wps[k + 1].position),
+            color,
+        );
+    }
+}
+
 /// A waypoint marker: a small sphere mesh (instanced; as gizmo spheres, 80 markers cost a
 /// software renderer 2.5 ms a frame).
 #[derive(Component)]
@@ -402,7 +421,12 @@ fn draw_overlays(
     let by_speed = state.color_by_speed.then_some((vlo, vhi));
     draw_path(&mut gizmos, &state.original, ORIGINAL_COLOR, by_speed);
     if let Some(m) = &state.modified {
-        draw_path(&mut gizmos, m, MODIFIED_COLOR, by_speed);
+        match (&state.modified_clearance, &state.scene) {
+            (Some(c), Some(scene)) if c.len() == m.len() => {
+                draw_by_clearance(&mut gizmos, m, c, scene.clearance)
+            }
+            _ => draw_path(&mut gizmos, m, MODIFIED_COLOR, by_speed),
+        }
         for &i in &state.adjusted {
             if let Some(wp) = m.get(i) {
                 gizmos
