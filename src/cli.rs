@@ -175,6 +175,10 @@ pub enum DatasetCommand {
         /// Relaxation iterations (1000 reproduces the paper's distribution).
         #[arg(long, default_value_t = 1000)]
         iterations: usize,
+        /// Write only shard I of N (0 ≤ I < N) of the --samples-sample dataset; shards 0..N−1
+        /// concatenated are the whole file, byte for byte.
+        #[arg(long, value_name = "I/N", default_value = "0/1")]
+        shard: latte_core::dataset::Shard,
     },
     /// Counts per change type and the naive-copy metrics.
     Stats {

@@ -96,9 +96,10 @@ fn run(cli: Cli) -> Result<()> {
             names,
             max_objects,
             iterations,
+            shard,
         })) => {
             let cfg = generator_config(max_objects, iterations, names)?;
-            dataset_generate(samples, seed, &out, threads, &cfg)
+            dataset_generate(samples, shard, seed, &out, threads, &cfg)
         }
         Some(Command::Dataset(DatasetCommand::Stats { file, json })) => dataset_stats(&file, json),
         Some(Command::Train(t)) => train(t, &models_dir),
@@ -250,23 +251,28 @@ fn generator_config(
 
 fn dataset_generate(
     samples: usize,
+    shard: dataset::Shard,
     seed: u64,
     out: &Path,
     threads: Option<usize>,
     cfg: &GeneratorConfig,
 ) -> Result<()> {
-    let bar = progress::samples_bar(samples as u64);
+    let range = shard.range(samples);
+    let bar = progress::samples_bar(range.len() as u64);
     let start = std::time::Instant::now();
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads.unwrap_or(0))
         .build()?;
-    let data = pool.install(|| dataset::generate(samples, seed, cfg, &|n| bar.inc(n)));
+    let written =
+        pool.install(|| dataset::generate_to_file(out, samples, shard, seed, cfg, &|n| bar.inc(n)));
     bar.finish_and_clear();
+    let written = written?;
     let secs = start.elapsed().as_secs_f64();
-    dataset::write_jsonl(out, &data)?;
     eprintln!(
-        "latte: {samples} samples in {secs:.2} s ({:.0} samples/s) → {}",
-        samples as f64 / secs,
+        "latte: {written} samples (indices {}..{} of {samples}) in {secs:.2} s ({:.0} samples/s) → {}",
+        range.start,
+        range.end,
+        written as f64 / secs.max(1e-9),
         out.display()
     );
     Ok(())

@@ -272,6 +272,79 @@ pub fn generate(
     chunks.into_iter().flatten().collect()
 }
 
+/// One of `count` disjoint, contiguous slices of a dataset's sample indices (shard `index`
+/// holds `[total·index/count, total·(index+1)/count)`), so shards 0‥count−1 written one after
+/// the other are the whole dataset, byte for byte.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Shard {
+    pub index: usize,
+    pub count: usize,
+}
+
+impl Shard {
+    pub const WHOLE: Shard = Shard { index: 0, count: 1 };
+
+    pub fn range(&self, total: usize) -> std::ops::Range<usize> {
+        let at = |k: usize| ((total as u128 * k as u128) / self.count as u128) as usize;
+        at(self.index)..at(self.index + 1)
+    }
+}
+
+impl std::str::FromStr for Shard {
+    type Err = String;
+
+    /// `I/N` with 0 ≤ I < N.
+    fn from_str(s: &str) -> std::result::Result<Self, String> {
+        let (i, n) = s
+            .split_once('/')
+            .ok_or_else(|| format!("{s:?}: give the shard as I/N, e.g. 0/4"))?;
+        let (index, count): (usize, usize) = (
+            i.trim().parse().map_err(|e| format!("{i:?}: {e}"))?,
+            n.trim().parse().map_err(|e| format!("{n:?}: {e}"))?,
+        );
+        if count == 0 || index >= count {
+            return Err(format!("shard {index}/{count}: need 0 ≤ I < N"));
+        }
+        Ok(Shard { index, count })
+    }
+}
+
+/// Samples per block of streamed generation: generated in parallel, then written in order.
+const STREAM_BLOCK: usize = 4096;
+
+/// Generates `shard` of the `total`-sample dataset `seed` and streams it to `path` as JSON Lines
+/// a block at a time, so memory stays flat for any size; the bytes are those `write_jsonl`
+/// writes for the same samples. Returns the number of samples written.
+pub fn generate_to_file(
+    path: &Path,
+    total: usize,
+    shard: Shard,
+    seed: u64,
+    cfg: &GeneratorConfig,
+    progress: &(dyn Fn(u64) + Sync),
+) -> Result<usize> {
+    let range = shard.range(total);
+    let written = range.len();
+    crate::durable::write_with(path, |w| {
+        let mut start = range.start;
+        while start < range.end {
+            let end = (start + STREAM_BLOCK).min(range.end);
+            let block: Vec<Sample> = (start..end)
+                .into_par_iter()
+                .map(|i| generate_sample(&mut sample_rng(seed, i as u64), cfg).0)
+                .collect();
+            for s in &block {
+                serde_json::to_writer(&mut *w, s)?;
+                w.write_all(b"\n")?;
+            }
+            progress(block.len() as u64);
+            start = end;
+        }
+        Ok(())
+    })?;
+    Ok(written)
+}
+
 pub fn write_jsonl(path: &Path, samples: &[Sample]) -> Result<()> {
     crate::durable::write_with(path, |w| {
         for s in samples {

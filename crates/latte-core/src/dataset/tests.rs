@@ -288,3 +288,52 @@ fn label_draw_matches_choosing_from_the_full_list() {
         }
     }
 }
+
+#[test]
+fn shards_concatenate_to_the_whole_dataset_byte_for_byte() {
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = GeneratorConfig::default();
+    let whole = dir.path().join("whole.jsonl");
+    assert_eq!(
+        generate_to_file(&whole, 50, Shard::WHOLE, 9, &cfg, &|_| {}).unwrap(),
+        50
+    );
+    // The streamed file is what the in-memory path writes.
+    let in_memory = dir.path().join("mem.jsonl");
+    write_jsonl(&in_memory, &generate(50, 9, &cfg, &|_| {})).unwrap();
+    assert_eq!(
+        std::fs::read(&whole).unwrap(),
+        std::fs::read(&in_memory).unwrap()
+    );
+    let mut joined = Vec::new();
+    let mut sizes = Vec::new();
+    for index in 0..3 {
+        let part = dir.path().join(format!("part{index}.jsonl"));
+        let shard = Shard { index, count: 3 };
+        sizes.push(generate_to_file(&part, 50, shard, 9, &cfg, &|_| {}).unwrap());
+        joined.extend(std::fs::read(&part).unwrap());
+    }
+    assert_eq!(sizes, vec![16, 17, 17]);
+    assert_eq!(joined, std::fs::read(&whole).unwrap());
+}
+
+#[test]
+fn shard_names_are_checked() {
+    assert_eq!(
+        "2/4".parse::<Shard>().unwrap(),
+        Shard { index: 2, count: 4 }
+    );
+    for bad in ["4/4", "1/0", "x/2", "3"] {
+        assert!(bad.parse::<Shard>().is_err(), "{bad}");
+    }
+    // Every index lands in exactly one shard, whatever the sizes.
+    for (total, count) in [(0, 3), (7, 7), (10, 3), (1_000_003, 16)] {
+        let mut next = 0;
+        for index in 0..count {
+            let r = Shard { index, count }.range(total);
+            assert_eq!(r.start, next);
+            next = r.end;
+        }
+        assert_eq!(next, total);
+    }
+}
