@@ -243,8 +243,19 @@ pub struct TrainArgs {
 
 #[derive(Args, Debug)]
 pub struct EvalArgs {
-    #[arg(long, value_name = "FILE.jsonl")]
-    pub data: PathBuf,
+    /// A generated dataset: the paper's metrics for naive copy, the ablation and the models.
+    #[arg(long, value_name = "FILE.jsonl", required_unless_present = "intent")]
+    pub data: Option<PathBuf>,
+    /// Instead: `{"text", "effect"}` commands, scored on whether each edit moved the trajectory
+    /// as asked (e.g. assets/eval/intent-heldout.jsonl).
+    #[arg(long, value_name = "FILE.jsonl", conflicts_with_all = ["data", "limit"])]
+    pub intent: Option<PathBuf>,
+    /// Scenes for --intent (default: the four shipped scenes).
+    #[arg(long = "scene", value_name = "FILE", requires = "intent")]
+    pub scenes: Vec<PathBuf>,
+    /// Engine for --intent.
+    #[arg(long, value_parser = choice::<Engine>(), default_value = "model", requires = "intent")]
+    pub engine: Engine,
     /// Models to evaluate (default: the built-in model).
     #[arg(long = "model", value_name = "PATH")]
     pub models: Vec<PathBuf>,

@@ -352,11 +352,45 @@ fn train(t: TrainArgs, models_dir: &Path) -> Result<()> {
     reporter.finish()
 }
 
+/// `latte eval --intent`: did each edit move the trajectory as its command asks?
+fn eval_intent(e: &EvalArgs, intent: &Path, models_dir: &Path) -> Result<()> {
+    let cases = latte_core::intent::read_cases(intent)?;
+    let paths: Vec<std::path::PathBuf> = if e.scenes.is_empty() {
+        ["tabletop", "room", "floor", "kitchen"]
+            .iter()
+            .map(|n| Path::new("scenes").join(format!("{n}.ron")))
+            .collect()
+    } else {
+        e.scenes.clone()
+    };
+    let scenes: Vec<(String, Scene)> = paths
+        .iter()
+        .map(|p| Ok((p.display().to_string(), Scene::load(p)?.scene)))
+        .collect::<Result<_>>()?;
+    let model = ModelSource::or_builtin(e.models.first().cloned());
+    let pipeline = Pipeline::load(models_dir, &model, e.engine)?;
+    warn_about_encoder(&pipeline.grounder.encoder);
+    let report =
+        latte_core::intent::evaluate(&pipeline, &scenes, &cases, e.engine, &Bars::default())?;
+    if e.json {
+        say(serde_json::to_string_pretty(&report)?)
+    } else {
+        say(latte_core::intent::format_table(&report).trim_end())
+    }
+}
+
 fn eval(e: EvalArgs, models_dir: &Path) -> Result<()> {
+    if let Some(intent) = &e.intent {
+        return eval_intent(&e, intent, models_dir);
+    }
     if e.limit == Some(0) {
         bail!("--limit must be at least 1");
     }
-    let mut data = dataset::read_jsonl(&e.data)?;
+    let data_path = e
+        .data
+        .as_ref()
+        .context("--data FILE.jsonl or --intent FILE.jsonl")?;
+    let mut data = dataset::read_jsonl(data_path)?;
     if let Some(n) = e.limit {
         data.truncate(n);
     }

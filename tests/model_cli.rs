@@ -120,3 +120,35 @@ fn shipped_model_applies_to_every_scene_within_the_constraints() {
         }
     }
 }
+
+#[test]
+fn intent_eval_scores_each_effect_before_and_after_post_processing() {
+    let dir = out_dir("intent");
+    let file = dir.join("intent.jsonl");
+    std::fs::write(
+        &file,
+        "{\"text\": \"go to the left\", \"effect\": \"left\"}\n\
+         {\"text\": \"stay further away from the {obj}\", \"effect\": \"further\"}\n",
+    )
+    .unwrap();
+    let out = run_ok(
+        latte()
+            .args(["eval", "--engine", "field", "--json", "--intent"])
+            .arg(&file)
+            .arg("--scene")
+            .arg(root().join("scenes/tabletop.ron")),
+    );
+    let r: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(r["overall"]["runs"], 2);
+    assert_eq!(r["per_effect"]["left"]["modified_as_asked"], 1, "{r}");
+    assert_eq!(r["per_effect"]["further"]["predicted_as_asked"], 1, "{r}");
+    // A line that names no object for an object effect is refused with its line number.
+    std::fs::write(&file, "{\"text\": \"hug it\", \"effect\": \"closer\"}\n").unwrap();
+    let bad = latte()
+        .args(["eval", "--intent"])
+        .arg(&file)
+        .output()
+        .unwrap();
+    assert_eq!(bad.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("intent.jsonl:1"));
+}

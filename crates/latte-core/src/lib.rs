@@ -14,6 +14,7 @@ pub mod execution;
 pub mod export;
 pub mod field_engine;
 pub mod geometry;
+pub mod intent;
 pub mod language;
 pub mod metrics;
 pub mod model;

@@ -1,0 +1,371 @@
+//! Did an edit move the trajectory the way its command asks? `latte eval --intent` scores an
+//! engine on a file of `{"text", "effect"}` lines over scenes: each effect is judged on the
+//! engine's output before post-processing and after, as moved as asked, moved the opposite way,
+//! or not moved enough to tell.
+//!
+//! Thresholds: the distance to the object over the 8 waypoints of the original nearest it
+//! changes by 2 %; speed over those waypoints (near an object) or over the whole path changes by
+//! 3 %; a shift along x, y or z is 1 % of the path's largest extent. Left = −x, right = +x,
+//! front = +y, back = −y, up = +z.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use anyhow::{Context, Result, bail};
+use serde::{Deserialize, Serialize};
+
+use crate::pipeline::{EditRequest, Engine, Pipeline};
+use crate::scene::Scene;
+use crate::trajectory::{Trajectory, distance3};
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Effect {
+    Closer,
+    Further,
+    SlowerNear,
+    FasterNear,
+    Slower,
+    Faster,
+    Left,
+    Right,
+    Front,
+    Back,
+    Up,
+    Down,
+}
+
+impl Effect {
+    /// Whether the command names an object (`{obj}` in the text).
+    pub fn needs_object(self) -> bool {
+        matches!(
+            self,
+            Effect::Closer | Effect::Further | Effect::SlowerNear | Effect::FasterNear
+        )
+    }
+}
+
+/// One line of an intent file.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct IntentCase {
+    pub text: String,
+    pub effect: Effect,
+}
+
+/// Reads an intent file; errors name the file and line.
+pub fn read_cases(path: &Path) -> Result<Vec<IntentCase>> {
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let mut cases = Vec::new();
+    for (i, line) in text.lines().enumerate() {
+        if line.trim().is_empty() {
+            continue;
+        }
+        let case: IntentCase = serde_json::from_str(line).with_context(|| {
+            format!(
+                "{}:{}: not an intent case (expected {{\"text\", \"effect\"}})",
+                path.display(),
+                i + 1
+            )
+        })?;
+        if case.effect.needs_object() != case.text.contains("{obj}") {
+            bail!(
+                "{}:{}: a {:?} command {} name an object with {{obj}}",
+                path.display(),
+                i + 1,
+                case.effect,
+                if case.effect.needs_object() {
+                    "must"
+                } else {
+                    "must not"
+                }
+            );
+        }
+        cases.push(case);
+    }
+    if cases.is_empty() {
+        bail!("{}: no intent cases", path.display());
+    }
+    Ok(cases)
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Outcome {
+    AsAsked,
+    Opposite,
+    Unmoved,
+}
+
+const NEAREST_WAYPOINTS: usize = 8;
+const DISTANCE_CHANGE: f64 = 0.02;
+const SPEED_CHANGE: f64 = 0.03;
+const SHIFT_SHARE: f64 = 0.01;
+
+/// How `output` moved relative to `original` for `effect` (`object` for the object effects).
+pub fn judge(
+    effect: Effect,
+    original: &Trajectory,
+    output: &Trajectory,
+    object: Option<[f64; 3]>,
+) -> Outcome {
+    let sign = |change: f64, threshold: f64, wanted: f64| {
+        if change * wanted >= threshold {
+            Outcome::AsAsked
+        } else if change * wanted <= -threshold {
+            Outcome::Opposite
+        } else {
+            Outcome::Unmoved
+        }
+    };
+    let near = |p: [f64; 3]| -> Vec<usize> {
+        let mut idx: Vec<usize> = (0..original.len()).collect();
+        idx.sort_by(|&a, &b| {
+            distance3(original.waypoints[a].position, p)
+                .total_cmp(&distance3(original.waypoints[b].position, p))
+        });
+        idx.truncate(NEAREST_WAYPOINTS);
+        idx
+    };
+    let mean = |t: &Trajectory, idx: &[usize], f: &dyn Fn(usize, &Trajectory) -> f64| {
+        idx.iter().map(|&i| f(i, t)).sum::<f64>() / idx.len().max(1) as f64
+    };
+    let relative = |before: f64, after: f64| (after - before) / before.abs().max(1e-9);
+    let all: Vec<usize> = (0..original.len()).collect();
+    let speed = |i: usize, t: &Trajectory| t.waypoints[i].speed;
+    match effect {
+        Effect::Closer | Effect::Further | Effect::SlowerNear | Effect::FasterNear => {
+            let Some(p) = object else {
+                return Outcome::Unmoved;
+            };
+            let idx = near(p);
+            let dist = |i: usize, t: &Trajectory| distance3(t.waypoints[i].position, p);
+            match effect {
+                Effect::Closer | Effect::Further => sign(
+                    relative(mean(original, &idx, &dist), mean(output, &idx, &dist)),
+                    DISTANCE_CHANGE,
+                    if effect == Effect::Further { 1.0 } else { -1.0 },
+                ),
+                _ => sign(
+                    relative(mean(original, &idx, &speed), mean(output, &idx, &speed)),
+                    SPEED_CHANGE,
+                    if effect == Effect::FasterNear {
+                        1.0
+                    } else {
+                        -1.0
+                    },
+                ),
+            }
+        }
+        Effect::Slower | Effect::Faster => sign(
+            relative(mean(original, &all, &speed), mean(output, &all, &speed)),
+            SPEED_CHANGE,
+            if effect == Effect::Faster { 1.0 } else { -1.0 },
+        ),
+        _ => {
+            let (axis, wanted) = match effect {
+                Effect::Left => (0, -1.0),
+                Effect::Right => (0, 1.0),
+                Effect::Front => (1, 1.0),
+                Effect::Back => (1, -1.0),
+                Effect::Up => (2, 1.0),
+                _ => (2, -1.0),
+            };
+            let extent = (0..3)
+                .map(|c| {
+                    let v = original.waypoints.iter().map(|w| w.position[c]);
+                    v.clone().fold(f64::NEG_INFINITY, f64::max) - v.fold(f64::INFINITY, f64::min)
+                })
+                .fold(0.0, f64::max)
+                .max(1e-9);
+            let at = |i: usize, t: &Trajectory| t.waypoints[i].position[axis];
+            let shift = mean(output, &all, &at) - mean(original, &all, &at);
+            sign(shift / extent, SHIFT_SHARE, wanted)
+        }
+    }
+}
+
+/// Counts for one effect (or overall).
+#[derive(Clone, Debug, Default, Serialize, PartialEq)]
+pub struct IntentScore {
+    pub runs: usize,
+    /// Moved as asked, judged on the engine's output before post-processing.
+    pub predicted_as_asked: usize,
+    pub predicted_opposite: usize,
+    /// The same, judged on the final trajectory.
+    pub modified_as_asked: usize,
+    pub modified_opposite: usize,
+}
+
+impl IntentScore {
+    fn add(&mut self, predicted: Outcome, modified: Outcome) {
+        self.runs += 1;
+        self.predicted_as_asked += (predicted == Outcome::AsAsked) as usize;
+        self.predicted_opposite += (predicted == Outcome::Opposite) as usize;
+        self.modified_as_asked += (modified == Outcome::AsAsked) as usize;
+        self.modified_opposite += (modified == Outcome::Opposite) as usize;
+    }
+
+    pub fn share(count: usize, runs: usize) -> f64 {
+        100.0 * count as f64 / runs.max(1) as f64
+    }
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct IntentReport {
+    pub engine: Engine,
+    pub scenes: Vec<String>,
+    pub per_effect: BTreeMap<Effect, IntentScore>,
+    pub overall: IntentScore,
+}
+
+/// The object whose surface comes nearest the scene's original path: what `{obj}` stands for.
+pub fn nearest_object(scene: &Scene) -> Option<usize> {
+    let path = scene.trajectory();
+    (0..scene.objects.len()).min_by(|&a, &b| {
+        let gap = |i: usize| {
+            let o = &scene.objects[i];
+            path.waypoints
+                .iter()
+                .map(|w| distance3(w.position, o.position) - o.shape.bounding_radius())
+                .fold(f64::INFINITY, f64::min)
+        };
+        gap(a).total_cmp(&gap(b))
+    })
+}
+
+/// Runs every case on every scene with `engine`. Object cases are skipped on scenes without
+/// objects.
+pub fn evaluate(
+    pipeline: &Pipeline,
+    scenes: &[(String, Scene)],
+    cases: &[IntentCase],
+    engine: Engine,
+    progress: &dyn crate::Progress,
+) -> Result<IntentReport> {
+    let mut per_effect: BTreeMap<Effect, IntentScore> = BTreeMap::new();
+    let mut overall = IntentScore::default();
+    progress.begin(
+        "intent cases",
+        (scenes.len() * cases.len()) as u64,
+        crate::Unit::Items,
+    );
+    for (name, scene) in scenes {
+        let object = nearest_object(scene);
+        for case in cases {
+            progress.advance(1);
+            let (text, position) = match (case.effect.needs_object(), object) {
+                (true, Some(i)) => (
+                    case.text.replace("{obj}", &scene.objects[i].name),
+                    Some(scene.objects[i].position),
+                ),
+                (true, None) => continue,
+                (false, _) => (case.text.clone(), None),
+            };
+            let edit = pipeline
+                .edit(&EditRequest {
+                    engine,
+                    ..EditRequest::new(scene, &text)
+                })
+                .with_context(|| format!("{name}: {text:?}"))?;
+            let predicted = judge(case.effect, &edit.original, &edit.predicted, position);
+            let modified = judge(case.effect, &edit.original, &edit.modified, position);
+            per_effect
+                .entry(case.effect)
+                .or_default()
+                .add(predicted, modified);
+            overall.add(predicted, modified);
+        }
+    }
+    progress.end();
+    Ok(IntentReport {
+        engine,
+        scenes: scenes.iter().map(|(n, _)| n.clone()).collect(),
+        per_effect,
+        overall,
+    })
+}
+
+/// The report as a table: per effect and overall, the share moved as asked and the opposite
+/// way, before and after post-processing.
+pub fn format_table(r: &IntentReport) -> String {
+    let mut s = format!(
+        "engine {} on {}\n{:12} {:>5}  {:>16}  {:>16}\n",
+        crate::Choice::name(r.engine),
+        r.scenes.join(", "),
+        "effect",
+        "runs",
+        "as asked (pre/post)",
+        "opposite (pre/post)"
+    );
+    let row = |name: &str, c: &IntentScore| {
+        format!(
+            "{name:12} {:>5}  {:>7.1}% {:>7.1}%  {:>7.1}% {:>7.1}%\n",
+            c.runs,
+            IntentScore::share(c.predicted_as_asked, c.runs),
+            IntentScore::share(c.modified_as_asked, c.runs),
+            IntentScore::share(c.predicted_opposite, c.runs),
+            IntentScore::share(c.modified_opposite, c.runs),
+        )
+    };
+    for (effect, c) in &r.per_effect {
+        let name = serde_json::to_value(effect)
+            .ok()
+            .and_then(|v| v.as_str().map(str::to_string))
+            .unwrap_or_default();
+        s += &row(&name, c);
+    }
+    s += &row("overall", &r.overall);
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn line() -> Trajectory {
+        Trajectory::from_rows((0..40).map(|i| [i as f64 * 0.025, 0.0, 0.2, 0.1]))
+    }
+
+    #[test]
+    fn each_effect_is_judged_by_its_own_measure() {
+        let o = line();
+        let moved = |f: &dyn Fn(&mut crate::trajectory::Waypoint)| {
+            let mut t = o.clone();
+            t.waypoints.iter_mut().for_each(f);
+            t
+        };
+        let object = Some([0.5, 0.2, 0.2]);
+        let towards = moved(&|w| w.position[1] += 0.05);
+        assert_eq!(
+            judge(Effect::Closer, &o, &towards, object),
+            Outcome::AsAsked
+        );
+        assert_eq!(
+            judge(Effect::Further, &o, &towards, object),
+            Outcome::Opposite
+        );
+        let slower = moved(&|w| w.speed *= 0.9);
+        assert_eq!(judge(Effect::Slower, &o, &slower, None), Outcome::AsAsked);
+        assert_eq!(
+            judge(Effect::FasterNear, &o, &slower, object),
+            Outcome::Opposite
+        );
+        let left = moved(&|w| w.position[0] -= 0.05);
+        assert_eq!(judge(Effect::Left, &o, &left, None), Outcome::AsAsked);
+        assert_eq!(judge(Effect::Right, &o, &left, None), Outcome::Opposite);
+        assert_eq!(judge(Effect::Up, &o, &left, None), Outcome::Unmoved);
+        let barely = moved(&|w| w.position[2] += 0.001); // 0.1 % of the 0.975 m extent
+        assert_eq!(judge(Effect::Up, &o, &barely, None), Outcome::Unmoved);
+    }
+
+    #[test]
+    fn the_held_out_file_reads_and_covers_every_effect() {
+        let path =
+            Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/eval/intent-heldout.jsonl");
+        let cases = read_cases(&path).unwrap();
+        assert!(cases.len() >= 300);
+        let effects: std::collections::BTreeSet<Effect> = cases.iter().map(|c| c.effect).collect();
+        assert_eq!(effects.len(), 12);
+    }
+}
