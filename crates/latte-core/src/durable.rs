@@ -83,13 +83,16 @@ pub fn resolve(path: &Path) -> Result<PathBuf> {
     Ok(target)
 }
 
-/// A temporary file beside `target` (same folder, so the rename cannot cross file systems).
+/// A temporary file beside `target` (same folder, so the rename cannot cross file systems),
+/// unique to this process and call, so concurrent writers never share one.
 pub fn temporary_path(target: &Path) -> PathBuf {
+    static NEXT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+    let n = NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
     let name = target
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_else(|| "latte".into());
-    target.with_file_name(format!(".{name}.tmp-{}", std::process::id()))
+    target.with_file_name(format!(".{name}.tmp-{}-{n}", std::process::id()))
 }
 
 /// Fails when `output` is the same file as any of `inputs` (an output never replaces an input).
@@ -167,6 +170,27 @@ mod tests {
             "{err:#}"
         );
         assert_eq!(std::fs::read(&p).unwrap(), b"good");
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+    }
+
+    #[test]
+    fn concurrent_writers_never_share_a_temporary_file() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("shared.txt");
+        std::thread::scope(|s| {
+            for k in 0..8u8 {
+                let p = &p;
+                s.spawn(move || {
+                    for _ in 0..20 {
+                        write(p, &[k; 4096]).unwrap();
+                    }
+                });
+            }
+        });
+        // Whole: one writer's bytes, never a mix or a cut.
+        let bytes = std::fs::read(&p).unwrap();
+        assert_eq!(bytes.len(), 4096);
+        assert!(bytes.iter().all(|b| *b == bytes[0]));
         assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
     }
 
