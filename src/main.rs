@@ -14,8 +14,7 @@ use anyhow::{Context, Result, bail};
 use clap::Parser;
 
 use cli::{
-    ApplyArgs, Cli, Command, DatasetCommand, EvalArgs, GlobalArgs, ModelsCommand, RecordArgs,
-    TrainArgs,
+    ApplyArgs, Cli, Command, DatasetCommand, EvalArgs, ModelsCommand, RecordArgs, TrainArgs,
 };
 use latte_core::dataset::{self, GeneratorConfig, NameSet};
 use latte_core::language::{self, models};
@@ -87,7 +86,7 @@ fn run(cli: Cli) -> Result<()> {
             editor::run(scene.as_deref(), &models_dir, cli.edit.model_source())
         }
         Some(Command::Apply(a)) => apply(&a, &models_dir),
-        Some(Command::Record(r)) => latte_view::record::run(&record_options(r, &cli.global)),
+        Some(Command::Record(r)) => latte_view::record::run(&record_options(r, &models_dir)),
         Some(Command::Dataset(DatasetCommand::Generate {
             samples,
             seed,
@@ -175,10 +174,10 @@ fn record_mode(cli: Cli, models_dir: &Path) -> Result<()> {
     })
 }
 
-fn record_options(r: RecordArgs, global: &GlobalArgs) -> RecordOptions {
+fn record_options(r: RecordArgs, models_dir: &Path) -> RecordOptions {
     RecordOptions {
         model: r.edit.model_source(),
-        models_dir: models::models_dir(global.models_dir.as_deref()),
+        models_dir: models_dir.into(),
         scene: r.scene,
         commands: r.commands,
         locality: r.edit.locality,
