@@ -102,7 +102,7 @@ pub enum Command {
     Dataset(DatasetCommand),
     /// Train a LATTE model on generated data.
     Train(TrainArgs),
-    /// Evaluate naive copy, the no-language ablation and models on a dataset.
+    /// Evaluate models: the paper's metrics on a dataset (--data), or free-form commands (--intent).
     Eval(EvalArgs),
     /// Fetch or list model files.
     #[command(subcommand)]
