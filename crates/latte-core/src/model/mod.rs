@@ -206,21 +206,19 @@ impl LoadedModel {
         // SAFETY: the weights file is mapped read-only and not modified while in use.
         let file = unsafe { candle_core::safetensors::MmapedSafetensors::new(path) }
             .with_context(|| format!("{}: cannot read the weights", path.display()))?;
-        check_tensors(&card.config, tensor_shapes(file.tensors())).with_context(|| {
-            format!(
-                "{}: the weights do not match the model card",
-                path.display()
-            )
-        })?;
-        // SAFETY: as above.
-        let vb = unsafe { VarBuilder::from_mmaped_safetensors(&[path], DType::F32, &Device::Cpu) }
-            .with_context(|| format!("{}: cannot read the weights", path.display()))?;
+        let shapes = tensor_shapes(file.tensors());
         let name = path
             .file_stem()
             .and_then(|s| s.to_str())
             .unwrap_or("model")
             .to_string();
-        Self::build(name, ModelSource::File(path.into()), card, vb)
+        Self::build(
+            name,
+            ModelSource::File(path.into()),
+            card,
+            shapes,
+            Box::new(file),
+        )
     }
 
     /// The model compiled into latte.
@@ -228,21 +226,31 @@ impl LoadedModel {
         let card = parse_card(BUILTIN_CARD, "the built-in model card")?;
         let file = candle_core::safetensors::SliceSafetensors::new(BUILTIN_WEIGHTS)
             .context("the built-in model's weights cannot be read")?;
-        check_tensors(&card.config, tensor_shapes(file.tensors()))
-            .context("the built-in model's weights do not match its card")?;
-        let vb = VarBuilder::from_buffered_safetensors(
-            BUILTIN_WEIGHTS.to_vec(),
-            DType::F32,
-            &Device::Cpu,
+        let shapes = tensor_shapes(file.tensors());
+        Self::build(
+            BUILTIN_MODEL.into(),
+            ModelSource::BuiltIn,
+            card,
+            shapes,
+            Box::new(file),
         )
-        .context("the built-in model's weights cannot be read")?;
-        Self::build(BUILTIN_MODEL.into(), ModelSource::BuiltIn, card, vb)
     }
 
-    fn build(name: String, source: ModelSource, card: ModelCard, vb: VarBuilder) -> Result<Self> {
+    /// Checks the card (a usable network, describing exactly these tensors) and builds the
+    /// network from `weights`, read once.
+    fn build(
+        name: String,
+        source: ModelSource,
+        card: ModelCard,
+        shapes: std::collections::BTreeMap<String, Vec<usize>>,
+        weights: Box<dyn candle_nn::var_builder::SimpleBackend + '_>,
+    ) -> Result<Self> {
         card.config.validate().with_context(|| {
             format!("{source}: the model card does not describe a usable model")
         })?;
+        check_tensors(&card.config, shapes)
+            .with_context(|| format!("{source}: the weights do not match the model card"))?;
+        let vb = VarBuilder::from_backend(weights, DType::F32, Device::Cpu);
         let net = Latte::new(vb, &card.config)
             .with_context(|| format!("{source}: weights do not fit the model card"))?;
         Ok(Self {
@@ -295,7 +303,6 @@ fn on_inference_pool<R: Send>(batch: usize, run: impl FnOnce() -> R + Send) -> R
     .install(run)
 }
 
-/// Saves weights and card atomically.
 /// Fails unless `path` names weights as `NAME.safetensors` (their card goes beside them as
 /// `NAME.json`, so any other name would put the card over the weights).
 pub fn check_weights_path(path: &Path, flag: &str) -> Result<()> {
@@ -348,14 +355,13 @@ fn tensor_shapes(
         .collect()
 }
 
-/// The weights hold exactly the tensors a network of `config` has, with the same shapes: a card
-/// that misstates the decoder, the feature tokens or a size is caught here, not by a silent
-/// load of half the weights.
+/// The weights hold exactly the tensors a network of `config` (already validated) has, with
+/// the same shapes: a card that misstates the decoder, the feature tokens or a size is caught
+/// here, not by a silent load of half the weights.
 fn check_tensors(
     config: &ModelConfig,
     found: std::collections::BTreeMap<String, Vec<usize>>,
 ) -> Result<()> {
-    config.validate()?;
     let vm = VarMap::new();
     Latte::new(
         VarBuilder::from_varmap(&vm, DType::F32, &Device::Cpu),
