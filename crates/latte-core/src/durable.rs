@@ -19,38 +19,71 @@ pub fn write(path: &Path, bytes: &[u8]) -> Result<()> {
 
 /// Writes what `fill` produces to `path` durably (for large outputs written piece by piece).
 pub fn write_with(path: &Path, fill: impl FnOnce(&mut dyn Write) -> Result<()>) -> Result<()> {
-    let target = resolve(path)?;
-    let tmp = temporary_path(&target);
+    let staged = Staged::new(path)?;
     let written = (|| -> Result<()> {
-        let file =
-            File::create(&tmp).with_context(|| format!("cannot create {}", tmp.display()))?;
+        let file = File::create(staged.path())
+            .with_context(|| format!("cannot create {}", staged.path().display()))?;
         let mut w = BufWriter::new(file);
         fill(&mut w)?;
-        let file = w
-            .into_inner()
+        w.into_inner()
             .map_err(|e| e.into_error())
-            .with_context(|| format!("cannot write {}", target.display()))?;
-        file.sync_all()
-            .with_context(|| format!("cannot write {} to disk", target.display()))?;
-        std::fs::rename(&tmp, &target)
-            .with_context(|| format!("cannot replace {}", target.display()))?;
-        sync_folder(&target);
+            .with_context(|| format!("cannot write {}", staged.target().display()))?;
         Ok(())
     })();
-    if written.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    written.with_context(|| format!("{}: nothing was changed", path.display()))
+    written
+        .and_then(|()| staged.commit())
+        .with_context(|| format!("{}: nothing was changed", path.display()))
 }
 
-/// Renames the already durable temporary files `from[i]` onto `to[i]` in order (used where two
-/// files form one unit, such as weights and their card).
-pub fn commit_pair(first: (&Path, &Path), second: (&Path, &Path)) -> Result<()> {
-    for (from, to) in [first, second] {
-        std::fs::rename(from, to).with_context(|| format!("cannot replace {}", to.display()))?;
-        sync_folder(to);
+/// A temporary file beside the file it will replace, for writers that produce the file
+/// themselves (a model, a recording, a download). It is removed unless committed, so a failure
+/// at any point leaves the target as it was and no stray file behind.
+pub struct Staged {
+    path: PathBuf,
+    target: PathBuf,
+    committed: bool,
+}
+
+impl Staged {
+    /// Stages a write to `path` (resolved as by [`resolve`]).
+    pub fn new(path: &Path) -> Result<Self> {
+        let target = resolve(path)?;
+        Ok(Self {
+            path: temporary_path(&target),
+            target,
+            committed: false,
+        })
     }
-    Ok(())
+
+    /// Where to write.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// The file it will replace.
+    pub fn target(&self) -> &Path {
+        &self.target
+    }
+
+    /// Syncs the written file to disk, renames it over the target and syncs the folder.
+    pub fn commit(mut self) -> Result<()> {
+        File::open(&self.path)
+            .and_then(|f| f.sync_all())
+            .with_context(|| format!("cannot write {} to disk", self.target.display()))?;
+        std::fs::rename(&self.path, &self.target)
+            .with_context(|| format!("cannot replace {}", self.target.display()))?;
+        self.committed = true;
+        sync_folder(&self.target);
+        Ok(())
+    }
+}
+
+impl Drop for Staged {
+    fn drop(&mut self) {
+        if !self.committed {
+            let _ = std::fs::remove_file(&self.path);
+        }
+    }
 }
 
 /// The file a write to `path` replaces: the target of a symbolic link, checked writable.
@@ -85,7 +118,7 @@ pub fn resolve(path: &Path) -> Result<PathBuf> {
 
 /// A temporary file beside `target` (same folder, so the rename cannot cross file systems),
 /// unique to this process and call, so concurrent writers never share one.
-pub fn temporary_path(target: &Path) -> PathBuf {
+fn temporary_path(target: &Path) -> PathBuf {
     static NEXT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
     let n = NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
     let name = target
@@ -170,6 +203,27 @@ mod tests {
             "{err:#}"
         );
         assert_eq!(std::fs::read(&p).unwrap(), b"good");
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+    }
+
+    #[test]
+    fn a_staged_file_replaces_its_target_only_when_committed() {
+        let dir = tempfile::tempdir().unwrap();
+        let target = dir.path().join("m.bin");
+        std::fs::write(&target, b"old").unwrap();
+        let staged = Staged::new(&target).unwrap();
+        std::fs::write(staged.path(), b"half").unwrap();
+        drop(staged); // a writer that failed half way
+        assert_eq!(std::fs::read(&target).unwrap(), b"old");
+        assert_eq!(
+            std::fs::read_dir(dir.path()).unwrap().count(),
+            1,
+            "the partial file stayed"
+        );
+        let staged = Staged::new(&target).unwrap();
+        std::fs::write(staged.path(), b"new").unwrap();
+        staged.commit().unwrap();
+        assert_eq!(std::fs::read(&target).unwrap(), b"new");
         assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
     }
 

@@ -308,22 +308,10 @@ pub fn run(opts: &RecordOptions) -> Result<()> {
     let mut scene = loaded.scene;
     let pipeline = Pipeline::load(&opts.models_dir, &opts.model, opts.engine)?;
     // The recording grows in a temporary file and replaces --out only when it is complete.
-    let target = latte_core::durable::resolve(&opts.out)?;
-    let partial = latte_core::durable::temporary_path(&target);
-    let recorded = record_steps(opts, &pipeline, &mut scene, &partial);
-    let finished = recorded.and_then(|last_image| {
-        std::fs::File::open(&partial)?.sync_all()?;
-        std::fs::rename(&partial, &target)
-            .with_context(|| format!("cannot replace {}", target.display()))?;
-        Ok(last_image)
-    });
-    let last_image = match finished {
-        Ok(img) => img,
-        Err(e) => {
-            let _ = std::fs::remove_file(&partial);
-            return Err(e.context(format!("{}: nothing was written", opts.out.display())));
-        }
-    };
+    let staged = latte_core::durable::Staged::new(&opts.out)?;
+    let last_image = record_steps(opts, &pipeline, &mut scene, staged.path())
+        .and_then(|last_image| staged.commit().map(|()| last_image))
+        .with_context(|| format!("{}: nothing was written", opts.out.display()))?;
     if let (Some(path), Some(img)) = (&opts.screenshot, &last_image) {
         save_png(path, img)?;
     }

@@ -315,34 +315,24 @@ pub fn check_weights_path(path: &Path, flag: &str) -> Result<()> {
     Ok(())
 }
 
-/// Saves weights and card durably, as one step as far as a file system allows: both are
-/// written and synced to temporary files first, then renamed, weights before card.
+/// Saves weights and card durably: both are written to temporary files first, then the weights
+/// and then the card replace the old ones, so a failure before that leaves the old pair.
 pub fn save(varmap: &VarMap, card: &ModelCard, path: &Path) -> Result<()> {
     check_weights_path(path, "the model path")?;
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     }
-    let weights = crate::durable::resolve(path)?;
-    let card_file = crate::durable::resolve(&card_path(path))?;
-    let (weights_tmp, card_tmp) = (
-        crate::durable::temporary_path(&weights),
-        crate::durable::temporary_path(&card_file),
-    );
-    let staged = (|| -> Result<()> {
+    let weights = crate::durable::Staged::new(path)?;
+    let card_file = crate::durable::Staged::new(&card_path(path))?;
+    let saved = (move || -> Result<()> {
         varmap
-            .save(&weights_tmp)
-            .with_context(|| format!("cannot write {}", weights_tmp.display()))?;
-        std::fs::File::open(&weights_tmp)?.sync_all()?;
-        let mut f = std::fs::File::create(&card_tmp)?;
-        std::io::Write::write_all(&mut f, serde_json::to_string_pretty(card)?.as_bytes())?;
-        f.sync_all()?;
-        crate::durable::commit_pair((&weights_tmp, &weights), (&card_tmp, &card_file))
+            .save(weights.path())
+            .with_context(|| format!("cannot write {}", weights.path().display()))?;
+        std::fs::write(card_file.path(), serde_json::to_string_pretty(card)?)?;
+        weights.commit()?;
+        card_file.commit()
     })();
-    if staged.is_err() {
-        let _ = std::fs::remove_file(&weights_tmp);
-        let _ = std::fs::remove_file(&card_tmp);
-    }
-    staged.with_context(|| format!("{}: the model was not saved", path.display()))
+    saved.with_context(|| format!("{}: the model was not saved", path.display()))
 }
 
 /// Name → shape of every tensor in a weights file.

@@ -483,12 +483,11 @@ impl<'a> Trainer<'a> {
             .ok()
             .and_then(|t| serde_json::from_str(&t).ok());
         let weights = out.with_extension(format!("checkpoint-{}.safetensors", self.state.step));
-        let tmp = crate::durable::temporary_path(&weights);
+        let staged = crate::durable::Staged::new(&weights)?;
         self.varmap
-            .save(&tmp)
-            .with_context(|| format!("cannot write {}", tmp.display()))?;
-        std::fs::File::open(&tmp)?.sync_all()?;
-        std::fs::rename(&tmp, &weights)?;
+            .save(staged.path())
+            .with_context(|| format!("cannot write {}", staged.path().display()))?;
+        staged.commit()?;
         let manifest = CheckpointManifest {
             weights: weights
                 .file_name()
