@@ -359,7 +359,7 @@ fn feasibility_plots(ui: &mut egui::Ui, doc: &Document, session: &Session, over_
     } else {
         r.modified.arc_lengths()
     };
-    let limits = doc.scene.limits(&r.original);
+    let limits = r.limits;
     let xmax = x.last().copied().unwrap_or(1.0);
     let line = |name: &str, ys: Vec<f64>| {
         Line::new(
@@ -428,7 +428,7 @@ fn speed_profiles(ui: &mut egui::Ui, doc: &Document, session: &Session, over_tim
     let series = |wps: &[Waypoint]| -> Vec<[f64; 2]> {
         let t = Trajectory::new(wps.to_vec());
         let x = if over_time {
-            t.timestamps(1e-3)
+            t.timestamps(latte_core::trajectory::TIMING_MIN_SPEED)
         } else {
             t.arc_lengths()
         };

@@ -9,7 +9,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::trajectory::{Trajectory, Waypoint, distance3};
+use crate::trajectory::{TIMING_MIN_SPEED, Trajectory, Waypoint, distance3, segment_duration};
 
 /// Which ends of the trajectory stay where they are.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -197,12 +197,11 @@ fn segment_timing(wps: &[Waypoint]) -> (Vec<f64>, Vec<f64>) {
     wps.windows(2)
         .map(|w| {
             let d = distance3(w[0].position, w[1].position);
-            let (v0, v1) = (w[0].speed, w[1].speed);
-            let mean = 0.5 * (v0 + v1);
             if d <= 1e-12 {
                 return (0.0, 0.0);
             }
-            let dt = d / mean.max(1e-3);
+            let (v0, v1) = (w[0].speed, w[1].speed);
+            let dt = segment_duration(&w[0], &w[1], TIMING_MIN_SPEED);
             (dt, (v1 * v1 - v0 * v0) / (2.0 * d))
         })
         .unzip()
@@ -332,7 +331,7 @@ pub fn feasibility(
     clearance_at: impl Fn([f64; 3]) -> Option<f64>,
     min_clearance: f64,
 ) -> Vec<WaypointFeasibility> {
-    let times = t.timestamps(1e-3);
+    let times = t.timestamps(TIMING_MIN_SPEED);
     let (_, acc) = segment_timing(&t.waypoints);
     let n = t.len();
     (0..n)

@@ -11,7 +11,7 @@ use std::path::Path;
 
 use anyhow::{Result, bail};
 
-use crate::trajectory::{Trajectory, Waypoint, distance3};
+use crate::trajectory::{TIMING_MIN_SPEED, Trajectory, Waypoint, distance3};
 
 /// What an export file is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -97,9 +97,6 @@ impl ExportOptions {
         })
     }
 }
-
-/// Speeds below this count as this when timing (a stop would make time infinite).
-const TIMING_MIN_SPEED: f64 = 1e-3;
 
 /// The trajectory as (t, x, y, z, v) rows for a controller.
 pub fn rows(waypoints: &[Waypoint]) -> Vec<[f64; 5]> {

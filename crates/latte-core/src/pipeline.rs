@@ -10,7 +10,7 @@ use serde::Serialize;
 
 use crate::Choice;
 use crate::constraints::Admissible;
-use crate::execution::{self, WaypointFeasibility};
+use crate::execution::{self, Limits, WaypointFeasibility};
 use crate::field_engine::{FieldEngine, Reading};
 use crate::language::{Grounder, Grounding, SentenceEncoder};
 use crate::model::{LoadedModel, ModelInput, ModelSource};
@@ -77,6 +77,8 @@ pub struct Edit {
     pub warnings: Vec<String>,
     /// What the field engine understood (none for the model, or when it understood nothing).
     pub reading: Option<Reading>,
+    /// The limits `modified` was timed within.
+    pub limits: Limits,
     /// What each waypoint of `modified` asks of the robot.
     pub feasibility: Vec<WaypointFeasibility>,
 }
@@ -226,10 +228,10 @@ impl Pipeline {
         &self,
         req: &EditRequest,
         command: &str,
+        names: &[String],
         warnings: &mut Vec<String>,
     ) -> Result<Grounding> {
         let scene = req.scene;
-        let names = scene.object_names();
         if let (Some(clip), Some(dir)) = (&self.grounder.clip, req.images_dir) {
             let images: Option<Vec<&std::path::PathBuf>> =
                 scene.objects.iter().map(|o| o.image.as_ref()).collect();
@@ -244,12 +246,12 @@ impl Pipeline {
                     })
                     .collect();
                 match pixels {
-                    Ok(pixels) => return self.grounder.ground_images(command, &pixels, &names),
+                    Ok(pixels) => return self.grounder.ground_images(command, &pixels, names),
                     Err(e) => warnings.push(format!("{e:#}; grounding by object names instead")),
                 }
             }
         }
-        self.grounder.ground_names(command, &names)
+        self.grounder.ground_names(command, names)
     }
 
     /// Applies one command: check it, frame the scene, ground, run the engine, move back and
@@ -259,9 +261,10 @@ impl Pipeline {
         check_locality(req.locality)?;
         let mut warnings = Vec::new();
         let framed = frame_scene(req.scene, &mut warnings);
-        let grounding = self.ground(req, command, &mut warnings)?;
+        let names = req.scene.object_names();
+        let grounding = self.ground(req, command, &names, &mut warnings)?;
         let (predicted_model, reading) =
-            self.run_engine(req, command, &framed, &grounding, &mut warnings)?;
+            self.run_engine(req, command, &framed, &names, &grounding, &mut warnings)?;
         // Unchanged means unchanged: no round trip through the model frame.
         let predicted = if reading.is_none() && req.engine == Engine::Field {
             framed.original.clone()
@@ -300,7 +303,7 @@ impl Pipeline {
             command: command.to_string(),
             locality: req.locality,
             engine: req.engine,
-            object_names: req.scene.object_names(),
+            object_names: names,
             grounding,
             original: framed.original,
             predicted,
@@ -308,6 +311,7 @@ impl Pipeline {
             adjusted: adjusted.adjusted,
             warnings,
             reading,
+            limits,
             feasibility,
         })
     }
@@ -318,6 +322,7 @@ impl Pipeline {
         req: &EditRequest,
         command: &str,
         framed: &Framed,
+        names: &[String],
         grounding: &Grounding,
         warnings: &mut Vec<String>,
     ) -> Result<(Trajectory, Option<Reading>)> {
@@ -344,10 +349,9 @@ impl Pipeline {
                 Ok((Trajectory::new(model.predict(&[&input])?.remove(0)), None))
             }
             Engine::Field => {
-                let names = req.scene.object_names();
                 match self
                     .field
-                    .read(&self.grounder.encoder, command, &names, grounding)?
+                    .read(&self.grounder.encoder, command, names, grounding)?
                 {
                     Some(r) => {
                         let out =

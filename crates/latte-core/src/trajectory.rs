@@ -56,6 +56,16 @@ impl<'de> Deserialize<'de> for Waypoint {
     }
 }
 
+/// Speeds below this count as this when a path is timed, so a stop does not make time infinite
+/// (m/s; what exports, feasibility reports and playback use).
+pub const TIMING_MIN_SPEED: f64 = 1e-3;
+
+/// How long the segment `a`–`b` takes at constant acceleration between its end speeds: its
+/// length over their mean, the mean taken as at least `min_speed`.
+pub fn segment_duration(a: &Waypoint, b: &Waypoint, min_speed: f64) -> f64 {
+    distance3(a.position, b.position) / (0.5 * (a.speed + b.speed)).max(min_speed)
+}
+
 /// Number of waypoints the model and the dataset use.
 pub const MODEL_WAYPOINTS: usize = 40;
 
@@ -162,10 +172,7 @@ impl Trajectory {
         let mut now = 0.0;
         for (i, w) in self.waypoints.iter().enumerate() {
             if i > 0 {
-                let prev = &self.waypoints[i - 1];
-                let len = distance3(prev.position, w.position);
-                let speed = (0.5 * (prev.speed + w.speed)).max(min_speed);
-                now += len / speed;
+                now += segment_duration(&self.waypoints[i - 1], w, min_speed);
             }
             t.push(now);
         }

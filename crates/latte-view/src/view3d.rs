@@ -446,7 +446,7 @@ fn draw_overlays(
         ] {
             let Some(wps) = wps else { continue };
             let traj = latte_core::trajectory::Trajectory::new(wps.clone());
-            let times = traj.timestamps(1e-3);
+            let times = traj.timestamps(latte_core::trajectory::TIMING_MIN_SPEED);
             let total = times.last().copied().unwrap_or(0.0).max(1e-6);
             let p = traj.sample_at_time(&times, t % total);
             gizmos
