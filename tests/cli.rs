@@ -20,18 +20,7 @@ fn a_broken_scene_is_a_runtime_error_that_names_the_field() {
         .unwrap()
         .replacen("radius: 0.040", "radius: -0.040", 1);
     std::fs::write(&path, text).unwrap();
-    let out = latte()
-        .args([
-            "apply",
-            "--engine",
-            "field",
-            "--command",
-            "go left",
-            "--scene",
-        ])
-        .arg(&path)
-        .output()
-        .unwrap();
+    let out = apply_field("go left", &path).output().unwrap();
     assert_eq!(out.status.code(), Some(1));
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(
@@ -196,18 +185,9 @@ fn a_copied_binary_applies_with_the_builtin_model() {
 #[test]
 fn a_missing_model_directory_says_how_to_fetch() {
     let dir = out_dir("no-models");
-    let out = latte()
-        .args([
-            "apply",
-            "--engine",
-            "field",
-            "--command",
-            "go left",
-            "--models-dir",
-        ])
+    let out = apply_field("go left", &root().join("scenes/tabletop.ron"))
+        .arg("--models-dir")
         .arg(&dir)
-        .arg("--scene")
-        .arg(root().join("scenes/tabletop.ron"))
         .output()
         .unwrap();
     assert_eq!(out.status.code(), Some(1));

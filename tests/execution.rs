@@ -87,16 +87,7 @@ fn apply_exports_for_controllers_and_reports_feasibility() {
     let scene = root().join("scenes/room.ron");
     let apply = |export: &std::path::Path, extra: &[&str]| {
         let out = run_ok(
-            latte()
-                .args([
-                    "apply",
-                    "--engine",
-                    "field",
-                    "--command",
-                    "go higher",
-                    "--scene",
-                ])
-                .arg(&scene)
+            apply_field("go higher", &scene)
                 .arg("--export")
                 .arg(export)
                 .args(extra),
@@ -140,16 +131,7 @@ fn apply_exports_for_controllers_and_reports_feasibility() {
     assert!((t(&points[points.len() - 1]) - last_time).abs() < 1e-6);
     // A file name that names no format needs --export-format.
     let odd = dir.join("room.traj");
-    let out = latte()
-        .args([
-            "apply",
-            "--engine",
-            "field",
-            "--command",
-            "go higher",
-            "--scene",
-        ])
-        .arg(&scene)
+    let out = apply_field("go higher", &scene)
         .arg("--export")
         .arg(&odd)
         .output()

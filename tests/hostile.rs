@@ -143,16 +143,7 @@ fn apply_never_writes_over_its_scene() {
     let before = std::fs::read(&scene).unwrap();
     for flag in ["--out", "--export"] {
         fails_with(
-            latte()
-                .args([
-                    "apply",
-                    "--engine",
-                    "field",
-                    "--command",
-                    "go left",
-                    "--scene",
-                ])
-                .arg(&scene)
+            apply_field("go left", &scene)
                 .arg(flag)
                 .arg(dir.join(".").join("s.ron")),
             &[flag, "also an input"],
@@ -188,19 +179,7 @@ fn broken_scene_fields_are_named() {
         assert_ne!(broken, text, "{name}: the test's edit did not apply");
         let path = dir.join(name);
         std::fs::write(&path, broken).unwrap();
-        fails_with(
-            latte()
-                .args([
-                    "apply",
-                    "--engine",
-                    "field",
-                    "--command",
-                    "go left",
-                    "--scene",
-                ])
-                .arg(&path),
-            &[name, field],
-        );
+        fails_with(&mut apply_field("go left", &path), &[name, field]);
     }
 }
 
@@ -275,18 +254,8 @@ fn broken_model_files_are_errors_not_panics() {
     config["hidden_size"] = serde_json::json!(0);
     std::fs::write(copy.join("config.json"), config.to_string()).unwrap();
     let apply_with_models = || {
-        let mut c = latte();
-        c.args([
-            "apply",
-            "--engine",
-            "field",
-            "--command",
-            "go left",
-            "--scene",
-        ])
-        .arg(&scene)
-        .arg("--models-dir")
-        .arg(&models);
+        let mut c = apply_field("go left", &scene);
+        c.arg("--models-dir").arg(&models);
         c
     };
     fails_with(&mut apply_with_models(), &["config.json", "hidden_size"]);

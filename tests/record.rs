@@ -45,18 +45,7 @@ fn recording_holds_scene_trajectories_and_a_rendered_view() {
     );
 
     // The same first step through `latte apply`.
-    let applied = run_ok(
-        latte()
-            .args([
-                "apply",
-                "--engine",
-                "field",
-                "--command",
-                command,
-                "--scene",
-            ])
-            .arg(&scene),
-    );
+    let applied = run_ok(&mut apply_field(command, &scene));
     let applied: serde_json::Value = serde_json::from_slice(&applied.stdout).unwrap();
     let expected: Vec<[f32; 3]> = applied["modified"]
         .as_array()

@@ -17,6 +17,21 @@ pub fn latte() -> Command {
     Command::new(env!("CARGO_BIN_EXE_latte"))
 }
 
+/// `latte apply --engine field --command COMMAND --scene SCENE`, for more arguments to follow.
+pub fn apply_field(command: &str, scene: &std::path::Path) -> Command {
+    let mut c = latte();
+    c.args([
+        "apply",
+        "--engine",
+        "field",
+        "--command",
+        command,
+        "--scene",
+    ])
+    .arg(scene);
+    c
+}
+
 /// Runs `cmd`, which must succeed; a failure shows the command and its standard error.
 pub fn run_ok(cmd: &mut Command) -> Output {
     let out = cmd.output().unwrap();
