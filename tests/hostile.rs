@@ -195,23 +195,27 @@ fn broken_model_files_are_errors_not_panics() {
         &weights,
     )
     .unwrap();
-    let card = std::fs::read_to_string(root().join("assets/models/latte-small.json")).unwrap();
-    let mut card: serde_json::Value = serde_json::from_str(&card).unwrap();
-    card["config"]["heads"] = serde_json::json!(0);
-    std::fs::write(dir.join("m.json"), card.to_string()).unwrap();
-    fails_with(
-        latte()
-            .args(["apply", "--command", "go left", "--scene"])
-            .arg(&scene)
-            .arg("--model")
-            .arg(&weights),
-        &["m.safetensors", "config.heads"],
-    );
-    // Cards that misstate what the weights are.
     let honest: serde_json::Value = serde_json::from_str(
         &std::fs::read_to_string(root().join("assets/models/latte-small.json")).unwrap(),
     )
     .unwrap();
+    // `latte apply` with the weights above and `card` beside them.
+    let apply_with_card = |card: &serde_json::Value| {
+        std::fs::write(dir.join("m.json"), card.to_string()).unwrap();
+        let mut c = latte();
+        c.args(["apply", "--command", "go left", "--scene"])
+            .arg(&scene)
+            .arg("--model")
+            .arg(&weights);
+        c
+    };
+    let mut card = honest.clone();
+    card["config"]["heads"] = serde_json::json!(0);
+    fails_with(
+        &mut apply_with_card(&card),
+        &["m.safetensors", "config.heads"],
+    );
+    // Cards that misstate what the weights are.
     for (field, lie, named) in [
         ("decoder", serde_json::json!("autoregressive"), "query_lift"),
         ("feature_tokens", serde_json::json!(2), "feature"),
@@ -219,27 +223,14 @@ fn broken_model_files_are_errors_not_panics() {
         let mut card = honest.clone();
         assert_ne!(card["config"][field], lie);
         card["config"][field] = lie;
-        std::fs::write(dir.join("m.json"), card.to_string()).unwrap();
         fails_with(
-            latte()
-                .args(["apply", "--command", "go left", "--scene"])
-                .arg(&scene)
-                .arg("--model")
-                .arg(&weights),
+            &mut apply_with_card(&card),
             &["do not match the model card", named],
         );
     }
     let mut card = honest.clone();
     card["sentence_encoder"] = serde_json::json!("someone/else");
-    std::fs::write(dir.join("m.json"), card.to_string()).unwrap();
-    fails_with(
-        latte()
-            .args(["apply", "--command", "go left", "--scene"])
-            .arg(&scene)
-            .arg("--model")
-            .arg(&weights),
-        &["someone/else"],
-    );
+    fails_with(&mut apply_with_card(&card), &["someone/else"]);
     // An encoder whose config has no hidden units.
     let installed = latte_core::language::models::models_dir(None)
         .join("sentence-transformers/all-MiniLM-L6-v2");
