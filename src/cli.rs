@@ -170,6 +170,10 @@ pub enum DatasetCommand {
         /// Object names to draw from.
         #[arg(long, value_parser = choice::<NameSet>(), default_value = "train")]
         names: NameSet,
+        /// How commands are worded: everyday language from the lexicon's grammar, or the
+        /// paper's templates (to reproduce the paper).
+        #[arg(long, value_parser = choice::<latte_core::dataset::Language>(), default_value = "free")]
+        language: latte_core::dataset::Language,
         #[arg(long, default_value_t = 6)]
         max_objects: usize,
         /// Relaxation iterations (1000 reproduces the paper's distribution).

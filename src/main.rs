@@ -93,11 +93,12 @@ fn run(cli: Cli) -> Result<()> {
             out,
             threads,
             names,
+            language,
             max_objects,
             iterations,
             shard,
         })) => {
-            let cfg = generator_config(max_objects, iterations, names)?;
+            let cfg = generator_config(max_objects, iterations, names, language)?;
             dataset_generate(samples, shard, seed, &out, threads, &cfg)
         }
         Some(Command::Dataset(DatasetCommand::Stats { file, json })) => dataset_stats(&file, json),
@@ -237,11 +238,13 @@ fn generator_config(
     max_objects: usize,
     iterations: usize,
     names: NameSet,
+    language: dataset::Language,
 ) -> Result<GeneratorConfig> {
     let cfg = GeneratorConfig {
         max_objects,
         iterations,
         names,
+        language,
         ..Default::default()
     };
     cfg.validate()?;

@@ -36,6 +36,44 @@ pub enum Effect {
 }
 
 impl Effect {
+    /// In the order of the model's intent head.
+    pub const ALL: [Effect; 12] = [
+        Effect::Closer,
+        Effect::Further,
+        Effect::SlowerNear,
+        Effect::FasterNear,
+        Effect::Slower,
+        Effect::Faster,
+        Effect::Left,
+        Effect::Right,
+        Effect::Front,
+        Effect::Back,
+        Effect::Up,
+        Effect::Down,
+    ];
+
+    pub fn index(self) -> usize {
+        Effect::ALL.iter().position(|e| *e == self).unwrap_or(0)
+    }
+
+    /// How the effect reads in a sentence.
+    pub fn describe(self) -> &'static str {
+        match self {
+            Effect::Closer => "closer to the object",
+            Effect::Further => "further from the object",
+            Effect::SlowerNear => "slower near the object",
+            Effect::FasterNear => "faster near the object",
+            Effect::Slower => "slower everywhere",
+            Effect::Faster => "faster everywhere",
+            Effect::Left => "shift left",
+            Effect::Right => "shift right",
+            Effect::Front => "shift to the front",
+            Effect::Back => "shift to the back",
+            Effect::Up => "shift up",
+            Effect::Down => "shift down",
+        }
+    }
+
     /// Whether the command names an object (`{obj}` in the text).
     pub fn needs_object(self) -> bool {
         matches!(
@@ -101,6 +139,28 @@ const NEAREST_WAYPOINTS: usize = 8;
 const DISTANCE_CHANGE: f64 = 0.02;
 const SPEED_CHANGE: f64 = 0.03;
 const SHIFT_SHARE: f64 = 0.01;
+
+/// The effect a dataset sample's own deformation shows (what the intent head learns): of the
+/// effects its change type allows, the one its output moved as asked. `None` when it moved too
+/// little to tell.
+pub fn effect_of(sample: &crate::dataset::Sample) -> Option<Effect> {
+    use crate::vocab::ChangeType;
+    let object = sample.referred_object();
+    let candidates: &[Effect] = match (sample.change_type, object) {
+        (ChangeType::Dist, Some(_)) => &[Effect::Closer, Effect::Further],
+        (ChangeType::Dist, None) => return None,
+        (ChangeType::Speed, Some(_)) => &[Effect::SlowerNear, Effect::FasterNear],
+        (ChangeType::Speed, None) => &[Effect::Slower, Effect::Faster],
+        (ChangeType::Cartesian, _) => &Effect::ALL[6..],
+    };
+    let original = Trajectory::new(sample.input_traj.clone());
+    let output = Trajectory::new(sample.output_traj.clone());
+    let position = object.map(|o| sample.obj_poses[o]);
+    candidates
+        .iter()
+        .copied()
+        .find(|&e| judge(e, &original, &output, position) == Outcome::AsAsked)
+}
 
 /// How `output` moved relative to `original` for `effect` (`object` for the object effects).
 pub fn judge(

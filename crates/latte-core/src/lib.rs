@@ -15,6 +15,7 @@ pub mod export;
 pub mod field_engine;
 pub mod geometry;
 pub mod intent;
+pub mod lexicon;
 pub mod language;
 pub mod metrics;
 pub mod model;

@@ -51,8 +51,24 @@ impl crate::Choice for NameSet {
     const NAMES: &'static [&'static str] = &["train", "heldout"];
 }
 
+/// How commands are worded: the paper's templates, or everyday language from the lexicon.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Language {
+    /// The reference generator's 50 + 38 + 26 templates (reproduces the paper).
+    Templates,
+    /// The lexicon's free-language grammar (negations, complaints, politeness, word orders).
+    #[default]
+    Free,
+}
+
+impl crate::Choice for Language {
+    const ALL: &'static [Self] = &[Language::Templates, Language::Free];
+    const NAMES: &'static [&'static str] = &["templates", "free"];
+}
+
 #[derive(Clone, Debug)]
 pub struct GeneratorConfig {
+    pub language: Language,
     pub min_objects: usize,
     pub max_objects: usize,
     pub iterations: usize,
@@ -92,6 +108,7 @@ impl GeneratorConfig {
 impl Default for GeneratorConfig {
     fn default() -> Self {
         Self {
+            language: Language::Free,
             min_objects: 2,
             max_objects: 6,
             iterations: field::DEFAULT_ITERATIONS,
@@ -204,15 +221,22 @@ pub fn generate_sample(rng: &mut impl Rng, cfg: &GeneratorConfig) -> (Sample, La
         let obj_poses: Vec<[f64; 3]> = (0..m)
             .map(|_| std::array::from_fn(|_| rng.random_range(-FRAME_HALF_SPAN..FRAME_HALF_SPAN)))
             .collect();
-        let change_type = *ChangeType::ALL.choose(rng).unwrap();
-        // A uniform draw over every label of the type, drawn exactly as `slice::choose` would
-        // (so datasets stay byte-identical) but building only the chosen object's labels.
-        let count = vocab::label_count(change_type, obj_names.len());
-        let label = vocab::label_at(
-            change_type,
-            &obj_names,
-            rng.random_range(0..count as u32) as usize,
-        );
+        let label = match cfg.language {
+            Language::Templates => {
+                let change_type = *ChangeType::ALL.choose(rng).unwrap();
+                // A uniform draw over every label of the type, drawn exactly as `slice::choose`
+                // would (so datasets stay byte-identical) but building only the chosen object's
+                // labels.
+                let count = vocab::label_count(change_type, obj_names.len());
+                vocab::label_at(
+                    change_type,
+                    &obj_names,
+                    rng.random_range(0..count as u32) as usize,
+                )
+            }
+            Language::Free => crate::lexicon::free_label(rng, &obj_names),
+        };
+        let change_type = label.field.change_type();
         let locality_factor = rng.random_range(0.3..0.9);
         let output = field::relax(
             &input,

@@ -46,6 +46,41 @@ pub fn softmax(scores: &[f32], temperature: f32) -> Vec<f32> {
     e.iter().map(|v| v / z).collect()
 }
 
+/// Words that end a noun phrase after its determiner.
+const PHRASE_ENDS: &[&str] = &[
+    "please", "thanks", "thank", "if", "for", "from", "this", "that", "next", "now", "okay", "ok",
+    "a", "much", "more", "when", "while", "and", "so", "then", "too", "as", "but", "or", "at",
+    "with", "to", "on", "in", "by", "of", "is", "are", "again",
+];
+
+/// The noun phrases of a command: up to three words after each "the", "that", "this" or
+/// "those", ending at punctuation or a word of `PHRASE_ENDS` ("keep away from the red box
+/// please" → "red box").
+pub fn reference_phrases(command: &str) -> Vec<String> {
+    let lower = command.to_lowercase();
+    let mut out = Vec::new();
+    for clause in lower.split([',', '.', '!', '?', ';']) {
+        let w = crate::lexicon::words(clause);
+        for (i, word) in w.iter().enumerate() {
+            if !matches!(word.as_str(), "the" | "that" | "this" | "those" | "these") {
+                continue;
+            }
+            let phrase: Vec<&str> = w[i + 1..]
+                .iter()
+                .take_while(|x| !PHRASE_ENDS.contains(&x.as_str()) && x.as_str() != "the")
+                .take(3)
+                .map(String::as_str)
+                .collect();
+            if !phrase.is_empty() {
+                out.push(phrase.join(" "));
+            }
+        }
+    }
+    out.sort();
+    out.dedup();
+    out
+}
+
 pub struct Grounder {
     pub encoder: Arc<SentenceEncoder>,
     pub clip: Option<Arc<Clip>>,
@@ -65,10 +100,47 @@ impl Grounder {
 
     /// Text mode: the command against each object name.
     pub fn ground_names(&self, command: &str, names: &[String]) -> Result<Grounding> {
+        let descriptions: Vec<Vec<String>> = names.iter().map(|n| vec![n.clone()]).collect();
+        self.ground_described(command, names, &descriptions)
+    }
+
+    /// Text mode with descriptions: an object the command names word for word scores 1;
+    /// otherwise its score is the best similarity of the whole command with its name, or of one
+    /// of the command's noun phrases ("the red box", "the worker") with its name or one of its
+    /// `descriptions` (colour, shape and size words, see `describe`).
+    pub fn ground_described(
+        &self,
+        command: &str,
+        names: &[String],
+        descriptions: &[Vec<String>],
+    ) -> Result<Grounding> {
+        let phrases = reference_phrases(command);
         let mut texts: Vec<&str> = vec![command];
+        texts.extend(phrases.iter().map(|s| s.as_str()));
         texts.extend(names.iter().map(|s| s.as_str()));
+        texts.extend(descriptions.iter().flatten().map(|s| s.as_str()));
         let embs = self.encoder.encode_batch(&texts)?;
-        let scores: Vec<f32> = embs[1..].iter().map(|e| cosine(&embs[0], e)).collect();
+        let (command_e, rest) = embs.split_first().expect("the command is encoded");
+        let (phrase_e, rest) = rest.split_at(phrases.len());
+        let (name_e, mut description_e) = rest.split_at(names.len());
+        let said = format!(" {} ", crate::lexicon::words(command).join(" "));
+        let mut scores = Vec::with_capacity(names.len());
+        for (i, name) in names.iter().enumerate() {
+            let name_words = crate::lexicon::words(name).join(" ");
+            let (own, next) = description_e.split_at(descriptions.get(i).map_or(0, Vec::len));
+            description_e = next;
+            if !name_words.is_empty() && said.contains(&format!(" {name_words} ")) {
+                scores.push(1.0);
+                continue;
+            }
+            let mut best = cosine(command_e, &name_e[i]);
+            for p in phrase_e {
+                for d in std::iter::once(&name_e[i]).chain(own) {
+                    best = best.max(cosine(p, d));
+                }
+            }
+            scores.push(best);
+        }
         Ok(self.finish(GroundingMode::Text, scores, self.min_score))
     }
 

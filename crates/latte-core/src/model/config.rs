@@ -67,6 +67,10 @@ pub struct ModelConfig {
     /// `concat_emb` variant), so each waypoint's head sees the command directly.
     #[serde(default)]
     pub concat_features: bool,
+    /// A small classifier on the sentence embedding that reads which of the twelve effects
+    /// (`intent::Effect`) a command asks for: what the model understood, and how sure it is.
+    #[serde(default)]
+    pub intent_head: bool,
 }
 
 /// Per-waypoint query inputs of the parallel decoder: waypoint (4), offset to the referred
@@ -152,6 +156,7 @@ impl ModelConfig {
             fixes: Fixes::ALL,
             pre_norm: true,
             concat_features: false,
+            intent_head: false,
         }
     }
 
@@ -173,6 +178,7 @@ impl ModelConfig {
             head_layers: 2,
             decoder: DecoderKind::Parallel,
             concat_features: true,
+            intent_head: true,
             ..Self::base(128, 4, 1, 3)
         }
     }

@@ -268,6 +268,8 @@ pub struct Latte {
     ln_out: Option<LayerNorm>,
     head: Vec<Proj>,
     out: Proj,
+    /// Sentence embedding → hidden → one logit per `intent::Effect` (config.intent_head).
+    intent: Option<(Linear, Linear)>,
     device: Device,
 }
 
@@ -327,9 +329,26 @@ impl Latte {
                         .get_with_hints(4, "bias", candle_nn::Init::Const(0.0))?,
                 ),
             )),
+            intent: if cfg.intent_head {
+                Some((
+                    linear(cfg.text_dim, cfg.head_hidden, vb.pp("intent0"))?,
+                    linear(cfg.head_hidden, crate::intent::Effect::ALL.len(), vb.pp("intent1"))?,
+                ))
+            } else {
+                None
+            },
             cfg: cfg.clone(),
             device: vb.device().clone(),
         })
+    }
+
+    /// The intent head's logits (B, 12) over `intent::Effect::ALL`, when the model has one.
+    pub fn intent_logits(&self, batch: &Batch) -> Result<Option<Tensor>> {
+        let Some((hidden, out)) = &self.intent else {
+            return Ok(None);
+        };
+        let text = batch.features.narrow(1, 0, self.cfg.text_dim)?;
+        Ok(Some(out.forward(&hidden.forward(&text)?.gelu()?)?))
     }
 
     pub fn config(&self) -> &ModelConfig {

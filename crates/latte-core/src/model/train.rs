@@ -15,7 +15,7 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 use super::config::{DecoderKind, ModelConfig};
-use super::network::{Latte, huber};
+use super::network::{Batch, Latte, huber};
 use super::{ModelCard, ModelInput, make_batch, save};
 use crate::dataset::Sample;
 use crate::language::{Grounder, SentenceEncoder};
@@ -101,6 +101,8 @@ impl TrainOptions {
 pub struct Prepared {
     pub input: ModelInput,
     pub target: Vec<Waypoint>,
+    /// What the intent head should read (`intent::effect_of`); `None`: not learned from.
+    pub effect: Option<crate::intent::Effect>,
 }
 
 /// Sentence embeddings (once per unique text and name) and grounding for every sample.
@@ -116,6 +118,11 @@ pub fn prepare(
             .iter()
             .flat_map(|s| s.obj_names.iter().map(|n| n.as_str())),
     );
+    let phrases: Vec<String> = samples
+        .iter()
+        .flat_map(|s| crate::language::grounding::reference_phrases(&s.text))
+        .collect();
+    texts.extend(phrases.iter().map(String::as_str));
     texts.sort_unstable();
     texts.dedup();
     progress.begin(
@@ -143,6 +150,7 @@ pub fn prepare(
                     waypoints: s.input_traj.clone(),
                 },
                 target: s.output_traj.clone(),
+                effect: crate::intent::effect_of(s),
             })
         })
         .collect()
@@ -175,6 +183,7 @@ fn augment(p: &Prepared, rng: &mut impl Rng, shift: f64, scale: f64) -> Prepared
             ..p.input.clone()
         },
         target: p.target.iter().map(map_w).collect(),
+        effect: p.effect,
     }
 }
 
@@ -199,7 +208,36 @@ pub fn batch_loss(net: &Latte, items: &[&Prepared], delta: f64, device: &Device)
         DecoderKind::Parallel => net.forward_parallel(&batch)?.narrow(1, 1, n - 1)?,
         DecoderKind::Autoregressive => net.forward_teacher(&batch, &target.narrow(1, 0, n - 1)?)?,
     };
-    Ok(huber(&pred, &truth, delta)?)
+    let loss = huber(&pred, &truth, delta)?;
+    match intent_loss(net, &batch, items)? {
+        Some(ce) => Ok((loss + (ce * INTENT_LOSS_WEIGHT)?)?),
+        None => Ok(loss),
+    }
+}
+
+/// Weight of the intent head's cross-entropy in the loss. The head reads only the sentence
+/// embedding and shares no weights with the trajectory network, so the weight sets its pace
+/// under the shared learning rate, not a trade-off.
+const INTENT_LOSS_WEIGHT: f64 = 0.05;
+
+/// Cross-entropy of the intent head on the batch's labelled items.
+fn intent_loss(net: &Latte, batch: &Batch, items: &[&Prepared]) -> Result<Option<Tensor>> {
+    let Some(logits) = net.intent_logits(batch)? else {
+        return Ok(None);
+    };
+    let (rows, labels): (Vec<u32>, Vec<u32>) = items
+        .iter()
+        .enumerate()
+        .filter_map(|(r, p)| p.effect.map(|e| (r as u32, e.index() as u32)))
+        .unzip();
+    if rows.is_empty() {
+        return Ok(None);
+    }
+    let device = logits.device().clone();
+    let n = rows.len();
+    let picked = logits.index_select(&Tensor::from_vec(rows, n, &device)?, 0)?;
+    let labels = Tensor::from_vec(labels, n, &device)?;
+    Ok(Some(candle_nn::loss::cross_entropy(&picked, &labels)?))
 }
 
 /// Free-running mean squared error on waypoints 1.. (what model selection uses).

@@ -1,0 +1,106 @@
+use super::*;
+use crate::dataset::sample_rng;
+
+fn names() -> Vec<String> {
+    ["coffee mug", "laptop", "traffic cone", "glass"]
+        .map(String::from)
+        .to_vec()
+}
+
+#[test]
+fn every_generated_command_reads_back_as_its_own_meaning() {
+    let names = names();
+    let mut wrong = Vec::new();
+    for i in 0..5000 {
+        let mut rng = sample_rng(7, i);
+        let label = free_label(&mut rng, &names);
+        let sense = sense_of(&label.field);
+        let object = label.field.object().is_some();
+        let reading = read(&label.text, object);
+        let weight = match label.field {
+            Field::Repel { weight, .. } | Field::Speed { weight, .. } => weight,
+            Field::Cartesian { .. } => 1.0,
+        };
+        let ok = reading.as_ref().is_some_and(|r| {
+            r.sense == sense && (matches!(sense, Sense::Direction(_)) || r.strength == weight)
+        });
+        if !ok {
+            wrong.push(format!("{:?} → {:?} (want {sense:?} {weight})", label.text, reading));
+        }
+    }
+    assert!(wrong.is_empty(), "{} misread:\n{}", wrong.len(), wrong.join("\n"));
+}
+
+#[test]
+fn generation_is_deterministic_and_varied() {
+    let names = names();
+    let texts: Vec<String> = (0..2000)
+        .map(|i| free_label(&mut sample_rng(3, i), &names).text)
+        .collect();
+    let again: Vec<String> = (0..2000)
+        .map(|i| free_label(&mut sample_rng(3, i), &names).text)
+        .collect();
+    assert_eq!(texts, again);
+    let mut unique = texts.clone();
+    unique.sort();
+    unique.dedup();
+    assert!(unique.len() > 1500, "only {} distinct commands", unique.len());
+}
+
+/// The held-out intent set measures generalisation only while its phrase families stay out
+/// of the training grammar.
+#[test]
+fn training_grammar_keeps_the_heldout_families_out() {
+    let heldout: Vec<String> = include_str!("../../../../assets/eval/intent-heldout.jsonl")
+        .lines()
+        .filter_map(|l| serde_json::from_str::<serde_json::Value>(l).ok())
+        .filter_map(|v| v["text"].as_str().map(|t| words(t).join(" ")))
+        .collect();
+    assert!(heldout.len() >= 300);
+    let names = names();
+    for i in 0..20_000 {
+        let label = free_label(&mut sample_rng(11, i), &names);
+        let padded = format!(" {} ", words(&label.text).join(" "));
+        for p in HELDOUT_PHRASES {
+            assert!(
+                !padded.contains(&format!(" {p} ")),
+                "{:?} uses the held-out family {p:?}",
+                label.text
+            );
+        }
+        for name in &names {
+            let t = padded.trim().replace(&words(name).join(" "), "obj");
+            assert!(!heldout.contains(&t), "{:?} is a held-out line", label.text);
+        }
+    }
+    for p in DISTANCE.iter().chain(SPEED).chain(DIRECTION) {
+        let padded = format!(" {} ", p.text);
+        for h in HELDOUT_PHRASES {
+            assert!(!padded.contains(&format!(" {h} ")), "{} uses {h}", p.text);
+        }
+    }
+}
+
+#[test]
+fn negations_and_complaints_read_as_people_mean_them() {
+    let cases: [(&str, bool, Sense); 12] = [
+        ("don't go so fast", false, Slower),
+        ("you are going too slowly", false, Faster),
+        ("do not go close to the cup", true, Away),
+        ("it is too close to the cup", true, Away),
+        ("the path is too far from the cup", true, Toward),
+        ("speed up near the cup", true, Faster),
+        ("lower the speed please", false, Slower),
+        ("move the path to the left", false, LEFT),
+        ("the route is too high", false, DOWN),
+        ("never go right", false, LEFT),
+        ("stay out of the way of the cup", true, Away),
+        ("go slower close to the cup", true, Slower),
+    ];
+    for (text, object, sense) in cases {
+        assert_eq!(read(text, object).map(|r| r.sense), Some(sense), "{text}");
+    }
+    assert_eq!(read("go a bit higher", false).unwrap().strength, 0.7);
+    assert_eq!(read("way too fast near the cup", true).unwrap().strength, 1.5);
+    assert_eq!(read("hello there", false), None);
+}
