@@ -248,8 +248,12 @@ pub struct TrainArgs {
 #[derive(Args, Debug)]
 pub struct EvalArgs {
     /// A generated dataset: the paper's metrics for naive copy, the ablation and the models.
-    #[arg(long, value_name = "FILE.jsonl", required_unless_present = "intent")]
+    #[arg(long, value_name = "FILE.jsonl", required_unless_present_any = ["intent", "grounding"])]
     pub data: Option<PathBuf>,
+    /// Instead: `{"scene", "text", "object"}` object references, scored on whether grounding
+    /// finds the object meant (e.g. assets/eval/grounding-heldout.jsonl).
+    #[arg(long, value_name = "FILE.jsonl", conflicts_with_all = ["data", "intent", "limit"])]
+    pub grounding: Option<PathBuf>,
     /// Instead: `{"text", "effect"}` commands, scored on whether each edit moved the trajectory
     /// as asked (e.g. assets/eval/intent-heldout.jsonl).
     #[arg(long, value_name = "FILE.jsonl", conflicts_with_all = ["data", "limit"])]

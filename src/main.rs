@@ -385,6 +385,17 @@ fn eval(e: EvalArgs, models_dir: &Path) -> Result<()> {
     if let Some(intent) = &e.intent {
         return eval_intent(&e, intent, models_dir);
     }
+    if let Some(file) = &e.grounding {
+        let encoder = language::load_sentence_encoder(models_dir)?;
+        warn_about_encoder(&encoder);
+        let report =
+            latte_core::intent::evaluate_grounding(&language::Grounder::new(encoder), file)?;
+        return if e.json {
+            say(serde_json::to_string_pretty(&report)?)
+        } else {
+            say(latte_core::intent::format_grounding(&report).trim_end())
+        };
+    }
     if e.limit == Some(0) {
         bail!("--limit must be at least 1");
     }

@@ -398,3 +398,82 @@ fn grounding_temperature_is_calibrated() {
         "a much softer temperature would still be calibrated ({c4} vs {a4})"
     );
 }
+
+/// Grounding as `latte apply` does it on a scene file: the referred object's name.
+fn referred_on(scene: &str, command: &str) -> Option<String> {
+    let out = run_ok(&mut apply_field(command, &root().join(scene)));
+    let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    report["referred"].as_str().map(String::from)
+}
+
+#[test]
+fn objects_are_found_by_colour_shape_and_size_words() {
+    // The workshop floor has a brown crate and a red toolbox (both boxes), a blue bucket and
+    // a red ball; the tabletop's bottle is its tallest object.
+    let cases = [
+        ("scenes/floor.ron", "keep away from the red box", "toolbox"),
+        ("scenes/floor.ron", "go slower near the brown box", "crate"),
+        ("scenes/floor.ron", "stay closer to the blue one please", "bucket"),
+        ("scenes/floor.ron", "avoid the red sphere", "ball"),
+        ("scenes/tabletop.ron", "go around the tallest one", "bottle"),
+        ("scenes/tabletop.ron", "stay away from the coffee cup", "cup"),
+    ];
+    for (scene, command, want) in cases {
+        assert_eq!(referred_on(scene, command).as_deref(), Some(want), "{command}");
+    }
+}
+
+#[test]
+fn a_command_that_names_no_object_is_left_unchanged_with_the_candidates() {
+    let out = run_ok(&mut apply_field(
+        "keep away from the xylophone",
+        &root().join("scenes/tabletop.ron"),
+    ));
+    let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(report["referred"].is_null());
+    let warning = report["warnings"][0].as_str().unwrap();
+    assert!(warning.contains("best candidates"), "{warning}");
+    assert_eq!(report["modified"], report["original"]);
+    // Generic words alone pick nothing either.
+    assert_eq!(
+        latte_core::language::grounding::reference_phrases("go slower near the thing over there"),
+        Vec::<String>::new()
+    );
+}
+
+#[test]
+fn eval_grounding_scores_a_reference_file_and_names_a_bad_line() {
+    let dir = out_dir("eval-grounding");
+    let good = dir.join("refs.jsonl");
+    std::fs::write(
+        &good,
+        "{\"scene\": \"scenes/floor.ron\", \"text\": \"avoid the red box\", \"object\": \"toolbox\", \"kind\": \"attribute\"}\n\
+         {\"scene\": \"scenes/floor.ron\", \"text\": \"go near the ball\", \"object\": \"ball\", \"kind\": \"name\"}\n",
+    )
+    .unwrap();
+    let out = run_ok(
+        latte()
+            .current_dir(root())
+            .args(["eval", "--grounding"])
+            .arg(&good)
+            .arg("--json"),
+    );
+    let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(report["total"], 2);
+    assert_eq!(report["correct"], 2);
+    let bad = dir.join("bad.jsonl");
+    std::fs::write(
+        &bad,
+        "{\"scene\": \"scenes/floor.ron\", \"text\": \"avoid the box\", \"object\": \"unicorn\"}\n",
+    )
+    .unwrap();
+    let out = latte()
+        .current_dir(root())
+        .args(["eval", "--grounding"])
+        .arg(&bad)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("bad.jsonl:1") && err.contains("\"object\""), "{err}");
+}

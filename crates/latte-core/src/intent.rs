@@ -429,3 +429,117 @@ mod tests {
         assert_eq!(effects.len(), 12);
     }
 }
+
+/// One line of an object-reference file: which object of `scene` the text means.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ReferenceCase {
+    /// Relative to the folder `latte eval` runs in.
+    pub scene: std::path::PathBuf,
+    pub text: String,
+    pub object: String,
+    /// How the object is referred to: synonym, attribute, size, general…
+    #[serde(default)]
+    pub kind: String,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct ReferenceMiss {
+    pub scene: String,
+    pub text: String,
+    pub wanted: String,
+    pub grounded: Option<String>,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct GroundingReport {
+    /// (correct, total) per kind of reference.
+    pub by_kind: BTreeMap<String, (usize, usize)>,
+    pub correct: usize,
+    pub total: usize,
+    pub misses: Vec<ReferenceMiss>,
+}
+
+/// Grounds every line on its scene, as `latte apply` does (names, colour, shape and size words).
+pub fn evaluate_grounding(
+    grounder: &crate::language::Grounder,
+    path: &Path,
+) -> Result<GroundingReport> {
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let mut scenes: BTreeMap<std::path::PathBuf, Scene> = BTreeMap::new();
+    let mut report = GroundingReport {
+        by_kind: BTreeMap::new(),
+        correct: 0,
+        total: 0,
+        misses: Vec::new(),
+    };
+    for (i, line) in text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty()) {
+        let case: ReferenceCase = serde_json::from_str(line).with_context(|| {
+            format!(
+                "{}:{}: not a {{\"scene\", \"text\", \"object\"}} line",
+                path.display(),
+                i + 1
+            )
+        })?;
+        if !scenes.contains_key(&case.scene) {
+            let s = Scene::load(&case.scene)
+                .with_context(|| format!("{}:{}: field \"scene\"", path.display(), i + 1))?;
+            scenes.insert(case.scene.clone(), s.scene);
+        }
+        let scene = &scenes[&case.scene];
+        if !scene.objects.iter().any(|o| o.name == case.object) {
+            bail!(
+                "{}:{}: field \"object\": {} has no object named {:?}",
+                path.display(),
+                i + 1,
+                case.scene.display(),
+                case.object
+            );
+        }
+        let g = grounder.ground_scene(&case.text, scene)?;
+        let grounded = g.referred.map(|o| scene.objects[o].name.clone());
+        let ok = grounded.as_deref() == Some(case.object.as_str());
+        let entry = report.by_kind.entry(case.kind.clone()).or_default();
+        entry.1 += 1;
+        report.total += 1;
+        if ok {
+            entry.0 += 1;
+            report.correct += 1;
+        } else {
+            report.misses.push(ReferenceMiss {
+                scene: case.scene.display().to_string(),
+                text: case.text,
+                wanted: case.object,
+                grounded,
+            });
+        }
+    }
+    if report.total == 0 {
+        bail!("{}: no object references in the file", path.display());
+    }
+    Ok(report)
+}
+
+pub fn format_grounding(r: &GroundingReport) -> String {
+    let mut out = String::from("kind        correct\n");
+    for (kind, (c, n)) in &r.by_kind {
+        out += &format!("{kind:10} {c:>4}/{n:<4} {:5.1}%\n", IntentScore::share(*c, *n));
+    }
+    out += &format!(
+        "overall    {:>4}/{:<4} {:5.1}%\n",
+        r.correct,
+        r.total,
+        IntentScore::share(r.correct, r.total)
+    );
+    for m in &r.misses {
+        out += &format!(
+            "miss: {:?} on {} → {} (wanted {})\n",
+            m.text,
+            m.scene,
+            m.grounded.as_deref().unwrap_or("nothing"),
+            m.wanted
+        );
+    }
+    out
+}

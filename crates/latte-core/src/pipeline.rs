@@ -12,6 +12,7 @@ use crate::Choice;
 use crate::constraints::Admissible;
 use crate::execution::{self, Limits, WaypointFeasibility};
 use crate::field_engine::{FieldEngine, Reading};
+use crate::intent::Effect;
 use crate::language::{Grounder, Grounding, SentenceEncoder};
 use crate::model::{LoadedModel, ModelInput, ModelSource};
 use crate::scene::Scene;
@@ -75,8 +76,8 @@ pub struct Edit {
     /// Waypoints post-processing held back.
     pub adjusted: Vec<usize>,
     pub warnings: Vec<String>,
-    /// What the field engine understood (none for the model, or when it understood nothing).
-    pub reading: Option<Reading>,
+    /// What the engine understood (none when it understood nothing).
+    pub understanding: Option<Understanding>,
     /// The limits `modified` was timed within.
     pub limits: Limits,
     /// What each waypoint of `modified` asks of the robot.
@@ -104,7 +105,7 @@ impl Edit {
     }
 
     pub fn understood(&self) -> Option<String> {
-        self.reading.as_ref().map(|r| r.describe())
+        self.understanding.as_ref().map(|u| u.describe(self.referred()))
     }
 
     /// The JSON report `latte apply` writes.
@@ -122,6 +123,41 @@ impl Edit {
             warnings: self.warnings.clone(),
             understood: self.understood(),
             feasibility: self.feasibility.clone(),
+        }
+    }
+}
+
+/// What an engine understood a command to ask.
+#[derive(Clone, Debug)]
+pub enum Understanding {
+    /// The field engine's reading.
+    Field(Reading),
+    /// The model's intent head: the effects it reads, most likely first, with probabilities.
+    Model(Vec<(Effect, f32)>),
+}
+
+/// Below this probability of its best reading the model says it did not understand.
+pub const MIN_INTENT_CONFIDENCE: f32 = 0.5;
+
+impl Understanding {
+    pub fn effect(&self) -> Effect {
+        match self {
+            Understanding::Field(r) => r.effect,
+            Understanding::Model(e) => e[0].0,
+        }
+    }
+
+    pub fn describe(&self, object: Option<&str>) -> String {
+        match self {
+            Understanding::Field(r) => r.describe(),
+            Understanding::Model(e) => {
+                let (effect, p) = e[0];
+                let meaning = match object.filter(|_| effect.needs_object()) {
+                    Some(o) => effect.describe().replace("the object", &format!("the {o}")),
+                    None => effect.describe().to_string(),
+                };
+                format!("{meaning} (intent head, {:.0}% sure)", 100.0 * p)
+            }
         }
     }
 }
@@ -251,7 +287,7 @@ impl Pipeline {
                 }
             }
         }
-        self.grounder.ground_names(command, names)
+        self.grounder.ground_scene(command, scene)
     }
 
     /// Applies one command: check it, frame the scene, ground, run the engine, move back and
@@ -263,10 +299,10 @@ impl Pipeline {
         let framed = frame_scene(req.scene, &mut warnings);
         let names = req.scene.object_names();
         let grounding = self.ground(req, command, &names, &mut warnings)?;
-        let (predicted_model, reading) =
+        let (predicted_model, understanding, acted) =
             self.run_engine(req, command, &framed, &names, &grounding, &mut warnings)?;
         // Unchanged means unchanged: no round trip through the model frame.
-        let predicted = if reading.is_none() && req.engine == Engine::Field {
+        let predicted = if !acted {
             framed.original.clone()
         } else {
             framed.frame.from_model(&predicted_model)
@@ -310,13 +346,15 @@ impl Pipeline {
             modified,
             adjusted: adjusted.adjusted,
             warnings,
-            reading,
+            understanding,
             limits,
             feasibility,
         })
     }
 
-    /// The engine's trajectory in the model frame, and what the field engine understood.
+    /// The engine's trajectory in the model frame, what it understood, and whether it acted
+    /// (an engine that did not understand, or a command that needs an object grounding could
+    /// not find, leaves the trajectory unchanged with a warning).
     fn run_engine(
         &self,
         req: &EditRequest,
@@ -325,7 +363,8 @@ impl Pipeline {
         names: &[String],
         grounding: &Grounding,
         warnings: &mut Vec<String>,
-    ) -> Result<(Trajectory, Option<Reading>)> {
+    ) -> Result<(Trajectory, Option<Understanding>, bool)> {
+        let unchanged = framed.input.clone();
         match req.engine {
             Engine::Model => {
                 let model = self
@@ -346,7 +385,26 @@ impl Pipeline {
                     objects: framed.objects.clone(),
                     waypoints: framed.input.waypoints.clone(),
                 };
-                Ok((Trajectory::new(model.predict(&[&input])?.remove(0)), None))
+                let understanding = model.read_intent(&input)?.map(Understanding::Model);
+                if let Some(Understanding::Model(e)) = &understanding {
+                    let (best, p) = e[0];
+                    if p < MIN_INTENT_CONFIDENCE {
+                        warnings.push(format!(
+                            "the model is not sure what \"{command}\" asks ({} {:.0}%, or {} {:.0}%); the trajectory is unchanged: rephrase it, or try --engine field",
+                            best.describe(),
+                            100.0 * p,
+                            e[1].0.describe(),
+                            100.0 * e[1].1
+                        ));
+                        return Ok((unchanged, understanding, false));
+                    }
+                    if best.needs_object() && grounding.referred.is_none() {
+                        warnings.push(no_object_warning(command, best, names, grounding));
+                        return Ok((unchanged, understanding, false));
+                    }
+                }
+                let out = Trajectory::new(model.predict(&[&input])?.remove(0));
+                Ok((out, understanding, true))
             }
             Engine::Field => {
                 match self
@@ -357,18 +415,40 @@ impl Pipeline {
                         let out =
                             self.field
                                 .apply(&r, &framed.input, &framed.objects, req.locality);
-                        Ok((out, Some(r)))
+                        Ok((out, Some(Understanding::Field(r)), true))
                     }
                     None => {
-                        warnings.push(format!(
-                            "the field engine did not understand \"{command}\"; the trajectory is unchanged"
-                        ));
-                        Ok((framed.input.clone(), None))
+                        let wants_object = crate::lexicon::read(command, true)
+                            .filter(|r| r.sense.is_distance() && grounding.referred.is_none());
+                        warnings.push(match wants_object {
+                            Some(r) => no_object_warning(command, r.sense.effect(true), names, grounding),
+                            None => format!(
+                                "the field engine did not understand \"{command}\"; the trajectory is unchanged"
+                            ),
+                        });
+                        Ok((unchanged, None, false))
                     }
                 }
             }
         }
     }
+}
+
+/// A command that asks for a change near an object, but grounding found none clearly: the
+/// best candidates, so the user can say which one.
+fn no_object_warning(command: &str, effect: Effect, names: &[String], g: &Grounding) -> String {
+    let mut ranked: Vec<(usize, f32)> = g.scores.iter().copied().enumerate().collect();
+    ranked.sort_by(|a, b| b.1.total_cmp(&a.1));
+    let candidates: Vec<String> = ranked
+        .iter()
+        .take(3)
+        .map(|(i, s)| format!("{} {:.2}", names[*i], s))
+        .collect();
+    format!(
+        "\"{command}\" reads as \"{}\" but names no object of the scene clearly (best candidates: {}); the trajectory is unchanged: use the object's name",
+        effect.describe(),
+        if candidates.is_empty() { "none".to_string() } else { candidates.join(", ") }
+    )
 }
 
 /// A model reads the embeddings of the encoder it was trained with; any other one is refused.

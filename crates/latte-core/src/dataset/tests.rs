@@ -337,3 +337,22 @@ fn shard_names_are_checked() {
         assert_eq!(next, total);
     }
 }
+
+#[test]
+fn templates_language_writes_only_the_papers_templates_and_free_goes_beyond() {
+    let templates = GeneratorConfig {
+        language: Language::Templates,
+        ..Default::default()
+    };
+    let free = GeneratorConfig::default();
+    let mut beyond = 0;
+    for i in 0..200 {
+        let (s, _) = generate_sample(&mut sample_rng(5, i), &templates);
+        let all = vocab::all_labels(s.change_type, &s.obj_names);
+        assert!(all.iter().any(|l| l.text == s.text), "{:?} is not a template", s.text);
+        let (f, _) = generate_sample(&mut sample_rng(5, i), &free);
+        let all = vocab::all_labels(f.change_type, &f.obj_names);
+        beyond += all.iter().all(|l| l.text != f.text) as usize;
+    }
+    assert!(beyond > 180, "only {beyond} of 200 free commands leave the templates");
+}

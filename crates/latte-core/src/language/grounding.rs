@@ -46,6 +46,9 @@ pub fn softmax(scores: &[f32], temperature: f32) -> Vec<f32> {
     e.iter().map(|v| v / z).collect()
 }
 
+/// The score of the object a size phrase picks: above any similarity short of the name.
+const SIZE_WORD_SCORE: f32 = 0.9;
+
 /// Words that end a noun phrase after its determiner.
 const PHRASE_ENDS: &[&str] = &[
     "please", "thanks", "thank", "if", "for", "from", "this", "that", "next", "now", "okay", "ok",
@@ -71,7 +74,9 @@ pub fn reference_phrases(command: &str) -> Vec<String> {
                 .take(3)
                 .map(String::as_str)
                 .collect();
-            if !phrase.is_empty() {
+            // "the thing over there" says nothing about which object.
+            let generic = ["thing", "one", "object", "item", "stuff", "there", "here", "over"];
+            if !phrase.iter().all(|w| generic.contains(w)) {
                 out.push(phrase.join(" "));
             }
         }
@@ -102,6 +107,20 @@ impl Grounder {
     pub fn ground_names(&self, command: &str, names: &[String]) -> Result<Grounding> {
         let descriptions: Vec<Vec<String>> = names.iter().map(|n| vec![n.clone()]).collect();
         self.ground_described(command, names, &descriptions)
+    }
+
+    /// Text mode on a scene: names, the colour and shape words of each object, and size words
+    /// ("the tallest one"), which pick their object outright.
+    pub fn ground_scene(&self, command: &str, scene: &crate::scene::Scene) -> Result<Grounding> {
+        let names = scene.object_names();
+        let g = self.ground_described(command, &names, &super::describe::descriptions(scene))?;
+        let mut scores = g.scores;
+        for phrase in reference_phrases(command) {
+            if let Some(i) = super::describe::size_referent(scene, &phrase) {
+                scores[i] = scores[i].max(SIZE_WORD_SCORE);
+            }
+        }
+        Ok(self.finish(GroundingMode::Text, scores, self.min_score))
     }
 
     /// Text mode with descriptions: an object the command names word for word scores 1;

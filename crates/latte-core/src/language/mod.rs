@@ -2,6 +2,7 @@
 //! the model files they need.
 
 pub mod clip;
+pub mod describe;
 pub mod grounding;
 pub mod models;
 pub mod row_bert;

@@ -131,7 +131,19 @@ impl ModelConfig {
         Ok(())
     }
 
+    /// Width of the feature vector the network is conditioned on.
     pub fn feature_dim(&self) -> usize {
+        let intent = if self.intent_head {
+            crate::intent::Effect::ALL.len()
+        } else {
+            0
+        };
+        self.input_feature_dim() + intent
+    }
+
+    /// Width of the feature vector of a batch: the sentence embedding, the locality, the
+    /// grounding probabilities and the object positions.
+    pub fn input_feature_dim(&self) -> usize {
         self.text_dim + 1 + self.max_objects + 3 * self.max_objects
     }
 

@@ -21,6 +21,40 @@ pub struct EvalRow {
     pub by_type: BTreeMap<String, Metrics>,
     pub target_accuracy: Option<f64>,
     pub ms_per_sample: f64,
+    /// Per change type (dist, speed): the share of the row's change that falls on waypoints the
+    /// generator leaves untouched, i.e. change where the command did not put it.
+    pub stray_change: BTreeMap<String, f64>,
+}
+
+/// A waypoint the generator moved less than this (position for distance, speed for speed
+/// changes) counts as untouched.
+const UNTOUCHED: f64 = 1e-4;
+
+/// The share of each row's change (|prediction − input|) on the generator's untouched
+/// waypoints, per change type; cartesian changes move every waypoint and are left out.
+fn stray_change(samples: &[Sample], preds: &[Vec<Waypoint>]) -> BTreeMap<String, f64> {
+    let mut sums: BTreeMap<String, (f64, f64)> = BTreeMap::new();
+    for (s, p) in samples.iter().zip(preds) {
+        let change = |a: &Waypoint, b: &Waypoint| match s.change_type {
+            crate::vocab::ChangeType::Dist => crate::trajectory::distance3(a.position, b.position),
+            crate::vocab::ChangeType::Speed => (a.speed - b.speed).abs(),
+            crate::vocab::ChangeType::Cartesian => 0.0,
+        };
+        if s.change_type == crate::vocab::ChangeType::Cartesian {
+            continue;
+        }
+        let e = sums.entry(s.change_type.name().into()).or_default();
+        for ((input, truth), pred) in s.input_traj.iter().zip(&s.output_traj).zip(p) {
+            let moved = change(input, pred);
+            e.1 += moved;
+            if change(input, truth) <= UNTOUCHED {
+                e.0 += moved;
+            }
+        }
+    }
+    sums.into_iter()
+        .map(|(k, (stray, all))| (k, if all > 0.0 { stray / all } else { 0.0 }))
+        .collect()
 }
 
 #[derive(Clone, Debug, Serialize)]
@@ -49,6 +83,7 @@ fn row(
         by_type: by.into_iter().map(|(k, v)| (k, v.mean())).collect(),
         target_accuracy: accuracy,
         ms_per_sample: ms,
+        stray_change: stray_change(samples, preds),
     }
 }
 
@@ -174,6 +209,14 @@ pub fn format_table(report: &EvalReport) -> String {
                 m.dtw,
                 m.dtw / nk.dtw
             );
+        }
+        s += "\n";
+    }
+    s += "\nchange on waypoints the generator leaves untouched (share of the row's change):\n";
+    for r in report.rows.iter().skip(1) {
+        s += &format!("{:<16}", r.name);
+        for (k, v) in &r.stray_change {
+            s += &format!("  {k}: {:.1}%", 100.0 * v);
         }
         s += "\n";
     }

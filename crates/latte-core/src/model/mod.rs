@@ -49,7 +49,7 @@ pub fn make_batch(inputs: &[&ModelInput], cfg: &ModelConfig, device: &Device) ->
     let b = inputs.len();
     let m = cfg.max_objects;
     let n = inputs.first().map(|i| i.waypoints.len()).unwrap_or(0);
-    let f = cfg.feature_dim();
+    let f = cfg.input_feature_dim();
     let q = cfg.query_dim();
     let mut objects = vec![0f32; b * m * 4];
     let mut mask = vec![0f32; b * m];
@@ -259,6 +259,23 @@ impl LoadedModel {
             card,
             net,
         })
+    }
+
+    /// What the intent head reads from one input: each effect with its probability, most likely
+    /// first (`None` for a model without the head).
+    pub fn read_intent(&self, input: &ModelInput) -> Result<Option<Vec<(crate::intent::Effect, f32)>>> {
+        let batch = make_batch(&[input], &self.card.config, &Device::Cpu)?;
+        let Some(logits) = self.net.intent_logits(&batch)? else {
+            return Ok(None);
+        };
+        let probs = candle_nn::ops::softmax_last_dim(&logits)?.squeeze(0)?.to_vec1::<f32>()?;
+        if probs.iter().any(|p| !p.is_finite()) {
+            bail!("{}: the intent head produced non-finite probabilities", self.name);
+        }
+        let mut out: Vec<(crate::intent::Effect, f32)> =
+            crate::intent::Effect::ALL.into_iter().zip(probs).collect();
+        out.sort_by(|a, b| b.1.total_cmp(&a.1));
+        Ok(Some(out))
     }
 
     /// Free-running predictions for a batch of inputs: (batch, N) waypoints, checked finite.

@@ -342,6 +342,19 @@ impl Latte {
         })
     }
 
+    /// The feature vector the network is conditioned on: the batch's, followed by the intent
+    /// head's probabilities when the model has one (the trajectory network then learns from the
+    /// head's reading of the command as well as from the embedding).
+    fn features(&self, batch: &Batch) -> Result<Tensor> {
+        match self.intent_logits(batch)? {
+            Some(logits) => Tensor::cat(
+                &[&batch.features, &candle_nn::ops::softmax_last_dim(&logits)?],
+                1,
+            ),
+            None => Ok(batch.features.clone()),
+        }
+    }
+
     /// The intent head's logits (B, 12) over `intent::Effect::ALL`, when the model has one.
     pub fn intent_logits(&self, batch: &Batch) -> Result<Option<Tensor>> {
         let Some((hidden, out)) = &self.intent else {
@@ -357,7 +370,7 @@ impl Latte {
 
     /// Encoder over [objects, waypoints] → memory [encoded tokens, feature tokens] and the
     /// memory's key bias (padded objects invisible when the fix is on).
-    fn memory(&self, batch: &Batch) -> Result<(Tensor, Option<Tensor>)> {
+    fn memory(&self, batch: &Batch, features: &Tensor) -> Result<(Tensor, Option<Tensor>)> {
         let (b, m, _) = batch.objects.dims3()?;
         let n = batch.waypoints.dim(1)?;
         let scale = (self.cfg.d_model as f64).sqrt();
@@ -400,7 +413,7 @@ impl Latte {
         let tokens: Vec<Tensor> = self
             .feature_tokens
             .iter()
-            .map(|f| f.forward(&batch.features)?.unsqueeze(1))
+            .map(|f| f.forward(features)?.unsqueeze(1))
             .collect::<Result<_>>()?;
         let mut parts = vec![x];
         parts.extend(tokens);
@@ -442,7 +455,8 @@ impl Latte {
     /// Parallel decoder: all waypoints in one pass, as residuals on the originals; waypoint 0
     /// is the original's. Returns (B, N, 4).
     pub fn forward_parallel(&self, batch: &Batch) -> Result<Tensor> {
-        let (mem, mem_bias) = self.memory(batch)?;
+        let features = self.features(batch)?;
+        let (mem, mem_bias) = self.memory(batch, &features)?;
         let n = batch.waypoints.dim(1)?;
         let lift = self
             .query_lift
@@ -454,7 +468,7 @@ impl Latte {
         for layer in &self.decoder {
             x = layer.forward(&x, None, &mem, mem_bias.as_ref())?;
         }
-        let residual = self.head(&x, &batch.features)?;
+        let residual = self.head(&x, &features)?;
         let keep: Vec<f32> = (0..n).map(|i| if i == 0 { 0.0 } else { 1.0 }).collect();
         let keep = Tensor::from_vec(keep, (1, n, 1), &self.device)?;
         &batch.waypoints + residual.broadcast_mul(&keep)?
@@ -463,8 +477,9 @@ impl Latte {
     /// Autoregressive decoder with teacher forcing: predicts waypoints 1..N from the given
     /// previous ones `prefix` (B, T, 4) = ground truth 0..T−1. Returns (B, T, 4).
     pub fn forward_teacher(&self, batch: &Batch, prefix: &Tensor) -> Result<Tensor> {
-        let (mem, mem_bias) = self.memory(batch)?;
-        self.decode_full(prefix, &mem, mem_bias.as_ref(), &batch.features)
+        let features = self.features(batch)?;
+        let (mem, mem_bias) = self.memory(batch, &features)?;
+        self.decode_full(prefix, &mem, mem_bias.as_ref(), &features)
     }
 
     fn decode_full(
@@ -491,13 +506,14 @@ impl Latte {
             return self.forward_parallel(batch);
         }
         let n = batch.waypoints.dim(1)?;
-        let (mem, mem_bias) = self.memory(batch)?;
+        let features = self.features(batch)?;
+        let (mem, mem_bias) = self.memory(batch, &features)?;
         let start = batch.waypoints.narrow(1, 0, 1)?;
         let mut out = vec![start.clone()];
         if !use_cache {
             let mut prefix = start;
             for _ in 1..n {
-                let y = self.decode_full(&prefix, &mem, mem_bias.as_ref(), &batch.features)?;
+                let y = self.decode_full(&prefix, &mem, mem_bias.as_ref(), &features)?;
                 let last = y.narrow(1, y.dim(1)? - 1, 1)?;
                 prefix = Tensor::cat(&[&prefix, &last], 1)?;
             }
@@ -519,7 +535,7 @@ impl Latte {
             for (layer, cache) in self.decoder.iter().zip(caches.iter_mut()) {
                 x = layer.step(&x, cache, mem_bias.as_ref())?;
             }
-            last = self.head(&x, &batch.features)?.tanh()?;
+            last = self.head(&x, &features)?.tanh()?;
             out.push(last.clone());
         }
         Tensor::cat(&out, 1)

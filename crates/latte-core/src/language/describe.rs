@@ -1,0 +1,205 @@
+//! Words for what a scene already says about each object: a colour name from its display
+//! colour, shape words from its collision shape, and size words ("the big one", "the tallest
+//! thing") from how it compares with the other objects. Grounding matches a command's noun
+//! phrases against these as well as the names, so "the red box" finds the toolbox.
+
+use crate::scene::{Scene, SceneObject, Shape};
+
+/// Everyday colour names of an sRGB colour (several where people use several).
+pub fn colour_names(rgb: [f32; 3]) -> &'static [&'static str] {
+    let [r, g, b] = rgb;
+    let max = r.max(g).max(b);
+    let min = r.min(g).min(b);
+    let v = max;
+    let s = if max > 0.0 { (max - min) / max } else { 0.0 };
+    if v < 0.22 {
+        return &["black", "dark"];
+    }
+    if s < 0.15 {
+        return if v > 0.88 {
+            &["white"]
+        } else if v > 0.6 {
+            &["grey", "gray", "silver"]
+        } else {
+            &["grey", "gray", "dark"]
+        };
+    }
+    let d = max - min;
+    let h = if max == r {
+        60.0 * ((g - b) / d).rem_euclid(6.0)
+    } else if max == g {
+        60.0 * ((b - r) / d + 2.0)
+    } else {
+        60.0 * ((r - g) / d + 4.0)
+    };
+    match h {
+        h if !(15.0..345.0).contains(&h) => &["red"],
+        h if h < 45.0 && v < 0.7 => &["brown", "wooden"],
+        h if h < 45.0 => &["orange"],
+        h if h < 70.0 && v < 0.6 => &["brown", "olive"],
+        h if h < 70.0 => &["yellow"],
+        h if h < 170.0 => &["green"],
+        h if h < 200.0 => &["cyan", "teal"],
+        h if h < 260.0 => &["blue"],
+        h if h < 290.0 => &["purple", "violet"],
+        _ => &["pink", "magenta"],
+    }
+}
+
+/// Shape nouns of a collision shape.
+pub fn shape_words(shape: &Shape) -> &'static [&'static str] {
+    match *shape {
+        Shape::Sphere { .. } => &["sphere", "ball", "round thing", "round object"],
+        Shape::Box { half_extents: h } => {
+            let (lo, hi) = (h[0].min(h[1]).min(h[2]), h[0].max(h[1]).max(h[2]));
+            if lo > 0.7 * hi {
+                &["box", "cube", "block"]
+            } else {
+                &["box", "block"]
+            }
+        }
+        Shape::Cylinder {
+            radius,
+            half_height,
+        } => {
+            if half_height > 1.5 * radius {
+                &["cylinder", "tall cylinder", "column", "tube"]
+            } else {
+                &["cylinder", "round thing", "round container", "can"]
+            }
+        }
+    }
+}
+
+/// Height and volume of an object's shape.
+fn measures(o: &SceneObject) -> (f64, f64) {
+    match o.shape {
+        Shape::Sphere { radius } => (2.0 * radius, 4.0 / 3.0 * std::f64::consts::PI * radius.powi(3)),
+        Shape::Box { half_extents: h } => (2.0 * h[2], 8.0 * h[0] * h[1] * h[2]),
+        Shape::Cylinder {
+            radius,
+            half_height,
+        } => (
+            2.0 * half_height,
+            std::f64::consts::PI * radius * radius * 2.0 * half_height,
+        ),
+    }
+}
+
+/// What each object may be called besides its name: "{colour} {shape}", "{colour} one",
+/// "{colour} thing", the shape nouns, and "{colour} {name}".
+pub fn descriptions(scene: &Scene) -> Vec<Vec<String>> {
+    scene
+        .objects
+        .iter()
+        .map(|o| {
+            let shapes = shape_words(&o.shape);
+            let colours: &[&str] = o.color.map(colour_names).unwrap_or(&[]);
+            let mut out: Vec<String> = shapes.iter().map(|s| s.to_string()).collect();
+            for c in colours {
+                out.push(format!("{c} {}", o.name));
+                for generic in ["one", "thing", "object"] {
+                    out.push(format!("{c} {generic}"));
+                }
+                for s in shapes {
+                    out.push(format!("{c} {s}"));
+                }
+            }
+            out
+        })
+        .collect()
+}
+
+/// Size words and which object they pick: the largest / smallest volume, the tallest /
+/// flattest. The rest of the phrase may narrow the candidates by a shape or colour word.
+const SIZE_WORDS: &[(&str, Size)] = &[
+    ("big", Size::Largest),
+    ("bigger", Size::Largest),
+    ("biggest", Size::Largest),
+    ("large", Size::Largest),
+    ("larger", Size::Largest),
+    ("largest", Size::Largest),
+    ("huge", Size::Largest),
+    ("small", Size::Smallest),
+    ("smaller", Size::Smallest),
+    ("smallest", Size::Smallest),
+    ("little", Size::Smallest),
+    ("tiny", Size::Smallest),
+    ("tall", Size::Tallest),
+    ("taller", Size::Tallest),
+    ("tallest", Size::Tallest),
+    ("high", Size::Tallest),
+    ("flat", Size::Flattest),
+    ("flattest", Size::Flattest),
+    ("short", Size::Flattest),
+    ("shortest", Size::Flattest),
+    ("low", Size::Flattest),
+];
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Size {
+    Largest,
+    Smallest,
+    Tallest,
+    Flattest,
+}
+
+/// The object a size phrase ("the tallest one", "the big cylinder") picks, if any.
+pub fn size_referent(scene: &Scene, phrase: &str) -> Option<usize> {
+    let words = crate::lexicon::words(phrase);
+    let size = words
+        .iter()
+        .find_map(|w| SIZE_WORDS.iter().find(|(s, _)| s == w).map(|(_, k)| *k))?;
+    let rest: Vec<&String> = words
+        .iter()
+        .filter(|w| !SIZE_WORDS.iter().any(|(s, _)| s == w))
+        .collect();
+    let fits = |o: &SceneObject| {
+        rest.iter().all(|w| {
+            matches!(w.as_str(), "one" | "thing" | "object" | "item")
+                || shape_words(&o.shape).iter().any(|s| s.split(' ').any(|x| x == w.as_str()))
+                || o.color.is_some_and(|c| colour_names(c).contains(&w.as_str()))
+        })
+    };
+    let candidates: Vec<usize> = (0..scene.objects.len())
+        .filter(|&i| fits(&scene.objects[i]))
+        .collect();
+    let key = |i: &usize| {
+        let (height, volume) = measures(&scene.objects[*i]);
+        match size {
+            Size::Largest => volume,
+            Size::Smallest => -volume,
+            Size::Tallest => height,
+            Size::Flattest => -height,
+        }
+    };
+    candidates.into_iter().max_by(|a, b| key(a).total_cmp(&key(b)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn colours_are_named_as_people_name_them() {
+        assert_eq!(colour_names([0.8, 0.1, 0.1])[0], "red");
+        assert_eq!(colour_names([0.6, 0.45, 0.25])[0], "brown");
+        assert_eq!(colour_names([0.95, 0.45, 0.1])[0], "orange");
+        assert_eq!(colour_names([0.2, 0.4, 0.8])[0], "blue");
+        assert_eq!(colour_names([0.2, 0.6, 0.3])[0], "green");
+        assert_eq!(colour_names([0.1, 0.1, 0.1])[0], "black");
+        assert_eq!(colour_names([0.75, 0.75, 0.8])[0], "grey");
+        assert_eq!(colour_names([1.0, 1.0, 1.0])[0], "white");
+        assert_eq!(colour_names([0.9, 0.8, 0.1])[0], "yellow");
+    }
+
+    #[test]
+    fn size_words_pick_by_measure_within_the_named_kind() {
+        let scene = Scene::load_default().unwrap().scene;
+        let tallest = size_referent(&scene, "tallest one").unwrap();
+        assert_eq!(scene.objects[tallest].name, "bottle");
+        let flat = size_referent(&scene, "flattest box").unwrap();
+        assert_eq!(scene.objects[flat].name, "phone");
+        assert_eq!(size_referent(&scene, "red box"), None);
+    }
+}
