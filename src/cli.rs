@@ -43,7 +43,7 @@ fn choice<T: Choice + Clone + Send + Sync>() -> impl TypedValueParser<Value = T>
 /// With no subcommand, opens the editor on SCENE (default: the tabletop scene). With --scene,
 /// --command and --record, records the edit to a Rerun file without opening a window.
 #[derive(Parser, Debug)]
-#[command(name = "latte", version, args_conflicts_with_subcommands = true)]
+#[command(name = "latte", version)]
 pub struct Cli {
     #[command(subcommand)]
     pub command: Option<Command>,
@@ -70,6 +70,12 @@ pub struct GlobalArgs {
     /// else ~/.cache/latte/models).
     #[arg(long, global = true, value_name = "DIR")]
     pub models_dir: Option<PathBuf>,
+    /// More log output (-v: info, -vv: debug); RUST_LOG, when set, decides instead.
+    #[arg(short, long, global = true, action = clap::ArgAction::Count)]
+    pub verbose: u8,
+    /// Only errors: no warnings, from latte or the libraries.
+    #[arg(short, long, global = true, conflicts_with = "verbose")]
+    pub quiet: bool,
 }
 
 /// How a command is applied: shared by the record mode, `apply` and `record`.
@@ -144,14 +150,28 @@ pub struct RecordArgs {
     pub commands: Vec<String>,
     #[command(flatten)]
     pub edit: EditArgs,
-    #[arg(long, value_name = "FILE.rrd")]
-    pub out: PathBuf,
+    /// Write the recording to this file (or stream it: --connect, --spawn).
+    #[arg(long, value_name = "FILE.rrd", required_unless_present_any = ["connect", "spawn"], conflicts_with_all = ["connect", "spawn"])]
+    pub out: Option<PathBuf>,
+    #[command(flatten)]
+    pub viewer: ViewerArgs,
     /// Also write the rendered 3D view of the last step as PNG.
     #[arg(long, value_name = "FILE.png")]
     pub screenshot: Option<PathBuf>,
     /// Skip the rendered images (no GPU or software Vulkan needed).
     #[arg(long)]
     pub no_render: bool,
+}
+
+/// Live viewing in Rerun instead of a file.
+#[derive(Args, Debug)]
+pub struct ViewerArgs {
+    /// Stream to a running Rerun viewer (default URL rerun+http://127.0.0.1:9876/proxy).
+    #[arg(long, value_name = "URL", num_args = 0..=1, conflicts_with = "spawn")]
+    pub connect: Option<Option<String>>,
+    /// Start a Rerun viewer (the `rerun` binary on the PATH) and stream to it.
+    #[arg(long)]
+    pub spawn: bool,
 }
 
 #[derive(Subcommand, Debug)]
@@ -237,9 +257,11 @@ pub struct TrainArgs {
     pub val_samples: usize,
     #[arg(long, default_value_t = 5.0)]
     pub checkpoint_minutes: f64,
-    /// Log loss curves to this Rerun file.
-    #[arg(long, value_name = "FILE.rrd")]
+    /// Log the training curves to this Rerun file.
+    #[arg(long, value_name = "FILE.rrd", conflicts_with_all = ["connect", "spawn"])]
     pub log_rrd: Option<PathBuf>,
+    #[command(flatten)]
+    pub viewer: ViewerArgs,
     /// Turn off the fixes of the reference's defects (for comparison).
     #[arg(long)]
     pub reference_defects: bool,

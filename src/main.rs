@@ -14,7 +14,7 @@ use anyhow::{Context, Result, bail};
 use clap::Parser;
 
 use cli::{
-    ApplyArgs, Cli, Command, DatasetCommand, EvalArgs, ModelsCommand, RecordArgs, TrainArgs,
+    ApplyArgs, Cli, Command, DatasetCommand, EvalArgs, ModelsCommand, RecordArgs, ViewerArgs, TrainArgs,
 };
 use latte_core::dataset::{self, GeneratorConfig, NameSet};
 use latte_core::language::{self, models};
@@ -77,8 +77,45 @@ fn init_process() {
     set_default("RUST_LIB_BACKTRACE", "0");
 }
 
+/// Whether `-q` asked for errors only.
+static QUIET: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// A warning for the user on standard error, unless `-q`.
+fn warning(message: impl std::fmt::Display) {
+    if !QUIET.load(std::sync::atomic::Ordering::Relaxed) {
+        eprintln!("latte: warning: {message}");
+    }
+}
+
+/// The libraries' log output (the Rerun SDK's included, through the `log` bridge) on standard
+/// error: warnings by default, more with -v, only errors with -q; `RUST_LOG` overrides. The
+/// editor is left out: Bevy installs its own subscriber, which reads `RUST_LOG` too.
+fn init_logging(g: &cli::GlobalArgs) {
+    use tracing_subscriber::EnvFilter;
+    QUIET.store(g.quiet, std::sync::atomic::Ordering::Relaxed);
+    let filter = EnvFilter::try_from_default_env().unwrap_or_else(|_| {
+        let level = match (g.quiet, g.verbose) {
+            (true, _) => "error",
+            (false, 0) => "warn",
+            (false, 1) => "info",
+            _ => "debug",
+        };
+        // The note that a file has no footer is ours to decide (see latte_view::stream).
+        EnvFilter::new(format!("{level},re_log_encoding::rrd::file_sink=error"))
+    });
+    let _ = tracing_subscriber::fmt()
+        .with_env_filter(filter)
+        .with_writer(std::io::stderr)
+        .without_time()
+        .try_init();
+}
+
 fn run(cli: Cli) -> Result<()> {
     let models_dir = models::models_dir(cli.global.models_dir.as_deref());
+    let editor = cli.command.is_none() && cli.record.is_none();
+    if !editor {
+        init_logging(&cli.global);
+    }
     match cli.command {
         None if cli.record.is_some() => record_mode(cli, &models_dir),
         None => {
@@ -86,7 +123,7 @@ fn run(cli: Cli) -> Result<()> {
             editor::run(scene.as_deref(), &models_dir, cli.edit.model_source())
         }
         Some(Command::Apply(a)) => apply(&a, &models_dir),
-        Some(Command::Record(r)) => latte_view::record::run(&record_options(r, &models_dir)),
+        Some(Command::Record(r)) => latte_view::record::run(&record_options(r, &models_dir)?),
         Some(Command::Dataset(DatasetCommand::Generate {
             samples,
             seed,
@@ -148,7 +185,7 @@ fn models_verify(models_dir: &Path) -> Result<()> {
 /// the pinned ones).
 fn warn_about_encoder(encoder: &language::SentenceEncoder) {
     for w in encoder.warnings() {
-        eprintln!("latte: warning: {w}");
+        warning(w);
     }
 }
 
@@ -169,30 +206,30 @@ fn record_mode(cli: Cli, models_dir: &Path) -> Result<()> {
         engine: cli.edit.engine,
         model: cli.edit.model_source(),
         models_dir: models_dir.into(),
-        out,
+        sink: latte_view::stream::Sink::File(out),
         screenshot: None,
         render: true,
     })
 }
 
-fn record_options(r: RecordArgs, models_dir: &Path) -> RecordOptions {
-    RecordOptions {
+fn record_options(r: RecordArgs, models_dir: &Path) -> Result<RecordOptions> {
+    Ok(RecordOptions {
         model: r.edit.model_source(),
         models_dir: models_dir.into(),
         scene: r.scene,
         commands: r.commands,
         locality: r.edit.locality,
         engine: r.edit.engine,
-        out: r.out,
+        sink: latte_view::stream::Sink::from_flags(r.out, r.viewer.connect, r.viewer.spawn)?,
         screenshot: r.screenshot,
         render: !r.no_render,
-    }
+    })
 }
 
 fn apply(a: &ApplyArgs, models_dir: &Path) -> Result<()> {
     let loaded = Scene::load(&a.scene)?;
     for w in &loaded.warnings {
-        eprintln!("latte: warning: {w}");
+        warning(w);
     }
     for (flag, out) in [("--out", &a.out), ("--export", &a.export)] {
         if let Some(out) = out {
@@ -344,12 +381,19 @@ fn train_options(t: TrainArgs) -> Result<model::train::TrainOptions> {
 }
 
 fn train(t: TrainArgs, models_dir: &Path) -> Result<()> {
-    let log_rrd = t.log_rrd.clone();
+    let curves = match (&t.log_rrd, &t.viewer) {
+        (None, ViewerArgs { connect: None, spawn: false }) => None,
+        (file, v) => Some(latte_view::stream::Sink::from_flags(
+            file.clone(),
+            v.connect.clone(),
+            v.spawn,
+        )?),
+    };
     let opts = train_options(t)?;
     opts.validate()?;
     let encoder = language::load_sentence_encoder(models_dir)?;
     warn_about_encoder(&encoder);
-    let mut reporter = TrainReporter::new(log_rrd.as_deref())?;
+    let mut reporter = TrainReporter::new(curves.as_ref())?;
     model::train::train(&opts, encoder, &mut reporter)?;
     reporter.finish()
 }

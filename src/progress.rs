@@ -1,7 +1,6 @@
 //! Progress bars (indicatif) and notes for latte-core's long work, and the training reporter
 //! that also writes the curves to Rerun.
 
-use std::path::Path;
 use std::sync::Mutex;
 
 use anyhow::Result;
@@ -82,10 +81,10 @@ pub struct TrainReporter {
 }
 
 impl TrainReporter {
-    pub fn new(log_rrd: Option<&Path>) -> Result<Self> {
+    pub fn new(curves: Option<&latte_view::stream::Sink>) -> Result<Self> {
         Ok(Self {
             bars: Bars::default(),
-            log: log_rrd.map(TrainLog::create).transpose()?,
+            log: curves.map(TrainLog::create).transpose()?,
             log_error: None,
         })
     }
@@ -97,7 +96,10 @@ impl TrainReporter {
     }
 
     pub fn finish(self) -> Result<()> {
-        self.log_error.map_or(Ok(()), Err)
+        if let Some(e) = self.log_error {
+            return Err(e);
+        }
+        self.log.map_or(Ok(()), TrainLog::finish)
     }
 }
 
@@ -120,11 +122,11 @@ impl Progress for TrainReporter {
 }
 
 impl TrainObserver for TrainReporter {
-    fn on_step(&mut self, state: &TrainState, loss: f64, smoothed: f64, _lr: f64) {
+    fn on_step(&mut self, state: &TrainState, _loss: f64, smoothed: f64, lr: f64) {
         let logged = self
             .log
             .as_ref()
-            .map_or(Ok(()), |l| l.loss(state.step, loss));
+            .map_or(Ok(()), |l| l.step(state.step, smoothed, lr));
         self.logged(logged);
         self.bars.set_message(format!(
             "step {} epoch {} loss {smoothed:.3e}",

@@ -2,6 +2,7 @@
 //! and the recorder), and the Rerun recorder, both thin layers over latte-core.
 
 pub mod record;
+pub mod stream;
 pub mod train_log;
 pub mod view3d;
 

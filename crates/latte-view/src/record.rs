@@ -47,49 +47,128 @@ pub fn log_scene(rec: &rerun::RecordingStream, scene: &Scene) -> Result<()> {
         )
         .with_colors([rerun::Color::from_unmultiplied_rgba(120, 120, 130, 255)]),
     )?;
+    // Grounding scores are one entity whose series are named after the objects.
+    rec.log_static(
+        "grounding",
+        &rerun::SeriesLines::new().with_names(scene.objects.iter().map(|o| o.name.as_str())),
+    )?;
+    Ok(())
+}
+
+/// Each object at the current time: its shape at its own origin, placed by its transform, so
+/// an object that moves, moves in the recording (shape and pose share one entity and chunk).
+pub fn log_objects(rec: &rerun::RecordingStream, scene: &Scene) -> Result<()> {
     for o in &scene.objects {
-        let path = format!("world/objects/{}", o.name.replace(['/', ' '], "_"));
+        let path = object_path(&o.name);
         let color = rgb(o.color.unwrap_or([0.7, 0.7, 0.72]));
-        let p = [
-            o.position[0] as f32,
-            o.position[1] as f32,
-            o.position[2] as f32,
-        ];
         match o.shape {
-            Shape::Sphere { radius } => rec.log_static(
-                path,
-                &rerun::Ellipsoids3D::from_centers_and_radii([p], [radius as f32])
+            Shape::Sphere { radius } => rec.log(
+                path.as_str(),
+                &rerun::Ellipsoids3D::from_centers_and_radii([[0.0; 3]], [radius as f32])
                     .with_colors([color])
                     .with_labels([o.name.as_str()])
                     .with_fill_mode(rerun::FillMode::Solid),
             )?,
-            Shape::Box { half_extents: h } => rec.log_static(
-                path,
-                &rerun::Boxes3D::from_centers_and_half_sizes(
-                    [p],
-                    [[h[0] as f32, h[1] as f32, h[2] as f32]],
-                )
-                .with_colors([color])
-                .with_labels([o.name.as_str()])
-                .with_fill_mode(rerun::FillMode::Solid),
+            Shape::Box { half_extents: h } => rec.log(
+                path.as_str(),
+                &rerun::Boxes3D::from_half_sizes([[h[0] as f32, h[1] as f32, h[2] as f32]])
+                    .with_colors([color])
+                    .with_labels([o.name.as_str()])
+                    .with_fill_mode(rerun::FillMode::Solid),
             )?,
             Shape::Cylinder {
                 radius,
                 half_height,
-            } => rec.log_static(
-                path,
+            } => rec.log(
+                path.as_str(),
                 &rerun::Cylinders3D::from_lengths_and_radii(
                     [2.0 * half_height as f32],
                     [radius as f32],
                 )
-                .with_centers([p])
                 .with_colors([color])
                 .with_labels([o.name.as_str()])
                 .with_fill_mode(rerun::FillMode::Solid),
             )?,
         }
+        rec.log(
+            path.as_str(),
+            &rerun::Transform3D::from_translation(o.position.map(|c| c as f32)),
+        )?;
     }
     Ok(())
+}
+
+fn object_path(name: &str) -> String {
+    format!("world/objects/{}", entity_name(name))
+}
+
+/// A name as one entity-path part.
+fn entity_name(name: &str) -> String {
+    name.replace(['/', ' '], "_")
+}
+
+/// What produced a recording, stored as its properties.
+#[derive(Clone, Debug, Default)]
+pub struct RecordingProperties {
+    pub scene_file: String,
+    pub scene_name: String,
+    pub model: String,
+    pub model_sha256: String,
+    pub engine: String,
+    pub locality: f64,
+    pub commands: Vec<String>,
+}
+
+pub fn log_properties(rec: &rerun::RecordingStream, p: &RecordingProperties) -> Result<()> {
+    use rerun::components::Text;
+    let text = |v: &str| [Text::from(v)];
+    rec.send_recording_name(format!("latte: {}", p.scene_name))?;
+    rec.send_property(
+        "latte",
+        &rerun::AnyValues::default()
+            .with_component::<Text>("latte_version", text(env!("CARGO_PKG_VERSION")))
+            .with_component::<Text>("scene_file", text(&p.scene_file))
+            .with_component::<Text>("scene_name", text(&p.scene_name))
+            .with_component::<Text>("model", text(&p.model))
+            .with_component::<Text>("model_sha256", text(&p.model_sha256))
+            .with_component::<Text>("engine", text(&p.engine))
+            .with_component::<Text>("locality", text(&format!("{}", p.locality)))
+            .with_component::<Text>("commands", p.commands.iter().map(|c| Text::from(c.as_str()))),
+    )?;
+    Ok(())
+}
+
+/// The layout the viewer opens on: the 3D scene, then the rendered view over the texts, then
+/// the speed and feasibility profiles (against the `waypoint` timeline) over grounding per
+/// object (against `step`); the time panel on `step`.
+pub fn blueprint() -> rerun::blueprint::Blueprint {
+    use rerun::blueprint::*;
+    Blueprint::new(
+        Horizontal::new([
+            Spatial3DView::new("scene").with_origin("/world").into(),
+            Vertical::new([
+                Spatial2DView::new("rendered view").with_origin("/view").into(),
+                TextDocumentView::new("command, understanding, warnings")
+                    .with_origin("/command")
+                    .into(),
+            ])
+            .into(),
+            Vertical::new([
+                TimeSeriesView::new("speed (timeline: waypoint)")
+                    .with_origin("/speed")
+                    .into(),
+                TimeSeriesView::new("feasibility (timeline: waypoint)")
+                    .with_origin("/feasibility")
+                    .into(),
+                TimeSeriesView::new("grounding per object (timeline: step)")
+                    .with_origin("/grounding")
+                    .into(),
+            ])
+            .into(),
+        ])
+        .with_column_shares([1.6, 1.0, 1.0]),
+    )
+    .with_time_panel(TimePanel::new().with_timeline("step"))
 }
 
 /// One step's trajectories, speed profiles and texts (the "step" time must already be set).
@@ -117,34 +196,37 @@ pub fn log_result(rec: &rerun::RecordingStream, r: &Edit, step: i64) -> Result<(
         };
         ((0.004 + 0.01 * t) * size.max(0.1)) as f32
     };
+    // Waypoints the constraints held back are drawn on the modified path in amber.
+    let held_back = |name: &str, i: usize| name == "modified" && r.adjusted.contains(&i);
     for (name, wps, color) in [
         ("original", original, rerun::Color::from_rgb(230, 25, 25)),
         ("modified", modified, rerun::Color::from_rgb(25, 90, 255)),
     ] {
         let pts: Vec<[f32; 3]> = wps.iter().map(p32).collect();
+        let path = format!("world/trajectory/{name}");
         rec.log(
-            format!("world/trajectory/{name}"),
+            path.as_str(),
             &rerun::LineStrips3D::new([pts.clone()]).with_colors([color]),
         )?;
         rec.log(
-            format!("world/trajectory/{name}/waypoints"),
+            path.as_str(),
             &rerun::Points3D::new(pts)
-                .with_colors([color])
-                .with_radii(wps.iter().map(|w| radius(w.speed))),
+                .with_colors((0..wps.len()).map(|i| {
+                    if held_back(name, i) {
+                        rerun::Color::from_rgb(255, 200, 0)
+                    } else {
+                        color
+                    }
+                }))
+                .with_radii(wps.iter().enumerate().map(|(i, w)| {
+                    if held_back(name, i) {
+                        (0.02 * size.max(0.1)) as f32
+                    } else {
+                        radius(w.speed)
+                    }
+                })),
         )?;
     }
-    let adjusted: Vec<[f32; 3]> = r
-        .adjusted
-        .iter()
-        .filter_map(|&i| modified.get(i))
-        .map(p32)
-        .collect();
-    rec.log(
-        "world/trajectory/adjusted",
-        &rerun::Points3D::new(adjusted)
-            .with_colors([rerun::Color::from_rgb(255, 200, 0)])
-            .with_radii([(0.02 * size.max(0.1)) as f32]),
-    )?;
     let mut text = format!(
         "**{}** (engine: {}, locality {:.2})\n\n",
         r.command,
@@ -165,27 +247,28 @@ pub fn log_result(rec: &rerun::RecordingStream, r: &Edit, step: i64) -> Result<(
     rec.log("command", &rerun::TextDocument::from_markdown(text))?;
     rec.log(
         "grounding",
-        &rerun::BarChart::new(scores.iter().map(|g| g.score as f64).collect::<Vec<_>>()),
+        &rerun::Scalars::new(scores.iter().map(|g| g.score as f64)),
     )?;
-    for w in &r.warnings {
-        rec.log(
-            "log",
-            &rerun::TextLog::new(w.as_str()).with_level(rerun::TextLogLevel::WARN),
-        )?;
-    }
+    // One entity per step, so chained commands' profiles stay apart; each holds its series as
+    // named instances (fewer entities keep the file small).
+    let speed = format!("speed/step_{step}");
+    let feasibility = format!("feasibility/step_{step}");
+    rec.log_static(
+        speed.as_str(),
+        &rerun::SeriesLines::new().with_names(["original", "modified"]),
+    )?;
+    rec.log_static(
+        feasibility.as_str(),
+        &rerun::SeriesLines::new().with_names(["acceleration", "clearance", "time"]),
+    )?;
     for (j, (o, m)) in original.iter().zip(modified).enumerate() {
         rec.set_time_sequence("waypoint", j as i64);
-        rec.log("speed/original", &rerun::Scalars::single(o.speed))?;
-        rec.log("speed/modified", &rerun::Scalars::single(m.speed))?;
+        rec.log(speed.as_str(), &rerun::Scalars::new([o.speed, m.speed]))?;
         if let Some(f) = r.feasibility.get(j) {
             rec.log(
-                "feasibility/acceleration",
-                &rerun::Scalars::single(f.acceleration),
+                feasibility.as_str(),
+                &rerun::Scalars::new([f.acceleration, f.clearance.unwrap_or(f64::NAN), f.time]),
             )?;
-            if let Some(c) = f.clearance {
-                rec.log("feasibility/clearance", &rerun::Scalars::single(c))?;
-            }
-            rec.log("feasibility/time", &rerun::Scalars::single(f.time))?;
         }
     }
     rec.disable_timeline("waypoint");
@@ -284,7 +367,8 @@ pub struct RecordOptions {
     pub engine: Engine,
     pub model: ModelSource,
     pub models_dir: PathBuf,
-    pub out: PathBuf,
+    /// A file, or a live viewer.
+    pub sink: crate::stream::Sink,
     /// Also write the rendered 3D view of the last step as PNG.
     pub screenshot: Option<PathBuf>,
     /// Render the 3D view offscreen for each step (needs a Vulkan driver).
@@ -293,10 +377,11 @@ pub struct RecordOptions {
 
 pub fn run(opts: &RecordOptions) -> Result<()> {
     let start = std::time::Instant::now();
-    for (flag, out) in [
-        ("--out", Some(&opts.out)),
-        ("--screenshot", opts.screenshot.as_ref()),
-    ] {
+    let file = match &opts.sink {
+        crate::stream::Sink::File(f) => Some(f),
+        _ => None,
+    };
+    for (flag, out) in [("--out", file), ("--screenshot", opts.screenshot.as_ref())] {
         if let Some(out) = out {
             latte_core::durable::refuse_overwrite(out, &[opts.scene.as_path()], flag)?;
         }
@@ -307,11 +392,16 @@ pub fn run(opts: &RecordOptions) -> Result<()> {
     }
     let mut scene = loaded.scene;
     let pipeline = Pipeline::load(&opts.models_dir, &opts.model, opts.engine)?;
-    // The recording grows in a temporary file and replaces --out only when it is complete.
-    let staged = latte_core::durable::Staged::new(&opts.out)?;
-    let last_image = record_steps(opts, &pipeline, &mut scene, staged.path())
-        .and_then(|last_image| staged.commit().map(|()| last_image))
-        .with_context(|| format!("{}: nothing was written", opts.out.display()))?;
+    let last_image = match file {
+        // The recording grows in a temporary file and replaces --out only when it is complete.
+        Some(out) => {
+            let staged = latte_core::durable::Staged::new(out)?;
+            record_steps(opts, &pipeline, &mut scene, Some(staged.path()))
+                .and_then(|last_image| staged.commit().map(|()| last_image))
+                .with_context(|| format!("{}: nothing was written", out.display()))?
+        }
+        None => record_steps(opts, &pipeline, &mut scene, None)?,
+    };
     if let (Some(path), Some(img)) = (&opts.screenshot, &last_image) {
         save_png(path, img)?;
     }
@@ -319,7 +409,11 @@ pub fn run(opts: &RecordOptions) -> Result<()> {
         "latte: recorded {} step(s) in {:.2} s → {}",
         opts.commands.len(),
         start.elapsed().as_secs_f64(),
-        opts.out.display()
+        match &opts.sink {
+            crate::stream::Sink::File(f) => f.display().to_string(),
+            crate::stream::Sink::Connect(url) => url.clone(),
+            crate::stream::Sink::Spawn => "a new viewer".into(),
+        }
     );
     Ok(())
 }
@@ -329,11 +423,27 @@ fn record_steps(
     opts: &RecordOptions,
     pipeline: &Pipeline,
     scene: &mut Scene,
-    path: &Path,
+    path: Option<&Path>,
 ) -> Result<Option<image::RgbaImage>> {
-    let rec = rerun::RecordingStreamBuilder::new("latte")
-        .save(path)
-        .with_context(|| format!("cannot write {}", path.display()))?;
+    let rec = crate::stream::open("latte", &opts.sink, path, blueprint())?;
+    log_properties(
+        &rec,
+        &RecordingProperties {
+            scene_file: opts.scene.display().to_string(),
+            scene_name: scene.name.clone(),
+            model: pipeline
+                .model
+                .as_ref()
+                .map_or_else(|| "none".into(), |m| m.name.clone()),
+            model_sha256: match &pipeline.model {
+                Some(m) => m.weights_sha256()?,
+                None => String::new(),
+            },
+            engine: latte_core::Choice::name(opts.engine).into(),
+            locality: opts.locality,
+            commands: opts.commands.clone(),
+        },
+    )?;
     log_scene(&rec, scene)?;
     let mut renderer = if opts.render {
         Some(OffscreenRenderer::new(scene)?)
@@ -343,6 +453,7 @@ fn record_steps(
     let mut last_image = None;
     for (step, command) in opts.commands.iter().enumerate() {
         rec.set_time_sequence("step", step as i64);
+        log_objects(&rec, scene)?;
         let edit = pipeline.edit(&EditRequest {
             scene,
             command,
@@ -363,10 +474,7 @@ fn record_steps(
                 state.scene_dir = opts.scene.parent().map(PathBuf::from);
             }
             let img = r.render()?;
-            rec.log(
-                "view",
-                &rerun::Image::from_rgba32(img.as_raw().clone(), [img.width(), img.height()]),
-            )?;
+            rec.log("view", &rerun::EncodedImage::from_file_contents(recorded_view(&img)?))?;
             last_image = Some(img);
         }
         eprintln!(
@@ -382,6 +490,24 @@ fn record_steps(
     }
     rec.flush_blocking()?;
     Ok(last_image)
+}
+
+/// Width of the rendered view in the recording, and its JPEG quality: about 15 kB a step
+/// instead of 2 MB of raw pixels (the --screenshot PNG keeps the full render).
+const RECORDED_WIDTH: u32 = 720;
+const JPEG_QUALITY: u8 = 80;
+
+/// `img` scaled to `RECORDED_WIDTH` as JPEG bytes (the viewer decodes them; alpha is dropped).
+pub fn recorded_view(img: &image::RgbaImage) -> Result<Vec<u8>> {
+    let height = img.height() * RECORDED_WIDTH / img.width().max(1);
+    let rgb = image::DynamicImage::ImageRgba8(img.clone())
+        .resize_exact(RECORDED_WIDTH, height, image::imageops::FilterType::Triangle)
+        .to_rgb8();
+    let mut out = Vec::new();
+    image::codecs::jpeg::JpegEncoder::new_with_quality(&mut out, JPEG_QUALITY)
+        .encode_image(&rgb)
+        .context("cannot encode the rendered view as JPEG")?;
+    Ok(out)
 }
 
 /// Writes `img` as PNG, durably.

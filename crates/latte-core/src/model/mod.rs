@@ -261,6 +261,17 @@ impl LoadedModel {
         })
     }
 
+    /// The SHA-256 of the weights (the built-in ones, or the file's).
+    pub fn weights_sha256(&self) -> Result<String> {
+        match &self.source {
+            ModelSource::BuiltIn => {
+                use sha2::{Digest, Sha256};
+                Ok(format!("{:x}", Sha256::digest(BUILTIN_WEIGHTS)))
+            }
+            ModelSource::File(p) => crate::durable::sha256_file(p),
+        }
+    }
+
     /// What the intent head reads from one input: each effect with its probability, most likely
     /// first (`None` for a model without the head).
     pub fn read_intent(&self, input: &ModelInput) -> Result<Option<Vec<(crate::intent::Effect, f32)>>> {
