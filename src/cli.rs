@@ -70,6 +70,10 @@ pub struct GlobalArgs {
     /// else ~/.cache/latte/models).
     #[arg(long, global = true, value_name = "DIR")]
     pub models_dir: Option<PathBuf>,
+    /// Where the LATTE network runs: cpu, cuda, cuda:N or metal (GPUs need a build with
+    /// `--features cuda` or `--features metal`).
+    #[arg(long, global = true, default_value = "cpu", value_name = "DEVICE")]
+    pub device: latte_core::device::DeviceChoice,
     /// More log output (-v: info, -vv: debug); RUST_LOG, when set, decides instead.
     #[arg(short, long, global = true, action = clap::ArgAction::Count)]
     pub verbose: u8,

@@ -17,6 +17,7 @@ use cli::{
     ApplyArgs, Cli, Command, DatasetCommand, EvalArgs, ModelsCommand, RecordArgs, ViewerArgs, TrainArgs,
 };
 use latte_core::dataset::{self, GeneratorConfig, NameSet};
+use latte_core::device::DeviceChoice;
 use latte_core::language::{self, models};
 use latte_core::metrics::Metrics;
 use latte_core::model::{self, LoadedModel, ModelConfig, ModelSource};
@@ -112,6 +113,7 @@ fn init_logging(g: &cli::GlobalArgs) {
 
 fn run(cli: Cli) -> Result<()> {
     let models_dir = models::models_dir(cli.global.models_dir.as_deref());
+    let device = cli.global.device;
     let editor = cli.command.is_none() && cli.record.is_none();
     if !editor {
         init_logging(&cli.global);
@@ -120,10 +122,12 @@ fn run(cli: Cli) -> Result<()> {
         None if cli.record.is_some() => record_mode(cli, &models_dir),
         None => {
             let scene = cli.scene_flag.or(cli.scene);
-            editor::run(scene.as_deref(), &models_dir, cli.edit.model_source())
+            editor::run(scene.as_deref(), &models_dir, cli.edit.model_source(), device)
         }
-        Some(Command::Apply(a)) => apply(&a, &models_dir),
-        Some(Command::Record(r)) => latte_view::record::run(&record_options(r, &models_dir)?),
+        Some(Command::Apply(a)) => apply(&a, &models_dir, device),
+        Some(Command::Record(r)) => {
+            latte_view::record::run(&record_options(r, &models_dir, device)?)
+        }
         Some(Command::Dataset(DatasetCommand::Generate {
             samples,
             seed,
@@ -139,8 +143,8 @@ fn run(cli: Cli) -> Result<()> {
             dataset_generate(samples, shard, seed, &out, threads, &cfg)
         }
         Some(Command::Dataset(DatasetCommand::Stats { file, json })) => dataset_stats(&file, json),
-        Some(Command::Train(t)) => train(t, &models_dir),
-        Some(Command::Eval(e)) => eval(e, &models_dir),
+        Some(Command::Train(t)) => train(t, &models_dir, device),
+        Some(Command::Eval(e)) => eval(e, &models_dir, device),
         Some(Command::Models(ModelsCommand::Fetch { clip })) => {
             for line in models::fetch(&models_dir, clip, &Bars::default())? {
                 say(line)?;
@@ -200,6 +204,7 @@ fn record_mode(cli: Cli, models_dir: &Path) -> Result<()> {
         bail!("--record needs at least one --command TEXT");
     }
     latte_view::record::run(&RecordOptions {
+        device: cli.global.device,
         scene,
         commands: cli.commands,
         locality: cli.edit.locality,
@@ -212,8 +217,9 @@ fn record_mode(cli: Cli, models_dir: &Path) -> Result<()> {
     })
 }
 
-fn record_options(r: RecordArgs, models_dir: &Path) -> Result<RecordOptions> {
+fn record_options(r: RecordArgs, models_dir: &Path, device: DeviceChoice) -> Result<RecordOptions> {
     Ok(RecordOptions {
+        device,
         model: r.edit.model_source(),
         models_dir: models_dir.into(),
         scene: r.scene,
@@ -226,7 +232,7 @@ fn record_options(r: RecordArgs, models_dir: &Path) -> Result<RecordOptions> {
     })
 }
 
-fn apply(a: &ApplyArgs, models_dir: &Path) -> Result<()> {
+fn apply(a: &ApplyArgs, models_dir: &Path, device: DeviceChoice) -> Result<()> {
     let loaded = Scene::load(&a.scene)?;
     for w in &loaded.warnings {
         warning(w);
@@ -236,7 +242,7 @@ fn apply(a: &ApplyArgs, models_dir: &Path) -> Result<()> {
             latte_core::durable::refuse_overwrite(out, &[a.scene.as_path()], flag)?;
         }
     }
-    let pipeline = Pipeline::load(models_dir, &a.edit.model_source(), a.edit.engine)?;
+    let pipeline = Pipeline::load_on(models_dir, &a.edit.model_source(), a.edit.engine, device)?;
     warn_about_encoder(&pipeline.grounder.encoder);
     let edit = pipeline.edit(&EditRequest {
         scene: &loaded.scene,
@@ -245,6 +251,10 @@ fn apply(a: &ApplyArgs, models_dir: &Path) -> Result<()> {
         engine: a.edit.engine,
         images_dir: loaded.path.parent(),
     })?;
+    // The report holds them too; a person at the terminal should not have to dig for them.
+    for w in &edit.warnings {
+        warning(w);
+    }
     let json = serde_json::to_string_pretty(&edit.report())?;
     match &a.out {
         Some(p) => latte_core::durable::write(p, (json + "\n").as_bytes())?,
@@ -342,7 +352,7 @@ fn dataset_stats(file: &Path, json: bool) -> Result<()> {
 }
 
 /// Raw `latte train` arguments → the trainer's options.
-fn train_options(t: TrainArgs) -> Result<model::train::TrainOptions> {
+fn train_options(t: TrainArgs, device: DeviceChoice) -> Result<model::train::TrainOptions> {
     let mut config = ModelConfig::preset(&t.preset).with_context(|| {
         format!(
             "unknown preset {}; choose one of {}",
@@ -376,11 +386,12 @@ fn train_options(t: TrainArgs) -> Result<model::train::TrainOptions> {
         eval_every: t.eval_every,
         val_samples: t.val_samples,
         checkpoint_minutes: t.checkpoint_minutes,
+        device,
         command_line: std::env::args().collect::<Vec<_>>().join(" "),
     })
 }
 
-fn train(t: TrainArgs, models_dir: &Path) -> Result<()> {
+fn train(t: TrainArgs, models_dir: &Path, device: DeviceChoice) -> Result<()> {
     let curves = match (&t.log_rrd, &t.viewer) {
         (None, ViewerArgs { connect: None, spawn: false }) => None,
         (file, v) => Some(latte_view::stream::Sink::from_flags(
@@ -389,7 +400,7 @@ fn train(t: TrainArgs, models_dir: &Path) -> Result<()> {
             v.spawn,
         )?),
     };
-    let opts = train_options(t)?;
+    let opts = train_options(t, device)?;
     opts.validate()?;
     let encoder = language::load_sentence_encoder(models_dir)?;
     warn_about_encoder(&encoder);
@@ -399,7 +410,7 @@ fn train(t: TrainArgs, models_dir: &Path) -> Result<()> {
 }
 
 /// `latte eval --intent`: did each edit move the trajectory as its command asks?
-fn eval_intent(e: &EvalArgs, intent: &Path, models_dir: &Path) -> Result<()> {
+fn eval_intent(e: &EvalArgs, intent: &Path, models_dir: &Path, device: DeviceChoice) -> Result<()> {
     let cases = latte_core::intent::read_cases(intent)?;
     let paths: Vec<std::path::PathBuf> = if e.scenes.is_empty() {
         ["tabletop", "room", "floor", "kitchen"]
@@ -414,7 +425,7 @@ fn eval_intent(e: &EvalArgs, intent: &Path, models_dir: &Path) -> Result<()> {
         .map(|p| Ok((p.display().to_string(), Scene::load(p)?.scene)))
         .collect::<Result<_>>()?;
     let model = ModelSource::or_builtin(e.models.first().cloned());
-    let pipeline = Pipeline::load(models_dir, &model, e.engine)?;
+    let pipeline = Pipeline::load_on(models_dir, &model, e.engine, device)?;
     warn_about_encoder(&pipeline.grounder.encoder);
     let report =
         latte_core::intent::evaluate(&pipeline, &scenes, &cases, e.engine, &Bars::default())?;
@@ -425,9 +436,9 @@ fn eval_intent(e: &EvalArgs, intent: &Path, models_dir: &Path) -> Result<()> {
     }
 }
 
-fn eval(e: EvalArgs, models_dir: &Path) -> Result<()> {
+fn eval(e: EvalArgs, models_dir: &Path, device: DeviceChoice) -> Result<()> {
     if let Some(intent) = &e.intent {
-        return eval_intent(&e, intent, models_dir);
+        return eval_intent(&e, intent, models_dir, device);
     }
     if let Some(file) = &e.grounding {
         let encoder = language::load_sentence_encoder(models_dir)?;
@@ -459,7 +470,11 @@ fn eval(e: EvalArgs, models_dir: &Path) -> Result<()> {
     } else {
         e.models.into_iter().map(ModelSource::File).collect()
     };
-    let models: Vec<LoadedModel> = sources.iter().map(|s| s.load()).collect::<Result<_>>()?;
+    let on = device.open()?;
+    let models: Vec<LoadedModel> = sources
+        .iter()
+        .map(|s| s.load_on(&on))
+        .collect::<Result<_>>()?;
     let report = model::eval::evaluate(&data, &models, &grounder, &Bars::default())?;
     if e.json {
         say(serde_json::to_string_pretty(&report)?)

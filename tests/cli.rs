@@ -193,3 +193,53 @@ fn a_missing_model_directory_says_how_to_fetch() {
     assert_eq!(out.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&out.stderr).contains("latte models fetch"));
 }
+
+#[test]
+fn a_gpu_that_is_not_compiled_in_is_an_error_that_names_the_feature() {
+    for (device, feature) in [("cuda", "--features cuda"), ("cuda:1", "--features cuda"), ("metal", "--features metal")] {
+        let out = latte()
+            .args(["apply", "--device", device, "--command", "go up", "--scene"])
+            .arg(root().join("scenes/tabletop.ron"))
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        if cfg!(any(feature = "cuda", feature = "metal")) {
+            continue;
+        }
+        assert_eq!(out.status.code(), Some(1), "{err}");
+        assert!(err.contains(feature) && err.contains("--device cpu"), "{err}");
+    }
+    // A device that does not exist at all is a usage error.
+    let out = latte()
+        .args(["apply", "--device", "tpu", "--command", "go up", "--scene", "x.ron"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    // The same flag reaches training, before any work.
+    let out = latte()
+        .args(["train", "--device", "cuda", "--data", "no.jsonl", "--val", "no.jsonl", "--out"])
+        .arg(out_dir("device").join("m.safetensors"))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+}
+
+#[test]
+fn free_and_template_language_generate_and_quiet_silences_warnings() {
+    let dir = out_dir("language");
+    for language in ["free", "templates"] {
+        let out = dir.join(format!("{language}.jsonl"));
+        run_ok(latte().args(["-q", "dataset", "generate", "--samples", "50", "--language", language, "--out"]).arg(&out));
+        let text = std::fs::read_to_string(&out).unwrap();
+        assert_eq!(text.lines().count(), 50);
+    }
+    // Pushing the hexapod's path away from the toolbox runs into the workspace: a warning on
+    // standard error (and in the report); -q keeps it quiet.
+    let scene = root().join("scenes/floor.ron");
+    let loud = run_ok(&mut apply_field("keep away from the toolbox", &scene));
+    let quiet = run_ok(apply_field("keep away from the toolbox", &scene).arg("-q"));
+    let loud_err = String::from_utf8_lossy(&loud.stderr);
+    assert!(loud_err.contains("latte: warning:") && loud_err.contains("held back"), "{loud_err}");
+    assert!(String::from_utf8_lossy(&quiet.stderr).trim().is_empty(), "{}", String::from_utf8_lossy(&quiet.stderr));
+    assert_eq!(loud.stdout, quiet.stdout);
+}

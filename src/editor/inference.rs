@@ -73,14 +73,15 @@ impl Inference {
 pub struct InferencePlugin {
     pub models_dir: PathBuf,
     pub model: ModelSource,
+    pub device: latte_core::device::DeviceChoice,
 }
 
 impl Plugin for InferencePlugin {
     fn build(&self, app: &mut App) {
         let (job_tx, job_rx) = channel::<Job>();
         let (reply_tx, reply_rx) = channel::<Reply>();
-        let (models_dir, model) = (self.models_dir.clone(), self.model.clone());
-        std::thread::spawn(move || worker(models_dir, model, job_rx, reply_tx));
+        let (models_dir, model, device) = (self.models_dir.clone(), self.model.clone(), self.device);
+        std::thread::spawn(move || worker(models_dir, model, device, job_rx, reply_tx));
         app.insert_resource(Inference {
             tx: job_tx,
             rx: Mutex::new(reply_rx),
@@ -99,7 +100,13 @@ impl Plugin for InferencePlugin {
     }
 }
 
-fn worker(models_dir: PathBuf, model: ModelSource, jobs: Receiver<Job>, replies: Sender<Reply>) {
+fn worker(
+    models_dir: PathBuf,
+    model: ModelSource,
+    device: latte_core::device::DeviceChoice,
+    jobs: Receiver<Job>,
+    replies: Sender<Reply>,
+) {
     // First start on a new machine: fetch the sentence encoder (the UI shows the wait).
     if !models::is_present(&models::SENTENCE_ENCODER, &models_dir) {
         let _ = replies.send(Reply::Fetching);
@@ -110,7 +117,7 @@ fn worker(models_dir: PathBuf, model: ModelSource, jobs: Receiver<Job>, replies:
     }
     // The field engine needs only the encoder, so a missing model is not fatal here.
     let loaded = guarded(|| {
-        Pipeline::load(&models_dir, &model, Engine::Field).map_err(|e| format!("{e:#}"))
+        Pipeline::load_on(&models_dir, &model, Engine::Field, device).map_err(|e| format!("{e:#}"))
     });
     let pipeline = match loaded {
         Ok(p) => {

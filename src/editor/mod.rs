@@ -302,6 +302,7 @@ pub struct EditorPlugin {
     pub scene: Option<PathBuf>,
     pub models_dir: PathBuf,
     pub model: ModelSource,
+    pub device: latte_core::device::DeviceChoice,
 }
 
 impl Plugin for EditorPlugin {
@@ -348,6 +349,7 @@ impl Plugin for EditorPlugin {
         .add_plugins(inference::InferencePlugin {
             models_dir: self.models_dir.clone(),
             model: self.model.clone(),
+            device: self.device,
         })
         .add_plugins(camera::CameraPlugin)
         .add_plugins(script::ScriptPlugin)
@@ -452,7 +454,12 @@ fn handle_close(
     }
 }
 
-pub fn run(scene: Option<&Path>, models_dir: &Path, model: ModelSource) -> anyhow::Result<()> {
+pub fn run(
+    scene: Option<&Path>,
+    models_dir: &Path,
+    model: ModelSource,
+    device: latte_core::device::DeviceChoice,
+) -> anyhow::Result<()> {
     let title = scene.map_or_else(
         || latte_core::scene::DEFAULT_SCENE_FILE.to_string(),
         |s| s.display().to_string(),
@@ -487,6 +494,7 @@ pub fn run(scene: Option<&Path>, models_dir: &Path, model: ModelSource) -> anyho
             scene: scene.map(PathBuf::from),
             models_dir: models_dir.into(),
             model,
+            device,
         })
         .run();
     Ok(())

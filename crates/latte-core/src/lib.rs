@@ -9,6 +9,7 @@
 
 pub mod constraints;
 pub mod dataset;
+pub mod device;
 pub mod durable;
 pub mod execution;
 pub mod export;

@@ -245,8 +245,18 @@ impl Pipeline {
     /// Loads the encoder (and CLIP, when installed) from `models_dir` and the model from
     /// `model`; a model that fails to load is only an error when `engine` needs it.
     pub fn load(models_dir: &Path, model: &ModelSource, engine: Engine) -> Result<Self> {
+        Self::load_on(models_dir, model, engine, crate::device::DeviceChoice::Cpu)
+    }
+
+    /// `load`, with the model's network on `device`.
+    pub fn load_on(
+        models_dir: &Path,
+        model: &ModelSource,
+        engine: Engine,
+        device: crate::device::DeviceChoice,
+    ) -> Result<Self> {
         let encoder = crate::language::load_sentence_encoder(models_dir)?;
-        let model = match model.load() {
+        let model = match device.open().and_then(|d| model.load_on(&d)) {
             Ok(m) => Some(Arc::new(m)),
             Err(e) if engine == Engine::Model => return Err(e),
             Err(_) => None,

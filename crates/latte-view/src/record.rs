@@ -367,6 +367,8 @@ pub struct RecordOptions {
     pub engine: Engine,
     pub model: ModelSource,
     pub models_dir: PathBuf,
+    /// Where the model runs.
+    pub device: latte_core::device::DeviceChoice,
     /// A file, or a live viewer.
     pub sink: crate::stream::Sink,
     /// Also write the rendered 3D view of the last step as PNG.
@@ -391,7 +393,7 @@ pub fn run(opts: &RecordOptions) -> Result<()> {
         eprintln!("latte: warning: {w}");
     }
     let mut scene = loaded.scene;
-    let pipeline = Pipeline::load(&opts.models_dir, &opts.model, opts.engine)?;
+    let pipeline = Pipeline::load_on(&opts.models_dir, &opts.model, opts.engine, opts.device)?;
     let last_image = match file {
         // The recording grows in a temporary file and replaces --out only when it is complete.
         Some(out) => {

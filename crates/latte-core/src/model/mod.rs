@@ -157,9 +157,14 @@ impl ModelSource {
     }
 
     pub fn load(&self) -> Result<LoadedModel> {
+        self.load_on(&Device::Cpu)
+    }
+
+    /// Loads the model onto `device` (see `crate::device`).
+    pub fn load_on(&self, device: &Device) -> Result<LoadedModel> {
         match self {
-            ModelSource::BuiltIn => LoadedModel::builtin(),
-            ModelSource::File(path) => LoadedModel::load(path),
+            ModelSource::BuiltIn => LoadedModel::builtin_on(device),
+            ModelSource::File(path) => LoadedModel::load_on(path, device),
         }
     }
 }
@@ -184,11 +189,17 @@ pub struct LoadedModel {
     pub source: ModelSource,
     pub card: ModelCard,
     pub net: Latte,
+    /// Where the network's weights live and its inputs go.
+    pub device: Device,
 }
 
 impl LoadedModel {
     /// Loads `path` and the model card beside it.
     pub fn load(path: &Path) -> Result<Self> {
+        Self::load_on(path, &Device::Cpu)
+    }
+
+    pub fn load_on(path: &Path, device: &Device) -> Result<Self> {
         let card_file = card_path(path);
         let text = std::fs::read_to_string(&card_file).with_context(|| {
             format!(
@@ -218,11 +229,16 @@ impl LoadedModel {
             card,
             shapes,
             Box::new(file),
+            device,
         )
     }
 
     /// The model compiled into latte.
     pub fn builtin() -> Result<Self> {
+        Self::builtin_on(&Device::Cpu)
+    }
+
+    pub fn builtin_on(device: &Device) -> Result<Self> {
         let card = parse_card(BUILTIN_CARD, "the built-in model card")?;
         let file = candle_core::safetensors::SliceSafetensors::new(BUILTIN_WEIGHTS)
             .context("the built-in model's weights cannot be read")?;
@@ -233,6 +249,7 @@ impl LoadedModel {
             card,
             shapes,
             Box::new(file),
+            device,
         )
     }
 
@@ -244,13 +261,14 @@ impl LoadedModel {
         card: ModelCard,
         shapes: std::collections::BTreeMap<String, Vec<usize>>,
         weights: Box<dyn candle_nn::var_builder::SimpleBackend + '_>,
+        device: &Device,
     ) -> Result<Self> {
         card.config.validate().with_context(|| {
             format!("{source}: the model card does not describe a usable model")
         })?;
         check_tensors(&card.config, shapes)
             .with_context(|| format!("{source}: the weights do not match the model card"))?;
-        let vb = VarBuilder::from_backend(weights, DType::F32, Device::Cpu);
+        let vb = VarBuilder::from_backend(weights, DType::F32, device.clone());
         let net = Latte::new(vb, &card.config)
             .with_context(|| format!("{source}: weights do not fit the model card"))?;
         Ok(Self {
@@ -258,6 +276,7 @@ impl LoadedModel {
             source,
             card,
             net,
+            device: device.clone(),
         })
     }
 
@@ -275,7 +294,7 @@ impl LoadedModel {
     /// What the intent head reads from one input: each effect with its probability, most likely
     /// first (`None` for a model without the head).
     pub fn read_intent(&self, input: &ModelInput) -> Result<Option<Vec<(crate::intent::Effect, f32)>>> {
-        let batch = make_batch(&[input], &self.card.config, &Device::Cpu)?;
+        let batch = make_batch(&[input], &self.card.config, &self.device)?;
         let Some(logits) = self.net.intent_logits(&batch)? else {
             return Ok(None);
         };
@@ -291,7 +310,7 @@ impl LoadedModel {
 
     /// Free-running predictions for a batch of inputs: (batch, N) waypoints, checked finite.
     pub fn predict(&self, inputs: &[&ModelInput]) -> Result<Vec<Vec<Waypoint>>> {
-        let batch = make_batch(inputs, &self.card.config, &Device::Cpu)?;
+        let batch = make_batch(inputs, &self.card.config, &self.device)?;
         let run = || {
             self.net
                 .generate(&batch, true)?

@@ -44,6 +44,8 @@ pub struct TrainOptions {
     pub eval_every: usize,
     pub val_samples: usize,
     pub checkpoint_minutes: f64,
+    /// Where the network trains (`--device`).
+    pub device: crate::device::DeviceChoice,
     /// Recorded in the model card.
     pub command_line: String,
 }
@@ -330,7 +332,7 @@ impl<'a> Trainer<'a> {
         observer: &mut dyn TrainObserver,
     ) -> Result<Self> {
         opts.validate()?;
-        let device = Device::Cpu;
+        let device = opts.device.open()?;
         let cfg = &opts.config;
         if cfg.text_dim != encoder.dim() {
             bail!(
