@@ -180,7 +180,7 @@ pub struct ViewerArgs {
 
 #[derive(Subcommand, Debug)]
 pub enum DatasetCommand {
-    /// Generate samples as JSON Lines.
+    /// Generate samples (JSON Lines or Arrow IPC).
     Generate {
         #[arg(long)]
         samples: usize,
@@ -198,6 +198,10 @@ pub enum DatasetCommand {
         /// paper's templates (to reproduce the paper).
         #[arg(long, value_parser = choice::<latte_core::dataset::Language>(), default_value = "free")]
         language: latte_core::dataset::Language,
+        /// jsonl (the authors' format) or arrow (an Arrow IPC / Feather v2 file for pyarrow,
+        /// polars and data loaders); train, eval and stats read both.
+        #[arg(long, value_parser = choice::<latte_core::dataset::Format>(), default_value = "jsonl")]
+        format: latte_core::dataset::Format,
         #[arg(long, default_value_t = 6)]
         max_objects: usize,
         /// Relaxation iterations (1000 reproduces the paper's distribution).

@@ -135,12 +135,13 @@ fn run(cli: Cli) -> Result<()> {
             threads,
             names,
             language,
+            format,
             max_objects,
             iterations,
             shard,
         })) => {
             let cfg = generator_config(max_objects, iterations, names, language)?;
-            dataset_generate(samples, shard, seed, &out, threads, &cfg)
+            dataset_generate(samples, shard, seed, &out, threads, &cfg, format)
         }
         Some(Command::Dataset(DatasetCommand::Stats { file, json })) => dataset_stats(&file, json),
         Some(Command::Train(t)) => train(t, &models_dir, device),
@@ -305,6 +306,7 @@ fn dataset_generate(
     out: &Path,
     threads: Option<usize>,
     cfg: &GeneratorConfig,
+    format: dataset::Format,
 ) -> Result<()> {
     let range = shard.range(samples);
     let bar = progress::samples_bar(range.len() as u64);
@@ -313,7 +315,7 @@ fn dataset_generate(
         .num_threads(threads.unwrap_or(0))
         .build()?;
     let written =
-        pool.install(|| dataset::generate_to_file(out, samples, shard, seed, cfg, &|n| bar.inc(n)));
+        pool.install(|| dataset::generate_to_file(out, samples, shard, seed, cfg, format, &|n| bar.inc(n)));
     bar.finish_and_clear();
     let written = written?;
     let secs = start.elapsed().as_secs_f64();
@@ -328,7 +330,7 @@ fn dataset_generate(
 }
 
 fn dataset_stats(file: &Path, json: bool) -> Result<()> {
-    let data = dataset::read_jsonl(file)?;
+    let data = dataset::read_dataset(file)?;
     let stats = dataset::stats(&data);
     if json {
         return say(serde_json::to_string_pretty(&stats)?);
@@ -458,7 +460,7 @@ fn eval(e: EvalArgs, models_dir: &Path, device: DeviceChoice) -> Result<()> {
         .data
         .as_ref()
         .context("--data FILE.jsonl or --intent FILE.jsonl")?;
-    let mut data = dataset::read_jsonl(data_path)?;
+    let mut data = dataset::read_dataset(data_path)?;
     if let Some(n) = e.limit {
         data.truncate(n);
     }

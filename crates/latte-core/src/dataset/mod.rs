@@ -333,36 +333,81 @@ impl std::str::FromStr for Shard {
     }
 }
 
+/// How a dataset file is written.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Format {
+    /// JSON Lines, the authors' interchange format.
+    #[default]
+    Jsonl,
+    /// Arrow IPC file (Feather v2): columns for pyarrow, polars and data loaders.
+    Arrow,
+}
+
+impl crate::Choice for Format {
+    const ALL: &'static [Self] = &[Format::Jsonl, Format::Arrow];
+    const NAMES: &'static [&'static str] = &["jsonl", "arrow"];
+}
+
+/// Reads a dataset in either format (Arrow IPC files are told by their magic bytes).
+pub fn read_dataset(path: &Path) -> Result<Vec<Sample>> {
+    let mut head = [0u8; 6];
+    let is_arrow = std::fs::File::open(path)
+        .and_then(|mut f| std::io::Read::read_exact(&mut f, &mut head))
+        .is_ok()
+        && head == *arrow::MAGIC;
+    if is_arrow {
+        arrow::read(path)
+    } else {
+        read_jsonl(path)
+    }
+}
+
 /// Samples per block of streamed generation: generated in parallel, then written in order.
 const STREAM_BLOCK: usize = 4096;
 
-/// Generates `shard` of the `total`-sample dataset `seed` and streams it to `path` as JSON Lines
-/// a block at a time, so memory stays flat for any size; the bytes are those `write_jsonl`
-/// writes for the same samples. Returns the number of samples written.
+/// Generates `shard` of the `total`-sample dataset `seed` and streams it to `path` a block at a
+/// time, so memory stays flat for any size: as JSON Lines (the bytes `write_jsonl` writes for
+/// the same samples) or as an Arrow IPC file with one record batch per block. Returns the
+/// number of samples written.
 pub fn generate_to_file(
     path: &Path,
     total: usize,
     shard: Shard,
     seed: u64,
     cfg: &GeneratorConfig,
+    format: Format,
     progress: &(dyn Fn(u64) + Sync),
 ) -> Result<usize> {
     let range = shard.range(total);
     let written = range.len();
-    crate::durable::write_with(path, |w| {
-        let mut start = range.start;
-        while start < range.end {
+    let blocks = || {
+        (range.start..range.end).step_by(STREAM_BLOCK).map(|start| {
             let end = (start + STREAM_BLOCK).min(range.end);
             let block: Vec<Sample> = (start..end)
                 .into_par_iter()
                 .map(|i| generate_sample(&mut sample_rng(seed, i as u64), cfg).0)
                 .collect();
-            for s in &block {
-                serde_json::to_writer(&mut *w, s)?;
-                w.write_all(b"\n")?;
-            }
             progress(block.len() as u64);
-            start = end;
+            block
+        })
+    };
+    crate::durable::write_with(path, |w| {
+        match format {
+            Format::Jsonl => {
+                for block in blocks() {
+                    for s in &block {
+                        serde_json::to_writer(&mut *w, s)?;
+                        w.write_all(b"\n")?;
+                    }
+                }
+            }
+            Format::Arrow => {
+                let mut writer = arrow_ipc::writer::FileWriter::try_new(&mut *w, &arrow::schema())?;
+                for block in blocks() {
+                    writer.write(&arrow::batch(&block)?)?;
+                }
+                writer.finish()?;
+            }
         }
         Ok(())
     })?;
@@ -478,6 +523,8 @@ pub fn stats(samples: &[Sample]) -> DatasetStats {
         naive_by_type: by_type.iter().map(|(k, v)| (k.clone(), v.mean())).collect(),
     }
 }
+
+pub mod arrow;
 
 #[cfg(test)]
 mod tests;

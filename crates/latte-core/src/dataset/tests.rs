@@ -295,7 +295,7 @@ fn shards_concatenate_to_the_whole_dataset_byte_for_byte() {
     let cfg = GeneratorConfig::default();
     let whole = dir.path().join("whole.jsonl");
     assert_eq!(
-        generate_to_file(&whole, 50, Shard::WHOLE, 9, &cfg, &|_| {}).unwrap(),
+        generate_to_file(&whole, 50, Shard::WHOLE, 9, &cfg, Format::Jsonl, &|_| {}).unwrap(),
         50
     );
     // The streamed file is what the in-memory path writes.
@@ -310,7 +310,7 @@ fn shards_concatenate_to_the_whole_dataset_byte_for_byte() {
     for index in 0..3 {
         let part = dir.path().join(format!("part{index}.jsonl"));
         let shard = Shard { index, count: 3 };
-        sizes.push(generate_to_file(&part, 50, shard, 9, &cfg, &|_| {}).unwrap());
+        sizes.push(generate_to_file(&part, 50, shard, 9, &cfg, Format::Jsonl, &|_| {}).unwrap());
         joined.extend(std::fs::read(&part).unwrap());
     }
     assert_eq!(sizes, vec![16, 17, 17]);
@@ -355,4 +355,50 @@ fn templates_language_writes_only_the_papers_templates_and_free_goes_beyond() {
         beyond += all.iter().all(|l| l.text != f.text) as usize;
     }
     assert!(beyond > 180, "only {beyond} of 200 free commands leave the templates");
+}
+
+#[test]
+fn arrow_files_hold_exactly_the_generated_samples() {
+    let dir = tempfile::tempdir().unwrap();
+    let (jsonl, ipc) = (dir.path().join("d.jsonl"), dir.path().join("d.arrow"));
+    let cfg = GeneratorConfig::default();
+    // More than one streamed block, so several record batches.
+    let n = STREAM_BLOCK + 10;
+    generate_to_file(&jsonl, n, Shard::WHOLE, 4, &cfg, Format::Jsonl, &|_| {}).unwrap();
+    generate_to_file(&ipc, n, Shard::WHOLE, 4, &cfg, Format::Arrow, &|_| {}).unwrap();
+    // Arrow keeps every number's bits; JSON text round-trips them to the last digit or so.
+    let generated = generate(n, 4, &cfg, &|_| {});
+    let a = read_dataset(&jsonl).unwrap();
+    let b = read_dataset(&ipc).unwrap();
+    assert_eq!(b, generated);
+    assert_eq!(a.len(), n);
+    for (x, y) in a.iter().zip(&b) {
+        assert_eq!((&x.text, x.change_type, &x.obj_names), (&y.text, y.change_type, &y.obj_names));
+        let close = |p: &[Waypoint], q: &[Waypoint]| {
+            p.iter().zip(q).all(|(u, v)| {
+                u.to_array().iter().zip(v.to_array()).all(|(a, b)| (a - b).abs() <= 1e-12)
+            })
+        };
+        assert!(close(&x.input_traj, &y.input_traj) && close(&x.output_traj, &y.output_traj));
+    }
+    // Trajectories are fixed-size [x, y, z, v] lists, as the README tells Python users.
+    let reader = arrow_ipc::reader::FileReader::try_new(std::fs::File::open(&ipc).unwrap(), None).unwrap();
+    let schema = reader.schema();
+    assert_eq!(
+        format!("{:?}", schema.field_with_name("input_traj").unwrap().data_type()),
+        format!("{:?}", arrow_schema::DataType::List(std::sync::Arc::new(arrow_schema::Field::new(
+            "item",
+            arrow_schema::DataType::FixedSizeList(std::sync::Arc::new(arrow_schema::Field::new("item", arrow_schema::DataType::Float64, false)), 4),
+            true
+        ))))
+    );
+    // A file that is not a dataset says which column is wrong.
+    let other = dir.path().join("other.arrow");
+    let s = std::sync::Arc::new(arrow_schema::Schema::new(vec![arrow_schema::Field::new("x", arrow_schema::DataType::Float64, false)]));
+    let batch = arrow_array::RecordBatch::try_new(s.clone(), vec![std::sync::Arc::new(arrow_array::Float64Array::from(vec![1.0]))]).unwrap();
+    let mut w = arrow_ipc::writer::FileWriter::try_new(std::fs::File::create(&other).unwrap(), &s).unwrap();
+    w.write(&batch).unwrap();
+    w.finish().unwrap();
+    let err = format!("{:#}", read_dataset(&other).unwrap_err());
+    assert!(err.contains("other.arrow") && err.contains("\"text\""), "{err}");
 }

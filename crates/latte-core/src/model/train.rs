@@ -343,8 +343,8 @@ impl<'a> Trainer<'a> {
         }
         let sentence_encoder = encoder.model_id().to_string();
         let grounder = Grounder::new(encoder);
-        let train_samples = crate::dataset::read_jsonl(&opts.data)?;
-        let val_samples = crate::dataset::read_jsonl(&opts.val)?;
+        let train_samples = crate::dataset::read_dataset(&opts.data)?;
+        let val_samples = crate::dataset::read_dataset(&opts.val)?;
         let train_set = prepare(&train_samples, &grounder, "training set", &*observer)?;
         let mut val_set = prepare(&val_samples, &grounder, "validation set", &*observer)?;
         val_set.truncate(opts.val_samples);
