@@ -160,3 +160,35 @@ fn the_feasibility_panel_draws_the_result_against_its_limits() {
         "path not coloured by clearance: {green} green pixels"
     );
 }
+
+#[test]
+fn streaming_to_rerun_without_a_viewer_is_reported_and_the_edit_still_applies() {
+    let port = std::net::TcpListener::bind("127.0.0.1:0")
+        .unwrap()
+        .local_addr()
+        .unwrap()
+        .port();
+    let shot = out_dir("editor").join("rerun-missing.png");
+    let script = serde_json::json!({
+        "command": "go to the left",
+        "engine": "field",
+        "rerun": true,
+        "screenshot": shot,
+        "fps_frames": 5,
+    });
+    let out = Command::new("xvfb-run")
+        .args(["-a", "-s", "-screen 0 1280x720x24"])
+        .arg(env!("CARGO_BIN_EXE_latte"))
+        .arg(root().join("scenes/tabletop.ron"))
+        .env("LATTE_EDITOR_SCRIPT", script.to_string())
+        .env("LATTE_RERUN_URL", format!("rerun+http://127.0.0.1:{port}/proxy"))
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    assert!(stderr.contains("no Rerun viewer is listening"), "{stderr}");
+    // The toggle turned itself off and the command was still applied.
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains("latte: command to result in"), "{stdout}");
+    assert!(image::open(&shot).is_ok());
+}

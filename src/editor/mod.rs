@@ -8,6 +8,7 @@
 
 mod camera;
 mod inference;
+mod live;
 mod script;
 mod ui;
 
@@ -214,6 +215,8 @@ pub struct UiState {
     /// The bottom panel shows speed, acceleration and clearance against the limits.
     pub show_feasibility: bool,
     pub selected: Option<usize>,
+    /// Send each result to a running Rerun viewer (see `live`).
+    pub stream_to_rerun: bool,
 }
 
 /// The moving tip markers.
@@ -334,6 +337,7 @@ impl Plugin for EditorPlugin {
             plot_over_time: false,
             show_feasibility: false,
             selected: None,
+            stream_to_rerun: false,
         })
         .insert_resource(doc)
         .insert_resource(Session::new(status, error))
@@ -352,6 +356,7 @@ impl Plugin for EditorPlugin {
             device: self.device,
         })
         .add_plugins(camera::CameraPlugin)
+        .add_plugins(live::LiveViewPlugin)
         .add_plugins(script::ScriptPlugin)
         .add_systems(Startup, spawn_ui_camera)
         .add_systems(EguiPrimaryContextPass, ui::panels)

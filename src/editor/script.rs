@@ -1,6 +1,6 @@
 //! A scripted session for tests and measurements, from `LATTE_EDITOR_SCRIPT` (JSON):
 //! `{"command": "...", "locality": 0.6, "engine": "field", "screenshot": "out.png",
-//!   "fps_frames": 120, "feasibility": true}`. It types the command, sets the locality, applies it, waits for the
+//!   "fps_frames": 120, "feasibility": true, "rerun": true}`. It types the command, sets the locality, applies it, waits for the
 //! result (and says how long it took), measures the frame rate, takes a screenshot through
 //! Bevy's screenshot API and exits.
 
@@ -25,6 +25,9 @@ struct Script {
     /// by clearance.
     #[serde(default)]
     feasibility: bool,
+    /// Turn on "stream to Rerun" before applying the command.
+    #[serde(default)]
+    rerun: bool,
     screenshot: PathBuf,
     #[serde(default = "default_fps_frames")]
     fps_frames: u32,
@@ -122,6 +125,7 @@ fn wait_ready(
     }
     ui.show_feasibility = run.script.feasibility;
     ui.color_by_clearance = run.script.feasibility;
+    ui.stream_to_rerun = run.script.rerun;
     match run.script.command.clone() {
         Some(c) => {
             session.command = c;
@@ -145,6 +149,7 @@ fn wait_result(
     if let Some(e) = &session.error {
         eprintln!("latte: scripted command failed: {e}");
     }
+    println!("latte: status: {}", session.status);
     if let Some((t, f)) = run.applied {
         println!(
             "latte: command to result in {:.0} ms ({} frames)",

@@ -221,6 +221,8 @@ fn toolbar(
         ui.separator();
         ui.checkbox(&mut state.color_by_speed, "colour by speed");
         ui.checkbox(&mut state.color_by_clearance, "colour by clearance");
+        ui.checkbox(&mut state.stream_to_rerun, "stream to Rerun")
+            .on_hover_text("send each result to a Rerun viewer running on this machine (`rerun`)");
         let label = if playback.playing { "Pause" } else { "Play" };
         if ui.button(label).clicked() {
             playback.playing = !playback.playing;

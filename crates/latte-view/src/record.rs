@@ -47,53 +47,44 @@ pub fn log_scene(rec: &rerun::RecordingStream, scene: &Scene) -> Result<()> {
         )
         .with_colors([rerun::Color::from_unmultiplied_rgba(120, 120, 130, 255)]),
     )?;
-    // Grounding scores are one entity whose series are named after the objects.
-    rec.log_static(
-        "grounding",
-        &rerun::SeriesLines::new().with_names(scene.objects.iter().map(|o| o.name.as_str())),
-    )?;
     Ok(())
 }
 
 /// Each object at the current time: its shape at its own origin, placed by its transform, so
 /// an object that moves, moves in the recording (shape and pose share one entity and chunk).
 pub fn log_objects(rec: &rerun::RecordingStream, scene: &Scene) -> Result<()> {
+    use rerun::AsComponents;
     for o in &scene.objects {
-        let path = object_path(&o.name);
         let color = rgb(o.color.unwrap_or([0.7, 0.7, 0.72]));
-        match o.shape {
-            Shape::Sphere { radius } => rec.log(
-                path.as_str(),
-                &rerun::Ellipsoids3D::from_centers_and_radii([[0.0; 3]], [radius as f32])
+        let shape: Box<dyn AsComponents> = match o.shape {
+            Shape::Sphere { radius } => Box::new(
+                rerun::Ellipsoids3D::from_centers_and_radii([[0.0; 3]], [radius as f32])
                     .with_colors([color])
                     .with_labels([o.name.as_str()])
                     .with_fill_mode(rerun::FillMode::Solid),
-            )?,
-            Shape::Box { half_extents: h } => rec.log(
-                path.as_str(),
-                &rerun::Boxes3D::from_half_sizes([[h[0] as f32, h[1] as f32, h[2] as f32]])
+            ),
+            Shape::Box { half_extents: h } => Box::new(
+                rerun::Boxes3D::from_half_sizes([[h[0] as f32, h[1] as f32, h[2] as f32]])
                     .with_colors([color])
                     .with_labels([o.name.as_str()])
                     .with_fill_mode(rerun::FillMode::Solid),
-            )?,
+            ),
             Shape::Cylinder {
                 radius,
                 half_height,
-            } => rec.log(
-                path.as_str(),
-                &rerun::Cylinders3D::from_lengths_and_radii(
+            } => Box::new(
+                rerun::Cylinders3D::from_lengths_and_radii(
                     [2.0 * half_height as f32],
                     [radius as f32],
                 )
                 .with_colors([color])
                 .with_labels([o.name.as_str()])
                 .with_fill_mode(rerun::FillMode::Solid),
-            )?,
-        }
-        rec.log(
-            path.as_str(),
-            &rerun::Transform3D::from_translation(o.position.map(|c| c as f32)),
-        )?;
+            ),
+        };
+        let pose = rerun::Transform3D::from_translation(o.position.map(|c| c as f32));
+        // Shape and pose in one row: one chunk per object.
+        rec.log(object_path(&o.name), &[shape.as_ref(), &pose as &dyn AsComponents])?;
     }
     Ok(())
 }
@@ -204,13 +195,8 @@ pub fn log_result(rec: &rerun::RecordingStream, r: &Edit, step: i64) -> Result<(
     ] {
         let pts: Vec<[f32; 3]> = wps.iter().map(p32).collect();
         let path = format!("world/trajectory/{name}");
-        rec.log(
-            path.as_str(),
-            &rerun::LineStrips3D::new([pts.clone()]).with_colors([color]),
-        )?;
-        rec.log(
-            path.as_str(),
-            &rerun::Points3D::new(pts)
+        let line = rerun::LineStrips3D::new([pts.clone()]).with_colors([color]);
+        let points = rerun::Points3D::new(pts)
                 .with_colors((0..wps.len()).map(|i| {
                     if held_back(name, i) {
                         rerun::Color::from_rgb(255, 200, 0)
@@ -224,8 +210,9 @@ pub fn log_result(rec: &rerun::RecordingStream, r: &Edit, step: i64) -> Result<(
                     } else {
                         radius(w.speed)
                     }
-                })),
-        )?;
+                }));
+        // The line and its waypoints in one row: one chunk, not two.
+        rec.log(path.as_str(), &[&line as &dyn rerun::AsComponents, &points])?;
     }
     let mut text = format!(
         "**{}** (engine: {}, locality {:.2})\n\n",
@@ -245,29 +232,33 @@ pub fn log_result(rec: &rerun::RecordingStream, r: &Edit, step: i64) -> Result<(
         text += &format!("\nwarning: {w}\n");
     }
     rec.log("command", &rerun::TextDocument::from_markdown(text))?;
+    // One entity whose series are named after the objects; names ride along in each row so
+    // the entity is one chunk.
+    let names = rerun::SeriesLines::new().with_names(scores.iter().map(|g| g.object.as_str()));
     rec.log(
         "grounding",
-        &rerun::Scalars::new(scores.iter().map(|g| g.score as f64)),
+        &[
+            &rerun::Scalars::new(scores.iter().map(|g| g.score as f64)) as &dyn rerun::AsComponents,
+            &names,
+        ],
     )?;
     // One entity per step, so chained commands' profiles stay apart; each holds its series as
     // named instances (fewer entities keep the file small).
     let speed = format!("speed/step_{step}");
     let feasibility = format!("feasibility/step_{step}");
-    rec.log_static(
-        speed.as_str(),
-        &rerun::SeriesLines::new().with_names(["original", "modified"]),
-    )?;
-    rec.log_static(
-        feasibility.as_str(),
-        &rerun::SeriesLines::new().with_names(["acceleration", "clearance", "time"]),
-    )?;
+    let speed_names = rerun::SeriesLines::new().with_names(["original", "modified"]);
+    let feasibility_names =
+        rerun::SeriesLines::new().with_names(["acceleration", "clearance", "time"]);
     for (j, (o, m)) in original.iter().zip(modified).enumerate() {
         rec.set_time_sequence("waypoint", j as i64);
-        rec.log(speed.as_str(), &rerun::Scalars::new([o.speed, m.speed]))?;
+        let speeds = rerun::Scalars::new([o.speed, m.speed]);
+        rec.log(speed.as_str(), &[&speeds as &dyn rerun::AsComponents, &speed_names])?;
         if let Some(f) = r.feasibility.get(j) {
+            let values =
+                rerun::Scalars::new([f.acceleration, f.clearance.unwrap_or(f64::NAN), f.time]);
             rec.log(
                 feasibility.as_str(),
-                &rerun::Scalars::new([f.acceleration, f.clearance.unwrap_or(f64::NAN), f.time]),
+                &[&values as &dyn rerun::AsComponents, &feasibility_names],
             )?;
         }
     }
@@ -494,10 +485,10 @@ fn record_steps(
     Ok(last_image)
 }
 
-/// Width of the rendered view in the recording, and its JPEG quality: about 15 kB a step
+/// Width of the rendered view in the recording, and its JPEG quality: about 13 kB a step
 /// instead of 2 MB of raw pixels (the --screenshot PNG keeps the full render).
-const RECORDED_WIDTH: u32 = 720;
-const JPEG_QUALITY: u8 = 80;
+const RECORDED_WIDTH: u32 = 640;
+const JPEG_QUALITY: u8 = 75;
 
 /// `img` scaled to `RECORDED_WIDTH` as JPEG bytes (the viewer decodes them; alpha is dropped).
 pub fn recorded_view(img: &image::RgbaImage) -> Result<Vec<u8>> {

@@ -93,22 +93,15 @@ pub fn open(
     Ok(match sink {
         Sink::File(out) => {
             let path = file.unwrap_or(out);
-            // No footer: its manifest (about 1.5 kB per chunk) would be the larger part of a
-            // short recording; the file is still valid RRD (`rerun rrd optimize` adds one).
-            // Rows are batched for half a minute, so a long training log is few chunks.
-            let sink = rerun::sink::FileSink::with_options(
-                path,
-                rerun::sink::FileSinkOptions {
-                    write_footer: false,
-                },
-            )
-            .with_context(|| format!("cannot write {}", path.display()))?;
+            // Rows are batched for half a minute, so a long training log is few chunks (each
+            // chunk also costs an entry in the file's footer index, which `rerun rrd verify`
+            // requires).
             builder
                 .batcher_config(rerun::log::ChunkBatcherConfig {
                     flush_tick: FILE_FLUSH_TICK,
                     ..rerun::log::ChunkBatcherConfig::DEFAULT
                 })
-                .set_sinks((sink,))
+                .save(path)
                 .with_context(|| format!("cannot write {}", path.display()))?
         }
         Sink::Connect(url) => {
