@@ -192,3 +192,31 @@ fn streaming_to_rerun_without_a_viewer_is_reported_and_the_edit_still_applies() 
     assert!(stdout.contains("latte: command to result in"), "{stdout}");
     assert!(image::open(&shot).is_ok());
 }
+
+#[test]
+fn f1_shows_what_one_can_say_over_the_view() {
+    let shots = ["help-off.png", "help-on.png"].map(|n| out_dir("editor").join(n));
+    for (shot, help) in shots.iter().zip([false, true]) {
+        let script = serde_json::json!({
+            "engine": "field",
+            "help": help,
+            "screenshot": shot,
+            "fps_frames": 5,
+        });
+        let out = run_editor(&root().join("scenes/tabletop.ron"), &script);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    }
+    let [off, on] = shots.map(|s| image::open(s).unwrap().to_rgba8());
+    // The overlay is centred: most of the window's middle changes, and it holds text (dark
+    // pixels on the light theme's window fill).
+    let changed = (260..460)
+        .flat_map(|y| (440..840).map(move |x| (x, y)))
+        .filter(|&(x, y)| off.get_pixel(x, y) != on.get_pixel(x, y))
+        .count();
+    assert!(changed > 200 * 400 / 3, "only {changed} pixels changed where the overlay goes");
+    let dark = (200..520)
+        .flat_map(|y| (420..860).map(move |x| (x, y)))
+        .filter(|&(x, y)| on.get_pixel(x, y).0[..3].iter().all(|&c| c < 130))
+        .count();
+    assert!(dark > 1500, "no text in the overlay: {dark} dark pixels");
+}

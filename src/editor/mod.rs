@@ -217,6 +217,8 @@ pub struct UiState {
     pub selected: Option<usize>,
     /// Send each result to a running Rerun viewer (see `live`).
     pub stream_to_rerun: bool,
+    /// The F1 overlay of what one can say.
+    pub show_help: bool,
 }
 
 /// The moving tip markers.
@@ -338,6 +340,7 @@ impl Plugin for EditorPlugin {
             show_feasibility: false,
             selected: None,
             stream_to_rerun: false,
+            show_help: false,
         })
         .insert_resource(doc)
         .insert_resource(Session::new(status, error))
@@ -372,7 +375,20 @@ impl Plugin for EditorPlugin {
             )
                 .in_set(EditorSet::Sync),
         )
-        .add_systems(Update, handle_close);
+        .add_systems(Update, handle_close)
+        .add_systems(Update, window_title.run_if(resource_changed::<Document>));
+    }
+}
+
+/// The window title names the file and marks unsaved changes.
+fn window_title(doc: Res<Document>, mut window: Single<&mut Window, With<bevy::window::PrimaryWindow>>) {
+    let title = format!(
+        "latte — {}{}",
+        doc.path.display(),
+        if doc.dirty() { " •" } else { "" }
+    );
+    if window.title != title {
+        window.title = title;
     }
 }
 

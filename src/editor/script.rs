@@ -28,6 +28,9 @@ struct Script {
     /// Turn on "stream to Rerun" before applying the command.
     #[serde(default)]
     rerun: bool,
+    /// Open the F1 overlay.
+    #[serde(default)]
+    help: bool,
     screenshot: PathBuf,
     #[serde(default = "default_fps_frames")]
     fps_frames: u32,
@@ -126,6 +129,7 @@ fn wait_ready(
     ui.show_feasibility = run.script.feasibility;
     ui.color_by_clearance = run.script.feasibility;
     ui.stream_to_rerun = run.script.rerun;
+    ui.show_help = run.script.help;
     match run.script.command.clone() {
         Some(c) => {
             session.command = c;

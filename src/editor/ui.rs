@@ -90,8 +90,15 @@ pub fn panels(
         .rect
         .width();
     dialogs(&ctx, &mut doc, &mut session, &mut ui_state, &mut exit);
+    shortcuts(&ctx, &mut doc, &mut session, &mut ui_state, &mut playback);
+    if ui_state.show_help {
+        help(&ctx, &mut ui_state.show_help);
+    }
     let (camera, cam_tf) = &mut *camera;
-    labels(&ctx, &doc, &session, camera, cam_tf);
+    // Object labels float above every window; the overlay hides them.
+    if !ui_state.show_help {
+        labels(&ctx, &doc, &session, camera, cam_tf);
+    }
 
     // The 3D view takes what the panels leave.
     let scale = window.scale_factor();
@@ -106,6 +113,104 @@ pub fn panels(
         });
     }
     Ok(())
+}
+
+/// Desktop habits: Ctrl+S saves, Ctrl+Z undoes, Ctrl+Shift+Z or Ctrl+Y redoes, F1 shows what
+/// one can say, and Space plays or pauses (unless a text field has the keyboard).
+fn shortcuts(
+    ctx: &egui::Context,
+    doc: &mut Document,
+    session: &mut Session,
+    state: &mut UiState,
+    playback: &mut Playback,
+) {
+    let typing = ctx.egui_wants_keyboard_input();
+    let (save, undo, redo, help, space) = ctx.input(|i| {
+        let ctrl = i.modifiers.command;
+        (
+            ctrl && i.key_pressed(egui::Key::S),
+            ctrl && !i.modifiers.shift && i.key_pressed(egui::Key::Z),
+            ctrl && (i.key_pressed(egui::Key::Y) || (i.modifiers.shift && i.key_pressed(egui::Key::Z))),
+            i.key_pressed(egui::Key::F1),
+            i.key_pressed(egui::Key::Space),
+        )
+    });
+    if save {
+        super::save(doc, session);
+    }
+    if undo {
+        super::undo(doc, session);
+    }
+    if redo {
+        super::redo(doc, session);
+    }
+    if help {
+        state.show_help = !state.show_help;
+    }
+    if space && !typing {
+        playback.playing = !playback.playing;
+    }
+}
+
+/// Examples of each kind of command, written by the generator's own grammar (the lexicon), so
+/// what the overlay suggests is what the engines read.
+fn examples() -> &'static [(&'static str, Vec<String>)] {
+    use latte_core::lexicon::{Dir, Sense, write};
+    static EXAMPLES: std::sync::OnceLock<Vec<(&'static str, Vec<String>)>> = std::sync::OnceLock::new();
+    EXAMPLES.get_or_init(|| {
+        let kinds: [(&str, Sense, Option<&str>); 8] = [
+            ("closer to an object", Sense::Toward, Some("cup")),
+            ("further from an object", Sense::Away, Some("laptop")),
+            ("slower near an object", Sense::Slower, Some("glass")),
+            ("faster near an object", Sense::Faster, Some("bottle")),
+            ("slower or faster everywhere", Sense::Slower, None),
+            ("left / right (x)", Sense::Direction(Dir::Left), None),
+            ("front / back (y)", Sense::Direction(Dir::Front), None),
+            ("up / down (z)", Sense::Direction(Dir::Up), None),
+        ];
+        kinds
+            .iter()
+            .enumerate()
+            .map(|(k, (title, sense, object))| {
+                // The two shortest plain requests of a dozen drawn: examples should be easy
+                // to read (negations and complaints are explained below them).
+                let mut lines: Vec<String> = (0..12)
+                    .map(|i| write(&mut latte_core::dataset::sample_rng(k as u64, i), *sense, *object).0)
+                    .filter(|l| !latte_core::lexicon::negated(l) && !l.contains(','))
+                    .filter(|l| !l.contains(" too "))
+                    .collect();
+                lines.sort_by_key(|l| l.len());
+                lines.dedup();
+                lines.truncate(2);
+                (*title, lines)
+            })
+            .collect()
+    })
+}
+
+/// The F1 overlay: what one can say, by kind of change.
+fn help(ctx: &egui::Context, open: &mut bool) {
+    egui::Window::new("What you can say (F1)")
+        .open(open)
+        .collapsible(false)
+        .default_width(460.0)
+        // The theme leaves panels unfilled; an overlay over the 3D view needs a background.
+        .frame(egui::Frame::window(&ctx.global_style()).fill(egui::Color32::from_rgb(248, 248, 246)))
+        .anchor(egui::Align2::CENTER_CENTER, egui::Vec2::ZERO)
+        .show(ctx, |ui| {
+            for (title, lines) in examples() {
+                ui.strong(*title);
+                for l in lines {
+                    ui.label(format!("  “{l}”"));
+                }
+            }
+            ui.separator();
+            ui.label("Stronger or gentler: “a bit”, “slightly”, “a little” · “much”, “a lot”, “way”, “very”.");
+            ui.label("Say what is wrong instead: “you are too close to the cup”, “it is going too fast”.");
+            ui.label("Negations flip a request: “don't go so close to the cup” means further.");
+            ui.label("Axes: x right (left is −x), y front (back is −y), z up; the 3D view's arrows show them.");
+            ui.label("Objects by name, synonym, colour, shape or size: “the mug”, “the red box”, “the tallest one”.");
+        });
 }
 
 /// A light theme whose panels are not filled: the window's clear colour is their background.
