@@ -220,3 +220,42 @@ fn f1_shows_what_one_can_say_over_the_view() {
         .count();
     assert!(dark > 1500, "no text in the overlay: {dark} dark pixels");
 }
+
+/// The editor as a person uses it: real X input (xdotool) clicks the command box, types a
+/// command and presses Enter; the screenshot must show the modified path.
+#[test]
+fn typing_a_command_into_the_real_window_applies_it() {
+    if Command::new("xdotool").arg("version").output().is_err() {
+        panic!("xdotool is not installed (apt-get install xdotool)");
+    }
+    let shot = out_dir("editor").join("xdotool.png");
+    let script = serde_json::json!({ "screenshot": shot, "fps_frames": 420 });
+    let session = r#"
+        "$LATTE" "$SCENE" & editor=$!
+        window=$(xdotool search --sync --name '^latte' | head -n 1)
+        sleep 4
+        # Xvfb has no window manager: focus the window directly, then click into the box.
+        xdotool windowfocus --sync "$window"
+        xdotool mousemove --window "$window" 150 104 click 1
+        sleep 0.5
+        xdotool type --delay 40 'go to the left'
+        xdotool key Return
+        wait $editor
+    "#;
+    let out = Command::new("xvfb-run")
+        .args(["-a", "-s", "-screen 0 1280x720x24", "sh", "-c", session])
+        .env("LATTE", env!("CARGO_BIN_EXE_latte"))
+        .env("SCENE", root().join("scenes/tabletop.ron"))
+        .env("LATTE_EDITOR_SCRIPT", script.to_string())
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    let img = image::open(&shot).unwrap().to_rgba8();
+    // The modified path (blue) in the 3D view, right of the command panel and above the plots.
+    let blue = (40..490)
+        .flat_map(|y| (340..1280).map(move |x| (x, y)))
+        .filter(|&(x, y)| bluish(img.get_pixel(x, y)))
+        .count();
+    assert!(blue > 150, "no modified path after typing the command: {blue} blue pixels");
+}
