@@ -414,7 +414,10 @@ impl Pipeline {
                     }
                 }
                 let out = Trajectory::new(model.predict(&[&input])?.remove(0));
-                Ok((out, understanding, true))
+                // Twice: a [1, 4, 6, 4, 1] / 16 kernel spreads a jump next to the fixed start
+                // over a few waypoints.
+                let smoothed = smooth_change(&framed.input, &smooth_change(&framed.input, &out));
+                Ok((smoothed, understanding, true))
             }
             Engine::Field => {
                 match self
@@ -442,6 +445,32 @@ impl Pipeline {
             }
         }
     }
+}
+
+/// The model's change (its output minus the input, per waypoint) smoothed with a [1, 2, 1] / 4
+/// filter, ends kept. The generator's changes are vector-field relaxations, smooth from one
+/// waypoint to the next; a network can put a kink into one waypoint (a 123° turn was seen on the
+/// kitchen scene), which a robot should never be asked to follow.
+pub fn smooth_change(input: &Trajectory, output: &Trajectory) -> Trajectory {
+    let n = input.len().min(output.len());
+    if n < 3 {
+        return output.clone();
+    }
+    let change: Vec<[f64; 4]> = (0..n)
+        .map(|i| {
+            let (a, b) = (input.waypoints[i].to_array(), output.waypoints[i].to_array());
+            std::array::from_fn(|c| b[c] - a[c])
+        })
+        .collect();
+    let mut waypoints = output.waypoints.clone();
+    for i in 1..n - 1 {
+        let a = input.waypoints[i].to_array();
+        let smoothed: [f64; 4] = std::array::from_fn(|c| {
+            a[c] + (change[i - 1][c] + 2.0 * change[i][c] + change[i + 1][c]) / 4.0
+        });
+        waypoints[i] = crate::trajectory::Waypoint::from_array(smoothed);
+    }
+    Trajectory::new(waypoints)
 }
 
 /// A command that asks for a change near an object, but grounding found none clearly: the
@@ -515,5 +544,34 @@ fn frame_scene(scene: &Scene, warnings: &mut Vec<String>) -> Framed {
         frame,
         input,
         objects,
+    }
+}
+
+#[cfg(test)]
+mod smoothing_tests {
+    use super::smooth_change;
+    use crate::trajectory::{Trajectory, Waypoint};
+
+    #[test]
+    fn a_kink_in_the_change_is_spread_and_a_uniform_shift_kept() {
+        let input = Trajectory::new(
+            (0..10)
+                .map(|i| Waypoint::new([i as f64 * 0.1, 0.0, 0.0], 0.2))
+                .collect(),
+        );
+        let mut spiked = input.clone();
+        spiked.waypoints[5].position[1] = 0.08;
+        let out = smooth_change(&input, &spiked);
+        assert!((out.waypoints[5].position[1] - 0.03).abs() < 1e-12);
+        assert!((out.waypoints[4].position[1] - 0.02).abs() < 1e-12);
+        let mut shifted = input.clone();
+        for w in &mut shifted.waypoints {
+            w.position[2] += 0.05;
+        }
+        let out = smooth_change(&input, &shifted);
+        for w in &out.waypoints {
+            assert!((w.position[2] - 0.05).abs() < 1e-12);
+        }
+        assert_eq!(out.waypoints[0], shifted.waypoints[0]);
     }
 }
