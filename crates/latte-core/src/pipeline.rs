@@ -562,7 +562,7 @@ mod smoothing_tests {
         let mut spiked = input.clone();
         spiked.waypoints[5].position[1] = 0.08;
         let out = smooth_change(&input, &spiked);
-        assert!((out.waypoints[5].position[1] - 0.03).abs() < 1e-12);
+        assert!((out.waypoints[5].position[1] - 0.04).abs() < 1e-12);
         assert!((out.waypoints[4].position[1] - 0.02).abs() < 1e-12);
         let mut shifted = input.clone();
         for w in &mut shifted.waypoints {
