@@ -1,7 +1,7 @@
 //! Streaming the editor to a Rerun viewer (the toolbar's "stream to Rerun" toggle, off by
 //! default): each new result (command, understanding, grounding per object, both trajectories,
-//! the profiles) and the objects where they are now, one `step` per result, with the
-//! recorder's layout. A viewer that is not there is an error in the status line, never a hang.
+//! the profiles), the accepted trajectory whenever the document changes, and the objects where
+//! they are now, one `step` per result, with the recorder's layout. A viewer that is not there is an error in the status line, never a hang.
 
 use bevy::prelude::*;
 use latte_core::trajectory::Waypoint;
@@ -17,6 +17,8 @@ pub struct LiveView {
     step: i64,
     /// The modified trajectory logged last, so each result is sent once.
     last: Option<Vec<Waypoint>>,
+    /// The document revision whose trajectory was logged as accepted last.
+    accepted_revision: Option<u64>,
 }
 
 /// The viewer to stream to: `$LATTE_RERUN_URL`, else Rerun's default.
@@ -31,7 +33,11 @@ impl Plugin for LiveViewPlugin {
         app.init_resource::<LiveView>().add_systems(
             Update,
             stream_results
-                .run_if(resource_changed::<Session>.or_else(resource_changed::<UiState>))
+                .run_if(
+                    resource_changed::<Session>
+                        .or_else(resource_changed::<UiState>)
+                        .or_else(resource_changed::<Document>),
+                )
                 .in_set(EditorSet::Sync),
         );
     }
@@ -62,6 +68,7 @@ fn stream_results(
             Ok(rec) => {
                 live.stream = Some(rec);
                 live.last = None;
+                live.accepted_revision = None;
                 session.status = format!("streaming each result to the Rerun viewer at {url}");
             }
             Err(e) => {
@@ -70,6 +77,34 @@ fn stream_results(
                 state.stream_to_rerun = false;
                 return;
             }
+        }
+    }
+    // The trajectory the document holds now (accepted results, undo, moved objects): its own
+    // entity, so the viewer shows what was accepted beside each preview.
+    if live.accepted_revision != Some(doc.revision) {
+        let step = live.step;
+        if let Some(rec) = live.stream.as_ref() {
+            rec.set_time_sequence("step", step);
+            let points: Vec<[f32; 3]> = doc
+                .original
+                .waypoints
+                .iter()
+                .map(|w| w.position.map(|c| c as f32))
+                .collect();
+            let logged = record::log_objects(rec, &doc.scene).and_then(|()| {
+                rec.log(
+                    "world/trajectory/accepted",
+                    &rerun::LineStrips3D::new([points])
+                        .with_colors([rerun::Color::from_rgb(40, 160, 60)]),
+                )
+                .map_err(anyhow::Error::from)
+            });
+            if let Err(e) = logged {
+                session.error = Some(format!("Rerun stream: {e:#}"));
+                state.stream_to_rerun = false;
+                return;
+            }
+            live.accepted_revision = Some(doc.revision);
         }
     }
     let Some(edit) = &session.result else {
