@@ -55,17 +55,6 @@ impl Dir {
             Dir::Down => Dir::Up,
         }
     }
-
-    pub fn word(self) -> &'static str {
-        match self {
-            Dir::Left => "left",
-            Dir::Right => "right",
-            Dir::Front => "front",
-            Dir::Back => "back",
-            Dir::Up => "up",
-            Dir::Down => "down",
-        }
-    }
 }
 
 /// What a phrase asks for.
@@ -944,29 +933,6 @@ fn draw_label(rng: &mut impl Rng, names: &[String]) -> Label {
                     direction: dir.vector(),
                 },
             }
-        }
-    }
-}
-
-/// The sense of a vocabulary field.
-pub fn sense_of(field: &Field) -> Sense {
-    match *field {
-        Field::Repel { sign, .. } => {
-            if sign < 0.0 {
-                Toward
-            } else {
-                Away
-            }
-        }
-        Field::Speed { sign, .. } => {
-            if sign < 0.0 {
-                Slower
-            } else {
-                Faster
-            }
-        }
-        Field::Cartesian { direction } => {
-            Sense::Direction(Dir::from_vector(direction).unwrap_or(Dir::Up))
         }
     }
 }

@@ -140,13 +140,6 @@ pub enum Understanding {
 pub const MIN_INTENT_CONFIDENCE: f32 = 0.5;
 
 impl Understanding {
-    pub fn effect(&self) -> Effect {
-        match self {
-            Understanding::Field(r) => r.effect,
-            Understanding::Model(e) => e[0].0,
-        }
-    }
-
     pub fn describe(&self, object: Option<&str>) -> String {
         match self {
             Understanding::Field(r) => r.describe(),

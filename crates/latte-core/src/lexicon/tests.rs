@@ -1,6 +1,29 @@
 use super::*;
 use crate::dataset::sample_rng;
 
+/// The sense of a vocabulary field.
+fn sense_of(field: &Field) -> Sense {
+    match *field {
+        Field::Repel { sign, .. } => {
+            if sign < 0.0 {
+                Toward
+            } else {
+                Away
+            }
+        }
+        Field::Speed { sign, .. } => {
+            if sign < 0.0 {
+                Slower
+            } else {
+                Faster
+            }
+        }
+        Field::Cartesian { direction } => {
+            Sense::Direction(Dir::from_vector(direction).unwrap_or(Dir::Up))
+        }
+    }
+}
+
 fn names() -> Vec<String> {
     ["coffee mug", "laptop", "traffic cone", "glass"]
         .map(String::from)
