@@ -18,13 +18,24 @@ fn bluish(p: &image::Rgba<u8>) -> bool {
 
 /// The editor on `scene` under Xvfb at 1280×720, driven by the scripted session `script`.
 fn run_editor(scene: &std::path::Path, script: &serde_json::Value) -> std::process::Output {
-    Command::new("xvfb-run")
-        .args(["-a", "-s", "-screen 0 1280x720x24"])
+    run_editor_with(scene, script, &[])
+}
+
+/// A scripted session with more environment variables.
+fn run_editor_with(
+    scene: &std::path::Path,
+    script: &serde_json::Value,
+    env: &[(&str, String)],
+) -> std::process::Output {
+    let mut c = Command::new("xvfb-run");
+    c.args(["-a", "-s", "-screen 0 1280x720x24"])
         .arg(env!("CARGO_BIN_EXE_latte"))
         .arg(scene)
-        .env("LATTE_EDITOR_SCRIPT", script.to_string())
-        .output()
-        .unwrap()
+        .env("LATTE_EDITOR_SCRIPT", script.to_string());
+    for (k, v) in env {
+        c.env(k, v);
+    }
+    c.output().unwrap()
 }
 
 #[test]
@@ -176,14 +187,11 @@ fn streaming_to_rerun_without_a_viewer_is_reported_and_the_edit_still_applies() 
         "screenshot": shot,
         "fps_frames": 5,
     });
-    let out = Command::new("xvfb-run")
-        .args(["-a", "-s", "-screen 0 1280x720x24"])
-        .arg(env!("CARGO_BIN_EXE_latte"))
-        .arg(root().join("scenes/tabletop.ron"))
-        .env("LATTE_EDITOR_SCRIPT", script.to_string())
-        .env("LATTE_RERUN_URL", format!("rerun+http://127.0.0.1:{port}/proxy"))
-        .output()
-        .unwrap();
+    let out = run_editor_with(
+        &root().join("scenes/tabletop.ron"),
+        &script,
+        &[("LATTE_RERUN_URL", format!("rerun+http://127.0.0.1:{port}/proxy"))],
+    );
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success(), "{stderr}");
     assert!(stderr.contains("no Rerun viewer is listening"), "{stderr}");
