@@ -14,7 +14,8 @@ use anyhow::{Context, Result, bail};
 use clap::Parser;
 
 use cli::{
-    ApplyArgs, Cli, Command, DatasetCommand, EvalArgs, ModelsCommand, RecordArgs, ViewerArgs, TrainArgs,
+    ApplyArgs, Cli, Command, DatasetCommand, EvalArgs, ModelsCommand, RecordArgs, TrainArgs,
+    ViewerArgs,
 };
 use latte_core::dataset::{self, GeneratorConfig, NameSet};
 use latte_core::device::DeviceChoice;
@@ -101,8 +102,7 @@ fn init_logging(g: &cli::GlobalArgs) {
             (false, 1) => "info",
             _ => "debug",
         };
-        // The note that a file has no footer is ours to decide (see latte_view::stream).
-        EnvFilter::new(format!("{level},re_log_encoding::rrd::file_sink=error"))
+        EnvFilter::new(level)
     });
     let _ = tracing_subscriber::fmt()
         .with_env_filter(filter)
@@ -122,7 +122,12 @@ fn run(cli: Cli) -> Result<()> {
         None if cli.record.is_some() => record_mode(cli, &models_dir),
         None => {
             let scene = cli.scene_flag.or(cli.scene);
-            editor::run(scene.as_deref(), &models_dir, cli.edit.model_source(), device)
+            editor::run(
+                scene.as_deref(),
+                &models_dir,
+                cli.edit.model_source(),
+                device,
+            )
         }
         Some(Command::Apply(a)) => apply(&a, &models_dir, device),
         Some(Command::Record(r)) => {
@@ -314,8 +319,9 @@ fn dataset_generate(
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads.unwrap_or(0))
         .build()?;
-    let written =
-        pool.install(|| dataset::generate_to_file(out, samples, shard, seed, cfg, format, &|n| bar.inc(n)));
+    let written = pool.install(|| {
+        dataset::generate_to_file(out, samples, shard, seed, cfg, format, &|n| bar.inc(n))
+    });
     bar.finish_and_clear();
     let written = written?;
     let secs = start.elapsed().as_secs_f64();
@@ -395,7 +401,13 @@ fn train_options(t: TrainArgs, device: DeviceChoice) -> Result<model::train::Tra
 
 fn train(t: TrainArgs, models_dir: &Path, device: DeviceChoice) -> Result<()> {
     let curves = match (&t.log_rrd, &t.viewer) {
-        (None, ViewerArgs { connect: None, spawn: false }) => None,
+        (
+            None,
+            ViewerArgs {
+                connect: None,
+                spawn: false,
+            },
+        ) => None,
         (file, v) => Some(latte_view::stream::Sink::from_flags(
             file.clone(),
             v.connect.clone(),

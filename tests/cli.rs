@@ -196,7 +196,11 @@ fn a_missing_model_directory_says_how_to_fetch() {
 
 #[test]
 fn a_gpu_that_is_not_compiled_in_is_an_error_that_names_the_feature() {
-    for (device, feature) in [("cuda", "--features cuda"), ("cuda:1", "--features cuda"), ("metal", "--features metal")] {
+    for (device, feature) in [
+        ("cuda", "--features cuda"),
+        ("cuda:1", "--features cuda"),
+        ("metal", "--features metal"),
+    ] {
         let out = latte()
             .args(["apply", "--device", device, "--command", "go up", "--scene"])
             .arg(root().join("scenes/tabletop.ron"))
@@ -207,17 +211,30 @@ fn a_gpu_that_is_not_compiled_in_is_an_error_that_names_the_feature() {
             continue;
         }
         assert_eq!(out.status.code(), Some(1), "{err}");
-        assert!(err.contains(feature) && err.contains("--device cpu"), "{err}");
+        assert!(
+            err.contains(feature) && err.contains("--device cpu"),
+            "{err}"
+        );
     }
     // A device that does not exist at all is a usage error.
     let out = latte()
-        .args(["apply", "--device", "tpu", "--command", "go up", "--scene", "x.ron"])
+        .args([
+            "apply",
+            "--device",
+            "tpu",
+            "--command",
+            "go up",
+            "--scene",
+            "x.ron",
+        ])
         .output()
         .unwrap();
     assert_eq!(out.status.code(), Some(2));
     // The same flag reaches training, before any work.
     let out = latte()
-        .args(["train", "--device", "cuda", "--data", "no.jsonl", "--val", "no.jsonl", "--out"])
+        .args([
+            "train", "--device", "cuda", "--data", "no.jsonl", "--val", "no.jsonl", "--out",
+        ])
         .arg(out_dir("device").join("m.safetensors"))
         .output()
         .unwrap();
@@ -229,7 +246,20 @@ fn free_and_template_language_generate_and_quiet_silences_warnings() {
     let dir = out_dir("language");
     for language in ["free", "templates"] {
         let out = dir.join(format!("{language}.jsonl"));
-        run_ok(latte().args(["-q", "dataset", "generate", "--samples", "50", "--language", language, "--out"]).arg(&out));
+        run_ok(
+            latte()
+                .args([
+                    "-q",
+                    "dataset",
+                    "generate",
+                    "--samples",
+                    "50",
+                    "--language",
+                    language,
+                    "--out",
+                ])
+                .arg(&out),
+        );
         let text = std::fs::read_to_string(&out).unwrap();
         assert_eq!(text.lines().count(), 50);
     }
@@ -239,7 +269,14 @@ fn free_and_template_language_generate_and_quiet_silences_warnings() {
     let loud = run_ok(&mut apply_field("keep away from the toolbox", &scene));
     let quiet = run_ok(apply_field("keep away from the toolbox", &scene).arg("-q"));
     let loud_err = String::from_utf8_lossy(&loud.stderr);
-    assert!(loud_err.contains("latte: warning:") && loud_err.contains("held back"), "{loud_err}");
-    assert!(String::from_utf8_lossy(&quiet.stderr).trim().is_empty(), "{}", String::from_utf8_lossy(&quiet.stderr));
+    assert!(
+        loud_err.contains("latte: warning:") && loud_err.contains("held back"),
+        "{loud_err}"
+    );
+    assert!(
+        String::from_utf8_lossy(&quiet.stderr).trim().is_empty(),
+        "{}",
+        String::from_utf8_lossy(&quiet.stderr)
+    );
     assert_eq!(loud.stdout, quiet.stdout);
 }

@@ -190,7 +190,10 @@ fn streaming_to_rerun_without_a_viewer_is_reported_and_the_edit_still_applies() 
     let out = run_editor_with(
         &root().join("scenes/tabletop.ron"),
         &script,
-        &[("LATTE_RERUN_URL", format!("rerun+http://127.0.0.1:{port}/proxy"))],
+        &[(
+            "LATTE_RERUN_URL",
+            format!("rerun+http://127.0.0.1:{port}/proxy"),
+        )],
     );
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success(), "{stderr}");
@@ -212,7 +215,11 @@ fn f1_shows_what_one_can_say_over_the_view() {
             "fps_frames": 5,
         });
         let out = run_editor(&root().join("scenes/tabletop.ron"), &script);
-        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
     }
     let [off, on] = shots.map(|s| image::open(s).unwrap().to_rgba8());
     // The overlay is centred: most of the window's middle changes, and it holds text (dark
@@ -221,7 +228,10 @@ fn f1_shows_what_one_can_say_over_the_view() {
         .flat_map(|y| (440..840).map(move |x| (x, y)))
         .filter(|&(x, y)| off.get_pixel(x, y) != on.get_pixel(x, y))
         .count();
-    assert!(changed > 200 * 400 / 3, "only {changed} pixels changed where the overlay goes");
+    assert!(
+        changed > 200 * 400 / 3,
+        "only {changed} pixels changed where the overlay goes"
+    );
     let dark = (200..520)
         .flat_map(|y| (420..860).map(move |x| (x, y)))
         .filter(|&(x, y)| on.get_pixel(x, y).0[..3].iter().all(|&c| c < 130))
@@ -265,5 +275,8 @@ fn typing_a_command_into_the_real_window_applies_it() {
         .flat_map(|y| (340..1280).map(move |x| (x, y)))
         .filter(|&(x, y)| bluish(img.get_pixel(x, y)))
         .count();
-    assert!(blue > 150, "no modified path after typing the command: {blue} blue pixels");
+    assert!(
+        blue > 150,
+        "no modified path after typing the command: {blue} blue pixels"
+    );
 }

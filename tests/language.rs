@@ -413,13 +413,25 @@ fn objects_are_found_by_colour_shape_and_size_words() {
     let cases = [
         ("scenes/floor.ron", "keep away from the red box", "toolbox"),
         ("scenes/floor.ron", "go slower near the brown box", "crate"),
-        ("scenes/floor.ron", "stay closer to the blue one please", "bucket"),
+        (
+            "scenes/floor.ron",
+            "stay closer to the blue one please",
+            "bucket",
+        ),
         ("scenes/floor.ron", "avoid the red sphere", "ball"),
         ("scenes/tabletop.ron", "go around the tallest one", "bottle"),
-        ("scenes/tabletop.ron", "stay away from the coffee cup", "cup"),
+        (
+            "scenes/tabletop.ron",
+            "stay away from the coffee cup",
+            "cup",
+        ),
     ];
     for (scene, command, want) in cases {
-        assert_eq!(referred_on(scene, command).as_deref(), Some(want), "{command}");
+        assert_eq!(
+            referred_on(scene, command).as_deref(),
+            Some(want),
+            "{command}"
+        );
     }
 }
 
@@ -475,5 +487,8 @@ fn eval_grounding_scores_a_reference_file_and_names_a_bad_line() {
         .unwrap();
     assert_eq!(out.status.code(), Some(1));
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("bad.jsonl:1") && err.contains("\"object\""), "{err}");
+    assert!(
+        err.contains("bad.jsonl:1") && err.contains("\"object\""),
+        "{err}"
+    );
 }

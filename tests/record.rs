@@ -47,7 +47,8 @@ fn decode(rrd: &std::path::Path) -> Decoded {
             for row in chunk.iter_component::<rerun::components::Position3D>(
                 rerun::Points3D::descriptor_positions().component,
             ) {
-                d.modified_rows.push(row.iter().map(|p| [p.x(), p.y(), p.z()]).collect());
+                d.modified_rows
+                    .push(row.iter().map(|p| [p.x(), p.y(), p.z()]).collect());
             }
         }
         if path == "/view" {
@@ -113,7 +114,10 @@ fn recording_holds_scene_trajectories_and_a_rendered_view() {
             .arg("--scene")
             .arg(&scene),
     );
-    println!("record, three commands with renders: {:.2} s", started.elapsed().as_secs_f64());
+    println!(
+        "record, three commands with renders: {:.2} s",
+        started.elapsed().as_secs_f64()
+    );
 
     // The same first step through `latte apply`.
     let applied = run_ok(&mut apply_field(command, &scene));
@@ -126,7 +130,10 @@ fn recording_holds_scene_trajectories_and_a_rendered_view() {
         .collect();
 
     let size = std::fs::metadata(&rrd).unwrap().len();
-    assert!(size <= 200_000, "three chained commands with renders take {size} bytes");
+    assert!(
+        size <= 200_000,
+        "three chained commands with renders take {size} bytes"
+    );
     let d = decode(&rrd);
     let entities = &d.entities;
     for e in [
@@ -151,10 +158,18 @@ fn recording_holds_scene_trajectories_and_a_rendered_view() {
         );
     }
     // The layout travels with the file.
-    assert!(d.blueprint_entities >= 8, "no blueprint: {} blueprint chunks", d.blueprint_entities);
+    assert!(
+        d.blueprint_entities >= 8,
+        "no blueprint: {} blueprint chunks",
+        d.blueprint_entities
+    );
     // Grounding series are named after the scene's objects.
     for name in ["cup", "glass", "bottle", "laptop", "phone"] {
-        assert!(d.grounding_names.iter().any(|n| n == name), "{:?}", d.grounding_names);
+        assert!(
+            d.grounding_names.iter().any(|n| n == name),
+            "{:?}",
+            d.grounding_names
+        );
     }
     // Rendered views are JPEG, one per step, each far smaller than raw pixels.
     assert_eq!(d.images.len(), 3);
@@ -163,7 +178,14 @@ fn recording_holds_scene_trajectories_and_a_rendered_view() {
         assert!(*bytes > 2_000 && *bytes < 100_000, "{bytes}");
     }
     // What produced the file.
-    for field in ["latte_version", "scene_file", "model", "model_sha256", "engine", "locality"] {
+    for field in [
+        "latte_version",
+        "scene_file",
+        "model",
+        "model_sha256",
+        "engine",
+        "locality",
+    ] {
         assert!(
             d.properties.iter().any(|p| p.contains(field)),
             "property {field} missing: {:?}",
@@ -221,11 +243,23 @@ fn streaming_to_a_viewer_that_is_not_there_fails_fast_and_says_how_to_start_one(
     assert!(started.elapsed() < std::time::Duration::from_secs(5));
     assert_eq!(out.status.code(), Some(1));
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("no Rerun viewer") && err.contains("`rerun`"), "{err}");
+    assert!(
+        err.contains("no Rerun viewer") && err.contains("`rerun`"),
+        "{err}"
+    );
     // --spawn without a viewer on the PATH says the same.
     let out = latte()
         .env("PATH", "/nonexistent")
-        .args(["train", "--data", "x.jsonl", "--val", "y.jsonl", "--out", "m.safetensors", "--spawn"])
+        .args([
+            "train",
+            "--data",
+            "x.jsonl",
+            "--val",
+            "y.jsonl",
+            "--out",
+            "m.safetensors",
+            "--spawn",
+        ])
         .output()
         .unwrap();
     let err = String::from_utf8_lossy(&out.stderr);

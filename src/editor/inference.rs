@@ -80,7 +80,8 @@ impl Plugin for InferencePlugin {
     fn build(&self, app: &mut App) {
         let (job_tx, job_rx) = channel::<Job>();
         let (reply_tx, reply_rx) = channel::<Reply>();
-        let (models_dir, model, device) = (self.models_dir.clone(), self.model.clone(), self.device);
+        let (models_dir, model, device) =
+            (self.models_dir.clone(), self.model.clone(), self.device);
         std::thread::spawn(move || worker(models_dir, model, device, job_rx, reply_tx));
         app.insert_resource(Inference {
             tx: job_tx,

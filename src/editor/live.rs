@@ -118,7 +118,8 @@ fn stream_results(
         return;
     };
     rec.set_time_sequence("step", step);
-    let logged = record::log_objects(rec, &doc.scene).and_then(|()| record::log_result(rec, edit, step));
+    let logged =
+        record::log_objects(rec, &doc.scene).and_then(|()| record::log_result(rec, edit, step));
     match logged {
         Ok(()) => {
             live.last = Some(edit.modified.waypoints.clone());

@@ -381,7 +381,10 @@ impl Plugin for EditorPlugin {
 }
 
 /// The window title names the file and marks unsaved changes.
-fn window_title(doc: Res<Document>, mut window: Single<&mut Window, With<bevy::window::PrimaryWindow>>) {
+fn window_title(
+    doc: Res<Document>,
+    mut window: Single<&mut Window, With<bevy::window::PrimaryWindow>>,
+) {
     let title = format!(
         "latte — {}{}",
         doc.path.display(),

@@ -130,7 +130,8 @@ fn shortcuts(
         (
             ctrl && i.key_pressed(egui::Key::S),
             ctrl && !i.modifiers.shift && i.key_pressed(egui::Key::Z),
-            ctrl && (i.key_pressed(egui::Key::Y) || (i.modifiers.shift && i.key_pressed(egui::Key::Z))),
+            ctrl && (i.key_pressed(egui::Key::Y)
+                || (i.modifiers.shift && i.key_pressed(egui::Key::Z))),
             i.key_pressed(egui::Key::F1),
             i.key_pressed(egui::Key::Space),
         )
@@ -156,7 +157,8 @@ fn shortcuts(
 /// what the overlay suggests is what the engines read.
 fn examples() -> &'static [(&'static str, Vec<String>)] {
     use latte_core::lexicon::{Dir, Sense, write};
-    static EXAMPLES: std::sync::OnceLock<Vec<(&'static str, Vec<String>)>> = std::sync::OnceLock::new();
+    static EXAMPLES: std::sync::OnceLock<Vec<(&'static str, Vec<String>)>> =
+        std::sync::OnceLock::new();
     EXAMPLES.get_or_init(|| {
         let kinds: [(&str, Sense, Option<&str>); 8] = [
             ("closer to an object", Sense::Toward, Some("cup")),
@@ -175,7 +177,14 @@ fn examples() -> &'static [(&'static str, Vec<String>)] {
                 // The two shortest plain requests of a dozen drawn: examples should be easy
                 // to read (negations and complaints are explained below them).
                 let mut lines: Vec<String> = (0..12)
-                    .map(|i| write(&mut latte_core::dataset::sample_rng(k as u64, i), *sense, *object).0)
+                    .map(|i| {
+                        write(
+                            &mut latte_core::dataset::sample_rng(k as u64, i),
+                            *sense,
+                            *object,
+                        )
+                        .0
+                    })
                     .filter(|l| !latte_core::lexicon::negated(l) && !l.contains(','))
                     .filter(|l| !l.contains(" too "))
                     .collect();

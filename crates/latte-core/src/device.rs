@@ -67,8 +67,9 @@ fn open_cuda(n: usize) -> Result<Device> {
 
 #[cfg(feature = "metal")]
 fn open_metal() -> Result<Device> {
-    Device::new_metal(0)
-        .map_err(|e| anyhow::anyhow!("--device metal: no usable Metal device ({e}); use --device cpu"))
+    Device::new_metal(0).map_err(|e| {
+        anyhow::anyhow!("--device metal: no usable Metal device ({e}); use --device cpu")
+    })
 }
 
 #[cfg(not(feature = "metal"))]
@@ -91,8 +92,20 @@ mod tests {
         assert!("gpu".parse::<DeviceChoice>().is_err());
         assert!(DeviceChoice::Cpu.open().unwrap().is_cpu());
         #[cfg(not(feature = "cuda"))]
-        assert!(DeviceChoice::Cuda(0).open().unwrap_err().to_string().contains("--features cuda"));
+        assert!(
+            DeviceChoice::Cuda(0)
+                .open()
+                .unwrap_err()
+                .to_string()
+                .contains("--features cuda")
+        );
         #[cfg(not(feature = "metal"))]
-        assert!(DeviceChoice::Metal.open().unwrap_err().to_string().contains("--features metal"));
+        assert!(
+            DeviceChoice::Metal
+                .open()
+                .unwrap_err()
+                .to_string()
+                .contains("--features metal")
+        );
     }
 }

@@ -124,7 +124,8 @@ impl FieldEngine {
         let (sense, strength, cue, similarity) = match lexicon::read(command, object.is_some()) {
             Some(r) => (r.sense, r.strength, r.cue.to_string(), 1.0),
             None => {
-                let Some((sense, cue, similarity)) = self.nearest(encoder, command, names, object)?
+                let Some((sense, cue, similarity)) =
+                    self.nearest(encoder, command, names, object)?
                 else {
                     return Ok(None);
                 };

@@ -474,7 +474,11 @@ pub fn evaluate_grounding(
         total: 0,
         misses: Vec::new(),
     };
-    for (i, line) in text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty()) {
+    for (i, line) in text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty())
+    {
         let case: ReferenceCase = serde_json::from_str(line).with_context(|| {
             format!(
                 "{}:{}: not a {{\"scene\", \"text\", \"object\"}} line",
@@ -524,7 +528,10 @@ pub fn evaluate_grounding(
 pub fn format_grounding(r: &GroundingReport) -> String {
     let mut out = String::from("kind        correct\n");
     for (kind, (c, n)) in &r.by_kind {
-        out += &format!("{kind:10} {c:>4}/{n:<4} {:5.1}%\n", IntentScore::share(*c, *n));
+        out += &format!(
+            "{kind:10} {c:>4}/{n:<4} {:5.1}%\n",
+            IntentScore::share(*c, *n)
+        );
     }
     out += &format!(
         "overall    {:>4}/{:<4} {:5.1}%\n",

@@ -28,7 +28,14 @@ pub enum Dir {
 }
 
 impl Dir {
-    pub const ALL: [Dir; 6] = [Dir::Left, Dir::Right, Dir::Front, Dir::Back, Dir::Up, Dir::Down];
+    pub const ALL: [Dir; 6] = [
+        Dir::Left,
+        Dir::Right,
+        Dir::Front,
+        Dir::Back,
+        Dir::Up,
+        Dir::Down,
+    ];
 
     pub fn vector(self) -> [f64; 3] {
         match self {
@@ -351,7 +358,14 @@ pub const DIRECTION: &[Phrase] = &[
 
 /// Words that turn a plain phrase after them into its opposite.
 pub const NEGATORS: &[&str] = &[
-    "dont", "do not", "not", "never", "stop", "no need to", "quit", "cannot",
+    "dont",
+    "do not",
+    "not",
+    "never",
+    "stop",
+    "no need to",
+    "quit",
+    "cannot",
 ];
 
 /// Intensity words and their strength (the vocabulary's 0.7 and 1.5).
@@ -565,14 +579,12 @@ fn entries() -> &'static [(Vec<&'static str>, Token)] {
 /// distance phrases when the command names an object, then directions), flipped by a negation
 /// before a plain phrase, and the intensity. `None` when no phrase of the table occurs.
 pub fn read(text: &str, names_object: bool) -> Option<LexicalReading> {
-    let Scan { found, strength, .. } = scan(text);
+    let Scan {
+        found, strength, ..
+    } = scan(text);
     let pick = |keep: &dyn Fn(Sense) -> bool| found.iter().find(|(_, p, _)| keep(p.sense));
     let (_, phrase, negated) = pick(&Sense::is_speed)
-        .or_else(|| {
-            names_object
-                .then(|| pick(&Sense::is_distance))
-                .flatten()
-        })
+        .or_else(|| names_object.then(|| pick(&Sense::is_distance)).flatten())
         .or_else(|| pick(&|s| matches!(s, Sense::Direction(_))))?;
     let flips = *negated && phrase.form != Form::Complaint;
     Some(LexicalReading {
@@ -729,16 +741,14 @@ pub fn write(rng: &mut impl Rng, sense: Sense, object: Option<&str>) -> (String,
         Sense::Direction(_) => (direction_body(rng, sense, frame), 1.0),
     };
     // Negations and complaints carry their own opening.
-    let lead = if frame >= 2 {
-        ""
-    } else {
-        lead
-    };
+    let lead = if frame >= 2 { "" } else { lead };
     (format!("{lead}{body}{tail}"), strength)
 }
 
 fn one<'a>(rng: &mut impl Rng, list: &'a [&'static Phrase]) -> &'static Phrase {
-    list.choose(rng).copied().expect("the lexicon has phrases for every sense")
+    list.choose(rng)
+        .copied()
+        .expect("the lexicon has phrases for every sense")
 }
 
 fn graded(p: &Phrase) -> bool {
@@ -757,8 +767,15 @@ fn distance_body(rng: &mut impl Rng, sense: Sense, frame: u8, obj: &str) -> (Str
             let opposite = sense.opposite();
             if rng.random_bool(0.7) {
                 let p = one(rng, &phrases(DISTANCE, opposite, is_relation));
-                let so = if graded(p) { "" } else { pick(rng, &["", "so ", "that "]) };
-                (format!("{neg}{} {so}{} {obj}", pick(rng, MOTION_VERBS), p.text), 1.0)
+                let so = if graded(p) {
+                    ""
+                } else {
+                    pick(rng, &["", "so ", "that "])
+                };
+                (
+                    format!("{neg}{} {so}{} {obj}", pick(rng, MOTION_VERBS), p.text),
+                    1.0,
+                )
             } else {
                 let p = one(rng, &phrases(DISTANCE, opposite, is_predicate));
                 (format!("{neg}{} {obj}", p.text), 1.0)
@@ -771,12 +788,18 @@ fn distance_body(rng: &mut impl Rng, sense: Sense, frame: u8, obj: &str) -> (Str
             } else {
                 complaint_intensity(rng)
             };
-            (format!("{}{i}{} {obj}", pick(rng, DISTANCE_SUBJECTS), p.text), s)
+            (
+                format!("{}{i}{} {obj}", pick(rng, DISTANCE_SUBJECTS), p.text),
+                s,
+            )
         }
         _ => {
             let p = one(rng, &phrases(DISTANCE, sense, is_relation));
             let (i, s) = intensity(rng, graded(p));
-            (format!("{} {i}{} {obj}", pick(rng, MOTION_VERBS), p.text), s)
+            (
+                format!("{} {i}{} {obj}", pick(rng, MOTION_VERBS), p.text),
+                s,
+            )
         }
     }
 }
@@ -802,7 +825,11 @@ fn speed_body<R: Rng>(rng: &mut R, sense: Sense, frame: u8, place: Option<&str>)
             let opposite = sense.opposite();
             if rng.random_bool(0.6) {
                 let p = one(rng, &phrases(SPEED, opposite, is_relation));
-                let so = if graded(p) { "" } else { pick(rng, &["", "so ", "that "]) };
+                let so = if graded(p) {
+                    ""
+                } else {
+                    pick(rng, &["", "so ", "that "])
+                };
                 let body = format!("{neg}{} {so}{}", pick(rng, SPEED_VERBS), p.text);
                 (at(body, rng), 1.0)
             } else {
@@ -912,7 +939,9 @@ fn draw_label(rng: &mut impl Rng, names: &[String]) -> Label {
             }
         }
         1 => {
-            let object = rng.random_bool(2.0 / 3.0).then(|| rng.random_range(0..names.len()));
+            let object = rng
+                .random_bool(2.0 / 3.0)
+                .then(|| rng.random_range(0..names.len()));
             let sense = *[Slower, Faster].choose(rng).unwrap();
             let (text, weight) = write(rng, sense, object.map(|o| names[o].as_str()));
             Label {

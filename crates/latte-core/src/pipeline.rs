@@ -105,7 +105,9 @@ impl Edit {
     }
 
     pub fn understood(&self) -> Option<String> {
-        self.understanding.as_ref().map(|u| u.describe(self.referred()))
+        self.understanding
+            .as_ref()
+            .map(|u| u.describe(self.referred()))
     }
 
     /// The JSON report `latte apply` writes.
@@ -451,7 +453,10 @@ pub fn smooth_change(input: &Trajectory, output: &Trajectory) -> Trajectory {
     }
     let change: Vec<[f64; 4]> = (0..n)
         .map(|i| {
-            let (a, b) = (input.waypoints[i].to_array(), output.waypoints[i].to_array());
+            let (a, b) = (
+                input.waypoints[i].to_array(),
+                output.waypoints[i].to_array(),
+            );
             std::array::from_fn(|c| b[c] - a[c])
         })
         .collect();
@@ -479,7 +484,11 @@ fn no_object_warning(command: &str, effect: Effect, names: &[String], g: &Ground
     format!(
         "\"{command}\" reads as \"{}\" but names no object of the scene clearly (best candidates: {}); the trajectory is unchanged: use the object's name",
         effect.describe(),
-        if candidates.is_empty() { "none".to_string() } else { candidates.join(", ") }
+        if candidates.is_empty() {
+            "none".to_string()
+        } else {
+            candidates.join(", ")
+        }
     )
 }
 

@@ -84,7 +84,10 @@ pub fn log_objects(rec: &rerun::RecordingStream, scene: &Scene) -> Result<()> {
         };
         let pose = rerun::Transform3D::from_translation(o.position.map(|c| c as f32));
         // Shape and pose in one row: one chunk per object.
-        rec.log(object_path(&o.name), &[shape.as_ref(), &pose as &dyn AsComponents])?;
+        rec.log(
+            object_path(&o.name),
+            &[shape.as_ref(), &pose as &dyn AsComponents],
+        )?;
     }
     Ok(())
 }
@@ -124,7 +127,10 @@ pub fn log_properties(rec: &rerun::RecordingStream, p: &RecordingProperties) -> 
             .with_component::<Text>("model_sha256", text(&p.model_sha256))
             .with_component::<Text>("engine", text(&p.engine))
             .with_component::<Text>("locality", text(&format!("{}", p.locality)))
-            .with_component::<Text>("commands", p.commands.iter().map(|c| Text::from(c.as_str()))),
+            .with_component::<Text>(
+                "commands",
+                p.commands.iter().map(|c| Text::from(c.as_str())),
+            ),
     )?;
     Ok(())
 }
@@ -138,7 +144,9 @@ pub fn blueprint() -> rerun::blueprint::Blueprint {
         Horizontal::new([
             Spatial3DView::new("scene").with_origin("/world").into(),
             Vertical::new([
-                Spatial2DView::new("rendered view").with_origin("/view").into(),
+                Spatial2DView::new("rendered view")
+                    .with_origin("/view")
+                    .into(),
                 TextDocumentView::new("command, understanding, warnings")
                     .with_origin("/command")
                     .into(),
@@ -197,20 +205,20 @@ pub fn log_result(rec: &rerun::RecordingStream, r: &Edit, step: i64) -> Result<(
         let path = format!("world/trajectory/{name}");
         let line = rerun::LineStrips3D::new([pts.clone()]).with_colors([color]);
         let points = rerun::Points3D::new(pts)
-                .with_colors((0..wps.len()).map(|i| {
-                    if held_back(name, i) {
-                        rerun::Color::from_rgb(255, 200, 0)
-                    } else {
-                        color
-                    }
-                }))
-                .with_radii(wps.iter().enumerate().map(|(i, w)| {
-                    if held_back(name, i) {
-                        (0.02 * size.max(0.1)) as f32
-                    } else {
-                        radius(w.speed)
-                    }
-                }));
+            .with_colors((0..wps.len()).map(|i| {
+                if held_back(name, i) {
+                    rerun::Color::from_rgb(255, 200, 0)
+                } else {
+                    color
+                }
+            }))
+            .with_radii(wps.iter().enumerate().map(|(i, w)| {
+                if held_back(name, i) {
+                    (0.02 * size.max(0.1)) as f32
+                } else {
+                    radius(w.speed)
+                }
+            }));
         // The line and its waypoints in one row: one chunk, not two.
         rec.log(path.as_str(), &[&line as &dyn rerun::AsComponents, &points])?;
     }
@@ -252,7 +260,10 @@ pub fn log_result(rec: &rerun::RecordingStream, r: &Edit, step: i64) -> Result<(
     for (j, (o, m)) in original.iter().zip(modified).enumerate() {
         rec.set_time_sequence("waypoint", j as i64);
         let speeds = rerun::Scalars::new([o.speed, m.speed]);
-        rec.log(speed.as_str(), &[&speeds as &dyn rerun::AsComponents, &speed_names])?;
+        rec.log(
+            speed.as_str(),
+            &[&speeds as &dyn rerun::AsComponents, &speed_names],
+        )?;
         if let Some(f) = r.feasibility.get(j) {
             let values =
                 rerun::Scalars::new([f.acceleration, f.clearance.unwrap_or(f64::NAN), f.time]);
@@ -467,7 +478,10 @@ fn record_steps(
                 state.scene_dir = opts.scene.parent().map(PathBuf::from);
             }
             let img = r.render()?;
-            rec.log("view", &rerun::EncodedImage::from_file_contents(recorded_view(&img)?))?;
+            rec.log(
+                "view",
+                &rerun::EncodedImage::from_file_contents(recorded_view(&img)?),
+            )?;
             last_image = Some(img);
         }
         eprintln!(
@@ -494,7 +508,11 @@ const JPEG_QUALITY: u8 = 75;
 pub fn recorded_view(img: &image::RgbaImage) -> Result<Vec<u8>> {
     let height = img.height() * RECORDED_WIDTH / img.width().max(1);
     let rgb = image::DynamicImage::ImageRgba8(img.clone())
-        .resize_exact(RECORDED_WIDTH, height, image::imageops::FilterType::Triangle)
+        .resize_exact(
+            RECORDED_WIDTH,
+            height,
+            image::imageops::FilterType::Triangle,
+        )
         .to_rgb8();
     let mut out = Vec::new();
     image::codecs::jpeg::JpegEncoder::new_with_quality(&mut out, JPEG_QUALITY)

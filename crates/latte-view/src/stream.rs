@@ -17,7 +17,8 @@ const FILE_FLUSH_TICK: Duration = Duration::from_secs(30);
 const CONNECT_TIMEOUT: Duration = Duration::from_secs(2);
 
 /// How to start a viewer of this SDK's version.
-pub const VIEWER_HINT: &str = "start one with `rerun` (pip install rerun-sdk==0.36.3, or cargo install rerun-cli@0.36.3)";
+pub const VIEWER_HINT: &str =
+    "start one with `rerun` (pip install rerun-sdk==0.36.3, or cargo install rerun-cli@0.36.3)";
 
 #[derive(Clone, Debug, PartialEq)]
 pub enum Sink {
@@ -32,12 +33,18 @@ pub enum Sink {
 impl Sink {
     /// The sink from the command-line flags: `--connect` (with or without a URL), `--spawn`,
     /// else the file.
-    pub fn from_flags(file: Option<PathBuf>, connect: Option<Option<String>>, spawn: bool) -> Result<Self> {
+    pub fn from_flags(
+        file: Option<PathBuf>,
+        connect: Option<Option<String>>,
+        spawn: bool,
+    ) -> Result<Self> {
         Ok(match (file, connect, spawn) {
             (None, Some(url), false) => Sink::Connect(url.unwrap_or_else(|| DEFAULT_URL.into())),
             (None, None, true) => Sink::Spawn,
             (Some(f), None, false) => Sink::File(f),
-            (None, None, false) => bail!("say where the recording goes: --out FILE.rrd, --connect [URL] or --spawn"),
+            (None, None, false) => {
+                bail!("say where the recording goes: --out FILE.rrd, --connect [URL] or --spawn")
+            }
             _ => bail!("--out, --connect and --spawn are alternatives; give one"),
         })
     }
@@ -135,7 +142,10 @@ mod tests {
         let start = std::time::Instant::now();
         let err = check_viewer(&url).unwrap_err().to_string();
         assert!(start.elapsed() < Duration::from_secs(5));
-        assert!(err.contains("no Rerun viewer") && err.contains("rerun-sdk"), "{err}");
+        assert!(
+            err.contains("no Rerun viewer") && err.contains("rerun-sdk"),
+            "{err}"
+        );
         assert!(address("rerun+http://localhost/proxy").is_err());
     }
 

@@ -25,7 +25,9 @@ pub fn blueprint() -> rerun::blueprint::Blueprint {
         TimeSeriesView::new("validation: free-running MSE")
             .with_origin("/val")
             .into(),
-        TimeSeriesView::new("learning rate").with_origin("/lr").into(),
+        TimeSeriesView::new("learning rate")
+            .with_origin("/lr")
+            .into(),
     ]))
     .with_time_panel(TimePanel::new().with_timeline("step"))
 }
@@ -72,7 +74,6 @@ impl TrainLog {
         }
         Ok(())
     }
-
 }
 
 #[cfg(test)]

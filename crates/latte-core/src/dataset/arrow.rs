@@ -7,7 +7,9 @@ use std::sync::Arc;
 
 use anyhow::{Context, Result, bail};
 use arrow_array::builder::{FixedSizeListBuilder, Float64Builder, ListBuilder, StringBuilder};
-use arrow_array::{Array, ArrayRef, FixedSizeListArray, Float64Array, ListArray, RecordBatch, StringArray};
+use arrow_array::{
+    Array, ArrayRef, FixedSizeListArray, Float64Array, ListArray, RecordBatch, StringArray,
+};
 use arrow_schema::{DataType, Field, Schema};
 
 use super::Sample;
@@ -18,7 +20,10 @@ use crate::vocab::ChangeType;
 pub const MAGIC: &[u8] = b"ARROW1";
 
 fn fixed(width: i32) -> DataType {
-    DataType::FixedSizeList(Arc::new(Field::new("item", DataType::Float64, false)), width)
+    DataType::FixedSizeList(
+        Arc::new(Field::new("item", DataType::Float64, false)),
+        width,
+    )
 }
 
 fn list_of(item: DataType) -> DataType {
@@ -39,8 +44,11 @@ pub fn schema() -> Arc<Schema> {
 
 fn points_builder(width: i32) -> ListBuilder<FixedSizeListBuilder<Float64Builder>> {
     ListBuilder::new(
-        FixedSizeListBuilder::new(Float64Builder::new(), width)
-            .with_field(Arc::new(Field::new("item", DataType::Float64, false))),
+        FixedSizeListBuilder::new(Float64Builder::new(), width).with_field(Arc::new(Field::new(
+            "item",
+            DataType::Float64,
+            false,
+        ))),
     )
 }
 
@@ -93,7 +101,11 @@ fn column<'a, T: 'static>(b: &'a RecordBatch, name: &str) -> Result<&'a T> {
         .with_context(|| format!("column {name:?} is missing"))?
         .as_any()
         .downcast_ref::<T>()
-        .with_context(|| format!("column {name:?} has the wrong type (see `latte dataset generate --format arrow`)"))
+        .with_context(|| {
+            format!(
+                "column {name:?} has the wrong type (see `latte dataset generate --format arrow`)"
+            )
+        })
 }
 
 /// The `[f64; N]` points of row `row` of a list-of-fixed-size-list column.
@@ -131,7 +143,12 @@ pub fn samples(b: &RecordBatch) -> Result<Vec<Sample>> {
             let change_type = ChangeType::ALL
                 .into_iter()
                 .find(|c| c.name() == change.value(r))
-                .with_context(|| format!("change_type {:?} is not dist, speed or cartesian", change.value(r)))?;
+                .with_context(|| {
+                    format!(
+                        "change_type {:?} is not dist, speed or cartesian",
+                        change.value(r)
+                    )
+                })?;
             let name_list = names.value(r);
             let name_list = name_list
                 .as_any()
@@ -141,10 +158,18 @@ pub fn samples(b: &RecordBatch) -> Result<Vec<Sample>> {
                 text: text.value(r).to_string(),
                 change_type,
                 locality_factor: locality.value(r),
-                obj_names: (0..name_list.len()).map(|i| name_list.value(i).to_string()).collect(),
+                obj_names: (0..name_list.len())
+                    .map(|i| name_list.value(i).to_string())
+                    .collect(),
                 obj_poses: points::<3>(poses, r)?,
-                input_traj: points::<4>(input, r)?.into_iter().map(Waypoint::from_array).collect(),
-                output_traj: points::<4>(output, r)?.into_iter().map(Waypoint::from_array).collect(),
+                input_traj: points::<4>(input, r)?
+                    .into_iter()
+                    .map(Waypoint::from_array)
+                    .collect(),
+                output_traj: points::<4>(output, r)?
+                    .into_iter()
+                    .map(Waypoint::from_array)
+                    .collect(),
             })
         })
         .collect()
@@ -158,7 +183,8 @@ pub fn read(path: &Path) -> Result<Vec<Sample>> {
         .with_context(|| format!("{}: not an Arrow IPC file", path.display()))?;
     let mut out = Vec::new();
     for batch in reader {
-        let batch = batch.with_context(|| format!("{}: cannot read a record batch", path.display()))?;
+        let batch =
+            batch.with_context(|| format!("{}: cannot read a record batch", path.display()))?;
         let first = out.len();
         for (i, s) in samples(&batch)
             .with_context(|| format!("{}: rows from {}", path.display(), first + 1))?

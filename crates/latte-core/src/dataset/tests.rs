@@ -349,12 +349,19 @@ fn templates_language_writes_only_the_papers_templates_and_free_goes_beyond() {
     for i in 0..200 {
         let (s, _) = generate_sample(&mut sample_rng(5, i), &templates);
         let all = vocab::all_labels(s.change_type, &s.obj_names);
-        assert!(all.iter().any(|l| l.text == s.text), "{:?} is not a template", s.text);
+        assert!(
+            all.iter().any(|l| l.text == s.text),
+            "{:?} is not a template",
+            s.text
+        );
         let (f, _) = generate_sample(&mut sample_rng(5, i), &free);
         let all = vocab::all_labels(f.change_type, &f.obj_names);
         beyond += all.iter().all(|l| l.text != f.text) as usize;
     }
-    assert!(beyond > 180, "only {beyond} of 200 free commands leave the templates");
+    assert!(
+        beyond > 180,
+        "only {beyond} of 200 free commands leave the templates"
+    );
 }
 
 #[test]
@@ -373,32 +380,66 @@ fn arrow_files_hold_exactly_the_generated_samples() {
     assert_eq!(b, generated);
     assert_eq!(a.len(), n);
     for (x, y) in a.iter().zip(&b) {
-        assert_eq!((&x.text, x.change_type, &x.obj_names), (&y.text, y.change_type, &y.obj_names));
+        assert_eq!(
+            (&x.text, x.change_type, &x.obj_names),
+            (&y.text, y.change_type, &y.obj_names)
+        );
         let close = |p: &[Waypoint], q: &[Waypoint]| {
             p.iter().zip(q).all(|(u, v)| {
-                u.to_array().iter().zip(v.to_array()).all(|(a, b)| (a - b).abs() <= 1e-12)
+                u.to_array()
+                    .iter()
+                    .zip(v.to_array())
+                    .all(|(a, b)| (a - b).abs() <= 1e-12)
             })
         };
         assert!(close(&x.input_traj, &y.input_traj) && close(&x.output_traj, &y.output_traj));
     }
     // Trajectories are fixed-size [x, y, z, v] lists, as the README tells Python users.
-    let reader = arrow_ipc::reader::FileReader::try_new(std::fs::File::open(&ipc).unwrap(), None).unwrap();
+    let reader =
+        arrow_ipc::reader::FileReader::try_new(std::fs::File::open(&ipc).unwrap(), None).unwrap();
     let schema = reader.schema();
     assert_eq!(
-        format!("{:?}", schema.field_with_name("input_traj").unwrap().data_type()),
-        format!("{:?}", arrow_schema::DataType::List(std::sync::Arc::new(arrow_schema::Field::new(
-            "item",
-            arrow_schema::DataType::FixedSizeList(std::sync::Arc::new(arrow_schema::Field::new("item", arrow_schema::DataType::Float64, false)), 4),
-            true
-        ))))
+        format!(
+            "{:?}",
+            schema.field_with_name("input_traj").unwrap().data_type()
+        ),
+        format!(
+            "{:?}",
+            arrow_schema::DataType::List(std::sync::Arc::new(arrow_schema::Field::new(
+                "item",
+                arrow_schema::DataType::FixedSizeList(
+                    std::sync::Arc::new(arrow_schema::Field::new(
+                        "item",
+                        arrow_schema::DataType::Float64,
+                        false
+                    )),
+                    4
+                ),
+                true
+            )))
+        )
     );
     // A file that is not a dataset says which column is wrong.
     let other = dir.path().join("other.arrow");
-    let s = std::sync::Arc::new(arrow_schema::Schema::new(vec![arrow_schema::Field::new("x", arrow_schema::DataType::Float64, false)]));
-    let batch = arrow_array::RecordBatch::try_new(s.clone(), vec![std::sync::Arc::new(arrow_array::Float64Array::from(vec![1.0]))]).unwrap();
-    let mut w = arrow_ipc::writer::FileWriter::try_new(std::fs::File::create(&other).unwrap(), &s).unwrap();
+    let s = std::sync::Arc::new(arrow_schema::Schema::new(vec![arrow_schema::Field::new(
+        "x",
+        arrow_schema::DataType::Float64,
+        false,
+    )]));
+    let batch = arrow_array::RecordBatch::try_new(
+        s.clone(),
+        vec![std::sync::Arc::new(arrow_array::Float64Array::from(vec![
+            1.0,
+        ]))],
+    )
+    .unwrap();
+    let mut w =
+        arrow_ipc::writer::FileWriter::try_new(std::fs::File::create(&other).unwrap(), &s).unwrap();
     w.write(&batch).unwrap();
     w.finish().unwrap();
     let err = format!("{:#}", read_dataset(&other).unwrap_err());
-    assert!(err.contains("other.arrow") && err.contains("\"text\""), "{err}");
+    assert!(
+        err.contains("other.arrow") && err.contains("\"text\""),
+        "{err}"
+    );
 }

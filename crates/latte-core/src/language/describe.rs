@@ -74,7 +74,10 @@ pub fn shape_words(shape: &Shape) -> &'static [&'static str] {
 /// Height and volume of an object's shape.
 fn measures(o: &SceneObject) -> (f64, f64) {
     match o.shape {
-        Shape::Sphere { radius } => (2.0 * radius, 4.0 / 3.0 * std::f64::consts::PI * radius.powi(3)),
+        Shape::Sphere { radius } => (
+            2.0 * radius,
+            4.0 / 3.0 * std::f64::consts::PI * radius.powi(3),
+        ),
         Shape::Box { half_extents: h } => (2.0 * h[2], 8.0 * h[0] * h[1] * h[2]),
         Shape::Cylinder {
             radius,
@@ -157,8 +160,11 @@ pub fn size_referent(scene: &Scene, phrase: &str) -> Option<usize> {
     let fits = |o: &SceneObject| {
         rest.iter().all(|w| {
             matches!(w.as_str(), "one" | "thing" | "object" | "item")
-                || shape_words(&o.shape).iter().any(|s| s.split(' ').any(|x| x == w.as_str()))
-                || o.color.is_some_and(|c| colour_names(c).contains(&w.as_str()))
+                || shape_words(&o.shape)
+                    .iter()
+                    .any(|s| s.split(' ').any(|x| x == w.as_str()))
+                || o.color
+                    .is_some_and(|c| colour_names(c).contains(&w.as_str()))
         })
     };
     let candidates: Vec<usize> = (0..scene.objects.len())
@@ -173,7 +179,9 @@ pub fn size_referent(scene: &Scene, phrase: &str) -> Option<usize> {
             Size::Flattest => -height,
         }
     };
-    candidates.into_iter().max_by(|a, b| key(a).total_cmp(&key(b)))
+    candidates
+        .into_iter()
+        .max_by(|a, b| key(a).total_cmp(&key(b)))
 }
 
 #[cfg(test)]

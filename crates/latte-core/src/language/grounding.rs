@@ -75,7 +75,9 @@ pub fn reference_phrases(command: &str) -> Vec<String> {
                 .map(String::as_str)
                 .collect();
             // "the thing over there" says nothing about which object.
-            let generic = ["thing", "one", "object", "item", "stuff", "there", "here", "over"];
+            let generic = [
+                "thing", "one", "object", "item", "stuff", "there", "here", "over",
+            ];
             if !phrase.iter().all(|w| generic.contains(w)) {
                 out.push(phrase.join(" "));
             }

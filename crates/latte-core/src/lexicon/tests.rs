@@ -48,10 +48,18 @@ fn every_generated_command_reads_back_as_its_own_meaning() {
             r.sense == sense && (matches!(sense, Sense::Direction(_)) || r.strength == weight)
         });
         if !ok {
-            wrong.push(format!("{:?} → {:?} (want {sense:?} {weight})", label.text, reading));
+            wrong.push(format!(
+                "{:?} → {:?} (want {sense:?} {weight})",
+                label.text, reading
+            ));
         }
     }
-    assert!(wrong.is_empty(), "{} misread:\n{}", wrong.len(), wrong.join("\n"));
+    assert!(
+        wrong.is_empty(),
+        "{} misread:\n{}",
+        wrong.len(),
+        wrong.join("\n")
+    );
 }
 
 #[test]
@@ -67,7 +75,11 @@ fn generation_is_deterministic_and_varied() {
     let mut unique = texts.clone();
     unique.sort();
     unique.dedup();
-    assert!(unique.len() > 1500, "only {} distinct commands", unique.len());
+    assert!(
+        unique.len() > 1500,
+        "only {} distinct commands",
+        unique.len()
+    );
 }
 
 /// The held-out intent set measures generalisation only while its phrase families stay out
@@ -124,6 +136,9 @@ fn negations_and_complaints_read_as_people_mean_them() {
         assert_eq!(read(text, object).map(|r| r.sense), Some(sense), "{text}");
     }
     assert_eq!(read("go a bit higher", false).unwrap().strength, 0.7);
-    assert_eq!(read("way too fast near the cup", true).unwrap().strength, 1.5);
+    assert_eq!(
+        read("way too fast near the cup", true).unwrap().strength,
+        1.5
+    );
     assert_eq!(read("hello there", false), None);
 }

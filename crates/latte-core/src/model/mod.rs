@@ -293,14 +293,22 @@ impl LoadedModel {
 
     /// What the intent head reads from one input: each effect with its probability, most likely
     /// first (`None` for a model without the head).
-    pub fn read_intent(&self, input: &ModelInput) -> Result<Option<Vec<(crate::intent::Effect, f32)>>> {
+    pub fn read_intent(
+        &self,
+        input: &ModelInput,
+    ) -> Result<Option<Vec<(crate::intent::Effect, f32)>>> {
         let batch = make_batch(&[input], &self.card.config, &self.device)?;
         let Some(logits) = self.net.intent_logits(&batch)? else {
             return Ok(None);
         };
-        let probs = candle_nn::ops::softmax_last_dim(&logits)?.squeeze(0)?.to_vec1::<f32>()?;
+        let probs = candle_nn::ops::softmax_last_dim(&logits)?
+            .squeeze(0)?
+            .to_vec1::<f32>()?;
         if probs.iter().any(|p| !p.is_finite()) {
-            bail!("{}: the intent head produced non-finite probabilities", self.name);
+            bail!(
+                "{}: the intent head produced non-finite probabilities",
+                self.name
+            );
         }
         let mut out: Vec<(crate::intent::Effect, f32)> =
             crate::intent::Effect::ALL.into_iter().zip(probs).collect();

@@ -332,7 +332,11 @@ impl Latte {
             intent: if cfg.intent_head {
                 Some((
                     linear(cfg.text_dim, cfg.head_hidden, vb.pp("intent0"))?,
-                    linear(cfg.head_hidden, crate::intent::Effect::ALL.len(), vb.pp("intent1"))?,
+                    linear(
+                        cfg.head_hidden,
+                        crate::intent::Effect::ALL.len(),
+                        vb.pp("intent1"),
+                    )?,
                 ))
             } else {
                 None
