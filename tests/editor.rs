@@ -240,7 +240,8 @@ fn f1_shows_what_one_can_say_over_the_view() {
 }
 
 /// The editor as a person uses it: real X input (xdotool) clicks the command box, types a
-/// command and presses Enter; the screenshot must show the modified path.
+/// command and presses Enter; the screenshot must show the modified path, and F12 must have
+/// written a screenshot of its own.
 #[test]
 fn typing_a_command_into_the_real_window_applies_it() {
     if Command::new("xdotool").arg("version").output().is_err() {
@@ -258,9 +259,17 @@ fn typing_a_command_into_the_real_window_applies_it() {
         sleep 0.5
         xdotool type --delay 40 'go to the left'
         xdotool key Return
+        sleep 2
+        xdotool key F12
         wait $editor
     "#;
+    // F12 writes its screenshot into the editor's current folder.
+    let cwd = out_dir("editor-f12");
+    for old in std::fs::read_dir(&cwd).unwrap().flatten() {
+        std::fs::remove_file(old.path()).ok();
+    }
     let out = Command::new("xvfb-run")
+        .current_dir(&cwd)
         .args(["-a", "-s", "-screen 0 1280x720x24", "sh", "-c", session])
         .env("LATTE", env!("CARGO_BIN_EXE_latte"))
         .env("SCENE", root().join("scenes/tabletop.ron"))
@@ -279,4 +288,13 @@ fn typing_a_command_into_the_real_window_applies_it() {
         blue > 150,
         "no modified path after typing the command: {blue} blue pixels"
     );
+    let shots: Vec<_> = std::fs::read_dir(&cwd)
+        .unwrap()
+        .flatten()
+        .map(|e| e.path())
+        .filter(|p| p.to_string_lossy().contains("latte-screenshot-"))
+        .collect();
+    assert_eq!(shots.len(), 1, "F12 wrote {shots:?}");
+    let f12 = image::open(&shots[0]).unwrap();
+    assert_eq!((f12.width(), f12.height()), (1280, 720));
 }

@@ -375,7 +375,7 @@ impl Plugin for EditorPlugin {
             )
                 .in_set(EditorSet::Sync),
         )
-        .add_systems(Update, handle_close)
+        .add_systems(Update, (handle_close, screenshot_key))
         .add_systems(Update, window_title.run_if(resource_changed::<Document>));
     }
 }
@@ -461,6 +461,35 @@ fn sync_playback(time: Res<Time>, mut playback: ResMut<Playback>, mut view: ResM
     if view.playback != Some(playback.time) {
         view.playback = Some(playback.time);
     }
+}
+
+/// F12 writes a screenshot of the window to `latte-screenshot-SECONDS.png` in the current
+/// folder and names it in the status line.
+fn screenshot_key(mut commands: Commands, keys: Res<ButtonInput<KeyCode>>) {
+    if !keys.just_pressed(KeyCode::F12) {
+        return;
+    }
+    let seconds = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_secs());
+    let path = PathBuf::from(format!("latte-screenshot-{seconds}.png"));
+    commands
+        .spawn(bevy::render::view::screenshot::Screenshot::primary_window())
+        .observe(
+            move |captured: On<bevy::render::view::screenshot::ScreenshotCaptured>,
+                  mut session: ResMut<Session>| {
+                let saved = captured
+                    .image
+                    .clone()
+                    .try_into_dynamic()
+                    .map_err(|e| anyhow::anyhow!("cannot read the screenshot: {e:?}"))
+                    .and_then(|img| latte_view::record::save_png(&path, &img.to_rgba8()));
+                match saved {
+                    Ok(()) => session.status = format!("screenshot saved to {}", path.display()),
+                    Err(e) => session.error = Some(format!("{e:#}")),
+                }
+            },
+        );
 }
 
 fn handle_close(
