@@ -537,6 +537,28 @@ pub fn words(text: &str) -> Vec<String> {
         .collect()
 }
 
+/// `text`'s words between single spaces, with a space at each end (" stay near the cup "),
+/// for whole-word look-ups with [`mentions`]. Unlike [`words`], an apostrophe separates words
+/// here, so "the cup's handle" mentions the cup.
+pub fn padded_words(text: &str) -> String {
+    let spaced: String = text
+        .to_lowercase()
+        .chars()
+        .map(|c| if c.is_alphanumeric() { c } else { ' ' })
+        .collect();
+    format!(
+        " {} ",
+        spaced.split_whitespace().collect::<Vec<_>>().join(" ")
+    )
+}
+
+/// Whether `phrase` (an object name, say) occurs as whole words in `padded`, a text passed
+/// through [`padded_words`]: "pen" is not in "pencil case".
+pub fn mentions(padded: &str, phrase: &str) -> bool {
+    let phrase = padded_words(phrase);
+    phrase.trim() != "" && padded.contains(phrase.as_str())
+}
+
 /// What the table reads in a command.
 #[derive(Clone, Debug, PartialEq)]
 pub struct LexicalReading {

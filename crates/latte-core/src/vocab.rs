@@ -258,25 +258,13 @@ pub fn label_at(change_type: ChangeType, names: &[String], index: usize) -> Labe
 /// The object a command names, found the way a reader would: the longest object name that
 /// appears in the text as whole words. Used to score grounding on any dataset file.
 pub fn referred_object(text: &str, names: &[String]) -> Option<usize> {
-    let padded = format!(" {} ", normalise_words(text));
+    let padded = crate::lexicon::padded_words(text);
     names
         .iter()
         .enumerate()
-        .filter(|(_, n)| {
-            !n.trim().is_empty() && padded.contains(&format!(" {} ", normalise_words(n)))
-        })
+        .filter(|(_, n)| crate::lexicon::mentions(&padded, n))
         .max_by_key(|(_, n)| n.len())
         .map(|(i, _)| i)
-}
-
-fn normalise_words(s: &str) -> String {
-    s.to_lowercase()
-        .chars()
-        .map(|c| if c.is_alphanumeric() { c } else { ' ' })
-        .collect::<String>()
-        .split_whitespace()
-        .collect::<Vec<_>>()
-        .join(" ")
 }
 
 #[cfg(test)]
@@ -341,5 +329,6 @@ mod tests {
             referred_object("stay closer to the pencil case", &names),
             Some(2)
         );
+        assert_eq!(referred_object("avoid the pen's cap", &names), Some(1));
     }
 }

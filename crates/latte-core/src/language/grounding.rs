@@ -107,35 +107,36 @@ impl Grounder {
 
     /// Text mode: the command against each object name.
     pub fn ground_names(&self, command: &str, names: &[String]) -> Result<Grounding> {
-        let descriptions: Vec<Vec<String>> = names.iter().map(|n| vec![n.clone()]).collect();
-        self.ground_described(command, names, &descriptions)
+        let scores = self.text_scores(command, &reference_phrases(command), names, &[])?;
+        Ok(self.finish(GroundingMode::Text, scores, self.min_score))
     }
 
     /// Text mode on a scene: names, the colour and shape words of each object, and size words
     /// ("the tallest one"), which pick their object outright.
     pub fn ground_scene(&self, command: &str, scene: &crate::scene::Scene) -> Result<Grounding> {
         let names = scene.object_names();
-        let g = self.ground_described(command, &names, &super::describe::descriptions(scene))?;
-        let mut scores = g.scores;
-        for phrase in reference_phrases(command) {
-            if let Some(i) = super::describe::size_referent(scene, &phrase) {
+        let phrases = reference_phrases(command);
+        let descriptions = super::describe::descriptions(scene);
+        let mut scores = self.text_scores(command, &phrases, &names, &descriptions)?;
+        for phrase in &phrases {
+            if let Some(i) = super::describe::size_referent(scene, phrase) {
                 scores[i] = scores[i].max(SIZE_WORD_SCORE);
             }
         }
         Ok(self.finish(GroundingMode::Text, scores, self.min_score))
     }
 
-    /// Text mode with descriptions: an object the command names word for word scores 1;
-    /// otherwise its score is the best similarity of the whole command with its name, or of one
-    /// of the command's noun phrases ("the red box", "the worker") with its name or one of its
-    /// `descriptions` (colour, shape and size words, see `describe`).
-    pub fn ground_described(
+    /// Text scores: an object the command names word for word scores 1; otherwise its score is
+    /// the best similarity of the whole command with its name, or of one of the command's noun
+    /// `phrases` ("the red box", "the worker") with its name or one of its `descriptions`
+    /// (colour, shape and size words, see `describe`; objects beyond the slice have none).
+    fn text_scores(
         &self,
         command: &str,
+        phrases: &[String],
         names: &[String],
         descriptions: &[Vec<String>],
-    ) -> Result<Grounding> {
-        let phrases = reference_phrases(command);
+    ) -> Result<Vec<f32>> {
         let mut texts: Vec<&str> = vec![command];
         texts.extend(phrases.iter().map(|s| s.as_str()));
         texts.extend(names.iter().map(|s| s.as_str()));
@@ -144,13 +145,12 @@ impl Grounder {
         let (command_e, rest) = embs.split_first().expect("the command is encoded");
         let (phrase_e, rest) = rest.split_at(phrases.len());
         let (name_e, mut description_e) = rest.split_at(names.len());
-        let said = format!(" {} ", crate::lexicon::words(command).join(" "));
+        let said = crate::lexicon::padded_words(command);
         let mut scores = Vec::with_capacity(names.len());
         for (i, name) in names.iter().enumerate() {
-            let name_words = crate::lexicon::words(name).join(" ");
             let (own, next) = description_e.split_at(descriptions.get(i).map_or(0, Vec::len));
             description_e = next;
-            if !name_words.is_empty() && said.contains(&format!(" {name_words} ")) {
+            if crate::lexicon::mentions(&said, name) {
                 scores.push(1.0);
                 continue;
             }
@@ -162,7 +162,7 @@ impl Grounder {
             }
             scores.push(best);
         }
-        Ok(self.finish(GroundingMode::Text, scores, self.min_score))
+        Ok(scores)
     }
 
     /// Image mode: CLIP similarity of the command with each object's image (one image per
