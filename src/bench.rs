@@ -153,6 +153,47 @@ pub fn run(models_dir: &Path) -> Result<Vec<BenchResult>> {
             40.0
         },
     ));
+    // The editor's edit stack: five layers replayed from the scene's trajectory, and again
+    // after the last one is re-tuned (the four before it come from the replay cache).
+    let stack = Scene {
+        edits: [
+            "stay further away from the kettle",
+            "go slower near the toaster",
+            "move a bit to the left",
+            "get closer to the bowl",
+            "raise it a little",
+        ]
+        .iter()
+        .map(|c| latte_core::layers::Layer::new(c, Engine::Model, 0.5))
+        .collect(),
+        ..kitchen.clone()
+    };
+    out.push(result(
+        "edit stack, 5 layers (latte-small) on the kitchen scene, replayed",
+        time_ms(10, || {
+            let cache = &mut latte_core::layers::ReplayCache::default();
+            latte_core::layers::replay(&pipeline, &stack, None, cache)?;
+            Ok(())
+        })?,
+        "ms",
+        true,
+        50.0,
+    ));
+    let mut cache = latte_core::layers::ReplayCache::default();
+    let mut retuned = stack.clone();
+    let mut step = 0;
+    out.push(result(
+        "edit stack, the last of 5 layers re-tuned",
+        time_ms(10, || {
+            step += 1;
+            retuned.edits[4].locality = 0.3 + 0.05 * (step % 8) as f64;
+            latte_core::layers::replay(&pipeline, &retuned, None, &mut cache)?;
+            Ok(())
+        })?,
+        "ms",
+        true,
+        50.0,
+    ));
     // How smooth edits are: over a command of every change type on the kitchen scene, the
     // worst excess of the sharpest turn over 1.5× the original's (the bound is +10°).
     let mut excess = f64::NEG_INFINITY;

@@ -125,10 +125,18 @@ pub enum Command {
 pub struct ApplyArgs {
     #[arg(long, value_name = "FILE")]
     pub scene: PathBuf,
+    /// The command, applied on top of the scene's edit stack. Without it the stack is replayed
+    /// and the JSON reports every layer.
     #[arg(long, value_name = "TEXT")]
-    pub command: String,
+    pub command: Option<String>,
     #[command(flatten)]
     pub edit: EditArgs,
+    /// How much of the engine's change is applied (0–2; 1 as the engine made it).
+    #[arg(long, default_value_t = 1.0, requires = "command")]
+    pub strength: f64,
+    /// The object the command means, instead of the one grounding picks.
+    #[arg(long, value_name = "NAME", requires = "command")]
+    pub object: Option<String>,
     /// Write the JSON here instead of standard output.
     #[arg(long, value_name = "FILE")]
     pub out: Option<PathBuf>,
@@ -149,8 +157,9 @@ pub struct ApplyArgs {
 pub struct RecordArgs {
     #[arg(long, value_name = "FILE")]
     pub scene: PathBuf,
-    /// Commands applied in sequence, each result accepted as the next original.
-    #[arg(long = "command", value_name = "TEXT", required = true)]
+    /// Commands applied in sequence after the scene's edit stack, each result the next
+    /// one's input; without any, the stack alone is recorded.
+    #[arg(long = "command", value_name = "TEXT")]
     pub commands: Vec<String>,
     #[command(flatten)]
     pub edit: EditArgs,

@@ -20,9 +20,10 @@ use cli::{
 use latte_core::dataset::{self, GeneratorConfig, NameSet};
 use latte_core::device::DeviceChoice;
 use latte_core::language::{self, models};
+use latte_core::layers;
 use latte_core::metrics::Metrics;
 use latte_core::model::{self, LoadedModel, ModelConfig, ModelSource};
-use latte_core::pipeline::{EditRequest, Pipeline};
+use latte_core::pipeline::{EditRequest, Engine, Pipeline};
 use latte_core::scene::Scene;
 use latte_view::record::RecordOptions;
 use progress::{Bars, TrainReporter};
@@ -206,9 +207,6 @@ fn record_mode(cli: Cli, models_dir: &Path) -> Result<()> {
         .scene_flag
         .or(cli.scene)
         .context("--record needs --scene FILE")?;
-    if cli.commands.is_empty() {
-        bail!("--record needs at least one --command TEXT");
-    }
     latte_view::record::run(&RecordOptions {
         device: cli.global.device,
         scene,
@@ -248,20 +246,64 @@ fn apply(a: &ApplyArgs, models_dir: &Path, device: DeviceChoice) -> Result<()> {
             latte_core::durable::refuse_overwrite(out, &[a.scene.as_path()], flag)?;
         }
     }
-    let pipeline = Pipeline::load_on(models_dir, &a.edit.model_source(), a.edit.engine, device)?;
+    let scene = &loaded.scene;
+    let uses_model = a.edit.engine == Engine::Model
+        || scene
+            .edits
+            .iter()
+            .any(|l| l.enabled && l.engine == Engine::Model);
+    let engine = if uses_model {
+        Engine::Model
+    } else {
+        Engine::Field
+    };
+    let pipeline = Pipeline::load_on(models_dir, &a.edit.model_source(), engine, device)?;
     warn_about_encoder(&pipeline.grounder.encoder);
-    let edit = pipeline.edit(&EditRequest {
-        scene: &loaded.scene,
-        command: &a.command,
-        locality: a.edit.locality,
-        engine: a.edit.engine,
-        images_dir: loaded.path.parent(),
-    })?;
-    // The report holds them too; a person at the terminal should not have to dig for them.
-    for w in &edit.warnings {
-        warning(w);
+    let images_dir = loaded.path.parent();
+    if a.command.is_none() && scene.edits.is_empty() {
+        bail!(
+            "{}: the scene has no edit stack to replay; give --command TEXT, or add `edits: [...]` to the scene (or accept a command in the editor and save)",
+            a.scene.display()
+        );
     }
-    let json = serde_json::to_string_pretty(&edit.report())?;
+    let stack = layers::replay(&pipeline, scene, images_dir, &mut Default::default())?;
+    for (i, edit) in stack.edits.iter().enumerate() {
+        for w in edit.iter().flat_map(|e| &e.warnings) {
+            warning(&format!(
+                "layer {} (\"{}\"): {w}",
+                i + 1,
+                scene.edits[i].command
+            ));
+        }
+    }
+    let (json, result) = match &a.command {
+        // On top of the scene's stack, as the editor previews it.
+        Some(command) => {
+            let input = layers::with_trajectory(scene, &stack.result);
+            let edit = pipeline.edit(&EditRequest {
+                scene: if scene.edits.is_empty() {
+                    scene
+                } else {
+                    &input
+                },
+                command,
+                locality: a.edit.locality,
+                engine: a.edit.engine,
+                images_dir,
+                strength: a.strength,
+                object: a.object.as_deref(),
+            })?;
+            // The report holds them too; a person at the terminal should not have to dig.
+            for w in &edit.warnings {
+                warning(w);
+            }
+            (serde_json::to_string_pretty(&edit.report())?, edit.modified)
+        }
+        None => (
+            serde_json::to_string_pretty(&stack.report(scene))?,
+            stack.result,
+        ),
+    };
     match &a.out {
         Some(p) => latte_core::durable::write(p, (json + "\n").as_bytes())?,
         None => say(json)?,
@@ -282,7 +324,7 @@ fn apply(a: &ApplyArgs, models_dir: &Path, device: DeviceChoice) -> Result<()> {
         if let Some(h) = a.home {
             opts.home = h;
         }
-        latte_core::export::write(p, &edit.modified.waypoints, &opts)?;
+        latte_core::export::write(p, &result.waypoints, &opts)?;
     }
     Ok(())
 }

@@ -240,15 +240,17 @@ fn f1_shows_what_one_can_say_over_the_view() {
 }
 
 /// The editor as a person uses it: real X input (xdotool) clicks the command box, types a
-/// command and presses Enter; the screenshot must show the modified path, and F12 must have
-/// written a screenshot of its own.
+/// command and presses Enter, accepts it with Ctrl+Enter and saves with Ctrl+S; the screenshot
+/// must show the modified path, the file the new layer, and F12 must have written a
+/// screenshot of its own.
 #[test]
 fn typing_a_command_into_the_real_window_applies_it() {
     if Command::new("xdotool").arg("version").output().is_err() {
         panic!("xdotool is not installed (apt-get install xdotool)");
     }
     let shot = out_dir("editor").join("xdotool.png");
-    let script = serde_json::json!({ "screenshot": shot, "fps_frames": 420 });
+    // Long enough for every key below (about 12 s at 60 fps).
+    let script = serde_json::json!({ "screenshot": shot, "fps_frames": 720 });
     let session = r#"
         "$LATTE" "$SCENE" & editor=$!
         window=$(xdotool search --sync --name '^latte' | head -n 1)
@@ -260,9 +262,17 @@ fn typing_a_command_into_the_real_window_applies_it() {
         xdotool type --delay 40 'go to the left'
         xdotool key Return
         sleep 2
+        # Chords as a hand plays them: Ctrl held over several frames.
+        xdotool keydown ctrl; sleep 0.2; xdotool key Return; sleep 0.2; xdotool keyup ctrl
+        sleep 1
+        xdotool keydown ctrl; sleep 0.2; xdotool key s; sleep 0.2; xdotool keyup ctrl
+        sleep 1
         xdotool key F12
         wait $editor
     "#;
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("typed.ron");
+    std::fs::copy(root().join("scenes/tabletop.ron"), &scene).unwrap();
     // F12 writes its screenshot into the editor's current folder.
     let cwd = out_dir("editor-f12");
     for old in std::fs::read_dir(&cwd).unwrap().flatten() {
@@ -272,16 +282,23 @@ fn typing_a_command_into_the_real_window_applies_it() {
         .current_dir(&cwd)
         .args(["-a", "-s", "-screen 0 1280x720x24", "sh", "-c", session])
         .env("LATTE", env!("CARGO_BIN_EXE_latte"))
-        .env("SCENE", root().join("scenes/tabletop.ron"))
+        .env("SCENE", &scene)
         .env("LATTE_EDITOR_SCRIPT", script.to_string())
         .output()
         .unwrap();
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success(), "{stderr}");
+    let saved = latte_core::scene::Scene::load(&scene).unwrap().scene;
+    let layers: Vec<&str> = saved.edits.iter().map(|l| l.command.as_str()).collect();
+    assert_eq!(
+        layers,
+        ["go to the left"],
+        "Ctrl+Enter, Ctrl+S did not save the layer"
+    );
     let img = image::open(&shot).unwrap().to_rgba8();
-    // The modified path (blue) in the 3D view, right of the command panel and above the plots.
+    // The modified path (blue) in the 3D view, between the side panels and above the plots.
     let blue = (40..490)
-        .flat_map(|y| (340..1280).map(move |x| (x, y)))
+        .flat_map(|y| (340..1020).map(move |x| (x, y)))
         .filter(|&(x, y)| bluish(img.get_pixel(x, y)))
         .count();
     assert!(
@@ -297,4 +314,204 @@ fn typing_a_command_into_the_real_window_applies_it() {
     assert_eq!(shots.len(), 1, "F12 wrote {shots:?}");
     let f12 = image::open(&shots[0]).unwrap();
     assert_eq!((f12.width(), f12.height()), (1280, 720));
+}
+
+/// The `result` digest and the whole line of each `latte: step` line of a session.
+fn steps(stdout: &str) -> Vec<(String, String)> {
+    stdout
+        .lines()
+        .filter(|l| l.starts_with("latte: step "))
+        .map(|l| {
+            let digest = l
+                .split("result ")
+                .nth(1)
+                .and_then(|r| r.split(',').next())
+                .unwrap_or_default()
+                .to_string();
+            (digest, l.to_string())
+        })
+        .collect()
+}
+
+/// Pixels that differ between two screenshots inside the 3D view (between the side panels,
+/// above the plots).
+fn view_changes(a: &image::RgbaImage, b: &image::RgbaImage) -> usize {
+    (60..480)
+        .flat_map(|y| (345..1015).map(move |x| (x, y)))
+        .filter(|&(x, y)| a.get_pixel(x, y) != b.get_pixel(x, y))
+        .count()
+}
+
+/// Layers as a person uses them: accept two commands, switch the second off (the path is the
+/// first one's again, on screen too), re-tune the first, undo, and save the stack in the file.
+#[test]
+fn edit_layers_toggle_retune_undo_and_save() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("layers.ron");
+    std::fs::copy(root().join("scenes/tabletop.ron"), &scene).unwrap();
+    let out_dir = out_dir("editor-layers");
+    let shot = |n: &str| out_dir.join(n);
+    let script = serde_json::json!({
+        "command": "stay further away from the laptop",
+        "locality": 0.6,
+        "engine": "field",
+        "paused": true,
+        "screenshot": shot("end.png"),
+        "fps_frames": 5,
+        "steps": [
+            "accept",
+            {"screenshot": shot("one-layer.png")},
+            {"apply": "move up"},
+            "accept",
+            {"screenshot": shot("two-layers.png")},
+            {"toggle_layer": 1},
+            {"screenshot": shot("second-off.png")},
+            {"toggle_layer": 1},
+            {"layer_locality": [0, 0.3]},
+            "undo",
+            "save",
+        ],
+    });
+    let out = run_editor(&scene, &script);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{stdout}\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let s = steps(&stdout);
+    assert_eq!(s.len(), 11, "{stdout}");
+    let d = |i: usize| s[i].0.as_str();
+    assert!(s[0].1.contains("layers 1/1 on"), "{}", s[0].1);
+    assert!(s[3].1.contains("layers 2/2 on"), "{}", s[3].1);
+    assert_ne!(d(3), d(0), "the second layer changed nothing");
+    // Switched off: exactly the first layer's result; on again: the two layers' result.
+    assert!(s[5].1.contains("layers 1/2 on"), "{}", s[5].1);
+    assert_eq!(d(5), d(0));
+    assert_eq!(d(7), d(3));
+    // A narrower first layer gives a different result; undo brings the last one back.
+    assert_ne!(d(8), d(7));
+    assert_eq!(d(9), d(7));
+    // The screenshots agree: the 3D view with the second layer off is the one-layer view.
+    let img = |n: &str| image::open(shot(n)).unwrap().to_rgba8();
+    let (one, two, off) = (
+        img("one-layer.png"),
+        img("two-layers.png"),
+        img("second-off.png"),
+    );
+    let moved = view_changes(&one, &two);
+    assert!(moved > 300, "raising the path changed only {moved} pixels");
+    let back = view_changes(&one, &off);
+    assert!(
+        back * 20 < moved,
+        "with the second layer off, {back} pixels differ from the one-layer view ({moved} for the second layer)"
+    );
+    // The stack is in the file, as it was after the undo.
+    let saved = latte_core::scene::Scene::load(&scene).unwrap().scene;
+    let commands: Vec<(&str, f64, bool)> = saved
+        .edits
+        .iter()
+        .map(|l| (l.command.as_str(), l.locality, l.enabled))
+        .collect();
+    assert_eq!(
+        commands,
+        [
+            ("stay further away from the laptop", 0.6, true),
+            ("move up", 0.6, true)
+        ]
+    );
+}
+
+/// A scene file dropped on the window opens; with unsaved changes the editor asks first; a
+/// file that is not a scene is refused with a message.
+#[test]
+fn a_dropped_scene_file_opens() {
+    let dir = tempfile::tempdir().unwrap();
+    let (a, b) = (dir.path().join("a.ron"), dir.path().join("b.ron"));
+    std::fs::copy(root().join("scenes/tabletop.ron"), &a).unwrap();
+    std::fs::copy(root().join("scenes/kitchen.ron"), &b).unwrap();
+    let notes = dir.path().join("notes.txt");
+    std::fs::write(&notes, "not a scene").unwrap();
+    let script = serde_json::json!({
+        "engine": "field",
+        "screenshot": out_dir("editor").join("dropped.png"),
+        "fps_frames": 5,
+        "steps": [
+            {"drop_file": notes},
+            {"drop_file": b},
+            {"apply": "go slower near the kettle"},
+            "accept",
+            {"drop_file": a},
+        ],
+    });
+    let out = run_editor(&a, &script);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{stdout}");
+    let s = steps(&stdout);
+    assert_eq!(s.len(), 5, "{stdout}");
+    assert!(s[0].1.contains("not a scene file"), "{}", s[0].1);
+    assert!(
+        s[1].1.contains("b.ron") && s[1].1.contains("opened"),
+        "{}",
+        s[1].1
+    );
+    // Unsaved: the drop waits for the user's answer, the kitchen stays open.
+    assert!(
+        s[4].1.contains("doc ") && s[4].1.contains("b.ron"),
+        "{}",
+        s[4].1
+    );
+}
+
+/// Settings persist in the config directory: the second session starts with the first one's
+/// engine, locality, history and recent file.
+#[test]
+fn the_editor_remembers_engine_locality_history_and_recent_files() {
+    let config = tempfile::tempdir().unwrap();
+    let scene = root().join("scenes/tabletop.ron");
+    let env = [("LATTE_CONFIG_DIR", config.path().display().to_string())];
+    let first = serde_json::json!({
+        "command": "go slower near the glass",
+        "engine": "field",
+        "locality": 0.7,
+        "screenshot": out_dir("editor").join("prefs-1.png"),
+        "fps_frames": 5,
+    });
+    let out = run_editor_with(&scene, &first, &env);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let file = config.path().join("editor.json");
+    let saved: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&file).unwrap()).unwrap();
+    assert_eq!(saved["history"][0], "go slower near the glass");
+    assert_eq!(saved["engine"], "field");
+    assert!(
+        saved["recent"][0]
+            .as_str()
+            .unwrap()
+            .ends_with("tabletop.ron")
+    );
+    let second = serde_json::json!({
+        "screenshot": out_dir("editor").join("prefs-2.png"),
+        "fps_frames": 5,
+    });
+    let out = run_editor_with(&scene, &second, &env);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{stdout}");
+    assert!(
+        stdout.contains("locality 0.70, engine field, 1 command(s) in the history"),
+        "{stdout}"
+    );
+    // A broken settings file is reported, not fatal, and not a reason to lose the session.
+    std::fs::write(&file, "{ not json").unwrap();
+    let out = run_editor_with(&scene, &second, &env);
+    assert!(out.status.success());
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains("editor.json") && stderr.contains("not valid"),
+        "{stderr}"
+    );
 }

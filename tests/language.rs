@@ -330,6 +330,8 @@ fn clip_full_path_on_a_tiny_model() {
             .edit(&latte_core::pipeline::EditRequest {
                 engine: latte_core::pipeline::Engine::Field,
                 images_dir: Some(&dir),
+                strength: 1.0,
+                object: None,
                 ..latte_core::pipeline::EditRequest::new(scene, "a red cup")
             })
             .unwrap()

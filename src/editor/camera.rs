@@ -1,6 +1,8 @@
 //! Orbit / pan / zoom camera, and clicking and dragging objects.
 //! Left-drag on empty space orbits, right- or middle-drag pans, the wheel zooms; left-drag on an
-//! object moves it in its horizontal plane.
+//! object moves it in its horizontal plane, Shift+left-drag moves it up and down; Esc cancels a
+//! drag; F frames the whole scene. A click on an object while an edit layer is selected binds
+//! the layer to that object.
 
 use bevy::input::mouse::{AccumulatedMouseMotion, AccumulatedMouseScroll};
 use bevy::prelude::*;
@@ -42,22 +44,47 @@ impl Plugin for CameraPlugin {
             .add_systems(Startup, spawn_camera)
             .add_systems(
                 Update,
-                (pick_and_drag, orbit)
+                (reframe, pick_and_drag, orbit)
                     .chain()
                     .in_set(super::EditorSet::Receive),
             );
     }
 }
 
-fn spawn_camera(mut commands: Commands, doc: Res<Document>) {
-    let (eye, target) = default_camera(&doc.scene);
+/// The camera that shows all of `scene`.
+fn framing(scene: &latte_core::scene::Scene) -> Orbit {
+    let (eye, target) = default_camera(scene);
     let off = eye - target;
-    let orbit = Orbit {
+    Orbit {
         target,
         yaw: off.x.atan2(off.z),
         pitch: (off.y / off.length()).asin(),
         distance: off.length(),
-    };
+    }
+}
+
+/// The camera the scene at `path` was last seen with, else one that frames it.
+fn remembered(store: &super::prefs::PrefsStore, doc: &Document) -> Orbit {
+    match store.camera(&doc.path) {
+        Some([x, y, z, yaw, pitch, distance])
+            if [x, y, z, yaw, pitch, distance]
+                .iter()
+                .all(|v| v.is_finite())
+                && distance > 0.0 =>
+        {
+            Orbit {
+                target: Vec3::new(x, y, z),
+                yaw,
+                pitch: pitch.clamp(-1.5, 1.5),
+                distance,
+            }
+        }
+        _ => framing(&doc.scene),
+    }
+}
+
+fn spawn_camera(mut commands: Commands, doc: Res<Document>, store: Res<super::prefs::PrefsStore>) {
+    let orbit = remembered(&store, &doc);
     // MSAA off: the software renderer keeps its frame rate; gizmo lines stay legible. Skip: the
     // UI camera (order 1) draws over the same image and copies it to the window once.
     commands.spawn((
@@ -70,6 +97,34 @@ fn spawn_camera(mut commands: Commands, doc: Res<Document>) {
         orbit.transform(),
         orbit,
     ));
+}
+
+/// A newly opened scene gets its own camera; F frames the scene.
+fn reframe(
+    mut contexts: EguiContexts,
+    keys: Res<ButtonInput<KeyCode>>,
+    doc: Res<Document>,
+    store: Res<super::prefs::PrefsStore>,
+    mut cam: Single<(&mut Orbit, &mut Transform)>,
+    mut shown: Local<Option<std::path::PathBuf>>,
+) {
+    let typing = contexts
+        .ctx_mut()
+        .map(|c| c.egui_wants_keyboard_input())
+        .unwrap_or(false);
+    let (orbit, tf) = &mut *cam;
+    if shown.is_none() {
+        *shown = Some(doc.path.clone());
+    }
+    if shown.as_ref() != Some(&doc.path) {
+        **orbit = remembered(&store, &doc);
+        *shown = Some(doc.path.clone());
+    } else if keys.just_pressed(KeyCode::KeyF) && !typing {
+        **orbit = framing(&doc.scene);
+    } else {
+        return;
+    }
+    **tf = orbit.transform();
 }
 
 fn pointer_over_ui(contexts: &mut EguiContexts) -> bool {
@@ -91,6 +146,7 @@ fn ray_sphere(ray: Ray3d, center: Vec3, r: f32) -> Option<f32> {
 fn pick_and_drag(
     mut contexts: EguiContexts,
     buttons: Res<ButtonInput<MouseButton>>,
+    keys: Res<ButtonInput<KeyCode>>,
     window: Single<&Window, With<PrimaryWindow>>,
     camera: Single<(&Camera, &GlobalTransform), With<Camera3d>>,
     objects: Query<&ObjectMesh>,
@@ -133,28 +189,53 @@ fn pick_and_drag(
     }
     if let Some((i, before, grab)) = &drag.0 {
         let (i, grab) = (*i, *grab);
+        if keys.just_pressed(KeyCode::Escape) {
+            // The object goes back to where the drag started; nothing enters the history.
+            if &doc.scene != before {
+                doc.scene = before.clone();
+                doc.touched();
+            }
+            session.status = "drag cancelled".into();
+            drag.0 = None;
+            return;
+        }
         if buttons.pressed(MouseButton::Left) {
-            let height = to_bevy(doc.scene.objects[i].position).y;
-            if let Some(t) = ray.intersect_plane(
-                Vec3::new(0.0, height + grab.y, 0.0),
-                InfinitePlane3d::new(Vec3::Y),
-            ) {
-                let p = ray.get_point(t) - grab;
+            let at = to_bevy(doc.scene.objects[i].position);
+            let vertical = keys.any_pressed([KeyCode::ShiftLeft, KeyCode::ShiftRight]);
+            // Up and down: a vertical plane through the object, facing the camera.
+            let (origin, plane) = if vertical {
+                let mut facing = cam_tf.forward().as_vec3();
+                facing.y = 0.0;
+                let normal = Dir3::new(facing).unwrap_or(Dir3::Z);
+                (at + grab, InfinitePlane3d::new(normal))
+            } else {
+                (
+                    Vec3::new(0.0, at.y + grab.y, 0.0),
+                    InfinitePlane3d::new(Vec3::Y),
+                )
+            };
+            if let Some(t) = ray.intersect_plane(origin, plane) {
+                let p = from_bevy(ray.get_point(t) - grab);
                 let w = doc.scene.workspace;
-                let mut q = from_bevy(p);
-                for c in 0..2 {
-                    q[c] = q[c].clamp(w.min[c], w.max[c]);
+                let mut q = doc.scene.objects[i].position;
+                let axes: &[usize] = if vertical { &[2] } else { &[0, 1] };
+                for &c in axes {
+                    q[c] = p[c].clamp(w.min[c], w.max[c]);
                 }
-                q[2] = doc.scene.objects[i].position[2];
                 if q != doc.scene.objects[i].position {
                     doc.scene.objects[i].position = q;
                     doc.touched();
                 }
             }
         } else {
+            let name = doc.scene.objects[i].name.clone();
             if &doc.scene != before {
                 doc.push_undo(before.clone());
-                session.status = format!("moved the {}", doc.scene.objects[i].name);
+                session.status = format!("moved the {name}");
+            } else if let Some(l) = ui.selected_layer.filter(|l| *l < doc.scene.edits.len()) {
+                // A click, not a drag: the selected layer now acts on this object.
+                super::edit_layers(&mut doc, None, |e| e[l].object = Some(name.clone()));
+                session.status = format!("layer {} now acts on the {name}", l + 1);
             }
             drag.0 = None;
         }

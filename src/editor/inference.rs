@@ -8,8 +8,9 @@ use std::sync::mpsc::{Receiver, Sender, channel};
 use bevy::prelude::*;
 
 use latte_core::language::models;
+use latte_core::layers::{self, Layer, Replay, ReplayCache};
 use latte_core::model::ModelSource;
-use latte_core::pipeline::{Edit, EditRequest, Engine, Pipeline};
+use latte_core::pipeline::{Edit, Engine, Pipeline};
 use latte_core::scene::Scene;
 
 use super::{Document, Session};
@@ -18,11 +19,11 @@ pub struct Job {
     pub id: u64,
     /// The document revision the job was computed for; a result for another one is stale.
     pub revision: u64,
+    /// The scene with its edit stack, replayed first.
     pub scene: Scene,
     pub scene_dir: Option<PathBuf>,
-    pub command: String,
-    pub locality: f64,
-    pub engine: Engine,
+    /// The command being tried, applied on top of the stack's result.
+    pub preview: Option<Layer>,
 }
 
 pub enum Reply {
@@ -34,8 +35,9 @@ pub enum Reply {
     Done {
         id: u64,
         revision: u64,
-        command: String,
-        result: Result<Edit, String>,
+        stack: Result<Replay, String>,
+        /// The preview's command and what it gave.
+        preview: Option<(String, Result<Edit, String>)>,
     },
 }
 
@@ -48,6 +50,8 @@ pub struct Inference {
     pub latest_shown: u64,
     pub ready: bool,
     pub model_name: Option<String>,
+    /// The inputs of the last job: the document revision and the previewed layer.
+    submitted: Option<(u64, Option<Layer>)>,
 }
 
 impl Inference {
@@ -55,17 +59,24 @@ impl Inference {
         self.latest_shown < self.latest_sent
     }
 
-    pub fn submit(&mut self, doc: &Document, session: &Session, command: &str) {
+    /// Nothing is left to compute for the document as it is now.
+    pub fn settled(&self, doc: &Document, session: &Session) -> bool {
+        let idle = doc.scene.edits.is_empty() && session.active.is_none();
+        !self.busy() && (idle || self.submitted.as_ref().map(|s| s.0) == Some(doc.revision))
+    }
+
+    /// Replays the document's edit stack and tries the session's active command on top.
+    pub fn submit(&mut self, doc: &Document, session: &Session) {
         self.next_id += 1;
         self.latest_sent = self.next_id;
+        let preview = session.active.as_ref().map(|c| session.preview_layer(c));
+        self.submitted = Some((doc.revision, preview.clone()));
         let _ = self.tx.send(Job {
             id: self.next_id,
             revision: doc.revision,
             scene: doc.scene.clone(),
             scene_dir: doc.path.parent().map(PathBuf::from),
-            command: command.into(),
-            locality: session.locality,
-            engine: session.engine,
+            preview,
         });
     }
 }
@@ -91,6 +102,7 @@ impl Plugin for InferencePlugin {
             latest_shown: 0,
             ready: false,
             model_name: None,
+            submitted: None,
         })
         .add_systems(
             Update,
@@ -132,30 +144,42 @@ fn worker(
             return;
         }
     };
+    let mut cache = ReplayCache::default();
     while let Ok(mut job) = jobs.recv() {
         while let Ok(newer) = jobs.try_recv() {
             job = newer;
         }
-        let result = guarded(|| {
-            pipeline
-                .edit(&EditRequest {
-                    scene: &job.scene,
-                    command: &job.command,
-                    locality: job.locality,
-                    engine: job.engine,
-                    images_dir: job.scene_dir.as_deref(),
-                })
-                .map_err(|e| format!("{e:#}"))
+        let dir = job.scene_dir.as_deref();
+        let stack = guarded(|| {
+            layers::replay(&pipeline, &job.scene, dir, &mut cache).map_err(|e| format!("{e:#}"))
         });
-        if replies
-            .send(Reply::Done {
-                id: job.id,
-                revision: job.revision,
-                command: job.command,
-                result,
-            })
-            .is_err()
-        {
+        let preview = job.preview.as_ref().map(|layer| {
+            let result = match &stack {
+                Ok(replay) => guarded(|| {
+                    let input;
+                    let scene = if job.scene.edits.is_empty() {
+                        &job.scene
+                    } else {
+                        input = layers::with_trajectory(&job.scene, &replay.result);
+                        &input
+                    };
+                    pipeline
+                        .edit(&layer.request(scene, dir))
+                        .map_err(|e| format!("{e:#}"))
+                }),
+                Err(_) => {
+                    Err("the edit stack failed (see above); fix or disable that layer".into())
+                }
+            };
+            (layer.command.clone(), result)
+        });
+        let done = Reply::Done {
+            id: job.id,
+            revision: job.revision,
+            stack,
+            preview,
+        };
+        if replies.send(done).is_err() {
             return;
         }
     }
@@ -206,8 +230,8 @@ fn receive(mut inf: ResMut<Inference>, doc: Res<Document>, mut session: ResMut<S
             Reply::Done {
                 id,
                 revision,
-                command,
-                result,
+                stack,
+                preview,
             } => {
                 if id < inf.latest_shown {
                     continue;
@@ -218,10 +242,18 @@ fn receive(mut inf: ResMut<Inference>, doc: Res<Document>, mut session: ResMut<S
                 if revision != doc.revision {
                     continue;
                 }
-                match result {
-                    Ok(r) => show_result(&mut session, command, r),
+                match stack {
+                    Ok(replay) => session.stack = Some(replay),
+                    Err(e) => {
+                        session.stack = None;
+                        session.error = Some(e);
+                    }
+                }
+                match preview {
+                    Some((command, Ok(r))) => show_result(&mut session, command, r),
                     // The command text and the scene stay as they were.
-                    Err(e) => session.error = Some(e),
+                    Some((_, Err(e))) => session.error = Some(e),
+                    None => {}
                 }
             }
         }
@@ -247,24 +279,18 @@ fn show_result(session: &mut Session, command: String, r: Edit) {
     session.result = Some(r);
 }
 
-/// Re-runs the active command when its inputs change (locality dragged, object moved).
-fn rerun_preview(
-    mut inf: ResMut<Inference>,
-    doc: Res<Document>,
-    session: Res<Session>,
-    mut last: Local<Option<(u64, u64, u8)>>,
-) {
-    let Some(cmd) = session.active.as_deref() else {
-        *last = None;
+/// Re-runs the stack and the active command when their inputs change (a layer re-tuned, the
+/// locality dragged, an object moved, the preview's object chosen).
+fn rerun_preview(mut inf: ResMut<Inference>, doc: Res<Document>, mut session: ResMut<Session>) {
+    let preview = session.active.as_ref().map(|c| session.preview_layer(c));
+    if preview.is_none() && doc.scene.edits.is_empty() {
+        inf.submitted = None;
+        if session.stack.is_some() {
+            session.stack = None;
+        }
         return;
-    };
-    let key = (
-        session.locality.to_bits(),
-        doc.revision,
-        session.engine as u8,
-    );
-    if *last != Some(key) && inf.ready {
-        *last = Some(key);
-        inf.submit(&doc, &session, cmd);
+    }
+    if inf.submitted != Some((doc.revision, preview)) && inf.ready {
+        inf.submit(&doc, &session);
     }
 }

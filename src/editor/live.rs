@@ -18,7 +18,8 @@ pub struct LiveView {
     /// The modified trajectory logged last, so each result is sent once.
     last: Option<Vec<Waypoint>>,
     /// The document revision whose trajectory was logged as accepted last.
-    accepted_revision: Option<u64>,
+    /// The accepted trajectory last sent (the edit stack's result).
+    accepted: Option<Vec<latte_core::trajectory::Waypoint>>,
 }
 
 /// The viewer to stream to: `$LATTE_RERUN_URL`, else Rerun's default.
@@ -68,7 +69,7 @@ fn stream_results(
             Ok(rec) => {
                 live.stream = Some(rec);
                 live.last = None;
-                live.accepted_revision = None;
+                live.accepted = None;
                 session.status = format!("streaming each result to the Rerun viewer at {url}");
             }
             Err(e) => {
@@ -79,14 +80,14 @@ fn stream_results(
             }
         }
     }
-    // The trajectory the document holds now (accepted results, undo, moved objects): its own
-    // entity, so the viewer shows what was accepted beside each preview.
-    if live.accepted_revision != Some(doc.revision) {
+    // The trajectory the document holds now (the edit stack's result, after undo, moved
+    // objects): its own entity, so the viewer shows what was accepted beside each preview.
+    let accepted = session.stack.as_ref().map_or(&doc.original, |s| &s.result);
+    if live.accepted.as_ref() != Some(&accepted.waypoints) {
         let step = live.step;
         if let Some(rec) = live.stream.as_ref() {
             rec.set_time_sequence("step", step);
-            let points: Vec<[f32; 3]> = doc
-                .original
+            let points: Vec<[f32; 3]> = accepted
                 .waypoints
                 .iter()
                 .map(|w| w.position.map(|c| c as f32))
@@ -104,7 +105,7 @@ fn stream_results(
                 state.stream_to_rerun = false;
                 return;
             }
-            live.accepted_revision = Some(doc.revision);
+            live.accepted = Some(accepted.waypoints.clone());
         }
     }
     let Some(edit) = &session.result else {

@@ -9,6 +9,7 @@
 mod camera;
 mod inference;
 mod live;
+mod prefs;
 mod script;
 mod ui;
 
@@ -18,6 +19,7 @@ use bevy::prelude::*;
 use bevy::window::WindowCloseRequested;
 use bevy_egui::{EguiPlugin, EguiPrimaryContextPass};
 
+use latte_core::layers::{Layer, Replay};
 use latte_core::model::ModelSource;
 use latte_core::pipeline::{DEFAULT_LOCALITY, Edit, Engine};
 use latte_core::scene::{LoadedScene, Platform, Scene, SceneError, TrajectorySpec, Workspace};
@@ -46,6 +48,8 @@ pub struct Document {
     pub revision: u64,
     /// The file at `path` failed to load: never overwrite it with the placeholder scene.
     protect_path: bool,
+    /// The key of the last coalesced checkpoint (see `checkpoint_coalesced`).
+    coalesce: Option<String>,
 }
 
 impl Document {
@@ -66,6 +70,7 @@ impl Document {
             redo: Vec::new(),
             revision: 1,
             protect_path: error.is_some(),
+            coalesce: None,
         };
         (doc, notes, error)
     }
@@ -87,10 +92,25 @@ impl Document {
         self.push_undo(self.scene.clone());
     }
 
+    /// `checkpoint`, unless the last one was made under the same `key` with nothing in
+    /// between (one slider drag, one undo step).
+    pub fn checkpoint_coalesced(&mut self, key: Option<&str>) {
+        if key.is_none() || self.coalesce.as_deref() != key {
+            self.checkpoint();
+        }
+        self.coalesce = key.map(str::to_string);
+    }
+
+    /// The next coalesced checkpoint starts a new undo step (a slider drag ended).
+    pub fn end_coalesce(&mut self) {
+        self.coalesce = None;
+    }
+
     /// Records `before` as the state an edit started from.
     pub fn push_undo(&mut self, before: Scene) {
         self.undo.push(before);
         self.redo.clear();
+        self.coalesce = None;
     }
 
     /// Call after every change of `scene`.
@@ -120,15 +140,18 @@ impl Document {
 
     /// Puts `scene` back as the current one and returns the scene it replaces.
     fn restore(&mut self, scene: Scene) -> Scene {
+        self.coalesce = None;
         let replaced = std::mem::replace(&mut self.scene, scene);
         self.touched();
         replaced
     }
 
-    /// `waypoints` become the original trajectory (Accept), undoably.
+    /// `waypoints` become the scene's own trajectory and the edit stack is emptied (Flatten),
+    /// undoably.
     pub fn set_trajectory(&mut self, waypoints: Vec<Waypoint>) {
         self.checkpoint();
         self.scene.trajectory = TrajectorySpec::Waypoints(waypoints);
+        self.scene.edits.clear();
         self.touched();
     }
 
@@ -139,6 +162,7 @@ impl Document {
         let l = Scene::load(path)?;
         self.undo.clear();
         self.redo.clear();
+        self.coalesce = None;
         self.scene = l.scene.clone();
         self.saved = Some(l.scene);
         self.path = path.into();
@@ -175,7 +199,12 @@ pub struct Session {
     pub active: Option<String>,
     pub locality: f64,
     pub engine: Engine,
+    /// The object the user chose for the active command (grounding decides when `None`).
+    pub object: Option<String>,
+    /// The preview: the active command applied on top of the edit stack.
     pub result: Option<Edit>,
+    /// The document's edit stack, replayed (`None` while it has no layers).
+    pub stack: Option<Replay>,
     pub status: String,
     pub error: Option<String>,
 }
@@ -190,16 +219,43 @@ impl Session {
             active: None,
             locality: DEFAULT_LOCALITY,
             engine: Engine::Model,
+            object: None,
             result: None,
+            stack: None,
             status,
             error,
         }
+    }
+
+    /// The layer the active command would become.
+    pub fn preview_layer(&self, command: &str) -> Layer {
+        Layer {
+            object: self.object.clone(),
+            ..Layer::new(command, self.engine, self.locality)
+        }
+    }
+
+    /// The trajectory shown as the result: the preview's, else the stack's, else the scene's.
+    pub fn current<'a>(&'a self, doc: &'a Document) -> &'a Trajectory {
+        match (&self.result, &self.stack) {
+            (Some(r), _) => &r.modified,
+            (None, Some(s)) => &s.result,
+            (None, None) => &doc.original,
+        }
+    }
+
+    /// The edit whose result is shown: the preview, else the stack's last enabled layer.
+    pub fn shown(&self) -> Option<&Edit> {
+        self.result
+            .as_ref()
+            .or_else(|| self.stack.as_ref().and_then(Replay::last))
     }
 
     /// The preview no longer matches the scene (undo, redo, open).
     pub fn clear_result(&mut self) {
         self.result = None;
         self.active = None;
+        self.object = None;
     }
 }
 
@@ -219,6 +275,8 @@ pub struct UiState {
     pub stream_to_rerun: bool,
     /// The F1 overlay of what one can say.
     pub show_help: bool,
+    /// The edit layer being re-tuned; a click on an object binds it to this layer.
+    pub selected_layer: Option<usize>,
 }
 
 /// The moving tip markers.
@@ -241,19 +299,64 @@ pub fn redo(doc: &mut Document, session: &mut Session) {
     }
 }
 
-/// The modified trajectory becomes the original, so commands chain.
+/// The previewed command becomes the top layer of the edit stack, so commands chain and each
+/// stays re-tunable.
 pub fn accept(doc: &mut Document, session: &mut Session) {
-    if let Some(r) = session.result.take() {
-        doc.set_trajectory(r.modified.waypoints);
-        session.active = None;
-        session.status = "accepted: the modified trajectory is now the original".into();
+    let (Some(r), Some(command)) = (session.result.take(), session.active.take()) else {
+        return;
+    };
+    let layer = session.preview_layer(&command);
+    session.object = None;
+    doc.checkpoint();
+    doc.scene.edits.push(layer);
+    doc.touched();
+    // Shown at once; the worker's replay (which reuses every earlier layer) confirms it.
+    let mut stack = session.stack.take().unwrap_or_else(|| Replay {
+        edits: vec![],
+        result: doc.original.clone(),
+    });
+    stack.edits.resize(doc.scene.edits.len() - 1, None);
+    stack.result = r.modified.clone();
+    stack.edits.push(Some(r));
+    session.stack = Some(stack);
+    session.status = format!(
+        "accepted as layer {}: \"{command}\" (re-tune, switch off or reorder it under Edit layers)",
+        doc.scene.edits.len()
+    );
+}
+
+/// Changes the edit stack undoably. Slider drags pass the same `coalesce` key every frame, so
+/// one drag is one undo step.
+pub fn edit_layers(
+    doc: &mut Document,
+    coalesce: Option<&str>,
+    change: impl FnOnce(&mut Vec<Layer>),
+) {
+    let before = doc.scene.edits.clone();
+    let mut edits = before.clone();
+    change(&mut edits);
+    if edits == before {
+        return;
     }
+    doc.checkpoint_coalesced(coalesce);
+    doc.scene.edits = edits;
+    doc.touched();
+}
+
+/// Bakes the stack's result into the scene's trajectory and empties the stack (undoable).
+pub fn flatten(doc: &mut Document, session: &mut Session) {
+    let Some(stack) = session.stack.take() else {
+        return;
+    };
+    doc.set_trajectory(stack.result.waypoints);
+    session.status = "flattened: the layers' result is now the scene's trajectory".into();
 }
 
 pub fn open(doc: &mut Document, session: &mut Session, path: &Path) {
     match doc.open(path) {
         Ok(warnings) => {
             session.clear_result();
+            session.stack = None;
             session.error = None;
             session.status = warnings
                 .into_iter()
@@ -290,6 +393,7 @@ fn empty_scene() -> Scene {
         clearance: 0.02,
         speed_limits: Default::default(),
         fixed: Default::default(),
+        edits: vec![],
     }
 }
 
@@ -305,6 +409,8 @@ pub enum EditorSet {
 pub struct EditorPlugin {
     /// The scene to open; `None` opens the default one.
     pub scene: Option<PathBuf>,
+    /// The remembered settings (see `prefs`): where they live, and what they hold.
+    pub prefs: (Option<PathBuf>, prefs::Prefs),
     pub models_dir: PathBuf,
     pub model: ModelSource,
     pub device: latte_core::device::DeviceChoice,
@@ -329,7 +435,10 @@ impl Plugin for EditorPlugin {
         let status = notes
             .last()
             .cloned()
-            .unwrap_or_else(|| "type a command and press Enter".into());
+            .unwrap_or_else(|| "type a command and press Enter (F1: what you can say)".into());
+        let mut session = Session::new(status, error);
+        let (prefs_path, saved) = self.prefs.clone();
+        prefs::restore(&saved, &mut session);
         app.insert_resource(UiState {
             pending: None,
             open_path: doc.path.display().to_string(),
@@ -341,9 +450,11 @@ impl Plugin for EditorPlugin {
             selected: None,
             stream_to_rerun: false,
             show_help: false,
+            selected_layer: None,
         })
         .insert_resource(doc)
-        .insert_resource(Session::new(status, error))
+        .insert_resource(session)
+        .insert_resource(prefs::PrefsStore::new(prefs_path, saved))
         .insert_resource(Playback {
             playing: true,
             time: 0.0,
@@ -361,6 +472,7 @@ impl Plugin for EditorPlugin {
         .add_plugins(camera::CameraPlugin)
         .add_plugins(live::LiveViewPlugin)
         .add_plugins(script::ScriptPlugin)
+        .add_plugins(prefs::PrefsPlugin)
         .add_systems(Startup, spawn_ui_camera)
         .add_systems(EguiPrimaryContextPass, ui::panels)
         .add_systems(
@@ -375,7 +487,7 @@ impl Plugin for EditorPlugin {
             )
                 .in_set(EditorSet::Sync),
         )
-        .add_systems(Update, (handle_close, screenshot_key))
+        .add_systems(Update, (handle_close, screenshot_key, open_dropped))
         .add_systems(Update, window_title.run_if(resource_changed::<Document>));
     }
 }
@@ -431,7 +543,7 @@ fn sync_view(
         view.original = doc.original.waypoints.clone();
         view.revision = doc.revision;
     }
-    let result = session.result.as_ref();
+    let result = session.shown();
     let modified = result.map(|r| &r.modified.waypoints);
     if view.modified.as_ref() != modified {
         view.modified = modified.cloned();
@@ -492,6 +604,42 @@ fn screenshot_key(mut commands: Commands, keys: Res<ButtonInput<KeyCode>>) {
         );
 }
 
+/// A scene file dropped on the window opens (asking first when there are unsaved changes).
+fn open_dropped(
+    mut drops: MessageReader<bevy::window::FileDragAndDrop>,
+    mut doc: ResMut<Document>,
+    mut session: ResMut<Session>,
+    mut ui: ResMut<UiState>,
+) {
+    for drop in drops.read() {
+        let bevy::window::FileDragAndDrop::DroppedFile { path_buf, .. } = drop else {
+            continue;
+        };
+        request_open(&mut doc, &mut session, &mut ui, path_buf.clone());
+    }
+}
+
+/// Opens `path`, or asks first when the scene has unsaved changes; only scene files are taken.
+pub fn request_open(doc: &mut Document, session: &mut Session, ui: &mut UiState, path: PathBuf) {
+    let scene_file = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("ron") || e.eq_ignore_ascii_case("json"));
+    if !scene_file {
+        session.error = Some(format!(
+            "{}: not a scene file; open a .ron or .json scene",
+            path.display()
+        ));
+        return;
+    }
+    ui.open_path = path.display().to_string();
+    if doc.dirty() {
+        ui.pending = Some(Pending::Open(path));
+    } else {
+        open(doc, session, &path);
+    }
+}
+
 fn handle_close(
     doc: Res<Document>,
     mut ui: ResMut<UiState>,
@@ -520,13 +668,19 @@ pub fn run(
     // A scripted session's screenshot must show every pipeline: compile each when first
     // needed. Interactive sessions compile in the background and never stall a frame.
     let scripted = std::env::var_os("LATTE_EDITOR_SCRIPT").is_some();
+    let prefs_path = prefs::file();
+    let (saved, warning) = prefs::load(prefs_path.as_deref());
+    if let Some(w) = warning {
+        eprintln!("latte: warning: {w}");
+    }
+    let size = prefs::window_size(&saved);
     App::new()
         .add_plugins(
             DefaultPlugins
                 .set(WindowPlugin {
                     primary_window: Some(Window {
                         title: format!("latte — {title}"),
-                        resolution: (1280u32, 720u32).into(),
+                        resolution: size.into(),
                         ..default()
                     }),
                     close_when_requested: false,
@@ -545,6 +699,7 @@ pub fn run(
         .add_plugins(bevy::diagnostic::FrameTimeDiagnosticsPlugin::default())
         .add_plugins(EditorPlugin {
             scene: scene.map(PathBuf::from),
+            prefs: (prefs_path, saved),
             models_dir: models_dir.into(),
             model,
             device,

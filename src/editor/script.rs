@@ -1,8 +1,14 @@
 //! A scripted session for tests and measurements, from `LATTE_EDITOR_SCRIPT` (JSON):
 //! `{"command": "...", "locality": 0.6, "engine": "field", "screenshot": "out.png",
-//!   "fps_frames": 120, "feasibility": true, "rerun": true}`. It types the command, sets the locality, applies it, waits for the
-//! result (and says how long it took), measures the frame rate, takes a screenshot through
-//! Bevy's screenshot API and exits.
+//!   "fps_frames": 120, "feasibility": true, "rerun": true, "paused": true, "steps": [...]}`.
+//! It types the command, sets the locality, applies it, waits for the result (and says how
+//! long it took), runs the steps, measures the frame rate, takes a screenshot through Bevy's
+//! screenshot API and exits. Steps are what a person does with the panels — `{"apply": TEXT}`,
+//! `"accept"`, `{"toggle_layer": I}`, `{"layer_locality": [I, L]}`, `{"layer_strength": [I, S]}`,
+//! `{"move_layer": [I, J]}`, `{"choose_object": NAME}`, `"undo"`, `"redo"`, `"save"`,
+//! `{"drop_file": PATH}` (as the window system delivers a dropped file) and
+//! `{"screenshot": PATH}` — each followed by a wait until the result is recomputed, and a line
+//! `latte: step N …: layers K/M on, result R` where R digests the trajectory shown.
 
 use std::path::PathBuf;
 use std::time::Instant;
@@ -34,6 +40,28 @@ struct Script {
     screenshot: PathBuf,
     #[serde(default = "default_fps_frames")]
     fps_frames: u32,
+    /// Stop the moving tip markers, so screenshots of the same result are the same picture.
+    #[serde(default)]
+    paused: bool,
+    #[serde(default)]
+    steps: Vec<Step>,
+}
+
+#[derive(Deserialize, Clone, Debug)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+enum Step {
+    Apply(String),
+    Accept,
+    ToggleLayer(usize),
+    LayerLocality(usize, f64),
+    LayerStrength(usize, f64),
+    MoveLayer(usize, usize),
+    ChooseObject(String),
+    Undo,
+    Redo,
+    Save,
+    DropFile(PathBuf),
+    Screenshot(PathBuf),
 }
 
 fn default_fps_frames() -> u32 {
@@ -46,6 +74,7 @@ enum Stage {
     #[default]
     WaitReady,
     WaitResult,
+    Steps,
     Measure,
     /// The screenshot is requested; its observer saves it and ends the session.
     Shoot,
@@ -58,7 +87,14 @@ struct Run {
     frames: u32,
     fps_start: Option<Instant>,
     applied: Option<(Instant, u32)>,
+    /// The next step, and the frame the current one was done at (its wait has begun).
+    step: usize,
+    step_done_at: Option<u32>,
 }
+
+/// Set by the observer of a step's screenshot once it is written.
+#[derive(Resource, Default)]
+struct ShotWritten(bool);
 
 /// Frames a session may take before it gives up.
 const MAX_FRAMES: u32 = 3000;
@@ -77,7 +113,10 @@ impl Plugin for ScriptPlugin {
                     frames: 0,
                     fps_start: None,
                     applied: None,
+                    step: 0,
+                    step_done_at: None,
                 })
+                .init_resource::<ShotWritten>()
                 .init_state::<Stage>()
                 .add_systems(
                     Update,
@@ -85,6 +124,7 @@ impl Plugin for ScriptPlugin {
                         count_frames,
                         wait_ready.run_if(in_state(Stage::WaitReady)),
                         wait_result.run_if(in_state(Stage::WaitResult)),
+                        run_steps.run_if(in_state(Stage::Steps)),
                         measure.run_if(in_state(Stage::Measure)),
                     )
                         .chain()
@@ -115,6 +155,7 @@ fn wait_ready(
     mut ui: ResMut<super::UiState>,
     mut session: ResMut<Session>,
     mut inf: ResMut<Inference>,
+    mut playback: ResMut<super::Playback>,
     mut next: ResMut<NextState<Stage>>,
 ) {
     if !inf.ready {
@@ -130,6 +171,10 @@ fn wait_ready(
     ui.color_by_clearance = run.script.feasibility;
     ui.stream_to_rerun = run.script.rerun;
     ui.show_help = run.script.help;
+    if run.script.paused {
+        playback.playing = false;
+        playback.time = 0.0;
+    }
     match run.script.command.clone() {
         Some(c) => {
             session.command = c;
@@ -137,7 +182,7 @@ fn wait_ready(
             run.applied = Some((Instant::now(), run.frames));
             next.set(Stage::WaitResult);
         }
-        None => next.set(Stage::Measure),
+        None => next.set(Stage::Steps),
     }
 }
 
@@ -161,15 +206,140 @@ fn wait_result(
             run.frames - f
         );
     }
-    next.set(Stage::Measure);
+    next.set(Stage::Steps);
+}
+
+/// Does each step as the panels would, then waits for the worker to catch up (and for a
+/// step's screenshot to be written) before the next.
+#[allow(clippy::too_many_arguments)]
+fn run_steps(
+    mut run: ResMut<Run>,
+    mut doc: ResMut<Document>,
+    mut session: ResMut<Session>,
+    mut inf: ResMut<Inference>,
+    mut shot: ResMut<ShotWritten>,
+    mut drops: MessageWriter<bevy::window::FileDragAndDrop>,
+    window: Single<Entity, With<bevy::window::PrimaryWindow>>,
+    mut commands: Commands,
+    mut next: ResMut<NextState<Stage>>,
+) {
+    if let Some(at) = run.step_done_at {
+        // A few frames for the change to reach the worker, then its reply.
+        if run.frames < at + 3 || !inf.settled(&doc, &session) || !shot.0 {
+            return;
+        }
+        let step = &run.script.steps[run.step];
+        let on = doc.scene.edits.iter().filter(|l| l.enabled).count();
+        let (referred, understood) = session
+            .result
+            .as_ref()
+            .map(|r| (r.referred().map(str::to_string), r.understood()))
+            .unwrap_or_default();
+        println!(
+            "latte: step {} {step:?}: doc {}, layers {on}/{} on, result {}, preview acts on {}, understood {}, status {}{}",
+            run.step + 1,
+            doc.path.display(),
+            doc.scene.edits.len(),
+            digest(session.current(&doc)),
+            referred.as_deref().unwrap_or("-"),
+            understood.as_deref().unwrap_or("-"),
+            session.status,
+            session
+                .error
+                .as_ref()
+                .map(|e| format!(", error {e}"))
+                .unwrap_or_default()
+        );
+        run.step += 1;
+        run.step_done_at = None;
+    }
+    let Some(step) = run.script.steps.get(run.step).cloned() else {
+        next.set(Stage::Measure);
+        return;
+    };
+    shot.0 = true;
+    let layers = doc.scene.edits.len();
+    let check = |i: usize| {
+        if i >= layers {
+            eprintln!("latte: error: step {step:?}: there are only {layers} layers");
+        }
+        i < layers
+    };
+    match &step {
+        Step::Apply(text) => {
+            session.command = text.clone();
+            super::ui::apply_command(&doc, &mut session, &mut inf);
+        }
+        Step::Accept => super::accept(&mut doc, &mut session),
+        Step::ToggleLayer(i) if check(*i) => {
+            super::edit_layers(&mut doc, None, |e| e[*i].enabled = !e[*i].enabled)
+        }
+        Step::LayerLocality(i, l) if check(*i) => {
+            super::edit_layers(&mut doc, None, |e| e[*i].locality = *l)
+        }
+        Step::LayerStrength(i, v) if check(*i) => {
+            super::edit_layers(&mut doc, None, |e| e[*i].strength = *v)
+        }
+        Step::MoveLayer(i, j) if check(*i) && check(*j) => {
+            super::edit_layers(&mut doc, None, |e| {
+                let l = e.remove(*i);
+                e.insert(*j, l);
+            })
+        }
+        Step::ChooseObject(name) => session.object = Some(name.clone()),
+        Step::Undo => super::undo(&mut doc, &mut session),
+        Step::Redo => super::redo(&mut doc, &mut session),
+        Step::Save => super::save(&mut doc, &mut session),
+        Step::DropFile(path) => {
+            drops.write(bevy::window::FileDragAndDrop::DroppedFile {
+                window: *window,
+                path_buf: path.clone(),
+            });
+        }
+        Step::Screenshot(path) => {
+            shot.0 = false;
+            let path = path.clone();
+            commands.spawn(Screenshot::primary_window()).observe(
+                move |captured: On<ScreenshotCaptured>, mut shot: ResMut<ShotWritten>| {
+                    if let Err(e) = save_screenshot(&path, &captured.image) {
+                        eprintln!("latte: error: {e:#}");
+                    }
+                    shot.0 = true;
+                },
+            );
+        }
+        _ => {}
+    }
+    run.step_done_at = Some(run.frames);
+}
+
+/// A short digest of a trajectory's numbers: equal trajectories give equal digests.
+fn digest(t: &latte_core::trajectory::Trajectory) -> String {
+    use std::hash::{Hash, Hasher};
+    let mut h = std::collections::hash_map::DefaultHasher::new();
+    for w in &t.waypoints {
+        for v in w.to_array() {
+            v.to_bits().hash(&mut h);
+        }
+    }
+    format!("{:016x}", h.finish())
 }
 
 fn measure(
     mut run: ResMut<Run>,
     diagnostics: Res<bevy::diagnostic::DiagnosticsStore>,
+    session: Res<Session>,
+    doc: Res<Document>,
     mut next: ResMut<NextState<Stage>>,
 ) {
     let Some(t) = run.fps_start else {
+        println!(
+            "latte: session: doc {}, locality {:.2}, engine {}, {} command(s) in the history",
+            doc.path.display(),
+            session.locality,
+            latte_core::Choice::name(session.engine),
+            session.history.len()
+        );
         run.fps_start = Some(Instant::now());
         run.frames = 0;
         return;

@@ -17,6 +17,7 @@ pub mod field_engine;
 pub mod geometry;
 pub mod intent;
 pub mod language;
+pub mod layers;
 pub mod lexicon;
 pub mod metrics;
 pub mod model;

@@ -42,6 +42,10 @@ pub struct EditRequest<'a> {
     pub engine: Engine,
     /// Where the scene's object image paths are relative to (its file's folder).
     pub images_dir: Option<&'a Path>,
+    /// How much of the engine's change is applied (1: all of it; see [`crate::layers`]).
+    pub strength: f64,
+    /// The object the user said the command means, overriding grounding.
+    pub object: Option<&'a str>,
 }
 
 impl<'a> EditRequest<'a> {
@@ -53,6 +57,8 @@ impl<'a> EditRequest<'a> {
             locality: DEFAULT_LOCALITY,
             engine: Engine::Model,
             images_dir: None,
+            strength: 1.0,
+            object: None,
         }
     }
 }
@@ -104,6 +110,34 @@ impl Edit {
             .collect()
     }
 
+    /// Whether the command asks for a change near an object.
+    pub fn needs_object(&self) -> bool {
+        match &self.understanding {
+            Some(u) => u.effect().needs_object(),
+            None => {
+                crate::lexicon::read(&self.command, true).is_some_and(|r| r.sense.is_distance())
+            }
+        }
+    }
+
+    /// When the command needs an object and grounding cannot tell which (none clears the
+    /// threshold, or the best two score within [`AMBIGUITY_MARGIN`]): the three best
+    /// candidates (index, score), so the user can say which one.
+    ///
+    /// [`AMBIGUITY_MARGIN`]: crate::language::grounding::AMBIGUITY_MARGIN
+    pub fn object_question(&self) -> Option<Vec<(usize, f32)>> {
+        let mut ranked: Vec<(usize, f32)> =
+            self.grounding.scores.iter().copied().enumerate().collect();
+        ranked.sort_by(|a, b| b.1.total_cmp(&a.1));
+        let close = ranked.len() >= 2
+            && ranked[0].1 - ranked[1].1 < crate::language::grounding::AMBIGUITY_MARGIN;
+        let unsure = self.grounding.referred.is_none() || close;
+        (self.needs_object() && unsure && !ranked.is_empty()).then(|| {
+            ranked.truncate(3);
+            ranked
+        })
+    }
+
     pub fn understood(&self) -> Option<String> {
         self.understanding
             .as_ref()
@@ -142,6 +176,14 @@ pub enum Understanding {
 pub const MIN_INTENT_CONFIDENCE: f32 = 0.5;
 
 impl Understanding {
+    /// The change it reads.
+    pub fn effect(&self) -> Effect {
+        match self {
+            Understanding::Field(r) => r.effect,
+            Understanding::Model(e) => e[0].0,
+        }
+    }
+
     pub fn describe(&self, object: Option<&str>) -> String {
         match self {
             Understanding::Field(r) => r.describe(),
@@ -300,17 +342,32 @@ impl Pipeline {
     pub fn edit(&self, req: &EditRequest) -> Result<Edit> {
         let command = check_command(req.command)?;
         check_locality(req.locality)?;
+        if !crate::layers::STRENGTH_RANGE.contains(&req.strength) || !req.strength.is_finite() {
+            bail!(
+                "strength {} is outside [{}, {}]",
+                req.strength,
+                crate::layers::STRENGTH_RANGE.start(),
+                crate::layers::STRENGTH_RANGE.end()
+            );
+        }
         let mut warnings = Vec::new();
         let framed = frame_scene(req.scene, &mut warnings);
         let names = req.scene.object_names();
-        let grounding = self.ground(req, command, &names, &mut warnings)?;
+        let mut grounding = self.ground(req, command, &names, &mut warnings)?;
+        if let Some(object) = req.object {
+            bind(&mut grounding, &names, object)?;
+        }
         let (predicted_model, understanding, acted) =
             self.run_engine(req, command, &framed, &names, &grounding, &mut warnings)?;
         // Unchanged means unchanged: no round trip through the model frame.
         let predicted = if !acted {
             framed.original.clone()
         } else {
-            framed.frame.from_model(&predicted_model)
+            scale_change(
+                &framed.original,
+                &framed.frame.from_model(&predicted_model),
+                req.strength,
+            )
         };
         if predicted.waypoints.iter().any(|w| !w.is_finite()) {
             bail!(
@@ -340,7 +397,7 @@ impl Pipeline {
             |p| region.clearance(p),
             req.scene.clearance,
         );
-        Ok(Edit {
+        let mut edit = Edit {
             command: command.to_string(),
             locality: req.locality,
             engine: req.engine,
@@ -354,7 +411,24 @@ impl Pipeline {
             understanding,
             limits,
             feasibility,
-        })
+        };
+        if req.object.is_none()
+            && let (Some(i), Some(question)) = (edit.grounding.referred, edit.object_question())
+        {
+            let others: Vec<String> = question
+                .iter()
+                .filter(|(j, _)| *j != i)
+                .map(|(j, s)| format!("the {} {s:.2}", edit.object_names[*j]))
+                .collect();
+            edit.warnings.push(format!(
+                "the {} ({:.2}) and {} score alike: acting on the {}; name the object (or pass --object NAME) if another was meant",
+                edit.object_names[i],
+                edit.grounding.scores[i],
+                others.join(", "),
+                edit.object_names[i]
+            ));
+        }
+        Ok(edit)
     }
 
     /// The engine's trajectory in the model frame, what it understood, and whether it acted
@@ -468,6 +542,40 @@ pub fn smooth_change(input: &Trajectory, output: &Trajectory) -> Trajectory {
         });
         waypoints[i] = crate::trajectory::Waypoint::from_array(smoothed);
     }
+    Trajectory::new(waypoints)
+}
+
+/// The user said which object the command means: grounding points at it alone.
+fn bind(grounding: &mut Grounding, names: &[String], object: &str) -> Result<()> {
+    let Some(i) = names.iter().position(|n| n == object) else {
+        bail!(
+            "object \"{object}\" is not in the scene (it has: {})",
+            names.join(", ")
+        );
+    };
+    grounding.referred = Some(i);
+    grounding.probs = (0..names.len())
+        .map(|j| if j == i { 1.0 } else { 0.0 })
+        .collect();
+    Ok(())
+}
+
+/// `predicted`'s change from `original` (positions and speeds), times `strength`.
+fn scale_change(original: &Trajectory, predicted: &Trajectory, strength: f64) -> Trajectory {
+    if strength == 1.0 {
+        return predicted.clone();
+    }
+    let waypoints = original
+        .waypoints
+        .iter()
+        .zip(&predicted.waypoints)
+        .map(|(a, b)| {
+            let (a, b) = (a.to_array(), b.to_array());
+            let mut w: [f64; 4] = std::array::from_fn(|c| a[c] + strength * (b[c] - a[c]));
+            w[3] = w[3].max(0.0);
+            Waypoint::from_array(w)
+        })
+        .collect();
     Trajectory::new(waypoints)
 }
 

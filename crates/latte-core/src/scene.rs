@@ -26,6 +26,9 @@ pub struct Scene {
     /// Which ends of the trajectory stay put (default: the start).
     #[serde(default, skip_serializing_if = "is_default_fixed")]
     pub fixed: crate::execution::Fixed,
+    /// The edit stack over `trajectory`, applied in order (see [`crate::layers`]).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub edits: Vec<crate::layers::Layer>,
 }
 
 fn is_default_fixed(f: &crate::execution::Fixed) -> bool {
@@ -498,6 +501,11 @@ impl Scene {
                 "speed_limits: min {min} is above max {}",
                 self.speed_limits.max
             ));
+        }
+        for (i, layer) in self.edits.iter().enumerate() {
+            if let Some(problem) = layer.problem(self) {
+                return err(format!("edits[{i}]: {problem}"));
+            }
         }
         Ok(())
     }

@@ -5,14 +5,15 @@
 use std::path::{Path, PathBuf};
 use std::sync::mpsc;
 
-use anyhow::{Context, Result};
+use anyhow::{Context, Result, bail};
 use bevy::camera::RenderTarget;
 use bevy::prelude::*;
 use bevy::render::render_resource::TextureFormat;
 use bevy::render::view::screenshot::{Screenshot, ScreenshotCaptured};
 
+use latte_core::layers::Layer;
 use latte_core::model::ModelSource;
-use latte_core::pipeline::{Edit, EditRequest, Engine, Pipeline};
+use latte_core::pipeline::{Edit, Engine, Pipeline};
 use latte_core::scene::{Scene, Shape, TrajectorySpec};
 use latte_core::trajectory::Waypoint;
 
@@ -363,7 +364,8 @@ impl OffscreenRenderer {
 #[derive(Clone, Debug)]
 pub struct RecordOptions {
     pub scene: PathBuf,
-    /// Applied in order, each result accepted as the next original.
+    /// Applied in order after the scene's enabled edit layers, each result the next one's
+    /// input (with `locality` and `engine`).
     pub commands: Vec<String>,
     pub locality: f64,
     pub engine: Engine,
@@ -395,23 +397,29 @@ pub fn run(opts: &RecordOptions) -> Result<()> {
         eprintln!("latte: warning: {w}");
     }
     let mut scene = loaded.scene;
-    let pipeline = Pipeline::load_on(&opts.models_dir, &opts.model, opts.engine, opts.device)?;
+    let steps = steps(opts, &scene)?;
+    let engine = if steps.iter().any(|l| l.engine == Engine::Model) {
+        Engine::Model
+    } else {
+        Engine::Field
+    };
+    let pipeline = Pipeline::load_on(&opts.models_dir, &opts.model, engine, opts.device)?;
     let last_image = match file {
         // The recording grows in a temporary file and replaces --out only when it is complete.
         Some(out) => {
             let staged = latte_core::durable::Staged::new(out)?;
-            record_steps(opts, &pipeline, &mut scene, Some(staged.path()))
+            record_steps(opts, &steps, &pipeline, &mut scene, Some(staged.path()))
                 .and_then(|last_image| staged.commit().map(|()| last_image))
                 .with_context(|| format!("{}: nothing was written", out.display()))?
         }
-        None => record_steps(opts, &pipeline, &mut scene, None)?,
+        None => record_steps(opts, &steps, &pipeline, &mut scene, None)?,
     };
     if let (Some(path), Some(img)) = (&opts.screenshot, &last_image) {
         save_png(path, img)?;
     }
     eprintln!(
         "latte: recorded {} step(s) in {:.2} s → {}",
-        opts.commands.len(),
+        steps.len(),
         start.elapsed().as_secs_f64(),
         match &opts.sink {
             crate::stream::Sink::File(f) => f.display().to_string(),
@@ -422,9 +430,32 @@ pub fn run(opts: &RecordOptions) -> Result<()> {
     Ok(())
 }
 
-/// Applies each command, logging it to a recording at `path`; returns the last rendered view.
+/// The scene's enabled edit layers, then the commands of `opts`.
+fn steps(opts: &RecordOptions, scene: &Scene) -> Result<Vec<Layer>> {
+    let steps: Vec<Layer> = scene
+        .edits
+        .iter()
+        .filter(|l| l.enabled)
+        .cloned()
+        .chain(
+            opts.commands
+                .iter()
+                .map(|c| Layer::new(c, opts.engine, opts.locality)),
+        )
+        .collect();
+    if steps.is_empty() {
+        bail!(
+            "{}: nothing to record: give --command TEXT, or add an edit stack (`edits: [...]`) to the scene",
+            opts.scene.display()
+        );
+    }
+    Ok(steps)
+}
+
+/// Applies each step, logging it to a recording at `path`; returns the last rendered view.
 fn record_steps(
     opts: &RecordOptions,
+    steps: &[Layer],
     pipeline: &Pipeline,
     scene: &mut Scene,
     path: Option<&Path>,
@@ -445,7 +476,7 @@ fn record_steps(
             },
             engine: latte_core::Choice::name(opts.engine).into(),
             locality: opts.locality,
-            commands: opts.commands.clone(),
+            commands: steps.iter().map(|l| l.command.clone()).collect(),
         },
     )?;
     log_scene(&rec, scene)?;
@@ -455,16 +486,10 @@ fn record_steps(
         None
     };
     let mut last_image = None;
-    for (step, command) in opts.commands.iter().enumerate() {
+    for (step, layer) in steps.iter().enumerate() {
         rec.set_time_sequence("step", step as i64);
         log_objects(&rec, scene)?;
-        let edit = pipeline.edit(&EditRequest {
-            scene,
-            command,
-            locality: opts.locality,
-            engine: opts.engine,
-            images_dir: opts.scene.parent(),
-        })?;
+        let edit = pipeline.edit(&layer.request(scene, opts.scene.parent()))?;
         log_result(&rec, &edit, step as i64)?;
         if let Some(r) = renderer.as_mut() {
             {

@@ -23,6 +23,7 @@ fn scene(objects: Vec<SceneObject>, platform: Platform) -> Scene {
             max_jerk: None,
         },
         fixed: Default::default(),
+        edits: vec![],
     }
 }
 

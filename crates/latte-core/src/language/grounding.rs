@@ -14,6 +14,8 @@ use super::sentence::{SentenceEncoder, cosine};
 pub const TEXT_TEMPERATURE: f32 = 0.05;
 /// Below this best similarity the command is taken to name no object.
 pub const TEXT_MIN_SCORE: f32 = 0.35;
+/// Two objects whose scores are closer than this are too close to call: the user is asked.
+pub const AMBIGUITY_MARGIN: f32 = 0.05;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "lowercase")]
