@@ -515,3 +515,158 @@ fn the_editor_remembers_engine_locality_history_and_recent_files() {
         "{stderr}"
     );
 }
+
+/// The selected layer's handle, dragged with real X input: the ring of a distance layer is
+/// pulled outward, which widens its locality; Ctrl+S saves the re-tuned layer.
+#[test]
+fn dragging_a_layer_handle_retunes_its_locality() {
+    if Command::new("xdotool").arg("version").output().is_err() {
+        panic!("xdotool is not installed (apt-get install xdotool)");
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("handle.ron");
+    let mut s = latte_core::scene::Scene::load(&root().join("scenes/tabletop.ron"))
+        .unwrap()
+        .scene;
+    s.edits = vec![latte_core::layers::Layer::new(
+        "stay further away from the laptop",
+        latte_core::pipeline::Engine::Field,
+        0.4,
+    )];
+    s.save(&scene).unwrap();
+    let shot = out_dir("editor").join("handle.png");
+    let script = serde_json::json!({
+        "engine": "field",
+        "paused": true,
+        "screenshot": shot,
+        "fps_frames": 900,
+        "steps": [{"select_layer": 0}],
+    });
+    let session = r#"
+        "$LATTE" "$SCENE" > "$LOG" & editor=$!
+        window=$(xdotool search --sync --name '^latte' | head -n 1)
+        for i in $(seq 1 200); do grep -q 'handle (' "$LOG" && break; sleep 0.1; done
+        set -- $(sed -n 's/.*handle (\([0-9.-]*\), \([0-9.-]*\)) from (\([0-9.-]*\), \([0-9.-]*\)).*/\1 \2 \3 \4/p' "$LOG")
+        # 60 pixels further out from the ring's centre, in two moves.
+        half=$(awk -v x=$1 -v y=$2 -v cx=$3 -v cy=$4 'BEGIN { d = sqrt((x-cx)^2 + (y-cy)^2); printf "%d %d", x + 30*(x-cx)/d, y + 30*(y-cy)/d }')
+        far=$(awk -v x=$1 -v y=$2 -v cx=$3 -v cy=$4 'BEGIN { d = sqrt((x-cx)^2 + (y-cy)^2); printf "%d %d", x + 60*(x-cx)/d, y + 60*(y-cy)/d }')
+        xdotool windowfocus --sync "$window"
+        xdotool mousemove --window "$window" $1 $2; sleep 0.3
+        xdotool mousedown 1; sleep 0.3
+        xdotool mousemove --window "$window" $half; sleep 0.3
+        xdotool mousemove --window "$window" $far; sleep 0.3
+        xdotool mouseup 1; sleep 0.5
+        xdotool keydown ctrl; sleep 0.2; xdotool key s; sleep 0.2; xdotool keyup ctrl
+        wait $editor
+    "#;
+    let log = dir.path().join("editor.log");
+    let out = Command::new("xvfb-run")
+        .args(["-a", "-s", "-screen 0 1280x720x24", "sh", "-c", session])
+        .env("LATTE", env!("CARGO_BIN_EXE_latte"))
+        .env("SCENE", &scene)
+        .env("LOG", &log)
+        .env("LATTE_EDITOR_SCRIPT", script.to_string())
+        .output()
+        .unwrap();
+    let stdout = std::fs::read_to_string(&log).unwrap_or_default();
+    assert!(
+        out.status.success(),
+        "{stdout}\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(stdout.contains("handle ("), "no handle on screen: {stdout}");
+    let saved = latte_core::scene::Scene::load(&scene).unwrap().scene;
+    let locality = saved.edits[0].locality;
+    assert!(
+        locality > 0.45,
+        "dragging the ring outward left the locality at {locality}\n{stdout}"
+    );
+    // The handle is drawn: orange pixels in the 3D view.
+    let img = image::open(&shot).unwrap().to_rgba8();
+    let orange = (40..490)
+        .flat_map(|y| (340..1020).map(move |x| (x, y)))
+        .filter(|&(x, y)| {
+            let p = img.get_pixel(x, y);
+            p[0] > 200 && (80..160).contains(&p[1]) && p[2] < 60
+        })
+        .count();
+    assert!(orange > 100, "no handle drawn: {orange} orange pixels");
+}
+
+/// A waypoint of the scene's trajectory, dragged up with Shift held (real X input): it rises,
+/// its neighbours follow less, the fixed start stays, and the saved file holds the new path.
+#[test]
+fn shift_dragging_a_waypoint_raises_the_path_smoothly() {
+    if Command::new("xdotool").arg("version").output().is_err() {
+        panic!("xdotool is not installed (apt-get install xdotool)");
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("waypoint.ron");
+    std::fs::copy(root().join("scenes/tabletop.ron"), &scene).unwrap();
+    let before = latte_core::scene::Scene::load(&scene)
+        .unwrap()
+        .scene
+        .trajectory();
+    let script = serde_json::json!({
+        "engine": "field",
+        "paused": true,
+        "screenshot": out_dir("editor").join("waypoint.png"),
+        "fps_frames": 900,
+        "steps": ["redo"],
+    });
+    let session = r#"
+        "$LATTE" "$SCENE" > "$LOG" & editor=$!
+        window=$(xdotool search --sync --name '^latte' | head -n 1)
+        for i in $(seq 1 200); do grep -q 'waypoint .* at (' "$LOG" && break; sleep 0.1; done
+        set -- $(sed -n 's/.*waypoint \([0-9]*\) at (\([0-9.-]*\), \([0-9.-]*\)).*/\1 \2 \3/p' "$LOG")
+        xdotool windowfocus --sync "$window"
+        xdotool mousemove --window "$window" $2 $3; sleep 0.3
+        xdotool keydown shift; sleep 0.2
+        xdotool mousedown 1; sleep 0.3
+        xdotool mousemove --window "$window" $2 $(($3 - 20)); sleep 0.3
+        xdotool mousemove --window "$window" $2 $(($3 - 40)); sleep 0.3
+        xdotool mouseup 1; sleep 0.2
+        xdotool keyup shift; sleep 0.5
+        xdotool keydown ctrl; sleep 0.2; xdotool key s; sleep 0.2; xdotool keyup ctrl
+        wait $editor
+    "#;
+    let log = dir.path().join("editor.log");
+    let out = Command::new("xvfb-run")
+        .args(["-a", "-s", "-screen 0 1280x720x24", "sh", "-c", session])
+        .env("LATTE", env!("CARGO_BIN_EXE_latte"))
+        .env("SCENE", &scene)
+        .env("LOG", &log)
+        .env("LATTE_EDITOR_SCRIPT", script.to_string())
+        .output()
+        .unwrap();
+    let stdout = std::fs::read_to_string(&log).unwrap_or_default();
+    assert!(
+        out.status.success(),
+        "{stdout}\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let middle: usize = stdout
+        .split("waypoint ")
+        .nth(1)
+        .and_then(|s| s.split(' ').next())
+        .and_then(|n| n.parse().ok())
+        .unwrap_or_else(|| panic!("no waypoint position in {stdout}"));
+    let after = latte_core::scene::Scene::load(&scene)
+        .unwrap()
+        .scene
+        .trajectory();
+    assert_eq!(after.len(), before.len());
+    let lift = |i: usize| after.waypoints[i].position[2] - before.waypoints[i].position[2];
+    assert!(
+        lift(middle) > 0.01,
+        "the waypoint rose by {}\n{stdout}",
+        lift(middle)
+    );
+    assert!(lift(middle - 1) > 0.0 && lift(middle - 1) < lift(middle));
+    assert_eq!(after.waypoints[0], before.waypoints[0]);
+    // Up only: x and y stay.
+    for (a, b) in after.waypoints.iter().zip(&before.waypoints) {
+        assert!((a.position[0] - b.position[0]).abs() < 1e-9);
+        assert!((a.position[1] - b.position[1]).abs() < 1e-9);
+    }
+}

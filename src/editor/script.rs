@@ -5,10 +5,11 @@
 //! long it took), runs the steps, measures the frame rate, takes a screenshot through Bevy's
 //! screenshot API and exits. Steps are what a person does with the panels — `{"apply": TEXT}`,
 //! `"accept"`, `{"toggle_layer": I}`, `{"layer_locality": [I, L]}`, `{"layer_strength": [I, S]}`,
-//! `{"move_layer": [I, J]}`, `{"choose_object": NAME}`, `"undo"`, `"redo"`, `"save"`,
+//! `{"move_layer": [I, J]}`, `{"select_layer": I}`, `{"choose_object": NAME}`, `"undo"`, `"redo"`, `"save"`,
 //! `{"drop_file": PATH}` (as the window system delivers a dropped file) and
 //! `{"screenshot": PATH}` — each followed by a wait until the result is recomputed, and a line
-//! `latte: step N …: layers K/M on, result R` where R digests the trajectory shown.
+//! `latte: step N …: layers K/M on, result R` where R digests the trajectory shown (and, with a
+//! layer selected, where its handle is on screen).
 
 use std::path::PathBuf;
 use std::time::Instant;
@@ -56,6 +57,7 @@ enum Step {
     LayerLocality(usize, f64),
     LayerStrength(usize, f64),
     MoveLayer(usize, usize),
+    SelectLayer(usize),
     ChooseObject(String),
     Undo,
     Redo,
@@ -216,8 +218,11 @@ fn run_steps(
     mut run: ResMut<Run>,
     mut doc: ResMut<Document>,
     mut session: ResMut<Session>,
+    mut ui: ResMut<super::UiState>,
     mut inf: ResMut<Inference>,
     mut shot: ResMut<ShotWritten>,
+    camera: Single<(&Camera, &GlobalTransform), With<Camera3d>>,
+    window_info: Single<&Window, With<bevy::window::PrimaryWindow>>,
     mut drops: MessageWriter<bevy::window::FileDragAndDrop>,
     window: Single<Entity, With<bevy::window::PrimaryWindow>>,
     mut commands: Commands,
@@ -235,8 +240,37 @@ fn run_steps(
             .as_ref()
             .map(|r| (r.referred().map(str::to_string), r.understood()))
             .unwrap_or_default();
+        let handle = super::camera::handle_on_screen(&doc, &session, &ui, *camera, &window_info)
+            .map(|(grab, from)| {
+                format!(
+                    ", handle ({:.0}, {:.0}) from ({:.0}, {:.0})",
+                    grab.x, grab.y, from.x, from.y
+                )
+            })
+            .unwrap_or_default();
+        // The middle waypoint of the scene's trajectory, for sessions that drag it.
+        let middle = doc.original.len() / 2;
+        let (cam, cam_tf) = *camera;
+        let offset = cam
+            .viewport
+            .as_ref()
+            .map(|v| v.physical_position.as_vec2() / window_info.scale_factor())
+            .unwrap_or(Vec2::ZERO);
+        let waypoint = cam
+            .world_to_viewport(
+                cam_tf,
+                latte_view::view3d::to_bevy(doc.original.waypoints[middle].position),
+            )
+            .map(|v| {
+                format!(
+                    ", waypoint {middle} at ({:.0}, {:.0})",
+                    v.x + offset.x,
+                    v.y + offset.y
+                )
+            })
+            .unwrap_or_default();
         println!(
-            "latte: step {} {step:?}: doc {}, layers {on}/{} on, result {}, preview acts on {}, understood {}, status {}{}",
+            "latte: step {} {step:?}: doc {}, layers {on}/{} on, result {}, preview acts on {}, understood {}, status {}{}{handle}{waypoint}",
             run.step + 1,
             doc.path.display(),
             doc.scene.edits.len(),
@@ -286,6 +320,7 @@ fn run_steps(
                 e.insert(*j, l);
             })
         }
+        Step::SelectLayer(i) if check(*i) => ui.selected_layer = Some(*i),
         Step::ChooseObject(name) => session.object = Some(name.clone()),
         Step::Undo => super::undo(&mut doc, &mut session),
         Step::Redo => super::redo(&mut doc, &mut session),

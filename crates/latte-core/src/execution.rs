@@ -58,35 +58,59 @@ pub const SMOOTHING_SIGMA: f64 = 1.5;
 
 /// `predicted` reshaped so a robot can follow it: its change from `original` (position and
 /// speed) is smoothed along the path and weighted by ramps that rise from 0 at each fixed end
-/// over [`BLEND_FRACTION`] of the length, and the result is resampled evenly in arc length.
-/// Both trajectories have the same number of waypoints; `original` is evenly spaced.
+/// over a share of the length (at least [`BLEND_FRACTION`]), and the result is resampled evenly
+/// in arc length. Both trajectories have the same number of waypoints; `original` is evenly
+/// spaced.
 pub fn hand_over(original: &Trajectory, predicted: &Trajectory, fixed: Fixed) -> Trajectory {
     let n = original.len();
     if n < 3 || predicted.len() != n || original == predicted {
         return predicted.clone();
     }
-    // Smooth just enough: the least smoothing whose result turns no more sharply than the
-    // original does (with a margin), so a change keeps as much of its detail as it can.
-    let bound = TURN_FACTOR * sharpest_turn_deg(original) + TURN_MARGIN_DEG;
-    let mut out = predicted.clone();
-    for sigma in SMOOTHING_SIGMAS {
-        out = blend(original, predicted, fixed, sigma);
-        if sharpest_turn_deg(&out) <= bound {
-            break;
+    // Smooth just enough: the least smoothing, then the shortest ramp, whose result turns no
+    // more sharply than the original does (with a margin), so a change keeps as much of its
+    // detail as it can. A large change next to a fixed end (a shift of the whole path, a jump
+    // at the first free waypoint) needs a longer ramp as well as a wider smoothing; when no
+    // pair meets the bound, the one that turns least is taken.
+    let bound = smoothing_bound(original);
+    let mut best: Option<(f64, Trajectory)> = None;
+    for ramp in RAMP_FRACTIONS {
+        for sigma in SMOOTHING_SIGMAS {
+            let out = blend(original, predicted, fixed, sigma, ramp);
+            let turn = sharpest_turn_deg(&out);
+            if turn <= bound {
+                return out;
+            }
+            if best.as_ref().is_none_or(|(t, _)| turn < *t) {
+                best = Some((turn, out));
+            }
         }
     }
-    out
+    best.map_or_else(|| predicted.clone(), |(_, t)| t)
+}
+
+/// The sharpest turn smoothing aims under: [`TURN_FACTOR`] × the original's plus
+/// [`TURN_MARGIN_DEG`].
+pub fn smoothing_bound(original: &Trajectory) -> f64 {
+    TURN_FACTOR * sharpest_turn_deg(original) + TURN_MARGIN_DEG
 }
 
 /// Smoothing widths tried in turn (waypoints).
 const SMOOTHING_SIGMAS: [f64; 6] = [SMOOTHING_SIGMA, 2.5, 4.0, 6.0, 9.0, 14.0];
+/// Ramp lengths from a fixed end tried in turn (shares of the path length).
+const RAMP_FRACTIONS: [f64; 3] = [BLEND_FRACTION, 0.25, 0.4];
 /// A reshaped path may turn at most this factor of the original's sharpest turn…
 pub const TURN_FACTOR: f64 = 1.5;
 /// …plus this many degrees (the smoothing aims below the acceptance bound of 10°, leaving room
 /// for post-processing).
 const TURN_MARGIN_DEG: f64 = 5.0;
 
-fn blend(original: &Trajectory, predicted: &Trajectory, fixed: Fixed, sigma: f64) -> Trajectory {
+fn blend(
+    original: &Trajectory,
+    predicted: &Trajectory,
+    fixed: Fixed,
+    sigma: f64,
+    ramp_share: f64,
+) -> Trajectory {
     let n = original.len();
     let delta: Vec<[f64; 4]> = original
         .waypoints
@@ -100,7 +124,7 @@ fn blend(original: &Trajectory, predicted: &Trajectory, fixed: Fixed, sigma: f64
     let smoothed = gaussian_smooth(&delta, sigma);
     let s = original.arc_lengths();
     let total = s[n - 1].max(1e-12);
-    let ramp = |d: f64| smoothstep((d / (BLEND_FRACTION * total)).clamp(0.0, 1.0));
+    let ramp = |d: f64| smoothstep((d / (ramp_share * total)).clamp(0.0, 1.0));
     let blended: Vec<Waypoint> = (0..n)
         .map(|i| {
             let mut w = 1.0;

@@ -74,6 +74,19 @@ impl Effect {
         }
     }
 
+    /// For a shift: the scene axis (0 x, 1 y, 2 z) and its sign (left = −x, front = +y, up = +z).
+    pub fn axis(self) -> Option<(usize, f64)> {
+        match self {
+            Effect::Left => Some((0, -1.0)),
+            Effect::Right => Some((0, 1.0)),
+            Effect::Front => Some((1, 1.0)),
+            Effect::Back => Some((1, -1.0)),
+            Effect::Up => Some((2, 1.0)),
+            Effect::Down => Some((2, -1.0)),
+            _ => None,
+        }
+    }
+
     /// Whether the command names an object (`{obj}` in the text).
     pub fn needs_object(self) -> bool {
         matches!(
@@ -223,14 +236,7 @@ pub fn judge(
             if effect == Effect::Faster { 1.0 } else { -1.0 },
         ),
         _ => {
-            let (axis, wanted) = match effect {
-                Effect::Left => (0, -1.0),
-                Effect::Right => (0, 1.0),
-                Effect::Front => (1, 1.0),
-                Effect::Back => (1, -1.0),
-                Effect::Up => (2, 1.0),
-                _ => (2, -1.0),
-            };
+            let (axis, wanted) = effect.axis().unwrap_or((2, -1.0));
             let extent = (0..3)
                 .map(|c| {
                     let v = original.waypoints.iter().map(|w| w.position[c]);

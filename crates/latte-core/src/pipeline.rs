@@ -379,7 +379,24 @@ impl Pipeline {
         // inside the admissible region, then timed within the speed limits.
         let shaped = execution::hand_over(&framed.original, &predicted, req.scene.fixed);
         let region = Admissible::from_scene(req.scene);
-        let adjusted = region.satisfy(&framed.original, &shaped);
+        let mut adjusted = region.satisfy(&framed.original, &shaped);
+        // Holding waypoints back from an obstacle can bend the path where the held ones meet
+        // the free ones: smooth what the constraints made of it and hold it back again, while
+        // that turns less (the constraints always have the last word).
+        let bound = execution::smoothing_bound(&framed.original);
+        for _ in 0..3 {
+            let turn = execution::sharpest_turn_deg(&adjusted.trajectory);
+            if turn <= bound {
+                break;
+            }
+            let reshaped =
+                execution::hand_over(&framed.original, &adjusted.trajectory, req.scene.fixed);
+            let again = region.satisfy(&framed.original, &reshaped);
+            if execution::sharpest_turn_deg(&again.trajectory) >= turn {
+                break;
+            }
+            adjusted = again;
+        }
         warnings.extend(adjusted.warnings.iter().cloned());
         if !adjusted.adjusted.is_empty() {
             warnings.push(format!(
@@ -482,11 +499,10 @@ impl Pipeline {
                         return Ok((unchanged, understanding, false));
                     }
                 }
+                // Kinks the network puts in (a jump next to the fixed start was seen on the
+                // kitchen scene) are the hand-over's to smooth, as for every engine.
                 let out = Trajectory::new(model.predict(&[&input])?.remove(0));
-                // Twice: a [1, 4, 6, 4, 1] / 16 kernel spreads a jump next to the fixed start
-                // over a few waypoints.
-                let smoothed = smooth_change(&framed.input, &smooth_change(&framed.input, &out));
-                Ok((smoothed, understanding, true))
+                Ok((out, understanding, true))
             }
             Engine::Field => {
                 match self
@@ -514,35 +530,6 @@ impl Pipeline {
             }
         }
     }
-}
-
-/// The model's change (its output minus the input, per waypoint) smoothed with a [1, 2, 1] / 4
-/// filter, ends kept. The generator's changes are vector-field relaxations, smooth from one
-/// waypoint to the next; a network can put a kink into one waypoint (a 123° turn was seen on the
-/// kitchen scene), which a robot should never be asked to follow.
-pub fn smooth_change(input: &Trajectory, output: &Trajectory) -> Trajectory {
-    let n = input.len().min(output.len());
-    if n < 3 {
-        return output.clone();
-    }
-    let change: Vec<[f64; 4]> = (0..n)
-        .map(|i| {
-            let (a, b) = (
-                input.waypoints[i].to_array(),
-                output.waypoints[i].to_array(),
-            );
-            std::array::from_fn(|c| b[c] - a[c])
-        })
-        .collect();
-    let mut waypoints = output.waypoints.clone();
-    for i in 1..n - 1 {
-        let a = input.waypoints[i].to_array();
-        let smoothed: [f64; 4] = std::array::from_fn(|c| {
-            a[c] + (change[i - 1][c] + 2.0 * change[i][c] + change[i + 1][c]) / 4.0
-        });
-        waypoints[i] = crate::trajectory::Waypoint::from_array(smoothed);
-    }
-    Trajectory::new(waypoints)
 }
 
 /// The user said which object the command means: grounding points at it alone.
@@ -654,34 +641,5 @@ fn frame_scene(scene: &Scene, warnings: &mut Vec<String>) -> Framed {
         frame,
         input,
         objects,
-    }
-}
-
-#[cfg(test)]
-mod smoothing_tests {
-    use super::smooth_change;
-    use crate::trajectory::{Trajectory, Waypoint};
-
-    #[test]
-    fn a_kink_in_the_change_is_spread_and_a_uniform_shift_kept() {
-        let input = Trajectory::new(
-            (0..10)
-                .map(|i| Waypoint::new([i as f64 * 0.1, 0.0, 0.0], 0.2))
-                .collect(),
-        );
-        let mut spiked = input.clone();
-        spiked.waypoints[5].position[1] = 0.08;
-        let out = smooth_change(&input, &spiked);
-        assert!((out.waypoints[5].position[1] - 0.04).abs() < 1e-12);
-        assert!((out.waypoints[4].position[1] - 0.02).abs() < 1e-12);
-        let mut shifted = input.clone();
-        for w in &mut shifted.waypoints {
-            w.position[2] += 0.05;
-        }
-        let out = smooth_change(&input, &shifted);
-        for w in &out.waypoints {
-            assert!((w.position[2] - 0.05).abs() < 1e-12);
-        }
-        assert_eq!(out.waypoints[0], shifted.waypoints[0]);
     }
 }
