@@ -494,6 +494,12 @@ fn the_editor_remembers_engine_locality_history_and_recent_files() {
             .unwrap()
             .ends_with("tabletop.ron")
     );
+    // The camera of each recent scene and the window size.
+    let cameras = saved["cameras"].as_object().unwrap();
+    let (path, camera) = cameras.iter().next().unwrap();
+    assert!(path.ends_with("tabletop.ron"), "{path}");
+    assert_eq!(camera.as_array().unwrap().len(), 6);
+    assert_eq!(saved["window"], serde_json::json!([1280, 720]));
     let second = serde_json::json!({
         "screenshot": out_dir("editor").join("prefs-2.png"),
         "fps_frames": 5,
