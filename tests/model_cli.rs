@@ -152,3 +152,64 @@ fn intent_eval_scores_each_effect_before_and_after_post_processing() {
     assert_eq!(bad.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&bad.stderr).contains("intent.jsonl:1"));
 }
+
+/// The model never moves the path the opposite way of what it read: on the floor scene it
+/// reads "closer to the crate" but its network pushes the path away; the pipeline notices, leaves
+/// the path unchanged and says so.
+#[test]
+fn the_model_never_acts_against_its_own_reading() {
+    use latte_core::intent::{Effect, Outcome, judge};
+    use latte_core::pipeline::{EditRequest, Pipeline};
+    let scene = common::scene("floor");
+    let crate_at = scene
+        .objects
+        .iter()
+        .find(|o| o.name == "crate")
+        .unwrap()
+        .position;
+    let pipeline = Pipeline::new(
+        common::encoder(),
+        Some(std::sync::Arc::new(
+            latte_core::model::LoadedModel::builtin().unwrap(),
+        )),
+    )
+    .unwrap();
+    let mut refused = 0;
+    for command in [
+        "stay closer to the crate",
+        "pass a bit closer to the crate",
+        "drive closer to the crate",
+        "keep a smaller distance from the crate",
+    ] {
+        let edit = pipeline.edit(&EditRequest::new(&scene, command)).unwrap();
+        let moved = judge(
+            Effect::Closer,
+            &edit.original,
+            &edit.predicted,
+            Some(crate_at),
+        );
+        assert_ne!(
+            moved,
+            Outcome::Opposite,
+            "{command:?} moved away from the crate"
+        );
+        if edit
+            .warnings
+            .iter()
+            .any(|w| w.contains("moves the opposite way"))
+        {
+            refused += 1;
+            assert_eq!(moved, Outcome::Unmoved);
+            assert!(
+                edit.warnings
+                    .iter()
+                    .any(|w| w.contains("closer to the crate"))
+            );
+        }
+    }
+    // With the shipped weights the network gets these wrong; the check is what stops them.
+    assert!(
+        refused > 0,
+        "no command needed the check: update this test's premise"
+    );
+}

@@ -74,6 +74,43 @@ impl Effect {
         }
     }
 
+    /// `describe`, naming `object` where the change is near one.
+    pub fn describe_with(self, object: Option<&str>) -> String {
+        match object.filter(|_| self.needs_object()) {
+            Some(o) => self.describe().replace("the object", &format!("the {o}")),
+            None => self.describe().to_string(),
+        }
+    }
+
+    /// The change that undoes this one.
+    pub fn opposite(self) -> Effect {
+        match self {
+            Effect::Closer => Effect::Further,
+            Effect::Further => Effect::Closer,
+            Effect::SlowerNear => Effect::FasterNear,
+            Effect::FasterNear => Effect::SlowerNear,
+            Effect::Slower => Effect::Faster,
+            Effect::Faster => Effect::Slower,
+            Effect::Left => Effect::Right,
+            Effect::Right => Effect::Left,
+            Effect::Front => Effect::Back,
+            Effect::Back => Effect::Front,
+            Effect::Up => Effect::Down,
+            Effect::Down => Effect::Up,
+        }
+    }
+
+    /// Whether `other` asks for the opposite of this change (near an object or everywhere:
+    /// "slower near the cup" and "faster" contradict each other).
+    pub fn contradicts(self, other: Effect) -> bool {
+        let everywhere = |e: Effect| match e {
+            Effect::SlowerNear => Effect::Slower,
+            Effect::FasterNear => Effect::Faster,
+            e => e,
+        };
+        everywhere(self.opposite()) == everywhere(other)
+    }
+
     /// For a shift: the scene axis (0 x, 1 y, 2 z) and its sign (left = −x, front = +y, up = +z).
     pub fn axis(self) -> Option<(usize, f64)> {
         match self {
@@ -388,6 +425,21 @@ pub fn format_table(r: &IntentReport) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn opposite_changes_contradict_each_other_near_an_object_or_not() {
+        assert!(Effect::Closer.contradicts(Effect::Further));
+        assert!(Effect::SlowerNear.contradicts(Effect::Faster));
+        assert!(Effect::Slower.contradicts(Effect::FasterNear));
+        assert!(Effect::Up.contradicts(Effect::Down));
+        assert!(!Effect::Slower.contradicts(Effect::SlowerNear));
+        assert!(!Effect::Left.contradicts(Effect::Front));
+        assert!(!Effect::Closer.contradicts(Effect::SlowerNear));
+        for e in Effect::ALL {
+            assert_eq!(e.opposite().opposite(), e);
+            assert!(e.contradicts(e.opposite()) && !e.contradicts(e));
+        }
+    }
 
     fn line() -> Trajectory {
         Trajectory::from_rows((0..40).map(|i| [i as f64 * 0.025, 0.0, 0.2, 0.1]))

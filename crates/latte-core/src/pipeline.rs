@@ -189,11 +189,11 @@ impl Understanding {
             Understanding::Field(r) => r.describe(),
             Understanding::Model(e) => {
                 let (effect, p) = e[0];
-                let meaning = match object.filter(|_| effect.needs_object()) {
-                    Some(o) => effect.describe().replace("the object", &format!("the {o}")),
-                    None => effect.describe().to_string(),
-                };
-                format!("{meaning} (intent head, {:.0}% sure)", 100.0 * p)
+                format!(
+                    "{} (intent head, {:.0}% sure)",
+                    effect.describe_with(object),
+                    100.0 * p
+                )
             }
         }
     }
@@ -357,17 +357,30 @@ impl Pipeline {
         if let Some(object) = req.object {
             bind(&mut grounding, &names, object)?;
         }
-        let (predicted_model, understanding, acted) =
+        let (predicted_model, understanding, mut acted) =
             self.run_engine(req, command, &framed, &names, &grounding, &mut warnings)?;
+        let from_model = framed.frame.from_model(&predicted_model);
+        // The network's output is checked against its own reading of the command: a path that
+        // moves the opposite way (away from the cup for "closer to the cup") is not acted on.
+        if acted && let Some(Understanding::Model(e)) = &understanding {
+            let object = grounding.referred.map(|i| req.scene.objects[i].position);
+            let read = e[0].0;
+            if crate::intent::judge(read, &framed.original, &from_model, object)
+                == crate::intent::Outcome::Opposite
+            {
+                let referred = grounding.referred.map(|i| names[i].as_str());
+                warnings.push(format!(
+                    "the model read \"{command}\" as \"{}\" but its path moves the opposite way; the trajectory is unchanged: rephrase it, or try --engine field",
+                    read.describe_with(referred)
+                ));
+                acted = false;
+            }
+        }
         // Unchanged means unchanged: no round trip through the model frame.
         let predicted = if !acted {
             framed.original.clone()
         } else {
-            scale_change(
-                &framed.original,
-                &framed.frame.from_model(&predicted_model),
-                req.strength,
-            )
+            scale_change(&framed.original, &from_model, req.strength)
         };
         if predicted.waypoints.iter().any(|w| !w.is_finite()) {
             bail!(
@@ -448,6 +461,23 @@ impl Pipeline {
         Ok(edit)
     }
 
+    /// What the network reads for one command.
+    fn model_input(
+        &self,
+        req: &EditRequest,
+        command: &str,
+        framed: &Framed,
+        grounding: &Grounding,
+    ) -> Result<ModelInput> {
+        Ok(ModelInput {
+            text: self.grounder.encoder.encode(command)?,
+            locality: req.locality,
+            grounding: grounding.probs.clone(),
+            objects: framed.objects.clone(),
+            waypoints: framed.input.waypoints.clone(),
+        })
+    }
+
     /// The engine's trajectory in the model frame, what it understood, and whether it acted
     /// (an engine that did not understand, or a command that needs an object grounding could
     /// not find, leaves the trajectory unchanged with a warning).
@@ -474,13 +504,7 @@ impl Pipeline {
                         framed.objects.len(),
                     ));
                 }
-                let input = ModelInput {
-                    text: self.grounder.encoder.encode(command)?,
-                    locality: req.locality,
-                    grounding: grounding.probs.clone(),
-                    objects: framed.objects.clone(),
-                    waypoints: framed.input.waypoints.clone(),
-                };
+                let input = self.model_input(req, command, framed, grounding)?;
                 let understanding = model.read_intent(&input)?.map(Understanding::Model);
                 if let Some(Understanding::Model(e)) = &understanding {
                     let (best, p) = e[0];
@@ -492,6 +516,14 @@ impl Pipeline {
                             e[1].0.describe(),
                             100.0 * e[1].1
                         ));
+                        return Ok((unchanged, understanding, false));
+                    }
+                    // The lexicon reads the words too: an opposite reading means neither
+                    // is to be trusted.
+                    let words = crate::lexicon::read(command, grounding.referred.is_some())
+                        .map(|r| (r.cue, r.sense.effect(grounding.referred.is_some())));
+                    if let Some((cue, said)) = words.filter(|(_, said)| best.contradicts(*said)) {
+                        warnings.push(contradiction_warning(command, best, p, said, cue));
                         return Ok((unchanged, understanding, false));
                     }
                     if best.needs_object() && grounding.referred.is_none() {
@@ -510,6 +542,22 @@ impl Pipeline {
                     .read(&self.grounder.encoder, command, names, grounding)?
                 {
                     Some(r) => {
+                        // The model's intent head, when there is one, reads the command too:
+                        // a confident opposite reading means neither is to be trusted.
+                        let model_reads = match &self.model {
+                            Some(m) => m
+                                .read_intent(&self.model_input(req, command, framed, grounding)?)?
+                                .map(|e| e[0])
+                                .filter(|(_, p)| *p >= MIN_INTENT_CONFIDENCE),
+                            None => None,
+                        };
+                        if let Some((read, p)) =
+                            model_reads.filter(|(e, _)| e.contradicts(r.effect))
+                        {
+                            warnings
+                                .push(contradiction_warning(command, read, p, r.effect, &r.cue));
+                            return Ok((unchanged, Some(Understanding::Field(r)), false));
+                        }
                         let out =
                             self.field
                                 .apply(&r, &framed.input, &framed.objects, req.locality);
@@ -564,6 +612,17 @@ fn scale_change(original: &Trajectory, predicted: &Trajectory, strength: f64) ->
         })
         .collect();
     Trajectory::new(waypoints)
+}
+
+/// The model's intent head and the lexicon's words read opposite changes: acting on either
+/// could move the robot the wrong way, so nothing is done and the user is asked to rephrase.
+fn contradiction_warning(command: &str, model: Effect, p: f32, words: Effect, cue: &str) -> String {
+    format!(
+        "\"{command}\" reads two ways: the model's intent head reads \"{}\" ({:.0}% sure) but the words (\"{cue}\") read \"{}\"; the trajectory is unchanged: rephrase it",
+        model.describe(),
+        100.0 * p,
+        words.describe()
+    )
 }
 
 /// A command that asks for a change near an object, but grounding found none clearly: the
