@@ -316,6 +316,32 @@ fn typing_a_command_into_the_real_window_applies_it() {
     assert_eq!((f12.width(), f12.height()), (1280, 720));
 }
 
+/// The editor on `scene` under Xvfb with the scripted session `script`, driven by the shell
+/// `session` (xdotool): `$LATTE` is the binary, `$SCENE` the scene, `$LOG` where the editor's
+/// standard output goes (the shell reads positions from it). Returns that output.
+fn run_with_x_input(scene: &std::path::Path, script: &serde_json::Value, session: &str) -> String {
+    if Command::new("xdotool").arg("version").output().is_err() {
+        panic!("xdotool is not installed (apt-get install xdotool)");
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let log = dir.path().join("editor.log");
+    let out = Command::new("xvfb-run")
+        .args(["-a", "-s", "-screen 0 1280x720x24", "sh", "-c", session])
+        .env("LATTE", env!("CARGO_BIN_EXE_latte"))
+        .env("SCENE", scene)
+        .env("LOG", &log)
+        .env("LATTE_EDITOR_SCRIPT", script.to_string())
+        .output()
+        .unwrap();
+    let stdout = std::fs::read_to_string(&log).unwrap_or_default();
+    assert!(
+        out.status.success(),
+        "{stdout}\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    stdout
+}
+
 /// The `result` digest and the whole line of each `latte: step` line of a session.
 fn steps(stdout: &str) -> Vec<(String, String)> {
     stdout
@@ -526,9 +552,6 @@ fn the_editor_remembers_engine_locality_history_and_recent_files() {
 /// pulled outward, which widens its locality; Ctrl+S saves the re-tuned layer.
 #[test]
 fn dragging_a_layer_handle_retunes_its_locality() {
-    if Command::new("xdotool").arg("version").output().is_err() {
-        panic!("xdotool is not installed (apt-get install xdotool)");
-    }
     let dir = tempfile::tempdir().unwrap();
     let scene = dir.path().join("handle.ron");
     let mut s = latte_core::scene::Scene::load(&root().join("scenes/tabletop.ron"))
@@ -565,21 +588,7 @@ fn dragging_a_layer_handle_retunes_its_locality() {
         xdotool keydown ctrl; sleep 0.2; xdotool key s; sleep 0.2; xdotool keyup ctrl
         wait $editor
     "#;
-    let log = dir.path().join("editor.log");
-    let out = Command::new("xvfb-run")
-        .args(["-a", "-s", "-screen 0 1280x720x24", "sh", "-c", session])
-        .env("LATTE", env!("CARGO_BIN_EXE_latte"))
-        .env("SCENE", &scene)
-        .env("LOG", &log)
-        .env("LATTE_EDITOR_SCRIPT", script.to_string())
-        .output()
-        .unwrap();
-    let stdout = std::fs::read_to_string(&log).unwrap_or_default();
-    assert!(
-        out.status.success(),
-        "{stdout}\n{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let stdout = run_with_x_input(&scene, &script, session);
     assert!(stdout.contains("handle ("), "no handle on screen: {stdout}");
     let saved = latte_core::scene::Scene::load(&scene).unwrap().scene;
     let locality = saved.edits[0].locality;
@@ -603,9 +612,6 @@ fn dragging_a_layer_handle_retunes_its_locality() {
 /// its neighbours follow less, the fixed start stays, and the saved file holds the new path.
 #[test]
 fn shift_dragging_a_waypoint_raises_the_path_smoothly() {
-    if Command::new("xdotool").arg("version").output().is_err() {
-        panic!("xdotool is not installed (apt-get install xdotool)");
-    }
     let dir = tempfile::tempdir().unwrap();
     let scene = dir.path().join("waypoint.ron");
     std::fs::copy(root().join("scenes/tabletop.ron"), &scene).unwrap();
@@ -636,21 +642,7 @@ fn shift_dragging_a_waypoint_raises_the_path_smoothly() {
         xdotool keydown ctrl; sleep 0.2; xdotool key s; sleep 0.2; xdotool keyup ctrl
         wait $editor
     "#;
-    let log = dir.path().join("editor.log");
-    let out = Command::new("xvfb-run")
-        .args(["-a", "-s", "-screen 0 1280x720x24", "sh", "-c", session])
-        .env("LATTE", env!("CARGO_BIN_EXE_latte"))
-        .env("SCENE", &scene)
-        .env("LOG", &log)
-        .env("LATTE_EDITOR_SCRIPT", script.to_string())
-        .output()
-        .unwrap();
-    let stdout = std::fs::read_to_string(&log).unwrap_or_default();
-    assert!(
-        out.status.success(),
-        "{stdout}\n{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let stdout = run_with_x_input(&scene, &script, session);
     let middle: usize = stdout
         .split("waypoint ")
         .nth(1)

@@ -212,12 +212,7 @@ pub fn handle_on_screen(
             (p[1], p[0])
         }
     };
-    let offset = camera
-        .0
-        .viewport
-        .as_ref()
-        .map(|v| v.physical_position.as_vec2() / window.scale_factor())
-        .unwrap_or(Vec2::ZERO);
+    let offset = viewport_offset(camera.0, window);
     let on_screen = |p: Vec3| {
         camera
             .0
@@ -292,11 +287,7 @@ fn layer_handle(
     let Some(cursor) = window.cursor_position() else {
         return;
     };
-    let offset = cam
-        .viewport
-        .as_ref()
-        .map(|v| v.physical_position.as_vec2() / window.scale_factor())
-        .unwrap_or(Vec2::ZERO);
+    let offset = viewport_offset(cam, &window);
     let at = cursor - offset;
     if drag.0.is_none() {
         if !buttons.just_pressed(MouseButton::Left) || pointer_over_ui(&mut contexts) {
@@ -370,6 +361,16 @@ fn layer_handle(
             }
         }
     }
+}
+
+/// Where the 3D viewport starts in the window (logical pixels): right of the panels. Rays and
+/// projections work in viewport coordinates, the pointer in window ones.
+pub fn viewport_offset(camera: &Camera, window: &Window) -> Vec2 {
+    camera
+        .viewport
+        .as_ref()
+        .map(|v| v.physical_position.as_vec2() / window.scale_factor())
+        .unwrap_or(Vec2::ZERO)
 }
 
 fn pointer_over_ui(contexts: &mut EguiContexts) -> bool {
@@ -484,12 +485,7 @@ fn pick_and_drag(
     let Some(cursor) = window.cursor_position() else {
         return;
     };
-    // Rays are cast from viewport coordinates; the 3D viewport starts right of the panels.
-    let offset = cam
-        .viewport
-        .as_ref()
-        .map(|v| v.physical_position.as_vec2() / window.scale_factor())
-        .unwrap_or(Vec2::ZERO);
+    let offset = viewport_offset(cam, &window);
     let at = cursor - offset;
     let Ok(ray) = cam.viewport_to_world(cam_tf, at) else {
         return;

@@ -251,11 +251,7 @@ fn run_steps(
         // The middle waypoint of the scene's trajectory, for sessions that drag it.
         let middle = doc.original.len() / 2;
         let (cam, cam_tf) = *camera;
-        let offset = cam
-            .viewport
-            .as_ref()
-            .map(|v| v.physical_position.as_vec2() / window_info.scale_factor())
-            .unwrap_or(Vec2::ZERO);
+        let offset = super::camera::viewport_offset(cam, &window_info);
         let waypoint = cam
             .world_to_viewport(
                 cam_tf,

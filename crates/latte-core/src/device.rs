@@ -53,8 +53,20 @@ impl DeviceChoice {
 
 #[cfg(feature = "cuda")]
 fn open_cuda(n: usize) -> Result<Device> {
-    Device::new_cuda(n).map_err(|e| {
-        anyhow::anyhow!("--device cuda:{n}: no usable CUDA device ({e}); use --device cpu")
+    // cudarc loads the driver library on first use and panics when it is missing (a build
+    // with the toolkit run on a machine without the NVIDIA driver): that is an error here.
+    let opened = std::panic::catch_unwind(|| Device::new_cuda(n)).unwrap_or_else(|panic| {
+        let why = panic
+            .downcast_ref::<String>()
+            .cloned()
+            .or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()))
+            .unwrap_or_else(|| "the CUDA driver could not be loaded".into());
+        Err(candle_core::Error::Msg(why))
+    });
+    opened.map_err(|e| {
+        anyhow::anyhow!(
+            "--device cuda:{n}: no usable CUDA device ({e}); is the NVIDIA driver installed? use --device cpu"
+        )
     })
 }
 
