@@ -230,3 +230,36 @@ fn latte_record_replays_the_stack_as_steps() {
     );
     assert!(std::fs::metadata(&rrd).unwrap().len() > 1000);
 }
+
+/// Two objects the command fits alike: the edit says so and offers both; naming one settles it.
+#[test]
+fn an_ambiguous_object_is_questioned_and_a_bound_one_is_not() {
+    let pipeline = Pipeline::new(encoder(), None).unwrap();
+    let mut scene = scene("tabletop");
+    // Two mugs: "the mug" fits both.
+    scene.objects[0].name = "left mug".into();
+    scene.objects[1].name = "right mug".into();
+    let req = |object| latte_core::pipeline::EditRequest {
+        engine: Engine::Field,
+        object,
+        ..latte_core::pipeline::EditRequest::new(&scene, "stay further away from the mug")
+    };
+    let edit = pipeline.edit(&req(None)).unwrap();
+    let question = edit.object_question().expect("no question for two mugs");
+    let offered: Vec<&str> = question
+        .iter()
+        .map(|(i, _)| edit.object_names[*i].as_str())
+        .collect();
+    assert!(
+        offered.contains(&"left mug") && offered.contains(&"right mug"),
+        "{offered:?}"
+    );
+    assert!(
+        edit.warnings.iter().any(|w| w.contains("score alike")),
+        "{:?}",
+        edit.warnings
+    );
+    let bound = pipeline.edit(&req(Some("right mug"))).unwrap();
+    assert_eq!(bound.referred(), Some("right mug"));
+    assert!(!bound.warnings.iter().any(|w| w.contains("score alike")));
+}

@@ -17,7 +17,6 @@ pub struct LiveView {
     step: i64,
     /// The modified trajectory logged last, so each result is sent once.
     last: Option<Vec<Waypoint>>,
-    /// The document revision whose trajectory was logged as accepted last.
     /// The accepted trajectory last sent (the edit stack's result).
     accepted: Option<Vec<latte_core::trajectory::Waypoint>>,
 }

@@ -91,19 +91,10 @@ impl Layer {
         if self.command.trim().is_empty() {
             return Some("command is empty; write the command, or delete the layer".into());
         }
-        if !(0.0..=1.5).contains(&self.locality) || !self.locality.is_finite() {
-            return Some(format!(
-                "locality {} is outside [0, 1.5] (0.3–0.9 is the trained range)",
-                self.locality
-            ));
-        }
-        if !STRENGTH_RANGE.contains(&self.strength) || !self.strength.is_finite() {
-            return Some(format!(
-                "strength {} is outside [{}, {}]",
-                self.strength,
-                STRENGTH_RANGE.start(),
-                STRENGTH_RANGE.end()
-            ));
+        let checked = crate::pipeline::check_locality(self.locality)
+            .and_then(|()| crate::pipeline::check_strength(self.strength));
+        if let Err(e) = checked {
+            return Some(e.to_string());
         }
         if let Some(o) = &self.object
             && !scene.objects.iter().any(|x| &x.name == o)

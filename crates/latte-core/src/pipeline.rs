@@ -342,14 +342,7 @@ impl Pipeline {
     pub fn edit(&self, req: &EditRequest) -> Result<Edit> {
         let command = check_command(req.command)?;
         check_locality(req.locality)?;
-        if !crate::layers::STRENGTH_RANGE.contains(&req.strength) || !req.strength.is_finite() {
-            bail!(
-                "strength {} is outside [{}, {}]",
-                req.strength,
-                crate::layers::STRENGTH_RANGE.start(),
-                crate::layers::STRENGTH_RANGE.end()
-            );
-        }
+        check_strength(req.strength)?;
         let mut warnings = Vec::new();
         let framed = frame_scene(req.scene, &mut warnings);
         let names = req.scene.object_names();
@@ -668,9 +661,21 @@ fn check_model_fits_encoder(model: &LoadedModel, encoder: &SentenceEncoder) -> R
     Ok(())
 }
 
-fn check_locality(locality: f64) -> Result<()> {
+pub(crate) fn check_locality(locality: f64) -> Result<()> {
     if !(0.0..=1.5).contains(&locality) || !locality.is_finite() {
-        bail!("--locality {locality} is outside [0, 1.5]; 0.3–0.9 is the trained range");
+        bail!("locality {locality} is outside [0, 1.5]; 0.3–0.9 is the trained range");
+    }
+    Ok(())
+}
+
+pub(crate) fn check_strength(strength: f64) -> Result<()> {
+    let range = crate::layers::STRENGTH_RANGE;
+    if !range.contains(&strength) || !strength.is_finite() {
+        bail!(
+            "strength {strength} is outside [{}, {}]",
+            range.start(),
+            range.end()
+        );
     }
     Ok(())
 }
