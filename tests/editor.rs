@@ -668,3 +668,46 @@ fn shift_dragging_a_waypoint_raises_the_path_smoothly() {
         assert!((a.position[1] - b.position[1]).abs() < 1e-9);
     }
 }
+
+/// With a layer selected, a click on an object in the 3D view (real X input) binds the layer
+/// to that object; Ctrl+S saves the binding.
+#[test]
+fn clicking_an_object_binds_the_selected_layer_to_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("bind.ron");
+    let mut s = latte_core::scene::Scene::load(&root().join("scenes/tabletop.ron"))
+        .unwrap()
+        .scene;
+    s.edits = vec![latte_core::layers::Layer::new(
+        "go slower near the laptop",
+        latte_core::pipeline::Engine::Field,
+        0.3,
+    )];
+    s.save(&scene).unwrap();
+    let script = serde_json::json!({
+        "engine": "field",
+        "paused": true,
+        "screenshot": out_dir("editor").join("bind.png"),
+        "fps_frames": 900,
+        "steps": [{"select_layer": 0}],
+    });
+    let session = r#"
+        "$LATTE" "$SCENE" > "$LOG" & editor=$!
+        window=$(xdotool search --sync --name '^latte' | head -n 1)
+        for i in $(seq 1 200); do grep -q 'objects at' "$LOG" && break; sleep 0.1; done
+        set -- $(sed -n 's/.*bottle (\([0-9.-]*\), \([0-9.-]*\)).*/\1 \2/p' "$LOG")
+        xdotool windowfocus --sync "$window"
+        xdotool mousemove --window "$window" $1 $2; sleep 0.3
+        xdotool click 1; sleep 0.5
+        xdotool keydown ctrl; sleep 0.2; xdotool key s; sleep 0.2; xdotool keyup ctrl
+        wait $editor
+    "#;
+    let stdout = run_with_x_input(&scene, &script, session);
+    assert!(stdout.contains("bottle ("), "{stdout}");
+    let saved = latte_core::scene::Scene::load(&scene).unwrap().scene;
+    assert_eq!(
+        saved.edits[0].object.as_deref(),
+        Some("bottle"),
+        "the click did not bind the layer\n{stdout}"
+    );
+}

@@ -202,7 +202,6 @@ pub fn handle_on_screen(
     session: &Session,
     ui: &UiState,
     camera: (&Camera, &GlobalTransform),
-    window: &Window,
 ) -> Option<(Vec2, Vec2)> {
     let handle = handle_of(doc, session, ui)?;
     let (grab, from) = match handle {
@@ -212,14 +211,7 @@ pub fn handle_on_screen(
             (p[1], p[0])
         }
     };
-    let offset = viewport_offset(camera.0, window);
-    let on_screen = |p: Vec3| {
-        camera
-            .0
-            .world_to_viewport(camera.1, p)
-            .ok()
-            .map(|v| v + offset)
-    };
+    let on_screen = |p: Vec3| camera.0.world_to_viewport(camera.1, p).ok();
     Some((on_screen(grab)?, on_screen(from)?))
 }
 
@@ -287,8 +279,9 @@ fn layer_handle(
     let Some(cursor) = window.cursor_position() else {
         return;
     };
-    let offset = viewport_offset(cam, &window);
-    let at = cursor - offset;
+    // Bevy's viewport conversions work in window coordinates (the viewport's offset right of
+    // the panels is theirs to apply), like the cursor.
+    let at = cursor;
     if drag.0.is_none() {
         if !buttons.just_pressed(MouseButton::Left) || pointer_over_ui(&mut contexts) {
             return;
@@ -361,16 +354,6 @@ fn layer_handle(
             }
         }
     }
-}
-
-/// Where the 3D viewport starts in the window (logical pixels): right of the panels. Rays and
-/// projections work in viewport coordinates, the pointer in window ones.
-pub fn viewport_offset(camera: &Camera, window: &Window) -> Vec2 {
-    camera
-        .viewport
-        .as_ref()
-        .map(|v| v.physical_position.as_vec2() / window.scale_factor())
-        .unwrap_or(Vec2::ZERO)
 }
 
 fn pointer_over_ui(contexts: &mut EguiContexts) -> bool {
@@ -485,8 +468,9 @@ fn pick_and_drag(
     let Some(cursor) = window.cursor_position() else {
         return;
     };
-    let offset = viewport_offset(cam, &window);
-    let at = cursor - offset;
+    // Bevy's viewport conversions work in window coordinates (the viewport's offset right of
+    // the panels is theirs to apply), like the cursor.
+    let at = cursor;
     let Ok(ray) = cam.viewport_to_world(cam_tf, at) else {
         return;
     };

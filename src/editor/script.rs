@@ -222,7 +222,6 @@ fn run_steps(
     mut inf: ResMut<Inference>,
     mut shot: ResMut<ShotWritten>,
     camera: Single<(&Camera, &GlobalTransform), With<Camera3d>>,
-    window_info: Single<&Window, With<bevy::window::PrimaryWindow>>,
     mut drops: MessageWriter<bevy::window::FileDragAndDrop>,
     window: Single<Entity, With<bevy::window::PrimaryWindow>>,
     mut commands: Commands,
@@ -240,7 +239,7 @@ fn run_steps(
             .as_ref()
             .map(|r| (r.referred().map(str::to_string), r.understood()))
             .unwrap_or_default();
-        let handle = super::camera::handle_on_screen(&doc, &session, &ui, *camera, &window_info)
+        let handle = super::camera::handle_on_screen(&doc, &session, &ui, *camera)
             .map(|(grab, from)| {
                 format!(
                     ", handle ({:.0}, {:.0}) from ({:.0}, {:.0})",
@@ -248,23 +247,26 @@ fn run_steps(
                 )
             })
             .unwrap_or_default();
-        // The middle waypoint of the scene's trajectory, for sessions that drag it.
-        let middle = doc.original.len() / 2;
+        // The middle waypoint of the scene's trajectory and each object's centre, in window
+        // coordinates, for sessions that drag or click them.
         let (cam, cam_tf) = *camera;
-        let offset = super::camera::viewport_offset(cam, &window_info);
-        let waypoint = cam
-            .world_to_viewport(
-                cam_tf,
-                latte_view::view3d::to_bevy(doc.original.waypoints[middle].position),
-            )
-            .map(|v| {
-                format!(
-                    ", waypoint {middle} at ({:.0}, {:.0})",
-                    v.x + offset.x,
-                    v.y + offset.y
-                )
-            })
-            .unwrap_or_default();
+        let on_screen = |p: [f64; 3]| {
+            cam.world_to_viewport(cam_tf, latte_view::view3d::to_bevy(p))
+                .map(|v| format!("({:.0}, {:.0})", v.x, v.y))
+                .unwrap_or_else(|_| "(off screen)".into())
+        };
+        let middle = doc.original.len() / 2;
+        let objects: Vec<String> = doc
+            .scene
+            .objects
+            .iter()
+            .map(|o| format!("{} {}", o.name, on_screen(o.position)))
+            .collect();
+        let waypoint = format!(
+            ", waypoint {middle} at {}, objects at {}",
+            on_screen(doc.original.waypoints[middle].position),
+            objects.join(" | ")
+        );
         println!(
             "latte: step {} {step:?}: doc {}, layers {on}/{} on, result {}, preview acts on {}, understood {}, status {}{}{handle}{waypoint}",
             run.step + 1,
