@@ -396,6 +396,10 @@ fn edit_layers_toggle_retune_undo_and_save() {
             {"layer_locality": [0, 0.3]},
             "undo",
             "save",
+            {"move_layer": [1, 0]},
+            "undo",
+            {"delete_layer": 1},
+            "undo",
         ],
     });
     let out = run_editor(&scene, &script);
@@ -406,7 +410,7 @@ fn edit_layers_toggle_retune_undo_and_save() {
         String::from_utf8_lossy(&out.stderr)
     );
     let s = steps(&stdout);
-    assert_eq!(s.len(), 11, "{stdout}");
+    assert_eq!(s.len(), 15, "{stdout}");
     let d = |i: usize| s[i].0.as_str();
     assert!(s[0].1.contains("layers 1/1 on"), "{}", s[0].1);
     assert!(s[3].1.contains("layers 2/2 on"), "{}", s[3].1);
@@ -418,6 +422,13 @@ fn edit_layers_toggle_retune_undo_and_save() {
     // A narrower first layer gives a different result; undo brings the last one back.
     assert_ne!(d(8), d(7));
     assert_eq!(d(9), d(7));
+    // Reordered, the layers act on other inputs; deleting the second leaves the first's
+    // result; each is one undo step.
+    assert_ne!(d(11), d(10));
+    assert_eq!(d(12), d(10));
+    assert!(s[13].1.contains("layers 1/1 on"), "{}", s[13].1);
+    assert_eq!(d(13), d(0));
+    assert_eq!(d(14), d(10));
     // The screenshots agree: the 3D view with the second layer off is the one-layer view.
     let img = |n: &str| image::open(shot(n)).unwrap().to_rgba8();
     let (one, two, off) = (

@@ -5,7 +5,7 @@
 //! long it took), runs the steps, measures the frame rate, takes a screenshot through Bevy's
 //! screenshot API and exits. Steps are what a person does with the panels — `{"apply": TEXT}`,
 //! `"accept"`, `{"toggle_layer": I}`, `{"layer_locality": [I, L]}`, `{"layer_strength": [I, S]}`,
-//! `{"move_layer": [I, J]}`, `{"select_layer": I}`, `{"choose_object": NAME}`, `"undo"`, `"redo"`, `"save"`,
+//! `{"move_layer": [I, J]}`, `{"delete_layer": I}`, `{"select_layer": I}`, `{"choose_object": NAME}`, `"undo"`, `"redo"`, `"save"`,
 //! `{"drop_file": PATH}` (as the window system delivers a dropped file) and
 //! `{"screenshot": PATH}` — each followed by a wait until the result is recomputed, and a line
 //! `latte: step N …: layers K/M on, result R` where R digests the trajectory shown (and, with a
@@ -57,6 +57,7 @@ enum Step {
     LayerLocality(usize, f64),
     LayerStrength(usize, f64),
     MoveLayer(usize, usize),
+    DeleteLayer(usize),
     SelectLayer(usize),
     ChooseObject(String),
     Undo,
@@ -318,6 +319,9 @@ fn run_steps(
                 e.insert(*j, l);
             })
         }
+        Step::DeleteLayer(i) if check(*i) => super::edit_layers(&mut doc, None, |e| {
+            e.remove(*i);
+        }),
         Step::SelectLayer(i) if check(*i) => ui.selected_layer = Some(*i),
         Step::ChooseObject(name) => session.object = Some(name.clone()),
         Step::Undo => super::undo(&mut doc, &mut session),
