@@ -247,11 +247,13 @@ fn handle_points(h: &Handle) -> Vec<Vec3> {
 }
 
 /// Draws the selected layer's handle; a left-drag that starts on it re-tunes the layer
-/// (one undo step per drag) instead of orbiting or moving an object.
+/// (one undo step per drag) instead of orbiting or moving an object. It draws with the view's
+/// gizmo group: Bevy's default group, merely used, halved the editor's frame rate on the
+/// software renderer (24 against 55 fps on the kitchen scene).
 #[allow(clippy::too_many_arguments)]
 fn layer_handle(
     mut contexts: EguiContexts,
-    mut gizmos: Gizmos,
+    mut gizmos: Gizmos<latte_view::view3d::FrameGizmos>,
     buttons: Res<ButtonInput<MouseButton>>,
     window: Single<&Window, With<PrimaryWindow>>,
     camera: Single<(&Camera, &GlobalTransform), With<Camera3d>>,
