@@ -159,6 +159,11 @@ fn the_edit_stack_round_trips_through_the_scene_file_and_is_checked_on_load() {
     std::fs::write(&bad_path, strong).unwrap();
     let e = Scene::load(&bad_path).unwrap_err().to_string();
     assert!(e.contains("edits[1]") && e.contains("strength 7"), "{e}");
+    let blank = text.replace("command: \"go slower near it\"", "command: \"  \"");
+    assert_ne!(blank, text);
+    std::fs::write(&bad_path, blank).unwrap();
+    let e = Scene::load(&bad_path).unwrap_err().to_string();
+    assert!(e.contains("edits[1]") && e.contains("empty"), "{e}");
 }
 
 #[test]

@@ -88,10 +88,9 @@ impl Layer {
 
     /// What is wrong with the layer in `scene`, for the scene file's checks: `None` when fine.
     pub fn problem(&self, scene: &Scene) -> Option<String> {
-        if self.command.trim().is_empty() {
-            return Some("command is empty; write the command, or delete the layer".into());
-        }
-        let checked = crate::pipeline::check_locality(self.locality)
+        let checked = crate::pipeline::check_command(&self.command)
+            .map(|_| ())
+            .and_then(|()| crate::pipeline::check_locality(self.locality))
             .and_then(|()| crate::pipeline::check_strength(self.strength));
         if let Err(e) = checked {
             return Some(e.to_string());
