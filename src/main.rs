@@ -499,8 +499,12 @@ fn eval(e: EvalArgs, models_dir: &Path, device: DeviceChoice) -> Result<()> {
     if let Some(file) = &e.grounding {
         let encoder = language::load_sentence_encoder(models_dir)?;
         warn_about_encoder(&encoder);
-        let report =
+        let mut report =
             latte_core::intent::evaluate_grounding(&language::Grounder::new(encoder), file)?;
+        // A held-out set is scored without being read: its misses only on request.
+        if !e.show_misses {
+            report.misses.clear();
+        }
         return if e.json {
             say(serde_json::to_string_pretty(&report)?)
         } else {

@@ -475,6 +475,30 @@ fn eval_grounding_scores_a_reference_file_and_names_a_bad_line() {
     let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(report["total"], 2);
     assert_eq!(report["correct"], 2);
+    // Misses are counted, and listed only on request (a held-out set stays unread).
+    let missing = dir.join("miss.jsonl");
+    std::fs::write(
+        &missing,
+        "{\"scene\": \"scenes/floor.ron\", \"text\": \"go near the ball\", \"object\": \"crate\", \"kind\": \"name\"}\n",
+    )
+    .unwrap();
+    let eval = |extra: &[&str]| {
+        let out = run_ok(
+            latte()
+                .current_dir(root())
+                .args(["eval", "--grounding"])
+                .arg(&missing)
+                .args(extra),
+        );
+        String::from_utf8_lossy(&out.stdout).to_string()
+    };
+    let quiet = eval(&[]);
+    assert!(
+        quiet.contains("1 missed") && !quiet.contains("miss: "),
+        "{quiet}"
+    );
+    let shown = eval(&["--show-misses"]);
+    assert!(shown.contains("miss: \"go near the ball\""), "{shown}");
     let bad = dir.join("bad.jsonl");
     std::fs::write(
         &bad,

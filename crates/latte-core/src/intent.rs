@@ -597,6 +597,10 @@ pub fn format_grounding(r: &GroundingReport) -> String {
         r.total,
         IntentScore::share(r.correct, r.total)
     );
+    let missed = r.total - r.correct;
+    if r.misses.is_empty() && missed > 0 {
+        out += &format!("({missed} missed; --show-misses lists them)\n");
+    }
     for m in &r.misses {
         out += &format!(
             "miss: {:?} on {} → {} (wanted {})\n",
