@@ -113,6 +113,149 @@ pub fn descriptions(scene: &Scene) -> Vec<Vec<String>> {
         .collect()
 }
 
+/// Everyday kinds of things, each with the words people use for any member: an object whose
+/// name has a member word as a whole word ("person", "soldering iron") is also referred to by
+/// the kind's words ("worker", "tool"). A general table of what things are, not of any
+/// scene's objects; several objects can share a word ("appliance"), which grounding then
+/// reports as a close call. Grounding counts a kind word only when a noun phrase is close to
+/// it (see `grounding::KIND_MIN_SIMILARITY`): the words are many, and near misses
+/// ("xylophone" and "smartphone") must not add up to a referent.
+const CATEGORIES: &[(&[&str], &[&str])] = &[
+    (
+        &[
+            "person",
+            "man",
+            "woman",
+            "worker",
+            "human",
+            "operator",
+            "pedestrian",
+        ],
+        &[
+            "person",
+            "people",
+            "human",
+            "someone",
+            "man",
+            "woman",
+            "worker",
+            "operator",
+            "technician",
+            "engineer",
+            "employee",
+            "staff",
+            "colleague",
+            "pedestrian",
+            "guy",
+            "lady",
+            "gentleman",
+        ],
+    ),
+    (
+        &["forklift", "truck", "car", "cart", "vehicle", "tractor"],
+        &["vehicle", "machine", "truck", "loader"],
+    ),
+    (
+        &[
+            "barrel", "drum", "cask", "keg", "bucket", "pail", "bin", "jar", "crate", "toolbox",
+        ],
+        &["container"],
+    ),
+    (
+        &["barrel", "drum", "cask", "keg"],
+        &["barrel", "drum", "cask", "keg"],
+    ),
+    (&["crate", "box"], &["box", "case", "crate"]),
+    (&["pallet"], &["skid", "platform", "wooden platform"]),
+    (
+        &["knife", "spoon", "fork"],
+        &["cutlery", "silverware", "utensil"],
+    ),
+    (
+        &["kettle", "toaster", "teapot", "microwave", "oven", "fridge"],
+        &["appliance", "kitchen appliance"],
+    ),
+    (
+        &[
+            "laptop",
+            "phone",
+            "television",
+            "computer",
+            "monitor",
+            "tablet",
+            "multimeter",
+        ],
+        &["device", "electronics", "gadget"],
+    ),
+    (&["laptop", "computer"], &["computer", "notebook", "pc"]),
+    (
+        &["phone"],
+        &["cellphone", "mobile", "handset", "smartphone"],
+    ),
+    (
+        &["television", "tv", "monitor"],
+        &["screen", "tv", "telly", "display"],
+    ),
+    (
+        &["multimeter", "meter"],
+        &["meter", "tester", "measuring device", "instrument"],
+    ),
+    (
+        &[
+            "sofa", "couch", "chair", "table", "bookcase", "shelving", "shelf", "desk", "bench",
+        ],
+        &["furniture"],
+    ),
+    (&["sofa", "couch", "chair", "stool"], &["seat"]),
+    (&["sofa", "couch"], &["couch", "settee"]),
+    (
+        &["bookcase", "shelving", "shelf", "rack"],
+        &["shelf", "shelves", "rack", "shelf unit"],
+    ),
+    (&["cup", "mug", "glass", "bottle"], &["drink", "beverage"]),
+    (&["glass"], &["tumbler"]),
+    (
+        &["plate", "bowl", "dish"],
+        &["dish", "crockery", "tableware"],
+    ),
+    (&["ball", "toy"], &["toy", "football"]),
+    (&["cone"], &["cone", "pylon", "marker"]),
+    (
+        &["plant", "flower", "tree"],
+        &["greenery", "houseplant", "flower pot", "pot plant"],
+    ),
+    (&["lamp", "light"], &["light", "lamp"]),
+    (
+        &[
+            "iron",
+            "vise",
+            "hammer",
+            "drill",
+            "wrench",
+            "screwdriver",
+            "toolbox",
+            "saw",
+        ],
+        &["tool"],
+    ),
+    (&["vise", "clamp"], &["clamp"]),
+    (&["bin", "tray"], &["bin", "tray"]),
+];
+
+/// The category words of an object named `name` (see [`CATEGORIES`]).
+pub fn category_words(name: &str) -> impl Iterator<Item = &'static str> {
+    let words = crate::lexicon::padded_words(name);
+    let mut out: Vec<&'static str> = CATEGORIES
+        .iter()
+        .filter(|(members, _)| members.iter().any(|m| crate::lexicon::mentions(&words, m)))
+        .flat_map(|(_, kind)| kind.iter().copied())
+        .filter(|w| *w != name)
+        .collect();
+    out.sort_unstable();
+    out.dedup();
+    out.into_iter()
+}
+
 /// Size words and which object they pick: the largest / smallest volume, the tallest /
 /// flattest. The rest of the phrase may narrow the candidates by a shape or colour word.
 const SIZE_WORDS: &[(&str, Size)] = &[
@@ -209,5 +352,22 @@ mod tests {
         let flat = size_referent(&scene, "flattest box").unwrap();
         assert_eq!(scene.objects[flat].name, "phone");
         assert_eq!(size_referent(&scene, "red box"), None);
+    }
+
+    #[test]
+    fn objects_are_also_described_by_what_kind_of_thing_they_are() {
+        let words = |name: &str| category_words(name).collect::<Vec<_>>();
+        assert!(words("person").contains(&"worker"));
+        assert!(
+            !words("person").contains(&"person"),
+            "the name itself is not repeated"
+        );
+        assert!(words("soldering iron").contains(&"tool"));
+        assert!(words("shelving rack").contains(&"furniture"));
+        assert!(words("traffic cone").contains(&"pylon"));
+        // Whole words only: an "ironing board" is no tool, a "carton" no car.
+        assert!(!words("ironing board").contains(&"tool"));
+        assert!(words("carton").is_empty());
+        assert!(words("zebra").is_empty());
     }
 }

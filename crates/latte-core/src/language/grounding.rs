@@ -14,6 +14,9 @@ use super::sentence::{SentenceEncoder, cosine};
 pub const TEXT_TEMPERATURE: f32 = 0.05;
 /// Below this best similarity the command is taken to name no object.
 pub const TEXT_MIN_SCORE: f32 = 0.35;
+/// A noun phrase counts as naming an object's kind ("the technician" for a person) only this
+/// close to one of the kind's words (see `describe::category_words`).
+pub const KIND_MIN_SIMILARITY: f32 = 0.6;
 /// Two objects whose scores are closer than this are too close to call: the user is asked.
 pub const AMBIGUITY_MARGIN: f32 = 0.05;
 
@@ -109,7 +112,7 @@ impl Grounder {
 
     /// Text mode: the command against each object name.
     pub fn ground_names(&self, command: &str, names: &[String]) -> Result<Grounding> {
-        let scores = self.text_scores(command, &reference_phrases(command), names, &[])?;
+        let scores = self.text_scores(command, &reference_phrases(command), names, &[], &[])?;
         Ok(self.finish(GroundingMode::Text, scores, self.min_score))
     }
 
@@ -119,7 +122,11 @@ impl Grounder {
         let names = scene.object_names();
         let phrases = reference_phrases(command);
         let descriptions = super::describe::descriptions(scene);
-        let mut scores = self.text_scores(command, &phrases, &names, &descriptions)?;
+        let kinds: Vec<Vec<&str>> = names
+            .iter()
+            .map(|n| super::describe::category_words(n).collect())
+            .collect();
+        let mut scores = self.text_scores(command, &phrases, &names, &descriptions, &kinds)?;
         for phrase in &phrases {
             if let Some(i) = super::describe::size_referent(scene, phrase) {
                 scores[i] = scores[i].max(SIZE_WORD_SCORE);
@@ -138,20 +145,26 @@ impl Grounder {
         phrases: &[String],
         names: &[String],
         descriptions: &[Vec<String>],
+        kinds: &[Vec<&str>],
     ) -> Result<Vec<f32>> {
         let mut texts: Vec<&str> = vec![command];
         texts.extend(phrases.iter().map(|s| s.as_str()));
         texts.extend(names.iter().map(|s| s.as_str()));
         texts.extend(descriptions.iter().flatten().map(|s| s.as_str()));
+        texts.extend(kinds.iter().flatten().copied());
         let embs = self.encoder.encode_batch(&texts)?;
         let (command_e, rest) = embs.split_first().expect("the command is encoded");
         let (phrase_e, rest) = rest.split_at(phrases.len());
-        let (name_e, mut description_e) = rest.split_at(names.len());
+        let (name_e, rest) = rest.split_at(names.len());
+        let (mut description_e, mut kind_e) =
+            rest.split_at(descriptions.iter().map(Vec::len).sum());
         let said = crate::lexicon::padded_words(command);
         let mut scores = Vec::with_capacity(names.len());
         for (i, name) in names.iter().enumerate() {
             let (own, next) = description_e.split_at(descriptions.get(i).map_or(0, Vec::len));
             description_e = next;
+            let (own_kinds, next) = kind_e.split_at(kinds.get(i).map_or(0, Vec::len));
+            kind_e = next;
             if crate::lexicon::mentions(&said, name) {
                 scores.push(1.0);
                 continue;
@@ -160,6 +173,12 @@ impl Grounder {
             for p in phrase_e {
                 for d in std::iter::once(&name_e[i]).chain(own) {
                     best = best.max(cosine(p, d));
+                }
+                for k in own_kinds {
+                    let c = cosine(p, k);
+                    if c >= KIND_MIN_SIMILARITY {
+                        best = best.max(c);
+                    }
                 }
             }
             scores.push(best);
