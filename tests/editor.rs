@@ -722,3 +722,50 @@ fn clicking_an_object_binds_the_selected_layer_to_it() {
         "the click did not bind the layer\n{stdout}"
     );
 }
+
+/// A shift layer's handle is an arrow: dragging its tip further out (real X input) raises the
+/// layer's strength; Ctrl+S saves it.
+#[test]
+fn dragging_a_shift_layers_arrow_raises_its_strength() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("arrow.ron");
+    let mut s = latte_core::scene::Scene::load(&root().join("scenes/tabletop.ron"))
+        .unwrap()
+        .scene;
+    s.edits = vec![latte_core::layers::Layer::new(
+        "move up",
+        latte_core::pipeline::Engine::Field,
+        0.5,
+    )];
+    s.save(&scene).unwrap();
+    let script = serde_json::json!({
+        "engine": "field",
+        "paused": true,
+        "screenshot": out_dir("editor").join("arrow.png"),
+        "fps_frames": 900,
+        "steps": [{"select_layer": 0}],
+    });
+    // 50 pixels further along the arrow, from its tail through its tip.
+    let session = r#"
+        "$LATTE" "$SCENE" > "$LOG" & editor=$!
+        window=$(xdotool search --sync --name '^latte' | head -n 1)
+        for i in $(seq 1 200); do grep -q 'handle (' "$LOG" && break; sleep 0.1; done
+        set -- $(sed -n 's/.*handle (\([0-9.-]*\), \([0-9.-]*\)) from (\([0-9.-]*\), \([0-9.-]*\)).*/\1 \2 \3 \4/p' "$LOG")
+        far=$(awk -v x=$1 -v y=$2 -v cx=$3 -v cy=$4 'BEGIN { d = sqrt((x-cx)^2 + (y-cy)^2); printf "%d %d", x + 50*(x-cx)/d, y + 50*(y-cy)/d }')
+        xdotool windowfocus --sync "$window"
+        xdotool mousemove --window "$window" $1 $2; sleep 0.3
+        xdotool mousedown 1; sleep 0.3
+        xdotool mousemove --window "$window" $far; sleep 0.4
+        xdotool mouseup 1; sleep 0.5
+        xdotool keydown ctrl; sleep 0.2; xdotool key s; sleep 0.2; xdotool keyup ctrl
+        wait $editor
+    "#;
+    let stdout = run_with_x_input(&scene, &script, session);
+    assert!(stdout.contains("handle ("), "no arrow on screen: {stdout}");
+    let saved = latte_core::scene::Scene::load(&scene).unwrap().scene;
+    let strength = saved.edits[0].strength;
+    assert!(
+        strength > 1.2,
+        "dragging the arrow's tip outward left the strength at {strength}\n{stdout}"
+    );
+}
