@@ -247,15 +247,9 @@ fn apply(a: &ApplyArgs, models_dir: &Path, device: DeviceChoice) -> Result<()> {
         }
     }
     let scene = &loaded.scene;
-    let uses_model = a.edit.engine == Engine::Model
-        || scene
-            .edits
-            .iter()
-            .any(|l| l.enabled && l.engine == Engine::Model);
-    let engine = if uses_model {
-        Engine::Model
-    } else {
-        Engine::Field
+    let engine = match a.edit.engine {
+        Engine::Model => Engine::Model,
+        Engine::Field => layers::engine_to_load(&scene.edits),
     };
     let pipeline = Pipeline::load_on(models_dir, &a.edit.model_source(), engine, device)?;
     warn_about_encoder(&pipeline.grounder.encoder);
@@ -279,13 +273,8 @@ fn apply(a: &ApplyArgs, models_dir: &Path, device: DeviceChoice) -> Result<()> {
     let (json, result) = match &a.command {
         // On top of the scene's stack, as the editor previews it.
         Some(command) => {
-            let input = layers::with_trajectory(scene, &stack.result);
             let edit = pipeline.edit(&EditRequest {
-                scene: if scene.edits.is_empty() {
-                    scene
-                } else {
-                    &input
-                },
+                scene: &stack.on_top(scene),
                 command,
                 locality: a.edit.locality,
                 engine: a.edit.engine,

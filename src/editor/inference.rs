@@ -156,15 +156,8 @@ fn worker(
         let preview = job.preview.as_ref().map(|layer| {
             let result = match &stack {
                 Ok(replay) => guarded(|| {
-                    let input;
-                    let scene = if job.scene.edits.is_empty() {
-                        &job.scene
-                    } else {
-                        input = layers::with_trajectory(&job.scene, &replay.result);
-                        &input
-                    };
                     pipeline
-                        .edit(&layer.request(scene, dir))
+                        .edit(&layer.request(&replay.on_top(&job.scene), dir))
                         .map_err(|e| format!("{e:#}"))
                 }),
                 Err(_) => {

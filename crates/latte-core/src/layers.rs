@@ -120,6 +120,46 @@ impl Replay {
     pub fn last(&self) -> Option<&Edit> {
         self.edits.iter().rev().flatten().next()
     }
+
+    /// The scene a further command applies to: `scene` itself when it has no stack, else
+    /// `scene` with the stack's result as its trajectory.
+    pub fn on_top<'a>(&self, scene: &'a Scene) -> std::borrow::Cow<'a, Scene> {
+        if scene.edits.is_empty() {
+            std::borrow::Cow::Borrowed(scene)
+        } else {
+            std::borrow::Cow::Owned(with_trajectory(scene, &self.result))
+        }
+    }
+
+    /// The JSON `latte apply` writes for the replayed stack of `scene`.
+    pub fn report(&self, scene: &Scene) -> StackReport {
+        StackReport {
+            layers: scene
+                .edits
+                .iter()
+                .zip(&self.edits)
+                .map(|(layer, edit)| LayerReport {
+                    layer: layer.clone(),
+                    result: edit.as_ref().map(Edit::report),
+                })
+                .collect(),
+            original: scene.trajectory().waypoints,
+            modified: self.result.waypoints.clone(),
+        }
+    }
+}
+
+/// The engine a pipeline must be able to run for `layers`: the model when an enabled one uses
+/// it (a model that fails to load is then an error), else the field engine.
+pub fn engine_to_load<'a>(layers: impl IntoIterator<Item = &'a Layer>) -> Engine {
+    if layers
+        .into_iter()
+        .any(|l| l.enabled && l.engine == Engine::Model)
+    {
+        Engine::Model
+    } else {
+        Engine::Field
+    }
 }
 
 /// The scene with `trajectory` as its trajectory and no edit stack: the input of one layer.
@@ -191,22 +231,4 @@ pub struct LayerReport {
     pub layer: Layer,
     /// What the layer did (`null` when it is disabled).
     pub result: Option<crate::pipeline::EditReport>,
-}
-
-impl Replay {
-    pub fn report(&self, scene: &Scene) -> StackReport {
-        StackReport {
-            layers: scene
-                .edits
-                .iter()
-                .zip(&self.edits)
-                .map(|(layer, edit)| LayerReport {
-                    layer: layer.clone(),
-                    result: edit.as_ref().map(Edit::report),
-                })
-                .collect(),
-            original: scene.trajectory().waypoints,
-            modified: self.result.waypoints.clone(),
-        }
-    }
 }

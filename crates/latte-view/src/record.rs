@@ -14,7 +14,7 @@ use bevy::render::view::screenshot::{Screenshot, ScreenshotCaptured};
 use latte_core::layers::Layer;
 use latte_core::model::ModelSource;
 use latte_core::pipeline::{Edit, Engine, Pipeline};
-use latte_core::scene::{Scene, Shape, TrajectorySpec};
+use latte_core::scene::{Scene, Shape};
 use latte_core::trajectory::Waypoint;
 
 use crate::view3d::{SceneViewPlugin, ViewState, default_camera};
@@ -396,30 +396,29 @@ pub fn run(opts: &RecordOptions) -> Result<()> {
     for w in &loaded.warnings {
         eprintln!("latte: warning: {w}");
     }
-    let mut scene = loaded.scene;
-    let steps = steps(opts, &scene)?;
-    let engine = if steps.iter().any(|l| l.engine == Engine::Model) {
-        Engine::Model
-    } else {
-        Engine::Field
+    // The steps are the edit stack this scene would have with the commands accepted on top.
+    let scene = Scene {
+        edits: steps(opts, &loaded.scene)?,
+        ..loaded.scene
     };
+    let engine = latte_core::layers::engine_to_load(&scene.edits);
     let pipeline = Pipeline::load_on(&opts.models_dir, &opts.model, engine, opts.device)?;
     let last_image = match file {
         // The recording grows in a temporary file and replaces --out only when it is complete.
         Some(out) => {
             let staged = latte_core::durable::Staged::new(out)?;
-            record_steps(opts, &steps, &pipeline, &mut scene, Some(staged.path()))
+            record_steps(opts, &pipeline, &scene, Some(staged.path()))
                 .and_then(|last_image| staged.commit().map(|()| last_image))
                 .with_context(|| format!("{}: nothing was written", out.display()))?
         }
-        None => record_steps(opts, &steps, &pipeline, &mut scene, None)?,
+        None => record_steps(opts, &pipeline, &scene, None)?,
     };
     if let (Some(path), Some(img)) = (&opts.screenshot, &last_image) {
         save_png(path, img)?;
     }
     eprintln!(
         "latte: recorded {} step(s) in {:.2} s → {}",
-        steps.len(),
+        scene.edits.len(),
         start.elapsed().as_secs_f64(),
         match &opts.sink {
             crate::stream::Sink::File(f) => f.display().to_string(),
@@ -452,14 +451,20 @@ fn steps(opts: &RecordOptions, scene: &Scene) -> Result<Vec<Layer>> {
     Ok(steps)
 }
 
-/// Applies each step, logging it to a recording at `path`; returns the last rendered view.
+/// Replays the scene's edit stack (the steps) and logs each step to a recording at `path`;
+/// returns the last rendered view.
 fn record_steps(
     opts: &RecordOptions,
-    steps: &[Layer],
     pipeline: &Pipeline,
-    scene: &mut Scene,
+    scene: &Scene,
     path: Option<&Path>,
 ) -> Result<Option<image::RgbaImage>> {
+    let replay = latte_core::layers::replay(
+        pipeline,
+        scene,
+        opts.scene.parent(),
+        &mut Default::default(),
+    )?;
     let rec = crate::stream::open("latte", &opts.sink, path, blueprint())?;
     log_properties(
         &rec,
@@ -476,7 +481,7 @@ fn record_steps(
             },
             engine: latte_core::Choice::name(opts.engine).into(),
             locality: opts.locality,
-            commands: steps.iter().map(|l| l.command.clone()).collect(),
+            commands: scene.edits.iter().map(|l| l.command.clone()).collect(),
         },
     )?;
     log_scene(&rec, scene)?;
@@ -486,11 +491,11 @@ fn record_steps(
         None
     };
     let mut last_image = None;
-    for (step, layer) in steps.iter().enumerate() {
+    // Every step is enabled (see `steps`), so each has its edit.
+    for (step, edit) in replay.edits.iter().flatten().enumerate() {
         rec.set_time_sequence("step", step as i64);
         log_objects(&rec, scene)?;
-        let edit = pipeline.edit(&layer.request(scene, opts.scene.parent()))?;
-        log_result(&rec, &edit, step as i64)?;
+        log_result(&rec, edit, step as i64)?;
         if let Some(r) = renderer.as_mut() {
             {
                 let mut state = r.state_mut();
@@ -517,8 +522,6 @@ fn record_steps(
                 .map(|u| format!("; understood: {u}"))
                 .unwrap_or_default()
         );
-        // Accept: the modified trajectory is the next command's original.
-        scene.trajectory = TrajectorySpec::Waypoints(edit.modified.waypoints);
     }
     rec.flush_blocking()?;
     Ok(last_image)
