@@ -140,11 +140,18 @@ fn collect(
     session: Res<Session>,
     window: Single<&Window, With<bevy::window::PrimaryWindow>>,
     orbit: Single<&Orbit>,
-    mut last_path: Local<Option<PathBuf>>,
+    mut registered: Local<Option<PathBuf>>,
+    mut absolute: Local<Option<(PathBuf, PathBuf)>>,
 ) {
-    if last_path.as_ref() != Some(&doc.path) && doc.path.is_file() {
+    // Looked at on the disk only when the document changed (opened, saved): this runs every
+    // frame.
+    if doc.is_changed() && registered.as_ref() != Some(&doc.path) && doc.path.is_file() {
         store.opened(&doc.path);
-        *last_path = Some(doc.path.clone());
+        *registered = Some(doc.path.clone());
+    }
+    if absolute.as_ref().map(|(p, _)| p) != Some(&doc.path) {
+        let full = std::path::absolute(&doc.path).unwrap_or_else(|_| doc.path.clone());
+        *absolute = Some((doc.path.clone(), full));
     }
     let p = &mut store.prefs;
     let start = session.history.len().saturating_sub(HISTORY);
@@ -158,15 +165,15 @@ fn collect(
         window.resolution.height().round() as u32,
     ];
     p.window = Some(size);
-    if let Ok(path) = std::path::absolute(&doc.path)
-        && p.recent.contains(&path)
+    if let Some((_, path)) = absolute.as_ref()
+        && p.recent.contains(path)
     {
         let o = *orbit;
         let cam = [
             o.target.x, o.target.y, o.target.z, o.yaw, o.pitch, o.distance,
         ];
-        if p.cameras.get(&path) != Some(&cam) {
-            p.cameras.insert(path, cam);
+        if p.cameras.get(path) != Some(&cam) {
+            p.cameras.insert(path.clone(), cam);
         }
     }
 }
