@@ -126,16 +126,11 @@ impl Edit {
     ///
     /// [`AMBIGUITY_MARGIN`]: crate::language::grounding::AMBIGUITY_MARGIN
     pub fn object_question(&self) -> Option<Vec<(usize, f32)>> {
-        let mut ranked: Vec<(usize, f32)> =
-            self.grounding.scores.iter().copied().enumerate().collect();
-        ranked.sort_by(|a, b| b.1.total_cmp(&a.1));
+        let ranked = self.grounding.ranked(3);
         let close = ranked.len() >= 2
             && ranked[0].1 - ranked[1].1 < crate::language::grounding::AMBIGUITY_MARGIN;
         let unsure = self.grounding.referred.is_none() || close;
-        (self.needs_object() && unsure && !ranked.is_empty()).then(|| {
-            ranked.truncate(3);
-            ranked
-        })
+        (self.needs_object() && unsure && !ranked.is_empty()).then_some(ranked)
     }
 
     pub fn understood(&self) -> Option<String> {
@@ -352,13 +347,14 @@ impl Pipeline {
         }
         let (predicted_model, understanding, mut acted) =
             self.run_engine(req, command, &framed, &names, &grounding, &mut warnings)?;
-        let from_model = framed.frame.from_model(&predicted_model);
+        // Unchanged means unchanged: no round trip through the model frame.
+        let from_model = acted.then(|| framed.frame.from_model(&predicted_model));
         // The network's output is checked against its own reading of the command: a path that
         // moves the opposite way (away from the cup for "closer to the cup") is not acted on.
-        if acted && let Some(Understanding::Model(e)) = &understanding {
+        if let (Some(out), Some(Understanding::Model(e))) = (&from_model, &understanding) {
             let object = grounding.referred.map(|i| req.scene.objects[i].position);
             let read = e[0].0;
-            if crate::intent::judge(read, &framed.original, &from_model, object)
+            if crate::intent::judge(read, &framed.original, out, object)
                 == crate::intent::Outcome::Opposite
             {
                 let referred = grounding.referred.map(|i| names[i].as_str());
@@ -369,11 +365,9 @@ impl Pipeline {
                 acted = false;
             }
         }
-        // Unchanged means unchanged: no round trip through the model frame.
-        let predicted = if !acted {
-            framed.original.clone()
-        } else {
-            scale_change(&framed.original, &from_model, req.strength)
+        let predicted = match from_model.filter(|_| acted) {
+            Some(out) => scale_change(&framed.original, &out, req.strength),
+            None => framed.original.clone(),
         };
         if predicted.waypoints.iter().any(|w| !w.is_finite()) {
             bail!(
@@ -621,11 +615,9 @@ fn contradiction_warning(command: &str, model: Effect, p: f32, words: Effect, cu
 /// A command that asks for a change near an object, but grounding found none clearly: the
 /// best candidates, so the user can say which one.
 fn no_object_warning(command: &str, effect: Effect, names: &[String], g: &Grounding) -> String {
-    let mut ranked: Vec<(usize, f32)> = g.scores.iter().copied().enumerate().collect();
-    ranked.sort_by(|a, b| b.1.total_cmp(&a.1));
-    let candidates: Vec<String> = ranked
+    let candidates: Vec<String> = g
+        .ranked(3)
         .iter()
-        .take(3)
         .map(|(i, s)| format!("{} {:.2}", names[*i], s))
         .collect();
     format!(

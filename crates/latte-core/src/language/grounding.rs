@@ -38,6 +38,16 @@ pub struct Grounding {
     pub referred: Option<usize>,
 }
 
+impl Grounding {
+    /// The `n` best-scoring objects (index, raw score), best first.
+    pub fn ranked(&self, n: usize) -> Vec<(usize, f32)> {
+        let mut ranked: Vec<(usize, f32)> = self.scores.iter().copied().enumerate().collect();
+        ranked.sort_by(|a, b| b.1.total_cmp(&a.1));
+        ranked.truncate(n);
+        ranked
+    }
+}
+
 pub fn softmax(scores: &[f32], temperature: f32) -> Vec<f32> {
     if scores.is_empty() {
         return vec![];
