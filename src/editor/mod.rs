@@ -237,11 +237,7 @@ impl Session {
 
     /// The trajectory shown as the result: the preview's, else the stack's, else the scene's.
     pub fn current<'a>(&'a self, doc: &'a Document) -> &'a Trajectory {
-        match (&self.result, &self.stack) {
-            (Some(r), _) => &r.modified,
-            (None, Some(s)) => &s.result,
-            (None, None) => &doc.original,
-        }
+        self.shown().map_or(&doc.original, |e| &e.modified)
     }
 
     /// The edit whose result is shown: the preview, else the stack's last enabled layer.

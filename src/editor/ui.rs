@@ -375,9 +375,7 @@ fn toolbar(
         ui.separator();
         ui.add(egui::TextEdit::singleline(&mut state.export_path).desired_width(130.0));
         if ui.button("Export").clicked() {
-            let wps = session
-                .shown()
-                .map_or(&doc.original.waypoints, |r| &r.modified.waypoints);
+            let wps = &session.current(doc).waypoints;
             let path = std::path::PathBuf::from(state.export_path.trim());
             let written = latte_core::export::ExportOptions::for_path(&path)
                 .and_then(|opts| latte_core::export::write(&path, wps, &opts));
@@ -669,9 +667,8 @@ fn layers_panel(ui: &mut egui::Ui, doc: &mut Document, session: &mut Session, st
         } else {
             None
         };
-        let edited = layer != doc.scene.edits[i];
-        super::edit_layers(doc, key.as_deref(), move |e| e[i] = layer);
-        if edited {
+        if layer != doc.scene.edits[i] {
+            super::edit_layers(doc, key.as_deref(), move |e| e[i] = layer);
             session.status = format!("re-tuned layer {}", i + 1);
         }
         if locality.drag_stopped() || strength.drag_stopped() {
