@@ -342,6 +342,36 @@ fn run_with_x_input(scene: &std::path::Path, script: &serde_json::Value, session
     stdout
 }
 
+/// A copy of the tabletop scene, `NAME.ron` in `dir`, whose edit stack is one field-engine
+/// layer, and a scripted session that selects the layer, then stays open (about 15 s) for
+/// real X input and takes its screenshot to `shot`.
+fn one_layer_session(
+    dir: &std::path::Path,
+    name: &str,
+    command: &str,
+    locality: f64,
+    shot: &std::path::Path,
+) -> (std::path::PathBuf, serde_json::Value) {
+    let scene = dir.join(format!("{name}.ron"));
+    let mut s = latte_core::scene::Scene::load(&root().join("scenes/tabletop.ron"))
+        .unwrap()
+        .scene;
+    s.edits = vec![latte_core::layers::Layer::new(
+        command,
+        latte_core::pipeline::Engine::Field,
+        locality,
+    )];
+    s.save(&scene).unwrap();
+    let script = serde_json::json!({
+        "engine": "field",
+        "paused": true,
+        "screenshot": shot,
+        "fps_frames": 900,
+        "steps": [{"select_layer": 0}],
+    });
+    (scene, script)
+}
+
 /// The `result` digest and the whole line of each `latte: step` line of a session.
 fn steps(stdout: &str) -> Vec<(String, String)> {
     stdout
@@ -564,24 +594,14 @@ fn the_editor_remembers_engine_locality_history_and_recent_files() {
 #[test]
 fn dragging_a_layer_handle_retunes_its_locality() {
     let dir = tempfile::tempdir().unwrap();
-    let scene = dir.path().join("handle.ron");
-    let mut s = latte_core::scene::Scene::load(&root().join("scenes/tabletop.ron"))
-        .unwrap()
-        .scene;
-    s.edits = vec![latte_core::layers::Layer::new(
-        "stay further away from the laptop",
-        latte_core::pipeline::Engine::Field,
-        0.4,
-    )];
-    s.save(&scene).unwrap();
     let shot = out_dir("editor").join("handle.png");
-    let script = serde_json::json!({
-        "engine": "field",
-        "paused": true,
-        "screenshot": shot,
-        "fps_frames": 900,
-        "steps": [{"select_layer": 0}],
-    });
+    let (scene, script) = one_layer_session(
+        dir.path(),
+        "handle",
+        "stay further away from the laptop",
+        0.4,
+        &shot,
+    );
     let session = r#"
         "$LATTE" "$SCENE" > "$LOG" & editor=$!
         window=$(xdotool search --sync --name '^latte' | head -n 1)
@@ -685,23 +705,13 @@ fn shift_dragging_a_waypoint_raises_the_path_smoothly() {
 #[test]
 fn clicking_an_object_binds_the_selected_layer_to_it() {
     let dir = tempfile::tempdir().unwrap();
-    let scene = dir.path().join("bind.ron");
-    let mut s = latte_core::scene::Scene::load(&root().join("scenes/tabletop.ron"))
-        .unwrap()
-        .scene;
-    s.edits = vec![latte_core::layers::Layer::new(
+    let (scene, script) = one_layer_session(
+        dir.path(),
+        "bind",
         "go slower near the laptop",
-        latte_core::pipeline::Engine::Field,
         0.3,
-    )];
-    s.save(&scene).unwrap();
-    let script = serde_json::json!({
-        "engine": "field",
-        "paused": true,
-        "screenshot": out_dir("editor").join("bind.png"),
-        "fps_frames": 900,
-        "steps": [{"select_layer": 0}],
-    });
+        &out_dir("editor").join("bind.png"),
+    );
     let session = r#"
         "$LATTE" "$SCENE" > "$LOG" & editor=$!
         window=$(xdotool search --sync --name '^latte' | head -n 1)
@@ -728,23 +738,13 @@ fn clicking_an_object_binds_the_selected_layer_to_it() {
 #[test]
 fn dragging_a_shift_layers_arrow_raises_its_strength() {
     let dir = tempfile::tempdir().unwrap();
-    let scene = dir.path().join("arrow.ron");
-    let mut s = latte_core::scene::Scene::load(&root().join("scenes/tabletop.ron"))
-        .unwrap()
-        .scene;
-    s.edits = vec![latte_core::layers::Layer::new(
+    let (scene, script) = one_layer_session(
+        dir.path(),
+        "arrow",
         "move up",
-        latte_core::pipeline::Engine::Field,
         0.5,
-    )];
-    s.save(&scene).unwrap();
-    let script = serde_json::json!({
-        "engine": "field",
-        "paused": true,
-        "screenshot": out_dir("editor").join("arrow.png"),
-        "fps_frames": 900,
-        "steps": [{"select_layer": 0}],
-    });
+        &out_dir("editor").join("arrow.png"),
+    );
     // 50 pixels further along the arrow, from its tail through its tip.
     let session = r#"
         "$LATTE" "$SCENE" > "$LOG" & editor=$!
