@@ -91,8 +91,7 @@ pub fn run(models_dir: &Path) -> Result<Vec<BenchResult>> {
     out.push(result(
         "post-processing + re-timing, 40 waypoints, 14 objects",
         time_ms(200, || {
-            let shaped = execution::hand_over(&original, &predicted, kitchen.fixed);
-            let adjusted = region.satisfy(&original, &shaped);
+            let adjusted = region.shape(&original, &predicted, kitchen.fixed);
             execution::retime(&adjusted.trajectory, &original, &limits);
             Ok(())
         })?,

@@ -277,6 +277,35 @@ impl Admissible {
         Some(t)
     }
 
+    /// `predicted` made something a robot can follow inside the region: blended in from the
+    /// `fixed` ends and smoothed ([`crate::execution::hand_over`]), then held back by
+    /// [`Self::satisfy`]. Holding waypoints back from an obstacle can bend the path where the
+    /// held ones meet the free ones, so what the constraints made of it is smoothed and held
+    /// back again, up to three times, while that turns less (the constraints always have the
+    /// last word).
+    pub fn shape(
+        &self,
+        original: &Trajectory,
+        predicted: &Trajectory,
+        fixed: crate::execution::Fixed,
+    ) -> Adjusted {
+        use crate::execution::{hand_over, sharpest_turn_deg, smoothing_bound};
+        let mut adjusted = self.satisfy(original, &hand_over(original, predicted, fixed));
+        let bound = smoothing_bound(original);
+        for _ in 0..3 {
+            let turn = sharpest_turn_deg(&adjusted.trajectory);
+            if turn <= bound {
+                break;
+            }
+            let again = self.satisfy(original, &hand_over(original, &adjusted.trajectory, fixed));
+            if sharpest_turn_deg(&again.trajectory) >= turn {
+                break;
+            }
+            adjusted = again;
+        }
+        adjusted
+    }
+
     /// The paper's post-processing over a whole trajectory. `original` and `predicted` have the
     /// same length; waypoint 0 is always the original's.
     pub fn satisfy(&self, original: &Trajectory, predicted: &Trajectory) -> Adjusted {

@@ -377,26 +377,8 @@ impl Pipeline {
         }
         // What a robot can follow: blended in from the fixed ends and evenly spaced, then
         // inside the admissible region, then timed within the speed limits.
-        let shaped = execution::hand_over(&framed.original, &predicted, req.scene.fixed);
         let region = Admissible::from_scene(req.scene);
-        let mut adjusted = region.satisfy(&framed.original, &shaped);
-        // Holding waypoints back from an obstacle can bend the path where the held ones meet
-        // the free ones: smooth what the constraints made of it and hold it back again, while
-        // that turns less (the constraints always have the last word).
-        let bound = execution::smoothing_bound(&framed.original);
-        for _ in 0..3 {
-            let turn = execution::sharpest_turn_deg(&adjusted.trajectory);
-            if turn <= bound {
-                break;
-            }
-            let reshaped =
-                execution::hand_over(&framed.original, &adjusted.trajectory, req.scene.fixed);
-            let again = region.satisfy(&framed.original, &reshaped);
-            if execution::sharpest_turn_deg(&again.trajectory) >= turn {
-                break;
-            }
-            adjusted = again;
-        }
+        let adjusted = region.shape(&framed.original, &predicted, req.scene.fixed);
         warnings.extend(adjusted.warnings.iter().cloned());
         if !adjusted.adjusted.is_empty() {
             warnings.push(format!(
