@@ -293,9 +293,9 @@ pub struct EvalArgs {
     /// finds the object meant (e.g. assets/eval/grounding-heldout.jsonl).
     #[arg(long, value_name = "FILE.jsonl", conflicts_with_all = ["data", "intent", "limit"])]
     pub grounding: Option<PathBuf>,
-    /// With --grounding: list each reference grounding got wrong (off by default, so a held-out
-    /// set can be scored without being read).
-    #[arg(long, requires = "grounding")]
+    /// With --grounding or --intent: list each case the engine got wrong, with what it read
+    /// (off by default, so a held-out set can be scored without being read).
+    #[arg(long)]
     pub show_misses: bool,
     /// Instead: `{"text", "effect"}` commands, scored on whether each edit moved the trajectory
     /// as asked (e.g. assets/eval/intent-heldout.jsonl).

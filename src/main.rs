@@ -472,8 +472,12 @@ fn eval_intent(e: &EvalArgs, intent: &Path, models_dir: &Path, device: DeviceCho
     let model = ModelSource::or_builtin(e.models.first().cloned());
     let pipeline = Pipeline::load_on(models_dir, &model, e.engine, device)?;
     warn_about_encoder(&pipeline.grounder.encoder);
-    let report =
+    let mut report =
         latte_core::intent::evaluate(&pipeline, &scenes, &cases, e.engine, &Bars::default())?;
+    // A held-out set is scored without being read: its misses only on request.
+    if !e.show_misses {
+        report.misses.clear();
+    }
     if e.json {
         say(serde_json::to_string_pretty(&report)?)
     } else {
@@ -499,6 +503,9 @@ fn eval(e: EvalArgs, models_dir: &Path, device: DeviceChoice) -> Result<()> {
         } else {
             say(latte_core::intent::format_grounding(&report).trim_end())
         };
+    }
+    if e.show_misses {
+        bail!("--show-misses goes with --intent or --grounding");
     }
     if e.limit == Some(0) {
         bail!("--limit must be at least 1");

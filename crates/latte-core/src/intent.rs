@@ -178,7 +178,8 @@ pub fn read_cases(path: &Path) -> Result<Vec<IntentCase>> {
     Ok(cases)
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
 pub enum Outcome {
     AsAsked,
     Opposite,
@@ -298,11 +299,14 @@ pub struct IntentScore {
     /// The same, judged on the final trajectory.
     pub modified_as_asked: usize,
     pub modified_opposite: usize,
+    /// Runs a platform cannot do (a vertical shift for a ground robot), among `runs`.
+    pub impossible: usize,
 }
 
 impl IntentScore {
-    fn add(&mut self, predicted: Outcome, modified: Outcome) {
+    fn add(&mut self, predicted: Outcome, modified: Outcome, possible: bool) {
         self.runs += 1;
+        self.impossible += (!possible) as usize;
         self.predicted_as_asked += (predicted == Outcome::AsAsked) as usize;
         self.predicted_opposite += (predicted == Outcome::Opposite) as usize;
         self.modified_as_asked += (modified == Outcome::AsAsked) as usize;
@@ -314,12 +318,29 @@ impl IntentScore {
     }
 }
 
+/// A command whose final trajectory did not move as asked, with what the engine read.
+#[derive(Clone, Debug, Serialize)]
+pub struct IntentMiss {
+    pub scene: String,
+    pub text: String,
+    pub wanted: Effect,
+    /// The change the engine read; `None` when it did not understand.
+    pub understood: Option<Effect>,
+    /// How the engine describes its reading (the phrase that decided, or its confidence).
+    pub reading: Option<String>,
+    pub predicted: Outcome,
+    pub modified: Outcome,
+    pub warnings: Vec<String>,
+}
+
 #[derive(Clone, Debug, Serialize)]
 pub struct IntentReport {
     pub engine: Engine,
     pub scenes: Vec<String>,
     pub per_effect: BTreeMap<Effect, IntentScore>,
     pub overall: IntentScore,
+    /// Empty unless asked for: a held-out set is scored without being read.
+    pub misses: Vec<IntentMiss>,
 }
 
 /// The object whose surface comes nearest the scene's original path: what `{obj}` stands for.
@@ -348,6 +369,7 @@ pub fn evaluate(
 ) -> Result<IntentReport> {
     let mut per_effect: BTreeMap<Effect, IntentScore> = BTreeMap::new();
     let mut overall = IntentScore::default();
+    let mut misses = Vec::new();
     progress.begin(
         "intent cases",
         (scenes.len() * cases.len()) as u64,
@@ -371,13 +393,27 @@ pub fn evaluate(
                     ..EditRequest::new(scene, &text)
                 })
                 .with_context(|| format!("{name}: {text:?}"))?;
+            let possible = !(matches!(case.effect, Effect::Up | Effect::Down)
+                && matches!(scene.platform, crate::scene::Platform::Ground { .. }));
             let predicted = judge(case.effect, &edit.original, &edit.predicted, position);
             let modified = judge(case.effect, &edit.original, &edit.modified, position);
+            if modified != Outcome::AsAsked {
+                misses.push(IntentMiss {
+                    scene: name.clone(),
+                    text: text.clone(),
+                    wanted: case.effect,
+                    understood: edit.understanding.as_ref().map(|u| u.effect()),
+                    reading: edit.understood(),
+                    predicted,
+                    modified,
+                    warnings: edit.warnings.clone(),
+                });
+            }
             per_effect
                 .entry(case.effect)
                 .or_default()
-                .add(predicted, modified);
-            overall.add(predicted, modified);
+                .add(predicted, modified, possible);
+            overall.add(predicted, modified, possible);
         }
     }
     progress.end();
@@ -386,6 +422,7 @@ pub fn evaluate(
         scenes: scenes.iter().map(|(n, _)| n.clone()).collect(),
         per_effect,
         overall,
+        misses,
     })
 }
 
@@ -419,6 +456,32 @@ pub fn format_table(r: &IntentReport) -> String {
         s += &row(&name, c);
     }
     s += &row("overall", &r.overall);
+    let o = &r.overall;
+    if o.impossible > 0 {
+        let possible = o.runs - o.impossible;
+        s += &format!(
+            "{} runs ask a ground robot to move up or down (it refuses); without them, as asked {:.1}% / {:.1}% of {possible}\n",
+            o.impossible,
+            IntentScore::share(o.predicted_as_asked, possible),
+            IntentScore::share(o.modified_as_asked, possible),
+        );
+    }
+    for m in &r.misses {
+        let name = |e: Effect| e.describe_with(None);
+        s += &format!(
+            "miss: {:?} on {}: wanted {}, read {}; {:?} (pre {:?}){}\n",
+            m.text,
+            m.scene,
+            name(m.wanted),
+            m.reading.as_deref().unwrap_or("nothing"),
+            m.modified,
+            m.predicted,
+            m.warnings
+                .first()
+                .map(|w| format!(" [{w}]"))
+                .unwrap_or_default()
+        );
+    }
     s
 }
 

@@ -181,6 +181,7 @@ pub const DISTANCE: &[Phrase] = &[
     rel("close to", Toward, false),
     rel("near", Toward, false),
     rel("right next to", Toward, false),
+    rel("next to", Toward, false),
     rel("up close to", Toward, false),
     rel("tight to", Toward, false),
     rel("in toward", Toward, false),
@@ -194,6 +195,13 @@ pub const DISTANCE: &[Phrase] = &[
     pred("keep a smaller distance from", Toward),
     pred("brush past", Toward),
     pred("skim past", Toward),
+    pred("skim", Toward),
+    pred("brush", Toward),
+    pred("crowd", Toward),
+    pred("graze", Toward),
+    pred("shave past", Toward),
+    pred("close in on", Toward),
+    pred("move in on", Toward),
     complaint("too far from", Toward),
     complaint("too far away from", Toward),
     complaint("too distant from", Toward),
@@ -218,10 +226,14 @@ pub const DISTANCE: &[Phrase] = &[
     pred("go around", Away),
     pred("detour around", Away),
     pred("stay out of the way of", Away),
+    pred("retreat from", Away),
+    pred("shy away from", Away),
     complaint("too close to", Away),
     complaint("too near", Away),
     complaint("too near to", Away),
     complaint("so close to", Away),
+    complaint("nearly hit", Away),
+    complaint("almost hit", Away),
 ];
 
 /// Speed phrases.
@@ -253,6 +265,23 @@ pub const SPEED: &[Phrase] = &[
     pred("be careful", Slower),
     pred("dawdle", Slower),
     pred("crawl", Slower),
+    pred("creep", Slower),
+    pred("inch", Slower),
+    pred("inch along", Slower),
+    pred("linger", Slower),
+    pred("amble", Slower),
+    pred("stroll", Slower),
+    pred("tiptoe", Slower),
+    pred("plod", Slower),
+    pred("calm down", Slower),
+    pred("tone it down", Slower),
+    pred("wind down", Slower),
+    pred("settle down", Slower),
+    pred("take it easy", Slower),
+    pred("ease off", Slower),
+    rel("leisurely", Slower, false),
+    rel("calmly", Slower, false),
+    rel("easy", Slower, false),
     complaint("too fast", Slower),
     complaint("too quick", Slower),
     complaint("too quickly", Slower),
@@ -277,6 +306,26 @@ pub const SPEED: &[Phrase] = &[
     pred("raise the speed", Faster),
     pred("pick up the pace", Faster),
     pred("pick up speed", Faster),
+    pred("speed", Faster),
+    pred("dash", Faster),
+    pred("race", Faster),
+    pred("sprint", Faster),
+    pred("bolt", Faster),
+    pred("zoom", Faster),
+    pred("whizz", Faster),
+    pred("shoot", Faster),
+    pred("whip", Faster),
+    pred("hurtle", Faster),
+    pred("hustle", Faster),
+    pred("hasten", Faster),
+    pred("scurry", Faster),
+    pred("gun it", Faster),
+    pred("floor it", Faster),
+    pred("put your foot down", Faster),
+    pred("get a move on", Faster),
+    rel("speedily", Faster, false),
+    rel("hastily", Faster, false),
+    rel("in a hurry", Faster, false),
     complaint("too slow", Faster),
     complaint("too slowly", Faster),
     complaint("too sluggish", Faster),
@@ -306,6 +355,7 @@ pub const DIRECTION: &[Phrase] = &[
     rel("to the front", FRONT, false),
     rel("in front", FRONT, false),
     rel("further forward", FRONT, false),
+    pred("advance", FRONT),
     rel("backward", BACK, false),
     rel("backwards", BACK, false),
     rel("back", BACK, false),
@@ -314,10 +364,14 @@ pub const DIRECTION: &[Phrase] = &[
     rel("at the back", BACK, false),
     rel("rearward", BACK, false),
     rel("further back", BACK, false),
+    rel("to the rear", BACK, false),
+    rel("at the rear", BACK, false),
+    pred("retreat", BACK),
     rel("up", UP, false),
     rel("upward", UP, false),
     rel("upwards", UP, false),
     rel("higher", UP, true),
+    rel("high", UP, false),
     rel("to the top", UP, false),
     rel("at the top", UP, false),
     rel("up high", UP, false),
@@ -327,10 +381,13 @@ pub const DIRECTION: &[Phrase] = &[
     pred("lift the path", UP),
     pred("elevate the path", UP),
     pred("gain height", UP),
+    pred("elevate", UP),
+    pred("ascend", UP),
     rel("down", DOWN, false),
     rel("downward", DOWN, false),
     rel("downwards", DOWN, false),
     rel("lower", DOWN, true),
+    rel("low", DOWN, false),
     rel("to the bottom", DOWN, false),
     rel("at the bottom", DOWN, false),
     rel("down low", DOWN, false),
@@ -565,10 +622,117 @@ pub struct LexicalReading {
     pub sense: Sense,
     /// 0.7, 1.0 or 1.5.
     pub strength: f64,
-    /// The phrase that decided the sense, as it appears in the table.
-    pub cue: &'static str,
+    /// The words that decided the sense: a phrase of the table, or a quantity with the word
+    /// that changes it ("speed … down").
+    pub cue: String,
     /// Whether a negation flipped it.
     pub negated: bool,
+}
+
+/// Things a command can ask to change by an amount, with the sense of more of it: "bring the
+/// speed down", "give the cup more room", "less altitude", "too much room around the cup".
+pub const QUANTITIES: &[(&str, Sense)] = &[
+    ("speed", Faster),
+    ("velocity", Faster),
+    ("pace", Faster),
+    ("tempo", Faster),
+    ("throttle", Faster),
+    ("gas", Faster),
+    ("distance", Away),
+    ("gap", Away),
+    ("space", Away),
+    ("room", Away),
+    ("clearance", Away),
+    ("margin", Away),
+    ("buffer", Away),
+    ("separation", Away),
+    ("spacing", Away),
+    ("height", UP),
+    ("altitude", UP),
+    ("elevation", UP),
+];
+
+/// Words that ask for more of a quantity ("raise the speed", "more room").
+pub const MORE_WORDS: &[&str] = &[
+    "more", "up", "raise", "increase", "boost", "bump", "higher", "add", "extra", "widen",
+    "bigger", "larger", "greater", "plenty", "lots", "maximum", "max", "full", "gain", "grow",
+    "expand", "double", "high", "enlarge", "ramp",
+];
+
+/// Words that ask for less of a quantity ("bring the speed down", "less room").
+pub const LESS_WORDS: &[&str] = &[
+    "less", "down", "lower", "reduce", "cut", "decrease", "drop", "smaller", "narrow",
+    "tighten", "shrink", "minimum", "min", "lessen", "limit", "off", "back", "fewer", "trim",
+    "lose", "low", "tone", "dial", "relax", "ease", "slacken", "close",
+];
+
+/// Words before a plain phrase that make it a complaint ("too far to the front" means back).
+const TOO: &[&str] = &["too", "overly", "excessively"];
+
+/// Words that negate only the phrase right after them ("no hurry", "less rushing").
+const CLOSE_NEGATORS: &[&str] = &["no", "less", "without", "nor"];
+
+/// Sides of a scene: "toward the front" is a direction, not an object.
+const SIDES: &[(&str, Dir)] = &[
+    ("front", Dir::Front),
+    ("back", Dir::Back),
+    ("rear", Dir::Back),
+    ("left", Dir::Left),
+    ("right", Dir::Right),
+    ("top", Dir::Up),
+    ("bottom", Dir::Down),
+];
+
+/// Words after which "right" means "just" ("right next to", "right by"), not a side.
+const AFTER_JUST: &[&str] = &[
+    "up", "by", "past", "there", "here", "in", "on", "at", "over", "through", "around",
+    "beside", "near", "into", "along", "alongside", "away", "now", "behind", "across", "under",
+    "against", "toward", "towards", "to", "close", "above", "below", "onto", "under",
+];
+
+/// Who a sentence is about when it describes what the robot does ("you are speeding", "it
+/// crawls"): the words a state complaint starts with.
+const SUBJECTS: &[&[&str]] = &[
+    &["you", "are"],
+    &["youre"],
+    &["you"],
+    &["it", "is"],
+    &["its"],
+    &["it"],
+    &["we", "are"],
+    &["were"],
+    &["this", "is"],
+    &["thats"],
+    &["that", "is"],
+    &["the", "robot", "is"],
+    &["the", "robot"],
+    &["the", "path", "is"],
+];
+
+/// Words before a subject that make the sentence a request, not a description ("could you go
+/// slower").
+const REQUESTS: &[&str] = &[
+    "can", "could", "would", "will", "want", "need", "please", "to", "should", "must", "like",
+    "make", "let", "if",
+];
+
+/// The stem of each word, so "crawling", "crawls" and "crawl" read alike.
+fn stems(words: &[String]) -> Vec<String> {
+    static STEMMER: std::sync::OnceLock<rust_stemmers::Stemmer> = std::sync::OnceLock::new();
+    let stemmer = STEMMER
+        .get_or_init(|| rust_stemmers::Stemmer::create(rust_stemmers::Algorithm::English));
+    // "nearly" means almost, not near.
+    words
+        .iter()
+        .map(|w| match w.as_str() {
+            "nearly" => w.clone(),
+            _ => stemmer.stem(w).into_owned(),
+        })
+        .collect()
+}
+
+fn stem_list(list: &[&str]) -> Vec<String> {
+    stems(&list.iter().map(|w| w.to_string()).collect::<Vec<_>>())
 }
 
 enum Token {
@@ -577,20 +741,20 @@ enum Token {
     Intensity(f64),
 }
 
-/// The table's entries, longest first, as word lists.
-fn entries() -> &'static [(Vec<&'static str>, Token)] {
-    static ENTRIES: std::sync::OnceLock<Vec<(Vec<&'static str>, Token)>> =
-        std::sync::OnceLock::new();
+/// The table's entries, longest first, as stemmed word lists.
+fn entries() -> &'static [(Vec<String>, Token)] {
+    static ENTRIES: std::sync::OnceLock<Vec<(Vec<String>, Token)>> = std::sync::OnceLock::new();
     ENTRIES.get_or_init(|| {
-        let mut out: Vec<(Vec<&'static str>, Token)> = Vec::new();
+        let split = |t: &str| stems(&t.split(' ').map(String::from).collect::<Vec<_>>());
+        let mut out: Vec<(Vec<String>, Token)> = Vec::new();
         for p in DISTANCE.iter().chain(SPEED).chain(DIRECTION) {
-            out.push((p.text.split(' ').collect(), Token::Phrase(p)));
+            out.push((split(p.text), Token::Phrase(p)));
         }
         for n in NEGATORS {
-            out.push((n.split(' ').collect(), Token::Negator));
+            out.push((split(n), Token::Negator));
         }
         for (w, s) in INTENSITY {
-            out.push((w.split(' ').collect(), Token::Intensity(*s)));
+            out.push((split(w), Token::Intensity(*s)));
         }
         out.sort_by_key(|(w, _)| std::cmp::Reverse(w.len()));
         out
@@ -604,57 +768,241 @@ pub fn read(text: &str, names_object: bool) -> Option<LexicalReading> {
     let Scan {
         found, strength, ..
     } = scan(text);
-    let pick = |keep: &dyn Fn(Sense) -> bool| found.iter().find(|(_, p, _)| keep(p.sense));
-    let (_, phrase, negated) = pick(&Sense::is_speed)
+    let pick = |keep: &dyn Fn(Sense) -> bool| {
+        let mut of_kind = found.iter().filter(|c| keep(c.sense));
+        of_kind.clone().find(|c| !c.described).or_else(|| of_kind.next())
+    };
+    let cue = pick(&Sense::is_speed)
         .or_else(|| names_object.then(|| pick(&Sense::is_distance)).flatten())
         .or_else(|| pick(&|s| matches!(s, Sense::Direction(_))))?;
-    let flips = *negated && phrase.form != Form::Complaint;
+    let flips = cue.negated && !cue.complaint;
     Some(LexicalReading {
         sense: if flips {
-            phrase.sense.opposite()
+            cue.sense.opposite()
         } else {
-            phrase.sense
+            cue.sense
         },
         strength,
-        cue: phrase.text,
+        cue: cue.text.clone(),
         negated: flips,
     })
 }
 
-/// The table's entries found in a command, left to right, longest first.
+/// A sense found in a command.
+struct Cue {
+    at: usize,
+    sense: Sense,
+    text: String,
+    /// A complaint states the problem: a negation does not flip it again.
+    complaint: bool,
+    /// A description of what the robot does ("you are crawling"); a fix stated in the same
+    /// command ("…, speed it up") wins over it.
+    described: bool,
+    negated: bool,
+}
+
+/// The senses found in a command, left to right.
 struct Scan {
-    /// Each phrase with its word position and whether a negation comes before it.
-    found: Vec<(usize, &'static Phrase, bool)>,
+    found: Vec<Cue>,
     negated_from: Option<usize>,
     strength: f64,
 }
 
 fn scan(text: &str) -> Scan {
     let w = words(text);
-    let mut found: Vec<(usize, &'static Phrase, bool)> = Vec::new();
+    let st = stems(&w);
+    let is = |i: usize, list: &[&str]| i < w.len() && list.contains(&w[i].as_str());
+    // Table phrases, longest first; `covered[i]` is the phrase over word i.
+    let mut phrases: Vec<(usize, usize, &'static Phrase)> = Vec::new();
     let mut negated_from: Option<usize> = None;
+    let mut close_negated: Vec<usize> = Vec::new();
+    let mut too_ends: Vec<usize> = Vec::new();
     let mut strength = 1.0;
     let mut i = 0;
     while i < w.len() {
+        if is(i, TOO) {
+            too_ends.push(i + 1);
+        }
+        if is(i, CLOSE_NEGATORS) {
+            close_negated.push(i + 1);
+        }
         let hit = entries().iter().find(|(ws, _)| {
-            ws.len() <= w.len() - i && ws.iter().zip(&w[i..]).all(|(a, b)| *a == b)
+            ws.len() <= st.len() - i && ws.iter().zip(&st[i..]).all(|(a, b)| a == b)
         });
+        // "right next to", "right by", "up against": "just", not a side, unless a longer
+        // phrase of the table starts here ("right next to").
+        let next_to = |k: usize| is(k, &["next"]) && is(k + 1, &["to"]);
+        let just = (w[i] == "right" && (is(i + 1, AFTER_JUST) || next_to(i + 1)))
+            || (w[i] == "up" && (is(i + 1, &["against", "alongside", "beside"]) || next_to(i + 1)));
+        if just && hit.is_none_or(|(ws, _)| ws.len() == 1) {
+            i += 1;
+            continue;
+        }
+        // "watch the speed": a quantity after a determiner is a noun, not the verb "speed".
+        let noun = i > 0
+            && is(i - 1, &["the", "your", "its", "my", "our", "this", "that"])
+            && QUANTITIES.iter().any(|(q, _)| *q == w[i]);
+        let hit = hit.filter(|(ws, _)| !(noun && ws.len() == 1));
         match hit {
             Some((ws, token)) => {
                 match token {
-                    Token::Phrase(p) => found.push((i, p, negated_from.is_some_and(|n| n < i))),
+                    Token::Phrase(p) => phrases.push((i, i + ws.len(), p)),
                     Token::Negator => negated_from = negated_from.or(Some(i)),
-                    Token::Intensity(s) => strength = *s,
+                    Token::Intensity(s) => {
+                        strength = *s;
+                        if w[i] == "far" && is(i + 1, TOO) {
+                            too_ends.push(i + 2);
+                        }
+                    }
                 }
                 i += ws.len();
             }
             None => i += 1,
         }
     }
+    let (more, less) = (stem_list(MORE_WORDS), stem_list(LESS_WORDS));
+    let covered = |j: usize| phrases.iter().find(|(a, b, _)| (*a..*b).contains(&j));
+    let mut found: Vec<Cue> = Vec::new();
+    let mut consumed: Vec<usize> = Vec::new();
+    // A quantity with the word that changes it, within three words either side, unless a
+    // speed or distance phrase of the table already reads those words.
+    for (q, word) in w.iter().enumerate() {
+        let Some(&(_, grows)) = QUANTITIES
+            .iter()
+            .find(|(s, _)| word == s || word.strip_suffix('s') == Some(s))
+        else {
+            continue;
+        };
+        // A longer speed or distance phrase of the table already reads it ("reduce the
+        // speed"); the verb "speed" alone does not.
+        if covered(q).is_some_and(|(a, b, p)| {
+            b - a > 1 && !matches!(p.sense, Sense::Direction(_))
+        }) {
+            continue;
+        }
+        let window = q.saturating_sub(3)..(q + 4).min(w.len());
+        let change = window
+            .filter(|&j| j != q)
+            .filter_map(|j| {
+                // "much", "little": only "too much room", "so little room".
+                let after_too = j > 0 && (is(j - 1, TOO) || is(j - 1, &["so"]));
+                let amount = |list: &[&str]| after_too && is(j, list);
+                let up = more.contains(&st[j])
+                    || is(j, &["enough", "such"])
+                    || amount(&["much", "many"]);
+                let down = less.contains(&st[j]) || amount(&["little", "few"]);
+                (up || down).then_some((j, up))
+            })
+            // A verb before the quantity ("boost the speed close to …") decides over words
+            // after it; then the nearest.
+            .min_by_key(|(j, _)| (*j > q, j.abs_diff(q)));
+        let Some((j, up)) = change else { continue };
+        // "too much room" asks for less; "not enough room", "too little room" for more.
+        // "such a distance" is too much of it.
+        let too = (j > 0 && (is(j - 1, TOO) || is(j - 1, &["so"]))) || w[j] == "such";
+        let not_enough = w[j] == "enough" && negated_from.is_some_and(|n| n < j);
+        let complaint = too || not_enough;
+        let more_wanted = if too { !up } else { up };
+        let sense = if more_wanted { grows } else { grows.opposite() };
+        consumed.extend([j, q]);
+        found.push(Cue {
+            at: q.min(j),
+            sense,
+            text: format!("{} … {}", w[q.min(j)], w[q.max(j)]),
+            complaint,
+            described: false,
+            negated: negated_from.is_some_and(|n| n < q.min(j)) && !not_enough,
+        });
+    }
+    for &(a, b, p) in &phrases {
+        // Words a quantity used ("the speed down", the verb "speed … up") say nothing more.
+        if (matches!(p.sense, Sense::Direction(_)) || b - a == 1)
+            && (a..b).any(|j| consumed.contains(&j))
+        {
+            continue;
+        }
+        let mut sense = p.sense;
+        // "toward the front" is a side, not an object.
+        if p.sense.is_distance() {
+            let side = |k: usize| SIDES.iter().find(|(side, _)| is(k, &[side]));
+            if let Some((_, d)) = side(b + 1).filter(|_| is(b, &["the", "your"])) {
+                sense = Sense::Direction(*d);
+            }
+        }
+        let too = too_ends
+            .iter()
+            .any(|&e| e == a || (e + 1 == a && is(e, &["far", "much"])));
+        let plain = p.form != Form::Complaint;
+        // "you are speeding", "it crawls": a description of what the robot does is a complaint.
+        let described = plain && sense.is_speed() && describes(&w, &st, a);
+        let complaint = !plain || (too && plain) || described;
+        let flip_here = (too && plain) || described;
+        found.push(Cue {
+            at: a,
+            sense: if flip_here { sense.opposite() } else { sense },
+            text: p.text.to_string(),
+            complaint,
+            described,
+            negated: negated_from.is_some_and(|n| n < a) || close_negated.contains(&a),
+        });
+    }
+    found.sort_by_key(|c| c.at);
     Scan {
         found,
         negated_from,
         strength,
+    }
+}
+
+/// Whether the words before position `at` are only a subject ("you are", "it"), perhaps with
+/// a motion verb ("you are going"), and no request before it ("could you …"): the sentence
+/// says what the robot does.
+fn describes(w: &[String], st: &[String], at: usize) -> bool {
+    let verbs = stem_list(SPEED_VERBS);
+    let at = if at > 0 && verbs.contains(&st[at - 1]) {
+        at - 1
+    } else {
+        at
+    };
+    SUBJECTS.iter().any(|s| {
+        s.len() <= at
+            && s.iter().zip(&w[at - s.len()..at]).all(|(a, b)| a == b)
+            && !w[..at - s.len()].iter().any(|x| REQUESTS.contains(&x.as_str()))
+            && at - s.len() <= 2
+    })
+}
+
+/// The paper's template for a reading (`crate::vocab`'s phrasing: "stay a bit closer to the
+/// cup", "go much slower when passing near the cup", "go to the left"): what the learned model
+/// is given once the table has read a command, since templates are the language it follows best.
+pub fn paper_template(sense: Sense, object: Option<&str>, strength: f64) -> String {
+    let intensity = if strength < 1.0 {
+        "a bit "
+    } else if strength > 1.0 {
+        "much "
+    } else {
+        ""
+    };
+    let side = |d: Dir| match d {
+        Dir::Left => "left",
+        Dir::Right => "right",
+        Dir::Front => "front",
+        Dir::Back => "back",
+        Dir::Up => "top",
+        Dir::Down => "bottom",
+    };
+    match (sense, object) {
+        (Toward, Some(o)) => format!("stay {intensity}closer to the {o}"),
+        (Away, Some(o)) => format!("stay {intensity}further away from the {o}"),
+        (Toward | Away, None) => String::new(),
+        (Slower | Faster, o) => {
+            let word = if sense == Slower { "slower" } else { "faster" };
+            match o {
+                Some(o) => format!("go {intensity}{word} when passing near the {o}"),
+                None => format!("go {intensity}{word}"),
+            }
+        }
+        (Sense::Direction(d), _) => format!("go to the {}", side(d)),
     }
 }
 

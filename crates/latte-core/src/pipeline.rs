@@ -165,6 +165,13 @@ pub enum Understanding {
     Field(Reading),
     /// The model's intent head: the effects it reads, most likely first, with probabilities.
     Model(Vec<(Effect, f32)>),
+    /// The lexicon read the command for the model, which was given the paper's template of
+    /// that reading.
+    Words {
+        effect: Effect,
+        cue: String,
+        template: String,
+    },
 }
 
 /// Below this probability of its best reading the model says it did not understand.
@@ -176,6 +183,7 @@ impl Understanding {
         match self {
             Understanding::Field(r) => r.effect,
             Understanding::Model(e) => e[0].0,
+            Understanding::Words { effect, .. } => *effect,
         }
     }
 
@@ -190,6 +198,14 @@ impl Understanding {
                     100.0 * p
                 )
             }
+            Understanding::Words {
+                effect,
+                cue,
+                template,
+            } => format!(
+                "{} (read \"{cue}\"; the model was given \"{template}\")",
+                effect.describe_with(object)
+            ),
         }
     }
 }
@@ -347,13 +363,33 @@ impl Pipeline {
         }
         let (predicted_model, understanding, mut acted) =
             self.run_engine(req, command, &framed, &names, &grounding, &mut warnings)?;
+        // A ground robot moves in its plane: a vertical shift is refused, not faked.
+        let vertical = understanding
+            .as_ref()
+            .is_some_and(|u| matches!(u.effect(), Effect::Up | Effect::Down));
+        if acted && vertical && matches!(req.scene.platform, crate::scene::Platform::Ground { .. })
+        {
+            warnings.push(format!(
+                "\"{command}\" asks to move {}, but this scene's robot drives on the ground; the trajectory is unchanged",
+                if understanding.as_ref().map(|u| u.effect()) == Some(Effect::Up) {
+                    "up"
+                } else {
+                    "down"
+                }
+            ));
+            acted = false;
+        }
         // Unchanged means unchanged: no round trip through the model frame.
         let from_model = acted.then(|| framed.frame.from_model(&predicted_model));
         // The network's output is checked against its own reading of the command: a path that
         // moves the opposite way (away from the cup for "closer to the cup") is not acted on.
-        if let (Some(out), Some(Understanding::Model(e))) = (&from_model, &understanding) {
+        let model_read = match &understanding {
+            Some(Understanding::Model(e)) => Some(e[0].0),
+            Some(Understanding::Words { effect, .. }) => Some(*effect),
+            _ => None,
+        };
+        if let (Some(out), Some(read)) = (&from_model, model_read) {
             let object = grounding.referred.map(|i| req.scene.objects[i].position);
-            let read = e[0].0;
             if crate::intent::judge(read, &framed.original, out, object)
                 == crate::intent::Outcome::Opposite
             {
@@ -473,6 +509,26 @@ impl Pipeline {
                         framed.objects.len(),
                     ));
                 }
+                let referred = grounding.referred.map(|i| names[i].as_str());
+                // The shared lexicon reads the words first (negations, complaints, amounts);
+                // the network is given the paper's template of that reading. Only a command the
+                // lexicon cannot read goes to the network as typed, with its intent head's checks.
+                if let Some(r) = crate::lexicon::read(command, referred.is_some()) {
+                    let effect = r.sense.effect(referred.is_some());
+                    if effect.needs_object() && referred.is_none() {
+                        warnings.push(no_object_warning(command, effect, names, grounding));
+                        return Ok((unchanged, None, false));
+                    }
+                    let template = crate::lexicon::paper_template(r.sense, referred, r.strength);
+                    let input = self.model_input(req, &template, framed, grounding)?;
+                    let out = Trajectory::new(model.predict(&[&input])?.remove(0));
+                    let understanding = Understanding::Words {
+                        effect,
+                        cue: r.cue,
+                        template,
+                    };
+                    return Ok((out, Some(understanding), true));
+                }
                 let input = self.model_input(req, command, framed, grounding)?;
                 let understanding = model.read_intent(&input)?.map(Understanding::Model);
                 if let Some(Understanding::Model(e)) = &understanding {
@@ -485,14 +541,6 @@ impl Pipeline {
                             e[1].0.describe(),
                             100.0 * e[1].1
                         ));
-                        return Ok((unchanged, understanding, false));
-                    }
-                    // The lexicon reads the words too: an opposite reading means neither
-                    // is to be trusted.
-                    let words = crate::lexicon::read(command, grounding.referred.is_some())
-                        .map(|r| (r.cue, r.sense.effect(grounding.referred.is_some())));
-                    if let Some((cue, said)) = words.filter(|(_, said)| best.contradicts(*said)) {
-                        warnings.push(contradiction_warning(command, best, p, said, cue));
                         return Ok((unchanged, understanding, false));
                     }
                     if best.needs_object() && grounding.referred.is_none() {
@@ -511,14 +559,16 @@ impl Pipeline {
                     .read(&self.grounder.encoder, command, names, grounding)?
                 {
                     Some(r) => {
-                        // The model's intent head, when there is one, reads the command too:
-                        // a confident opposite reading means neither is to be trusted.
+                        // A reading by similarity to a template is a guess: the model's intent
+                        // head, when there is one, reads the command too, and a confident
+                        // opposite reading means neither is to be trusted. A phrase of the
+                        // table is not second-guessed.
                         let model_reads = match &self.model {
-                            Some(m) => m
+                            Some(m) if r.similarity < 1.0 => m
                                 .read_intent(&self.model_input(req, command, framed, grounding)?)?
                                 .map(|e| e[0])
                                 .filter(|(_, p)| *p >= MIN_INTENT_CONFIDENCE),
-                            None => None,
+                            _ => None,
                         };
                         if let Some((read, p)) =
                             model_reads.filter(|(e, _)| e.contradicts(r.effect))

@@ -142,3 +142,64 @@ fn negations_and_complaints_read_as_people_mean_them() {
     );
     assert_eq!(read("hello there", false), None);
 }
+
+/// How people change an amount, describe what the robot does, or use "right" and "up" as
+/// "just": each reads as the change they mean.
+#[test]
+fn quantities_descriptions_and_sides_read_as_people_mean_them() {
+    let cases: &[(&str, bool, Sense)] = &[
+        ("speed things up", false, Faster),
+        ("bring the speed down", false, Slower),
+        ("dial the speed down", false, Slower),
+        ("lower the velocity", false, Slower),
+        ("throttle back", false, Slower),
+        ("calm down a bit", false, Slower),
+        ("less altitude", false, DOWN),
+        ("keep it elevated", false, UP),
+        ("advance the path", false, FRONT),
+        ("boost the speed close to the cup", true, Faster),
+        ("don't linger by the cup", true, Faster),
+        ("it crawls", false, Faster),
+        ("you're dawdling", false, Faster),
+        ("you are speeding", false, Slower),
+        ("you are going fast", false, Slower),
+        ("you crawl past the cup, speed it up", true, Faster),
+        ("relax the pace", false, Slower),
+        ("no hurry around the cup", true, Slower),
+        ("less hurry please", false, Slower),
+        ("you're giving the cup too much room", true, Toward),
+        ("don't keep such a distance from the cup", true, Toward),
+        ("not enough room around the cup", true, Away),
+        ("give the cup more room", true, Away),
+        ("please get right up next to the cup", true, Toward),
+        ("skim right by the cup", true, Toward),
+        ("head toward the rear", false, BACK),
+        ("keep toward the front side", false, FRONT),
+        ("that's too far to the front", false, BACK),
+        ("that's too far toward the back", false, FRONT),
+        ("retreat a bit", false, BACK),
+        ("dash by the cup", true, Faster),
+        ("speed past the cup", true, Faster),
+        ("go right", false, RIGHT),
+        ("move the path to the right", false, RIGHT),
+        ("could you go slower", false, Slower),
+        ("the speed is too high near the cup", true, Slower),
+        ("crawling past the cup", true, Slower),
+    ];
+    let wrong: Vec<String> = cases
+        .iter()
+        .filter_map(|&(text, object, sense)| {
+            let got = read(text, object).map(|r| r.sense);
+            (got != Some(sense)).then(|| format!("{text:?}: {got:?}, want {sense:?}"))
+        })
+        .collect();
+    assert!(wrong.is_empty(), "misread:\n{}", wrong.join("\n"));
+}
+
+#[test]
+fn nearly_is_not_near_and_closing_a_gap_is_closer() {
+    assert_eq!(read("you nearly hit the cup", true).map(|r| r.sense), Some(Away));
+    assert_eq!(read("close the gap to the cup", true).map(|r| r.sense), Some(Toward));
+    assert_eq!(read("keep it low", false).map(|r| r.sense), Some(DOWN));
+    assert_eq!(read("the speed is too low", false).map(|r| r.sense), Some(Faster));
+}
