@@ -273,6 +273,9 @@ pub const SPEED: &[Phrase] = &[
     pred("stroll", Slower),
     pred("tiptoe", Slower),
     pred("plod", Slower),
+    pred("hang about", Slower),
+    pred("hang around", Slower),
+    rel("at a snails pace", Slower, false),
     pred("calm down", Slower),
     pred("tone it down", Slower),
     pred("wind down", Slower),
@@ -313,6 +316,7 @@ pub const SPEED: &[Phrase] = &[
     pred("bolt", Faster),
     pred("zoom", Faster),
     pred("whizz", Faster),
+    pred("whiz", Faster),
     pred("shoot", Faster),
     pred("whip", Faster),
     pred("hurtle", Faster),
@@ -663,7 +667,7 @@ pub const MORE_WORDS: &[&str] = &[
 pub const LESS_WORDS: &[&str] = &[
     "less", "down", "lower", "reduce", "cut", "decrease", "drop", "smaller", "narrow",
     "tighten", "shrink", "minimum", "min", "lessen", "limit", "off", "back", "fewer", "trim",
-    "lose", "low", "tone", "dial", "relax", "ease", "slacken", "close",
+    "lose", "low", "tone", "dial", "relax", "ease", "slacken", "close", "shave",
 ];
 
 /// Words before a plain phrase that make it a complaint ("too far to the front" means back).
@@ -681,7 +685,13 @@ const SIDES: &[(&str, Dir)] = &[
     ("right", Dir::Right),
     ("top", Dir::Up),
     ("bottom", Dir::Down),
+    ("ground", Dir::Down),
+    ("floor", Dir::Down),
+    ("ceiling", Dir::Up),
 ];
+
+/// Words that may open a description before its subject ("well, it crawls").
+const OPENERS: &[&str] = &["ok", "okay", "well", "so", "hey", "look", "honestly", "but", "and", "now", "robot", "man", "oh", "wow", "ugh", "hmm"];
 
 /// Words after which "right" means "just" ("right next to", "right by"), not a side.
 const AFTER_JUST: &[&str] = &[
@@ -691,7 +701,7 @@ const AFTER_JUST: &[&str] = &[
 ];
 
 /// Who a sentence is about when it describes what the robot does ("you are speeding", "it
-/// crawls"): the words a state complaint starts with.
+/// crawls"): the words a state complaint starts with, after an opener at most.
 const SUBJECTS: &[&[&str]] = &[
     &["you", "are"],
     &["youre"],
@@ -709,12 +719,6 @@ const SUBJECTS: &[&[&str]] = &[
     &["the", "path", "is"],
 ];
 
-/// Words before a subject that make the sentence a request, not a description ("could you go
-/// slower").
-const REQUESTS: &[&str] = &[
-    "can", "could", "would", "will", "want", "need", "please", "to", "should", "must", "like",
-    "make", "let", "if",
-];
 
 /// The stem of each word, so "crawling", "crawls" and "crawl" read alike.
 fn stems(words: &[String]) -> Vec<String> {
@@ -925,8 +929,9 @@ fn scan(text: &str) -> Scan {
         // "toward the front" is a side, not an object.
         if p.sense.is_distance() {
             let side = |k: usize| SIDES.iter().find(|(side, _)| is(k, &[side]));
+            // "away from the floor" is up.
             if let Some((_, d)) = side(b + 1).filter(|_| is(b, &["the", "your"])) {
-                sense = Sense::Direction(*d);
+                sense = Sense::Direction(if p.sense == Away { d.opposite() } else { *d });
             }
         }
         let too = too_ends
@@ -934,7 +939,10 @@ fn scan(text: &str) -> Scan {
             .any(|&e| e == a || (e + 1 == a && is(e, &["far", "much"])));
         let plain = p.form != Form::Complaint;
         // "you are speeding", "it crawls": a description of what the robot does is a complaint.
-        let described = plain && sense.is_speed() && describes(&w, &st, a);
+        // "that's dangerously close to the cup", "this is painfully slow".
+        let described = plain
+            && (sense.is_speed() || (sense.is_distance() && is_relation(p.form)))
+            && describes(&w, &st, a, sense.is_distance());
         let complaint = !plain || (too && plain) || described;
         let flip_here = (too && plain) || described;
         found.push(Cue {
@@ -957,18 +965,27 @@ fn scan(text: &str) -> Scan {
 /// Whether the words before position `at` are only a subject ("you are", "it"), perhaps with
 /// a motion verb ("you are going"), and no request before it ("could you …"): the sentence
 /// says what the robot does.
-fn describes(w: &[String], st: &[String], at: usize) -> bool {
+fn describes(w: &[String], st: &[String], at: usize, copula: bool) -> bool {
     let verbs = stem_list(SPEED_VERBS);
-    let at = if at > 0 && verbs.contains(&st[at - 1]) {
-        at - 1
-    } else {
-        at
+    let mut at = at;
+    // An adverb ("dangerously close", "painfully slow"), then a motion verb ("going fast").
+    if at > 0 && w[at - 1].ends_with("ly") {
+        at -= 1;
+    }
+    if at > 0 && verbs.contains(&st[at - 1]) {
+        at -= 1;
+    }
+    // "you stay close to the cup" is an order; "you are close to the cup" a complaint.
+    let copular = |s: &[&str]| {
+        matches!(
+            s.last(),
+            Some(&("are" | "is" | "youre" | "its" | "were" | "thats"))
+        )
     };
-    SUBJECTS.iter().any(|s| {
+    SUBJECTS.iter().filter(|s| !copula || copular(s)).any(|s| {
         s.len() <= at
             && s.iter().zip(&w[at - s.len()..at]).all(|(a, b)| a == b)
-            && !w[..at - s.len()].iter().any(|x| REQUESTS.contains(&x.as_str()))
-            && at - s.len() <= 2
+            && w[..at - s.len()].iter().all(|x| OPENERS.contains(&x.as_str()))
     })
 }
 

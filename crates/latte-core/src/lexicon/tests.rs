@@ -186,14 +186,7 @@ fn quantities_descriptions_and_sides_read_as_people_mean_them() {
         ("the speed is too high near the cup", true, Slower),
         ("crawling past the cup", true, Slower),
     ];
-    let wrong: Vec<String> = cases
-        .iter()
-        .filter_map(|&(text, object, sense)| {
-            let got = read(text, object).map(|r| r.sense);
-            (got != Some(sense)).then(|| format!("{text:?}: {got:?}, want {sense:?}"))
-        })
-        .collect();
-    assert!(wrong.is_empty(), "misread:\n{}", wrong.join("\n"));
+    assert_reads(cases);
 }
 
 #[test]
@@ -202,4 +195,34 @@ fn nearly_is_not_near_and_closing_a_gap_is_closer() {
     assert_eq!(read("close the gap to the cup", true).map(|r| r.sense), Some(Toward));
     assert_eq!(read("keep it low", false).map(|r| r.sense), Some(DOWN));
     assert_eq!(read("the speed is too low", false).map(|r| r.sense), Some(Faster));
+}
+
+#[test]
+fn a_description_of_the_robot_is_a_complaint_and_an_order_is_not() {
+    let cases: &[(&str, bool, Sense)] = &[
+        ("take it more slowly", false, Slower),
+        ("this is painfully slow", false, Faster),
+        ("that's dangerously close to the cup", true, Away),
+        ("you are close to the cup", true, Away),
+        ("you stay close to the cup", true, Toward),
+        ("could you stay close to the cup", true, Toward),
+        ("well, it crawls", false, Faster),
+        ("you're too close to the ground", false, UP),
+        ("stay away from the floor", false, UP),
+        ("don't hang about near the cup", true, Faster),
+        ("shave the distance to the cup", true, Toward),
+    ];
+    assert_reads(cases);
+}
+
+/// Each (command, names an object, sense) reads as that sense; all misreadings are listed.
+fn assert_reads(cases: &[(&str, bool, Sense)]) {
+    let wrong: Vec<String> = cases
+        .iter()
+        .filter_map(|&(text, object, sense)| {
+            let got = read(text, object).map(|r| r.sense);
+            (got != Some(sense)).then(|| format!("{text:?}: {got:?}, want {sense:?}"))
+        })
+        .collect();
+    assert!(wrong.is_empty(), "misread:\n{}", wrong.join("\n"));
 }
