@@ -213,3 +213,93 @@ fn the_model_never_acts_against_its_own_reading() {
         "no command needed the check: update this test's premise"
     );
 }
+
+/// Both engines read a command with the lexicon first: the model is given the paper's template
+/// of that reading and says so, and a complaint moves the path the way it means.
+#[test]
+fn the_model_is_given_the_template_of_what_the_lexicon_read() {
+    use latte_core::intent::{Effect, Outcome, judge};
+    use latte_core::pipeline::{EditRequest, Engine, Pipeline};
+    let scene = common::scene("tabletop");
+    let cup = scene
+        .objects
+        .iter()
+        .find(|o| o.name == "cup")
+        .unwrap()
+        .position;
+    let pipeline = Pipeline::new(
+        common::encoder(),
+        Some(std::sync::Arc::new(
+            latte_core::model::LoadedModel::builtin().unwrap(),
+        )),
+    )
+    .unwrap();
+    let edit = pipeline
+        .edit(&EditRequest::new(
+            &scene,
+            "you are way too close to the cup",
+        ))
+        .unwrap();
+    let understood = edit.understood().unwrap();
+    assert!(
+        understood.contains("the model was given \"stay much further away from the cup\""),
+        "{understood}"
+    );
+    assert_eq!(
+        judge(Effect::Further, &edit.original, &edit.modified, Some(cup)),
+        Outcome::AsAsked
+    );
+    // A ground robot refuses a vertical shift, whichever engine reads it.
+    let floor = common::scene("floor");
+    for engine in [Engine::Model, Engine::Field] {
+        let edit = pipeline
+            .edit(&EditRequest {
+                engine,
+                ..EditRequest::new(&floor, "go up a bit")
+            })
+            .unwrap();
+        assert!(
+            edit.warnings
+                .iter()
+                .any(|w| w.contains("drives on the ground")),
+            "{:?}",
+            edit.warnings
+        );
+        assert_eq!(
+            judge(Effect::Up, &edit.original, &edit.modified, None),
+            Outcome::Unmoved
+        );
+    }
+}
+
+#[test]
+fn intent_misses_are_listed_only_when_asked_for() {
+    let dir = out_dir("intent-misses");
+    let file = dir.join("intent.jsonl");
+    // The floor scene's robot drives on the ground: "up" cannot move it.
+    std::fs::write(&file, "{\"text\": \"go up a bit\", \"effect\": \"up\"}\n").unwrap();
+    let run = |extra: &[&str]| {
+        let out = run_ok(
+            latte()
+                .args(["eval", "--engine", "field", "--intent"])
+                .arg(&file)
+                .arg("--scene")
+                .arg(root().join("scenes/floor.ron"))
+                .args(extra),
+        );
+        String::from_utf8_lossy(&out.stdout).to_string()
+    };
+    let quiet = run(&[]);
+    assert!(!quiet.contains("miss:"), "{quiet}");
+    assert!(quiet.contains("1 runs ask a ground robot"), "{quiet}");
+    let listed = run(&["--show-misses"]);
+    assert!(
+        listed.contains("miss: \"go up a bit\"") && listed.contains("drives on the ground"),
+        "{listed}"
+    );
+    let wrong = latte()
+        .args(["eval", "--data", "x.jsonl", "--show-misses"])
+        .output()
+        .unwrap();
+    assert!(String::from_utf8_lossy(&wrong.stderr).contains("--show-misses goes with"));
+}

@@ -665,9 +665,9 @@ pub const MORE_WORDS: &[&str] = &[
 
 /// Words that ask for less of a quantity ("bring the speed down", "less room").
 pub const LESS_WORDS: &[&str] = &[
-    "less", "down", "lower", "reduce", "cut", "decrease", "drop", "smaller", "narrow",
-    "tighten", "shrink", "minimum", "min", "lessen", "limit", "off", "back", "fewer", "trim",
-    "lose", "low", "tone", "dial", "relax", "ease", "slacken", "close", "shave",
+    "less", "down", "lower", "reduce", "cut", "decrease", "drop", "smaller", "narrow", "tighten",
+    "shrink", "minimum", "min", "lessen", "limit", "off", "back", "fewer", "trim", "lose", "low",
+    "tone", "dial", "relax", "ease", "slacken", "close", "shave",
 ];
 
 /// Words before a plain phrase that make it a complaint ("too far to the front" means back).
@@ -691,13 +691,43 @@ const SIDES: &[(&str, Dir)] = &[
 ];
 
 /// Words that may open a description before its subject ("well, it crawls").
-const OPENERS: &[&str] = &["ok", "okay", "well", "so", "hey", "look", "honestly", "but", "and", "now", "robot", "man", "oh", "wow", "ugh", "hmm"];
+const OPENERS: &[&str] = &[
+    "ok", "okay", "well", "so", "hey", "look", "honestly", "but", "and", "now", "robot", "man",
+    "oh", "wow", "ugh", "hmm",
+];
 
 /// Words after which "right" means "just" ("right next to", "right by"), not a side.
 const AFTER_JUST: &[&str] = &[
-    "up", "by", "past", "there", "here", "in", "on", "at", "over", "through", "around",
-    "beside", "near", "into", "along", "alongside", "away", "now", "behind", "across", "under",
-    "against", "toward", "towards", "to", "close", "above", "below", "onto", "under",
+    "up",
+    "by",
+    "past",
+    "there",
+    "here",
+    "in",
+    "on",
+    "at",
+    "over",
+    "through",
+    "around",
+    "beside",
+    "near",
+    "into",
+    "along",
+    "alongside",
+    "away",
+    "now",
+    "behind",
+    "across",
+    "under",
+    "against",
+    "toward",
+    "towards",
+    "to",
+    "close",
+    "above",
+    "below",
+    "onto",
+    "under",
 ];
 
 /// Who a sentence is about when it describes what the robot does ("you are speeding", "it
@@ -719,12 +749,11 @@ const SUBJECTS: &[&[&str]] = &[
     &["the", "path", "is"],
 ];
 
-
 /// The stem of each word, so "crawling", "crawls" and "crawl" read alike.
 fn stems(words: &[String]) -> Vec<String> {
     static STEMMER: std::sync::OnceLock<rust_stemmers::Stemmer> = std::sync::OnceLock::new();
-    let stemmer = STEMMER
-        .get_or_init(|| rust_stemmers::Stemmer::create(rust_stemmers::Algorithm::English));
+    let stemmer =
+        STEMMER.get_or_init(|| rust_stemmers::Stemmer::create(rust_stemmers::Algorithm::English));
     // "nearly" means almost, not near.
     words
         .iter()
@@ -774,7 +803,10 @@ pub fn read(text: &str, names_object: bool) -> Option<LexicalReading> {
     } = scan(text);
     let pick = |keep: &dyn Fn(Sense) -> bool| {
         let mut of_kind = found.iter().filter(|c| keep(c.sense));
-        of_kind.clone().find(|c| !c.described).or_else(|| of_kind.next())
+        of_kind
+            .clone()
+            .find(|c| !c.described)
+            .or_else(|| of_kind.next())
     };
     let cue = pick(&Sense::is_speed)
         .or_else(|| names_object.then(|| pick(&Sense::is_distance)).flatten())
@@ -879,9 +911,8 @@ fn scan(text: &str) -> Scan {
         };
         // A longer speed or distance phrase of the table already reads it ("reduce the
         // speed"); the verb "speed" alone does not.
-        if covered(q).is_some_and(|(a, b, p)| {
-            b - a > 1 && !matches!(p.sense, Sense::Direction(_))
-        }) {
+        if covered(q).is_some_and(|(a, b, p)| b - a > 1 && !matches!(p.sense, Sense::Direction(_)))
+        {
             continue;
         }
         let window = q.saturating_sub(3)..(q + 4).min(w.len());
@@ -985,7 +1016,9 @@ fn describes(w: &[String], st: &[String], at: usize, copula: bool) -> bool {
     SUBJECTS.iter().filter(|s| !copula || copular(s)).any(|s| {
         s.len() <= at
             && s.iter().zip(&w[at - s.len()..at]).all(|(a, b)| a == b)
-            && w[..at - s.len()].iter().all(|x| OPENERS.contains(&x.as_str()))
+            && w[..at - s.len()]
+                .iter()
+                .all(|x| OPENERS.contains(&x.as_str()))
     })
 }
 

@@ -191,10 +191,19 @@ fn quantities_descriptions_and_sides_read_as_people_mean_them() {
 
 #[test]
 fn nearly_is_not_near_and_closing_a_gap_is_closer() {
-    assert_eq!(read("you nearly hit the cup", true).map(|r| r.sense), Some(Away));
-    assert_eq!(read("close the gap to the cup", true).map(|r| r.sense), Some(Toward));
+    assert_eq!(
+        read("you nearly hit the cup", true).map(|r| r.sense),
+        Some(Away)
+    );
+    assert_eq!(
+        read("close the gap to the cup", true).map(|r| r.sense),
+        Some(Toward)
+    );
     assert_eq!(read("keep it low", false).map(|r| r.sense), Some(DOWN));
-    assert_eq!(read("the speed is too low", false).map(|r| r.sense), Some(Faster));
+    assert_eq!(
+        read("the speed is too low", false).map(|r| r.sense),
+        Some(Faster)
+    );
 }
 
 #[test]
