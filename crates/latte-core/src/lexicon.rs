@@ -768,6 +768,19 @@ fn stem_list(list: &[&str]) -> Vec<String> {
     stems(&list.iter().map(|w| w.to_string()).collect::<Vec<_>>())
 }
 
+/// The stems of [`MORE_WORDS`], [`LESS_WORDS`] and the speed verbs, made once.
+fn stemmed_lists() -> &'static (Vec<String>, Vec<String>, Vec<String>) {
+    static LISTS: std::sync::OnceLock<(Vec<String>, Vec<String>, Vec<String>)> =
+        std::sync::OnceLock::new();
+    LISTS.get_or_init(|| {
+        (
+            stem_list(MORE_WORDS),
+            stem_list(LESS_WORDS),
+            stem_list(SPEED_VERBS),
+        )
+    })
+}
+
 enum Token {
     Phrase(&'static Phrase),
     Negator,
@@ -896,7 +909,7 @@ fn scan(text: &str) -> Scan {
             None => i += 1,
         }
     }
-    let (more, less) = (stem_list(MORE_WORDS), stem_list(LESS_WORDS));
+    let (more, less, _) = stemmed_lists();
     let covered = |j: usize| phrases.iter().find(|(a, b, _)| (*a..*b).contains(&j));
     let mut found: Vec<Cue> = Vec::new();
     let mut consumed: Vec<usize> = Vec::new();
@@ -997,7 +1010,7 @@ fn scan(text: &str) -> Scan {
 /// a motion verb ("you are going"), and no request before it ("could you …"): the sentence
 /// says what the robot does.
 fn describes(w: &[String], st: &[String], at: usize, copula: bool) -> bool {
-    let verbs = stem_list(SPEED_VERBS);
+    let verbs = &stemmed_lists().2;
     let mut at = at;
     // An adverb ("dangerously close", "painfully slow"), then a motion verb ("going fast").
     if at > 0 && w[at - 1].ends_with("ly") {

@@ -364,18 +364,15 @@ impl Pipeline {
         let (predicted_model, understanding, mut acted) =
             self.run_engine(req, command, &framed, &names, &grounding, &mut warnings)?;
         // A ground robot moves in its plane: a vertical shift is refused, not faked.
-        let vertical = understanding
-            .as_ref()
-            .is_some_and(|u| matches!(u.effect(), Effect::Up | Effect::Down));
-        if acted && vertical && matches!(req.scene.platform, crate::scene::Platform::Ground { .. })
+        let ground = matches!(req.scene.platform, crate::scene::Platform::Ground { .. });
+        if let Some(shift @ (Effect::Up | Effect::Down)) =
+            understanding.as_ref().map(|u| u.effect())
+            && acted
+            && ground
         {
+            let way = if shift == Effect::Up { "up" } else { "down" };
             warnings.push(format!(
-                "\"{command}\" asks to move {}, but this scene's robot drives on the ground; the trajectory is unchanged",
-                if understanding.as_ref().map(|u| u.effect()) == Some(Effect::Up) {
-                    "up"
-                } else {
-                    "down"
-                }
+                "\"{command}\" asks to move {way}, but this scene's robot drives on the ground; the trajectory is unchanged"
             ));
             acted = false;
         }
