@@ -159,21 +159,10 @@ fn intent_eval_scores_each_effect_before_and_after_post_processing() {
 #[test]
 fn the_model_never_acts_against_its_own_reading() {
     use latte_core::intent::{Effect, Outcome, judge};
-    use latte_core::pipeline::{EditRequest, Pipeline};
+    use latte_core::pipeline::EditRequest;
     let scene = common::scene("floor");
-    let crate_at = scene
-        .objects
-        .iter()
-        .find(|o| o.name == "crate")
-        .unwrap()
-        .position;
-    let pipeline = Pipeline::new(
-        common::encoder(),
-        Some(std::sync::Arc::new(
-            latte_core::model::LoadedModel::builtin().unwrap(),
-        )),
-    )
-    .unwrap();
+    let crate_at = position_of(&scene, "crate");
+    let pipeline = builtin_pipeline();
     let mut refused = 0;
     for command in [
         "stay closer to the crate",
@@ -219,21 +208,10 @@ fn the_model_never_acts_against_its_own_reading() {
 #[test]
 fn the_model_is_given_the_template_of_what_the_lexicon_read() {
     use latte_core::intent::{Effect, Outcome, judge};
-    use latte_core::pipeline::{EditRequest, Engine, Pipeline};
+    use latte_core::pipeline::{EditRequest, Engine};
     let scene = common::scene("tabletop");
-    let cup = scene
-        .objects
-        .iter()
-        .find(|o| o.name == "cup")
-        .unwrap()
-        .position;
-    let pipeline = Pipeline::new(
-        common::encoder(),
-        Some(std::sync::Arc::new(
-            latte_core::model::LoadedModel::builtin().unwrap(),
-        )),
-    )
-    .unwrap();
+    let cup = position_of(&scene, "cup");
+    let pipeline = builtin_pipeline();
     let edit = pipeline
         .edit(&EditRequest::new(
             &scene,
@@ -302,4 +280,24 @@ fn intent_misses_are_listed_only_when_asked_for() {
         .output()
         .unwrap();
     assert!(String::from_utf8_lossy(&wrong.stderr).contains("--show-misses goes with"));
+}
+
+/// The pipeline with the shipped model.
+fn builtin_pipeline() -> latte_core::pipeline::Pipeline {
+    latte_core::pipeline::Pipeline::new(
+        common::encoder(),
+        Some(std::sync::Arc::new(
+            latte_core::model::LoadedModel::builtin().unwrap(),
+        )),
+    )
+    .unwrap()
+}
+
+fn position_of(scene: &latte_core::scene::Scene, name: &str) -> [f64; 3] {
+    scene
+        .objects
+        .iter()
+        .find(|o| o.name == name)
+        .unwrap()
+        .position
 }
