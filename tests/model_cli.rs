@@ -301,3 +301,43 @@ fn position_of(scene: &latte_core::scene::Scene, name: &str) -> [f64; 3] {
         .unwrap()
         .position
 }
+
+/// Post-processing cannot turn an edit into its opposite: on the floor scene the network sinks
+/// the path toward the floor and in on the crate for "further"; flattened onto the ground robot's
+/// plane that would be closer, so the path is left unchanged with a warning.
+#[test]
+fn the_final_path_never_moves_against_the_reading() {
+    use latte_core::intent::{Effect, Outcome, judge};
+    use latte_core::pipeline::EditRequest;
+    let scene = common::scene("floor");
+    let crate_at = position_of(&scene, "crate");
+    let pipeline = builtin_pipeline();
+    let mut refused = 0;
+    for command in [
+        "stay further away from the crate",
+        "keep off the crate",
+        "get further from the crate",
+        "more clearance around the crate",
+    ] {
+        let edit = pipeline.edit(&EditRequest::new(&scene, command)).unwrap();
+        let moved = judge(
+            Effect::Further,
+            &edit.original,
+            &edit.modified,
+            Some(crate_at),
+        );
+        assert_ne!(
+            moved,
+            Outcome::Opposite,
+            "{command:?} ended closer to the crate"
+        );
+        refused += edit
+            .warnings
+            .iter()
+            .any(|w| w.contains("after the constraints")) as usize;
+    }
+    assert!(
+        refused > 0,
+        "no command needed the check: update this test's premise"
+    );
+}

@@ -227,6 +227,8 @@ pub const DISTANCE: &[Phrase] = &[
     pred("detour around", Away),
     pred("stay out of the way of", Away),
     pred("retreat from", Away),
+    pred("swerve around", Away),
+    pred("dodge", Away),
     pred("shy away from", Away),
     complaint("too close to", Away),
     complaint("too near", Away),
@@ -276,6 +278,7 @@ pub const SPEED: &[Phrase] = &[
     pred("hang about", Slower),
     pred("hang around", Slower),
     rel("at a snails pace", Slower, false),
+    rel("at a walking pace", Slower, false),
     pred("calm down", Slower),
     pred("tone it down", Slower),
     pred("wind down", Slower),
@@ -369,6 +372,7 @@ pub const DIRECTION: &[Phrase] = &[
     rel("rearward", BACK, false),
     rel("further back", BACK, false),
     rel("to the rear", BACK, false),
+    rel("behind", BACK, false),
     rel("at the rear", BACK, false),
     pred("retreat", BACK),
     rel("up", UP, false),
@@ -386,6 +390,7 @@ pub const DIRECTION: &[Phrase] = &[
     pred("elevate the path", UP),
     pred("gain height", UP),
     pred("elevate", UP),
+    pred("raise", UP),
     pred("ascend", UP),
     rel("down", DOWN, false),
     rel("downward", DOWN, false),
@@ -688,6 +693,12 @@ const SIDES: &[(&str, Dir)] = &[
     ("ground", Dir::Down),
     ("floor", Dir::Down),
     ("ceiling", Dir::Up),
+];
+
+/// Words of degree between a subject and what it says ("you're miles away from the cup").
+const MEASURES: &[&str] = &[
+    "miles", "way", "far", "so", "really", "very", "quite", "pretty", "rather", "much", "still",
+    "always", "just",
 ];
 
 /// Words that may open a description before its subject ("well, it crawls").
@@ -1012,8 +1023,9 @@ fn scan(text: &str) -> Scan {
 fn describes(w: &[String], st: &[String], at: usize, copula: bool) -> bool {
     let verbs = &stemmed_lists().2;
     let mut at = at;
-    // An adverb ("dangerously close", "painfully slow"), then a motion verb ("going fast").
-    if at > 0 && w[at - 1].ends_with("ly") {
+    // An adverb or a measure ("dangerously close", "miles away from", "way too slow"), then a
+    // motion verb ("going fast").
+    while at > 0 && (w[at - 1].ends_with("ly") || MEASURES.contains(&w[at - 1].as_str())) {
         at -= 1;
     }
     if at > 0 && verbs.contains(&st[at - 1]) {

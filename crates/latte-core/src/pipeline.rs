@@ -398,7 +398,7 @@ impl Pipeline {
                 acted = false;
             }
         }
-        let predicted = match from_model.filter(|_| acted) {
+        let mut predicted = match from_model.filter(|_| acted) {
             Some(out) => scale_change(&framed.original, &out, req.strength),
             None => framed.original.clone(),
         };
@@ -411,7 +411,39 @@ impl Pipeline {
         // What a robot can follow: blended in from the fixed ends and evenly spaced, then
         // inside the admissible region, then timed within the speed limits.
         let region = Admissible::from_scene(req.scene);
-        let adjusted = region.shape(&framed.original, &predicted, req.scene.fixed);
+        let limits = req.scene.limits(&framed.original);
+        let finish = |predicted: &Trajectory| {
+            let adjusted = region.shape(&framed.original, predicted, req.scene.fixed);
+            let (modified, timing) =
+                execution::retime(&adjusted.trajectory, &framed.original, &limits);
+            (adjusted, modified, timing)
+        };
+        let (mut adjusted, mut modified, mut timing_warnings) = finish(&predicted);
+        // The final path is checked against the reading too: post-processing can turn a change
+        // the platform cannot make into the opposite one (a ground robot's network output that
+        // sinks toward the floor and moves in on the crate keeps its 3-D distance; flattened
+        // onto the ground it is closer).
+        // (An original the limits themselves slow down is not the edit's doing.)
+        let read = understanding.as_ref().map(|u| u.effect()).filter(|_| acted);
+        let object = grounding.referred.map(|i| req.scene.objects[i].position);
+        let opposite = |t: &Trajectory, read: Effect| {
+            crate::intent::judge(read, &framed.original, t, object)
+                == crate::intent::Outcome::Opposite
+        };
+        if let Some(read) = read
+            && opposite(&modified, read)
+        {
+            let unchanged = finish(&framed.original);
+            if !opposite(&unchanged.1, read) {
+                let referred = grounding.referred.map(|i| names[i].as_str());
+                warnings.push(format!(
+                    "after the constraints the path for \"{command}\" would move opposite to \"{}\"; the trajectory is unchanged: try the other engine",
+                    read.describe_with(referred)
+                ));
+                predicted = framed.original.clone();
+                (adjusted, modified, timing_warnings) = unchanged;
+            }
+        }
         warnings.extend(adjusted.warnings.iter().cloned());
         if !adjusted.adjusted.is_empty() {
             warnings.push(format!(
@@ -419,9 +451,6 @@ impl Pipeline {
                 adjusted.adjusted.len()
             ));
         }
-        let limits = req.scene.limits(&framed.original);
-        let (modified, timing_warnings) =
-            execution::retime(&adjusted.trajectory, &framed.original, &limits);
         warnings.extend(timing_warnings);
         let feasibility = execution::feasibility(
             &modified,

@@ -220,6 +220,13 @@ fn a_description_of_the_robot_is_a_complaint_and_an_order_is_not() {
         ("stay away from the floor", false, UP),
         ("don't hang about near the cup", true, Faster),
         ("shave the distance to the cup", true, Toward),
+        ("you're miles away from the cup", true, Toward),
+        ("it is still way too slow", false, Faster),
+        ("swerve around the cup", true, Away),
+        ("further behind", false, BACK),
+        ("raise it", false, UP),
+        ("raise the speed", false, Faster),
+        ("go at a walking pace near the cup", true, Slower),
     ];
     assert_reads(cases);
 }
