@@ -226,7 +226,6 @@ pub const DISTANCE: &[Phrase] = &[
     pred("go around", Away),
     pred("detour around", Away),
     pred("stay out of the way of", Away),
-    pred("retreat from", Away),
     pred("swerve around", Away),
     pred("dodge", Away),
     pred("shy away from", Away),
@@ -798,14 +797,15 @@ enum Token {
     Intensity(f64),
 }
 
-/// The table's entries, longest first, as stemmed word lists.
+/// The table's entries, longest first: phrases as stemmed word lists, negators and intensity
+/// words as they are spelt ("marginally" is not "margin").
 fn entries() -> &'static [(Vec<String>, Token)] {
     static ENTRIES: std::sync::OnceLock<Vec<(Vec<String>, Token)>> = std::sync::OnceLock::new();
     ENTRIES.get_or_init(|| {
-        let split = |t: &str| stems(&t.split(' ').map(String::from).collect::<Vec<_>>());
+        let split = |t: &str| t.split(' ').map(String::from).collect::<Vec<_>>();
         let mut out: Vec<(Vec<String>, Token)> = Vec::new();
         for p in DISTANCE.iter().chain(SPEED).chain(DIRECTION) {
-            out.push((split(p.text), Token::Phrase(p)));
+            out.push((stems(&split(p.text)), Token::Phrase(p)));
         }
         for n in NEGATORS {
             out.push((split(n), Token::Negator));
@@ -886,8 +886,13 @@ fn scan(text: &str) -> Scan {
         if is(i, CLOSE_NEGATORS) {
             close_negated.push(i + 1);
         }
-        let hit = entries().iter().find(|(ws, _)| {
-            ws.len() <= st.len() - i && ws.iter().zip(&st[i..]).all(|(a, b)| a == b)
+        let hit = entries().iter().find(|(ws, token)| {
+            let text = if matches!(token, Token::Phrase(_)) {
+                &st
+            } else {
+                &w
+            };
+            ws.len() <= text.len() - i && ws.iter().zip(&text[i..]).all(|(a, b)| a == b)
         });
         // "right next to", "right by", "up against": "just", not a side, unless a longer
         // phrase of the table starts here ("right next to").
@@ -908,6 +913,8 @@ fn scan(text: &str) -> Scan {
                 match token {
                     Token::Phrase(p) => phrases.push((i, i + ws.len(), p)),
                     Token::Negator => negated_from = negated_from.or(Some(i)),
+                    // "too much room" is an amount, not "much closer".
+                    Token::Intensity(_) if w[i] == "much" && i > 0 && is(i - 1, TOO) => {}
                     Token::Intensity(s) => {
                         strength = *s;
                         if w[i] == "far" && is(i + 1, TOO) {
@@ -1164,23 +1171,37 @@ pub fn write(rng: &mut impl Rng, sense: Sense, object: Option<&str>) -> (String,
     let the = |rng: &mut _| pick(rng, DETERMINERS);
     let lead = pick(rng, LEADS);
     let tail = pick(rng, TAILS);
-    // Frames: 0 plain relation, 1 predicate, 2 negated, 3 complaint.
-    let frame = match rng.random_range(0..20) {
+    // Frames: 0 plain relation, 1 predicate, 2 negated, 3 complaint, 4 an amount or a
+    // description of what the robot does.
+    let frame = match rng.random_range(0..22) {
         0..=7 => 0,
         8..=12 => 1,
         13..=16 => 2,
-        _ => 3,
+        17..=19 => 3,
+        _ => 4,
     };
+    let place = |rng: &mut _| {
+        object.map(|o| {
+            let near = pick(rng, NEAR_FORMS);
+            format!("{near} {}{o}", the(rng))
+        })
+    };
+    if frame == 4 {
+        let obj = object.map(|o| format!("{}{o}", the(rng)));
+        let place = place(rng);
+        // They carry their own opening, as complaints do.
+        if let Some(body) = amount_body(rng, sense, obj.as_deref(), place.as_deref()) {
+            return (format!("{body}{tail}"), 1.0);
+        }
+    }
+    let frame = frame.min(3);
     let (body, strength) = match sense {
         Sense::Toward | Sense::Away => {
             let obj = format!("{}{}", the(rng), object.unwrap_or("object"));
             distance_body(rng, sense, frame, &obj)
         }
         Sense::Slower | Sense::Faster => {
-            let place = object.map(|o| {
-                let near = pick(rng, NEAR_FORMS);
-                format!("{near} {}{o}", the(rng))
-            });
+            let place = place(rng);
             speed_body(rng, sense, frame, place.as_deref())
         }
         Sense::Direction(_) => (direction_body(rng, sense, frame), 1.0),
@@ -1188,6 +1209,117 @@ pub fn write(rng: &mut impl Rng, sense: Sense, object: Option<&str>) -> (String,
     // Negations and complaints carry their own opening.
     let lead = if frame >= 2 { "" } else { lead };
     (format!("{lead}{body}{tail}"), strength)
+}
+
+/// A command that changes an amount ("increase the gap to the cup", "bring the speed down",
+/// "there is not enough room around the cup", "the speed is too high") or describes what the
+/// robot does ("you are crawling" asks for faster); `None` for a side, which has no amount.
+fn amount_body(
+    rng: &mut impl Rng,
+    sense: Sense,
+    obj: Option<&str>,
+    place: Option<&str>,
+) -> Option<String> {
+    let of = |sense: Sense| -> Vec<&'static str> {
+        QUANTITIES
+            .iter()
+            .filter(|(_, grows)| *grows == sense || grows.opposite() == sense)
+            .map(|(q, _)| *q)
+            .filter(|q| !matches!(*q, "throttle" | "gas" | "buffer" | "separation" | "spacing"))
+            .collect()
+    };
+    let at = |body: String| match place {
+        Some(p) => format!("{body} {p}"),
+        None => body,
+    };
+    let more = |s: Sense| -> bool {
+        QUANTITIES
+            .iter()
+            .find(|(_, grows)| *grows == s || grows.opposite() == s)
+            .is_some_and(|(_, grows)| *grows == s)
+    };
+    match sense {
+        Toward | Away => {
+            let obj = obj?;
+            let quantities = of(sense);
+            let q = pick(rng, &quantities);
+            let around = pick(rng, &["around", "to", "from", "next to"]);
+            Some(match (more(sense), rng.random_range(0..3)) {
+                (true, 0) => format!(
+                    "{} the {q} {around} {obj}",
+                    pick(rng, &["increase", "widen", "enlarge", "expand"])
+                ),
+                (true, 1) => format!(
+                    "leave {} {q} {around} {obj}",
+                    pick(rng, &["more", "extra", "plenty of", "lots of", "a bigger"])
+                ),
+                (true, _) => format!(
+                    "{} {q} {around} {obj}",
+                    pick(
+                        rng,
+                        &["there is not enough", "you leave too little", "not enough"]
+                    )
+                ),
+                (false, 0) => format!(
+                    "{} the {q} {around} {obj}",
+                    pick(
+                        rng,
+                        &[
+                            "reduce", "narrow", "shrink", "cut", "decrease", "close", "trim"
+                        ]
+                    )
+                ),
+                (false, 1) => format!(
+                    "leave {} {q} {around} {obj}",
+                    pick(rng, &["less", "a smaller"])
+                ),
+                (false, _) => format!(
+                    "{} {q} {around} {obj}",
+                    pick(
+                        rng,
+                        &["you leave too much", "there is too much", "you keep such a"]
+                    )
+                ),
+            })
+        }
+        Slower | Faster | Sense::Direction(Dir::Up | Dir::Down) => {
+            let quantities = of(sense);
+            let q = pick(rng, &quantities);
+            let up = more(sense);
+            let body = match rng.random_range(0..5) {
+                0 => format!(
+                    "{} the {q}",
+                    if up {
+                        pick(rng, &["increase", "boost", "raise"])
+                    } else {
+                        pick(rng, &["reduce", "lower", "cut", "decrease", "drop"])
+                    }
+                ),
+                1 => format!(
+                    "{} the {q} {}",
+                    pick(rng, &["bring", "keep", "turn"]),
+                    if up { "up" } else { "down" }
+                ),
+                2 => format!("{} {q}", if up { "more" } else { "less" }),
+                3 => format!("the {q} is too {}", if up { "low" } else { "high" }),
+                // A description of the opposite speed is a complaint.
+                _ if sense.is_speed() => {
+                    let doing = if up {
+                        pick(rng, &["crawling", "dawdling", "creeping", "plodding"])
+                    } else {
+                        pick(rng, &["racing", "speeding", "dashing", "hurtling"])
+                    };
+                    format!(
+                        "{}{doing}",
+                        pick(rng, &["you are ", "it is ", "the robot is ", "we are "])
+                    )
+                }
+                _ => format!("{} {q}", if up { "more" } else { "less" }),
+            };
+            Some(if sense.is_speed() { at(body) } else { body })
+        }
+        Sense::Direction(_) => None,
+    }
 }
 
 fn one<'a>(rng: &mut impl Rng, list: &'a [&'static Phrase]) -> &'static Phrase {
