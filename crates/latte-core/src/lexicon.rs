@@ -737,7 +737,6 @@ const AFTER_JUST: &[&str] = &[
     "above",
     "below",
     "onto",
-    "under",
 ];
 
 /// Who a sentence is about when it describes what the robot does ("you are speeding", "it
