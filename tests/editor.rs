@@ -316,20 +316,46 @@ fn typing_a_command_into_the_real_window_applies_it() {
     assert_eq!((f12.width(), f12.height()), (1280, 720));
 }
 
-/// The editor on `scene` under Xvfb with the scripted session `script`, driven by the shell
-/// `session` (xdotool): `$LATTE` is the binary, `$SCENE` the scene, `$LOG` where the editor's
-/// standard output goes (the shell reads positions from it). Returns that output.
-fn run_with_x_input(scene: &std::path::Path, script: &serde_json::Value, session: &str) -> String {
+/// The selected layer's handle and the point it is drawn from, as the scripted session logs
+/// them: `$1 $2` the handle, `$3 $4` its centre or tail.
+const HANDLE_POSITIONS: &str =
+    r"s/.*handle (\([0-9.-]*\), \([0-9.-]*\)) from (\([0-9.-]*\), \([0-9.-]*\)).*/\1 \2 \3 \4/p";
+
+/// The editor on `scene` under Xvfb with the scripted session `script`, driven by real X input
+/// (xdotool): once the editor's standard output matches `ready` (a grep pattern), the sed
+/// expression `positions` reads window positions from it into `$1`, `$2`…, the window is
+/// focused, the shell `moves` run, and Ctrl+S saves. Returns the editor's standard output.
+fn run_with_x_input(
+    scene: &std::path::Path,
+    script: &serde_json::Value,
+    ready: &str,
+    positions: &str,
+    moves: &str,
+) -> String {
+    let session = format!(
+        r#"
+        "$LATTE" "$SCENE" > "$LOG" & editor=$!
+        window=$(xdotool search --sync --name '^latte' | head -n 1)
+        for i in $(seq 1 200); do grep -q "$READY" "$LOG" && break; sleep 0.1; done
+        set -- $(sed -n "$POSITIONS" "$LOG")
+        xdotool windowfocus --sync "$window"
+        {moves}
+        xdotool keydown ctrl; sleep 0.2; xdotool key s; sleep 0.2; xdotool keyup ctrl
+        wait $editor
+    "#
+    );
     if Command::new("xdotool").arg("version").output().is_err() {
         panic!("xdotool is not installed (apt-get install xdotool)");
     }
     let dir = tempfile::tempdir().unwrap();
     let log = dir.path().join("editor.log");
     let out = Command::new("xvfb-run")
-        .args(["-a", "-s", "-screen 0 1280x720x24", "sh", "-c", session])
+        .args(["-a", "-s", "-screen 0 1280x720x24", "sh", "-c", &session])
         .env("LATTE", env!("CARGO_BIN_EXE_latte"))
         .env("SCENE", scene)
         .env("LOG", &log)
+        .env("READY", ready)
+        .env("POSITIONS", positions)
         .env("LATTE_EDITOR_SCRIPT", script.to_string())
         .output()
         .unwrap();
@@ -602,24 +628,17 @@ fn dragging_a_layer_handle_retunes_its_locality() {
         0.4,
         &shot,
     );
-    let session = r#"
-        "$LATTE" "$SCENE" > "$LOG" & editor=$!
-        window=$(xdotool search --sync --name '^latte' | head -n 1)
-        for i in $(seq 1 200); do grep -q 'handle (' "$LOG" && break; sleep 0.1; done
-        set -- $(sed -n 's/.*handle (\([0-9.-]*\), \([0-9.-]*\)) from (\([0-9.-]*\), \([0-9.-]*\)).*/\1 \2 \3 \4/p' "$LOG")
+    let moves = r#"
         # 60 pixels further out from the ring's centre, in two moves.
         half=$(awk -v x=$1 -v y=$2 -v cx=$3 -v cy=$4 'BEGIN { d = sqrt((x-cx)^2 + (y-cy)^2); printf "%d %d", x + 30*(x-cx)/d, y + 30*(y-cy)/d }')
         far=$(awk -v x=$1 -v y=$2 -v cx=$3 -v cy=$4 'BEGIN { d = sqrt((x-cx)^2 + (y-cy)^2); printf "%d %d", x + 60*(x-cx)/d, y + 60*(y-cy)/d }')
-        xdotool windowfocus --sync "$window"
         xdotool mousemove --window "$window" $1 $2; sleep 0.3
         xdotool mousedown 1; sleep 0.3
         xdotool mousemove --window "$window" $half; sleep 0.3
         xdotool mousemove --window "$window" $far; sleep 0.3
         xdotool mouseup 1; sleep 0.5
-        xdotool keydown ctrl; sleep 0.2; xdotool key s; sleep 0.2; xdotool keyup ctrl
-        wait $editor
     "#;
-    let stdout = run_with_x_input(&scene, &script, session);
+    let stdout = run_with_x_input(&scene, &script, r"handle (", HANDLE_POSITIONS, moves);
     assert!(stdout.contains("handle ("), "no handle on screen: {stdout}");
     let saved = latte_core::scene::Scene::load(&scene).unwrap().scene;
     let locality = saved.edits[0].locality;
@@ -657,12 +676,7 @@ fn shift_dragging_a_waypoint_raises_the_path_smoothly() {
         "fps_frames": 900,
         "steps": ["redo"],
     });
-    let session = r#"
-        "$LATTE" "$SCENE" > "$LOG" & editor=$!
-        window=$(xdotool search --sync --name '^latte' | head -n 1)
-        for i in $(seq 1 200); do grep -q 'waypoint .* at (' "$LOG" && break; sleep 0.1; done
-        set -- $(sed -n 's/.*waypoint \([0-9]*\) at (\([0-9.-]*\), \([0-9.-]*\)).*/\1 \2 \3/p' "$LOG")
-        xdotool windowfocus --sync "$window"
+    let moves = r#"
         xdotool mousemove --window "$window" $2 $3; sleep 0.3
         xdotool keydown shift; sleep 0.2
         xdotool mousedown 1; sleep 0.3
@@ -670,10 +684,14 @@ fn shift_dragging_a_waypoint_raises_the_path_smoothly() {
         xdotool mousemove --window "$window" $2 $(($3 - 40)); sleep 0.3
         xdotool mouseup 1; sleep 0.2
         xdotool keyup shift; sleep 0.5
-        xdotool keydown ctrl; sleep 0.2; xdotool key s; sleep 0.2; xdotool keyup ctrl
-        wait $editor
     "#;
-    let stdout = run_with_x_input(&scene, &script, session);
+    let stdout = run_with_x_input(
+        &scene,
+        &script,
+        r"waypoint .* at (",
+        r"s/.*waypoint \([0-9]*\) at (\([0-9.-]*\), \([0-9.-]*\)).*/\1 \2 \3/p",
+        moves,
+    );
     let middle: usize = stdout
         .split("waypoint ")
         .nth(1)
@@ -712,18 +730,17 @@ fn clicking_an_object_binds_the_selected_layer_to_it() {
         0.3,
         &out_dir("editor").join("bind.png"),
     );
-    let session = r#"
-        "$LATTE" "$SCENE" > "$LOG" & editor=$!
-        window=$(xdotool search --sync --name '^latte' | head -n 1)
-        for i in $(seq 1 200); do grep -q 'objects at' "$LOG" && break; sleep 0.1; done
-        set -- $(sed -n 's/.*bottle (\([0-9.-]*\), \([0-9.-]*\)).*/\1 \2/p' "$LOG")
-        xdotool windowfocus --sync "$window"
+    let moves = r#"
         xdotool mousemove --window "$window" $1 $2; sleep 0.3
         xdotool click 1; sleep 0.5
-        xdotool keydown ctrl; sleep 0.2; xdotool key s; sleep 0.2; xdotool keyup ctrl
-        wait $editor
     "#;
-    let stdout = run_with_x_input(&scene, &script, session);
+    let stdout = run_with_x_input(
+        &scene,
+        &script,
+        r"objects at",
+        r"s/.*bottle (\([0-9.-]*\), \([0-9.-]*\)).*/\1 \2/p",
+        moves,
+    );
     assert!(stdout.contains("bottle ("), "{stdout}");
     let saved = latte_core::scene::Scene::load(&scene).unwrap().scene;
     assert_eq!(
@@ -746,21 +763,14 @@ fn dragging_a_shift_layers_arrow_raises_its_strength() {
         &out_dir("editor").join("arrow.png"),
     );
     // 50 pixels further along the arrow, from its tail through its tip.
-    let session = r#"
-        "$LATTE" "$SCENE" > "$LOG" & editor=$!
-        window=$(xdotool search --sync --name '^latte' | head -n 1)
-        for i in $(seq 1 200); do grep -q 'handle (' "$LOG" && break; sleep 0.1; done
-        set -- $(sed -n 's/.*handle (\([0-9.-]*\), \([0-9.-]*\)) from (\([0-9.-]*\), \([0-9.-]*\)).*/\1 \2 \3 \4/p' "$LOG")
+    let moves = r#"
         far=$(awk -v x=$1 -v y=$2 -v cx=$3 -v cy=$4 'BEGIN { d = sqrt((x-cx)^2 + (y-cy)^2); printf "%d %d", x + 50*(x-cx)/d, y + 50*(y-cy)/d }')
-        xdotool windowfocus --sync "$window"
         xdotool mousemove --window "$window" $1 $2; sleep 0.3
         xdotool mousedown 1; sleep 0.3
         xdotool mousemove --window "$window" $far; sleep 0.4
         xdotool mouseup 1; sleep 0.5
-        xdotool keydown ctrl; sleep 0.2; xdotool key s; sleep 0.2; xdotool keyup ctrl
-        wait $editor
     "#;
-    let stdout = run_with_x_input(&scene, &script, session);
+    let stdout = run_with_x_input(&scene, &script, r"handle (", HANDLE_POSITIONS, moves);
     assert!(stdout.contains("handle ("), "no arrow on screen: {stdout}");
     let saved = latte_core::scene::Scene::load(&scene).unwrap().scene;
     let strength = saved.edits[0].strength;
