@@ -1231,12 +1231,8 @@ fn amount_body(
         Some(p) => format!("{body} {p}"),
         None => body,
     };
-    let more = |s: Sense| -> bool {
-        QUANTITIES
-            .iter()
-            .find(|(_, grows)| *grows == s || grows.opposite() == s)
-            .is_some_and(|(_, grows)| *grows == s)
-    };
+    // Whether the sense asks for more of its quantity (further, faster, up).
+    let more = |s: Sense| QUANTITIES.iter().any(|(_, grows)| *grows == s);
     match sense {
         Toward | Away => {
             let obj = obj?;
