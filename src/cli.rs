@@ -220,6 +220,14 @@ pub enum DatasetCommand {
         /// concatenated are the whole file, byte for byte.
         #[arg(long, value_name = "I/N", default_value = "0/1")]
         shard: latte_core::dataset::Shard,
+        /// Share of samples (0–1) whose path is flat, as a ground robot's or a drone's at one
+        /// altitude, with their objects near its plane (0, the paper's distribution, by default).
+        #[arg(long, value_name = "SHARE", default_value_t = 0.0)]
+        planar: f64,
+        /// Share of object commands (0–1) whose object is placed close to the path, which
+        /// uniform placement rarely does (0, the paper's distribution, by default).
+        #[arg(long, value_name = "SHARE", default_value_t = 0.0)]
+        near_path: f64,
     },
     /// Counts per change type and the naive-copy metrics.
     Stats {
@@ -243,8 +251,12 @@ pub struct TrainArgs {
     #[arg(long, value_name = "FILE.safetensors")]
     pub out: PathBuf,
     /// Continue from the last checkpoint beside --out.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "init")]
     pub resume: bool,
+    /// Start from a trained model's weights (same preset and decoder) instead of random ones,
+    /// with a fresh optimizer and schedule: fine-tuning.
+    #[arg(long, value_name = "FILE.safetensors")]
+    pub init: Option<PathBuf>,
     #[arg(long, default_value_t = 32)]
     pub batch_size: usize,
     #[arg(long, default_value_t = 1e-3)]

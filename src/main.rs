@@ -17,7 +17,7 @@ use cli::{
     ApplyArgs, Cli, Command, DatasetCommand, EvalArgs, ModelsCommand, RecordArgs, TrainArgs,
     ViewerArgs,
 };
-use latte_core::dataset::{self, GeneratorConfig, NameSet};
+use latte_core::dataset::{self, GeneratorConfig};
 use latte_core::device::DeviceChoice;
 use latte_core::language::{self, models};
 use latte_core::layers;
@@ -145,8 +145,19 @@ fn run(cli: Cli) -> Result<()> {
             max_objects,
             iterations,
             shard,
+            planar,
+            near_path,
         })) => {
-            let cfg = generator_config(max_objects, iterations, names, language)?;
+            let cfg = GeneratorConfig {
+                max_objects,
+                iterations,
+                names,
+                language,
+                planar,
+                near_path,
+                ..Default::default()
+            };
+            cfg.validate()?;
             dataset_generate(samples, shard, seed, &out, threads, &cfg, format)
         }
         Some(Command::Dataset(DatasetCommand::Stats { file, json })) => dataset_stats(&file, json),
@@ -318,23 +329,6 @@ fn apply(a: &ApplyArgs, models_dir: &Path, device: DeviceChoice) -> Result<()> {
     Ok(())
 }
 
-fn generator_config(
-    max_objects: usize,
-    iterations: usize,
-    names: NameSet,
-    language: dataset::Language,
-) -> Result<GeneratorConfig> {
-    let cfg = GeneratorConfig {
-        max_objects,
-        iterations,
-        names,
-        language,
-        ..Default::default()
-    };
-    cfg.validate()?;
-    Ok(cfg)
-}
-
 fn dataset_generate(
     samples: usize,
     shard: dataset::Shard,
@@ -412,6 +406,7 @@ fn train_options(t: TrainArgs, device: DeviceChoice) -> Result<model::train::Tra
         preset: t.preset,
         out: t.out,
         resume: t.resume,
+        init: t.init,
         batch_size: t.batch_size,
         lr: t.lr,
         warmup_steps: t.warmup_steps,

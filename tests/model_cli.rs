@@ -78,7 +78,16 @@ fn train_then_eval_a_tiny_model() {
     let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let rows = report["rows"].as_array().unwrap();
     let names: Vec<&str> = rows.iter().map(|r| r["name"].as_str().unwrap()).collect();
-    assert_eq!(names, ["naive", "no-language", "tiny"]);
+    assert_eq!(names, ["naive", "no-language", "tiny", "tiny kept"]);
+    // What `latte apply` keeps of the network's change never puts more of it where the
+    // generator changes nothing.
+    for (kind, raw) in rows[2]["stray_change"].as_object().unwrap() {
+        let kept = rows[3]["stray_change"][kind].as_f64().unwrap();
+        assert!(
+            kept <= raw.as_f64().unwrap() + 1e-9,
+            "{kind}: kept {kept} > raw {raw}"
+        );
+    }
     for r in rows {
         for k in ["mse", "mae", "dtw", "dfd"] {
             assert!(r["overall"][k].as_f64().unwrap().is_finite());
@@ -87,6 +96,73 @@ fn train_then_eval_a_tiny_model() {
         assert!(r["ms_per_sample"].as_f64().is_some());
     }
     assert!(rows[2]["target_accuracy"].as_f64().unwrap() > 0.9);
+
+    // Fine-tuning starts from the given weights: with a vanishing learning rate the result is
+    // the model it started from.
+    let tuned = dir.join("tuned.safetensors");
+    let _ = std::fs::remove_file(&tuned);
+    run_ok(
+        latte()
+            .args([
+                "train",
+                "--preset",
+                "small",
+                "--minutes",
+                "0.05",
+                "--eval-every",
+                "2",
+            ])
+            .args([
+                "--batch-size",
+                "16",
+                "--val-samples",
+                "32",
+                "--lr",
+                "1e-12",
+                "--data",
+            ])
+            .arg(&train)
+            .arg("--val")
+            .arg(&val)
+            .arg("--init")
+            .arg(&model)
+            .arg("--out")
+            .arg(&tuned),
+    );
+    let mse = |weights: &std::path::Path| -> f64 {
+        let out = run_ok(
+            latte()
+                .args(["eval", "--json", "--data"])
+                .arg(&val)
+                .arg("--model")
+                .arg(weights),
+        );
+        let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        report["rows"][2]["overall"]["mse"].as_f64().unwrap()
+    };
+    let (before, after) = (mse(&model), mse(&tuned));
+    assert!(
+        (before - after).abs() <= 1e-3 * before,
+        "fine-tuning at lr 1e-12 changed the validation MSE from {before} to {after}"
+    );
+
+    // A model of another configuration is refused before any work, naming the flag.
+    let out = latte()
+        .args(["train", "--preset", "light", "--data"])
+        .arg(&train)
+        .arg("--val")
+        .arg(&val)
+        .arg("--init")
+        .arg(&model)
+        .arg("--out")
+        .arg(dir.join("light.safetensors"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !out.status.success() && err.contains("--init") && err.contains("configuration"),
+        "{err}"
+    );
 }
 
 #[test]
@@ -340,4 +416,50 @@ fn the_final_path_never_moves_against_the_reading() {
         refused > 0,
         "no command needed the check: update this test's premise"
     );
+}
+
+/// "Slower near the X" changes speeds only, and only within the locality radius of the X: the
+/// network's change elsewhere is taken out before post-processing.
+#[test]
+fn a_speed_change_near_an_object_stays_near_it() {
+    use latte_core::pipeline::EditRequest;
+    use latte_core::trajectory::{ModelFrame, distance3};
+    let scene = common::scene("tabletop");
+    let pipeline = builtin_pipeline();
+    for (command, object) in [
+        ("go much slower near the laptop", "laptop"),
+        ("speed up near the cup", "cup"),
+    ] {
+        let mut req = EditRequest::new(&scene, command);
+        req.locality = 0.35;
+        let edit = pipeline.edit(&req).unwrap();
+        assert_eq!(edit.referred(), Some(object), "{command}");
+        let frame = ModelFrame::fit(&edit.original);
+        let at = frame.point_to_model(position_of(&scene, object));
+        let mut near_changed = 0;
+        for (a, b) in edit
+            .original
+            .waypoints
+            .iter()
+            .zip(&edit.predicted.waypoints)
+        {
+            assert!(
+                distance3(a.position, b.position) < 1e-9,
+                "{command}: a waypoint moved"
+            );
+            let d = distance3(frame.point_to_model(a.position), at);
+            if d >= req.locality {
+                assert!(
+                    (a.speed - b.speed).abs() < 1e-9,
+                    "{command}: speed changed {d:.2} from the {object}, beyond the locality"
+                );
+            } else {
+                near_changed += ((a.speed - b.speed).abs() > 1e-4) as usize;
+            }
+        }
+        assert!(
+            near_changed > 0,
+            "{command}: nothing changed near the {object}"
+        );
+    }
 }

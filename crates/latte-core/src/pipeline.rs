@@ -548,6 +548,7 @@ impl Pipeline {
                     let template = crate::lexicon::paper_template(r.sense, referred, r.strength);
                     let input = self.model_input(req, &template, framed, grounding)?;
                     let out = Trajectory::new(model.predict(&[&input])?.remove(0));
+                    let out = confine_to(effect, &out, framed, grounding, req.locality);
                     let understanding = Understanding::Words {
                         effect,
                         cue: r.cue,
@@ -576,7 +577,10 @@ impl Pipeline {
                 }
                 // Kinks the network puts in (a jump next to the fixed start was seen on the
                 // kitchen scene) are the hand-over's to smooth, as for every engine.
-                let out = Trajectory::new(model.predict(&[&input])?.remove(0));
+                let mut out = Trajectory::new(model.predict(&[&input])?.remove(0));
+                if let Some(Understanding::Model(e)) = &understanding {
+                    out = confine_to(e[0].0, &out, framed, grounding, req.locality);
+                }
                 Ok((out, understanding, true))
             }
             Engine::Field => {
@@ -623,6 +627,18 @@ impl Pipeline {
             }
         }
     }
+}
+
+/// The network's output with only what `effect` changes kept (`confine::to_effect`).
+fn confine_to(
+    effect: Effect,
+    out: &Trajectory,
+    framed: &Framed,
+    grounding: &Grounding,
+    locality: f64,
+) -> Trajectory {
+    let object = grounding.referred.map(|i| framed.objects[i]);
+    crate::confine::to_effect(effect, &framed.input, out, object, locality)
 }
 
 /// The user said which object the command means: grounding points at it alone.

@@ -75,7 +75,20 @@ pub struct GeneratorConfig {
     pub names: NameSet,
     /// Samples with any output value beyond this are redrawn (the reference's ±0.78 filter).
     pub filter_limit: f64,
+    /// Share of samples whose path is flat (constant height, as a ground robot or a drone at
+    /// one altitude moves), with their objects near that plane. The reference draws none; 0
+    /// leaves every dataset byte-identical.
+    pub planar: f64,
+    /// Share of object commands whose object is placed close to the path (within
+    /// `NEAR_PATH_RANGE` of a waypoint), where people name the objects a path passes and where
+    /// uniform placement rarely puts one. 0 leaves every dataset byte-identical.
+    pub near_path: f64,
 }
+
+/// How far from a waypoint a `near_path` object is placed (model frame).
+pub const NEAR_PATH_RANGE: std::ops::Range<f64> = 0.02..0.12;
+/// Heights of a planar sample's objects, relative to the path's plane (model frame).
+pub const PLANAR_OBJECT_HEIGHT: std::ops::Range<f64> = -0.05..0.15;
 
 impl GeneratorConfig {
     /// The options checked against the name lists, each error naming the flag.
@@ -101,6 +114,11 @@ impl GeneratorConfig {
         if !(self.filter_limit.is_finite() && self.filter_limit > 0.0) {
             bail!("the filter limit {} must be positive", self.filter_limit);
         }
+        for (flag, share) in [("--planar", self.planar), ("--near-path", self.near_path)] {
+            if !(0.0..=1.0).contains(&share) {
+                bail!("{flag} {share} is a share of the samples: give a number from 0 to 1");
+            }
+        }
         Ok(())
     }
 }
@@ -114,6 +132,8 @@ impl Default for GeneratorConfig {
             iterations: field::DEFAULT_ITERATIONS,
             names: NameSet::Train,
             filter_limit: 0.78,
+            planar: 0.0,
+            near_path: 0.0,
         }
     }
 }
@@ -189,6 +209,39 @@ pub fn base_trajectory(rng: &mut impl Rng) -> Trajectory {
     }
 }
 
+/// The path at one height (its lowest), refitted to the model frame.
+fn flatten(input: &Trajectory) -> Trajectory {
+    let plane = input
+        .waypoints
+        .iter()
+        .map(|w| w.position[2])
+        .fold(f64::INFINITY, f64::min);
+    let flat = Trajectory::new(
+        input
+            .waypoints
+            .iter()
+            .map(|w| Waypoint::new([w.position[0], w.position[1], plane], w.speed))
+            .collect(),
+    );
+    ModelFrame::fit(&flat).to_model(&flat)
+}
+
+/// A point `NEAR_PATH_RANGE` from a random interior waypoint, in a random direction, kept
+/// inside the model frame.
+fn near_point(rng: &mut impl Rng, input: &Trajectory) -> [f64; 3] {
+    let n = input.len();
+    let anchor = input.waypoints[rng.random_range(1..n - 1)].position;
+    let radius = rng.random_range(NEAR_PATH_RANGE);
+    let dir: [f64; 3] = loop {
+        let d: [f64; 3] = std::array::from_fn(|_| rng.random_range(-1.0..1.0));
+        let len = crate::trajectory::norm3(d);
+        if (1e-3..=1.0).contains(&len) {
+            break d.map(|c| c / len);
+        }
+    };
+    std::array::from_fn(|c| (anchor[c] + radius * dir[c]).clamp(-FRAME_HALF_SPAN, FRAME_HALF_SPAN))
+}
+
 /// The reference's speed smoothing: a parametric smoothing spline through `(j/(m−1), v_j)` with
 /// scipy's default `s = m − √(2m)`, evaluated uniformly in the chord parameter, keeping only v.
 fn smooth_speed(v: &[f64], n_out: usize) -> Result<Vec<f64>, spline::SplineError> {
@@ -212,15 +265,27 @@ pub fn generate_sample(rng: &mut impl Rng, cfg: &GeneratorConfig) -> (Sample, La
         NameSet::Heldout => heldout_names(),
     };
     loop {
-        let input = base_trajectory(rng);
+        let mut input = base_trajectory(rng);
+        // Random draws for the two options happen only when they are asked for, so datasets
+        // made without them stay byte-identical.
+        let planar = cfg.planar > 0.0 && rng.random_bool(cfg.planar);
+        if planar {
+            input = flatten(&input);
+        }
         let m = rng.random_range(cfg.min_objects..=cfg.max_objects);
         let obj_names: Vec<String> = names
             .choose_multiple(rng, m)
             .map(|s| s.to_string())
             .collect();
-        let obj_poses: Vec<[f64; 3]> = (0..m)
+        let mut obj_poses: Vec<[f64; 3]> = (0..m)
             .map(|_| std::array::from_fn(|_| rng.random_range(-FRAME_HALF_SPAN..FRAME_HALF_SPAN)))
             .collect();
+        if planar {
+            let plane = input.waypoints[0].position[2];
+            for p in &mut obj_poses {
+                p[2] = plane + rng.random_range(PLANAR_OBJECT_HEIGHT);
+            }
+        }
         let label = match cfg.language {
             Language::Templates => {
                 let change_type = *ChangeType::ALL.choose(rng).unwrap();
@@ -236,6 +301,12 @@ pub fn generate_sample(rng: &mut impl Rng, cfg: &GeneratorConfig) -> (Sample, La
             }
             Language::Free => crate::lexicon::free_label(rng, &obj_names),
         };
+        if cfg.near_path > 0.0
+            && let Some(object) = label.field.object()
+            && rng.random_bool(cfg.near_path)
+        {
+            obj_poses[object] = near_point(rng, &input);
+        }
         let change_type = label.field.change_type();
         let locality_factor = rng.random_range(0.3..0.9);
         let output = field::relax(

@@ -443,3 +443,106 @@ fn arrow_files_hold_exactly_the_generated_samples() {
         "{err}"
     );
 }
+
+#[test]
+fn without_the_planar_and_near_path_shares_the_datasets_are_as_before() {
+    // SHA-256 of `latte dataset generate --samples 20 --seed 300 [--language templates]` as
+    // written before the two options existed: the paper's distribution is untouched.
+    for (language, digest) in [
+        (
+            Language::Templates,
+            "a4a7a9b0880b0c28349a81b2ee57639bf220916eae18708242130310ad3210fe",
+        ),
+        (
+            Language::Free,
+            "01a094da65571523587c56f65c3a4916256b0267a2937c8dc06d5abda349c60a",
+        ),
+    ] {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("d.jsonl");
+        let cfg = GeneratorConfig {
+            language,
+            ..Default::default()
+        };
+        generate_to_file(
+            &path,
+            20,
+            Shard { index: 0, count: 1 },
+            300,
+            &cfg,
+            Format::Jsonl,
+            &|_| {},
+        )
+        .unwrap();
+        assert_eq!(
+            crate::durable::sha256_file(&path).unwrap(),
+            digest,
+            "{language:?}"
+        );
+    }
+}
+
+#[test]
+fn planar_and_near_path_samples_are_shaped_as_asked() {
+    let cfg = GeneratorConfig {
+        planar: 1.0,
+        near_path: 1.0,
+        ..Default::default()
+    };
+    for i in 0..200 {
+        let (s, label) = generate_sample(&mut sample_rng(11, i), &cfg);
+        let plane = s.input_traj[0].position[2];
+        assert!(
+            s.input_traj.iter().all(|w| w.position[2] == plane),
+            "a planar sample's path leaves its plane: {}",
+            s.text
+        );
+        for (k, p) in s.obj_poses.iter().enumerate() {
+            let nearest = s
+                .input_traj
+                .iter()
+                .map(|w| distance3(w.position, *p))
+                .fold(f64::INFINITY, f64::min);
+            if label.field.object() == Some(k) {
+                assert!(
+                    nearest <= NEAR_PATH_RANGE.end + 1e-9,
+                    "the named object is {nearest:.3} from the path: {}",
+                    s.text
+                );
+            } else {
+                assert!(
+                    PLANAR_OBJECT_HEIGHT.contains(&(p[2] - plane)),
+                    "an object {:.3} off the plane",
+                    p[2] - plane
+                );
+            }
+        }
+    }
+    // A share draws about that share.
+    let cfg = GeneratorConfig {
+        planar: 0.3,
+        ..Default::default()
+    };
+    let flat = (0..300)
+        .filter(|&i| {
+            let (s, _) = generate_sample(&mut sample_rng(12, i), &cfg);
+            s.input_traj
+                .iter()
+                .all(|w| w.position[2] == s.input_traj[0].position[2])
+        })
+        .count();
+    assert!(
+        (60..=120).contains(&flat),
+        "{flat} of 300 planar at a share of 0.3"
+    );
+    let bad = GeneratorConfig {
+        near_path: -0.1,
+        ..Default::default()
+    };
+    assert!(
+        bad.validate()
+            .unwrap_err()
+            .to_string()
+            .contains("--near-path")
+    );
+}

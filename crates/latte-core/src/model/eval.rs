@@ -12,7 +12,7 @@ use super::{LoadedModel, ModelInput};
 use crate::dataset::Sample;
 use crate::language::Grounder;
 use crate::metrics::{Metrics, MetricsMean, sample_metrics};
-use crate::trajectory::Waypoint;
+use crate::trajectory::{Trajectory, Waypoint};
 
 #[derive(Clone, Debug, Serialize)]
 pub struct EvalRow {
@@ -108,6 +108,39 @@ pub fn target_accuracy(samples: &[Sample], grounder: &Grounder) -> Result<Option
     Ok((total > 0).then(|| hits as f64 / total as f64))
 }
 
+/// What `latte apply` keeps of each prediction (`confine::to_effect`), with the effect read as
+/// the pipeline reads it (the lexicon, else the model's intent head) and the grounded object.
+fn confined(
+    model: &LoadedModel,
+    samples: &[Sample],
+    prepared: &[Prepared],
+    preds: &[Vec<Waypoint>],
+    grounder: &Grounder,
+) -> Result<Vec<Vec<Waypoint>>> {
+    let mut out = Vec::with_capacity(preds.len());
+    for ((s, p), pred) in samples.iter().zip(prepared).zip(preds) {
+        let referred = grounder.ground_names(&s.text, &s.obj_names)?.referred;
+        let effect = match crate::lexicon::read(&s.text, referred.is_some()) {
+            Some(r) => Some(r.sense.effect(referred.is_some())),
+            None => model.read_intent(&p.input)?.map(|e| e[0].0),
+        };
+        let Some(effect) = effect else {
+            out.push(pred.clone());
+            continue;
+        };
+        let input = Trajectory::new(s.input_traj.clone());
+        let kept = crate::confine::to_effect(
+            effect,
+            &input,
+            &Trajectory::new(pred.clone()),
+            referred.map(|i| s.obj_poses[i]),
+            s.locality_factor,
+        );
+        out.push(kept.waypoints);
+    }
+    Ok(out)
+}
+
 fn predict_all(model: &LoadedModel, inputs: &[&ModelInput]) -> Result<(Vec<Vec<Waypoint>>, f64)> {
     let t = Instant::now();
     let mut out = Vec::with_capacity(inputs.len());
@@ -163,6 +196,14 @@ pub fn evaluate(
     for m in models {
         let (preds, ms) = predict_all(m, &inputs)?;
         rows.push(row(&m.name, samples, &preds, accuracy, ms));
+        let kept = confined(m, samples, &prepared, &preds, grounder)?;
+        rows.push(row(
+            &format!("{} kept", m.name),
+            samples,
+            &kept,
+            accuracy,
+            ms,
+        ));
     }
     Ok(EvalReport {
         samples: samples.len(),

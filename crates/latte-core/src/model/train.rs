@@ -30,6 +30,9 @@ pub struct TrainOptions {
     pub preset: String,
     pub out: PathBuf,
     pub resume: bool,
+    /// Start from these weights (a latte model with the same configuration) instead of random
+    /// ones: fine-tuning, with a fresh optimizer and schedule.
+    pub init: Option<PathBuf>,
     pub batch_size: usize,
     pub lr: f64,
     pub warmup_steps: usize,
@@ -54,11 +57,11 @@ impl TrainOptions {
     /// Every option checked before any work, each error naming the flag and the fix.
     pub fn validate(&self) -> Result<()> {
         super::check_weights_path(&self.out, "--out")?;
-        crate::durable::refuse_overwrite(
-            &self.out,
-            &[self.data.as_path(), self.val.as_path()],
-            "--out",
-        )?;
+        let inputs: Vec<&Path> = [self.data.as_path(), self.val.as_path()]
+            .into_iter()
+            .chain(self.init.as_deref())
+            .collect();
+        crate::durable::refuse_overwrite(&self.out, &inputs, "--out")?;
         for (flag, value) in [
             ("--batch-size", self.batch_size),
             ("--eval-every", self.eval_every),
@@ -75,6 +78,9 @@ impl TrainOptions {
             }
             Ok(())
         };
+        if let Some(init) = &self.init {
+            check_init_card(init, &self.config)?;
+        }
         positive("--lr", self.lr)?;
         positive("--huber-delta", self.huber_delta)?;
         positive("--minutes", self.minutes)?;
@@ -302,6 +308,27 @@ fn manifest_path(out: &Path) -> PathBuf {
 }
 
 /// Warm-up, then reduce-on-plateau: the learning rate of the next step.
+/// `--init` must be a latte model of the configuration being trained.
+fn check_init_card(init: &Path, config: &ModelConfig) -> Result<()> {
+    let card_file = super::card_path(init);
+    let text = std::fs::read_to_string(&card_file).with_context(|| {
+        format!(
+            "--init {}: cannot read its model card {} (the JSON beside the weights)",
+            init.display(),
+            card_file.display()
+        )
+    })?;
+    let card = super::parse_card(&text, &card_file.display().to_string())?;
+    if card.config != *config {
+        bail!(
+            "--init {}: its configuration (in {}) is not the one being trained; give the --preset and --decoder it was trained with",
+            init.display(),
+            card_file.display()
+        );
+    }
+    Ok(())
+}
+
 fn scheduled_lr(opts: &TrainOptions, state: &TrainState) -> f64 {
     if state.step < opts.warmup_steps {
         opts.lr * (state.step + 1) as f64 / opts.warmup_steps as f64
@@ -360,6 +387,9 @@ impl<'a> Trainer<'a> {
             "model {} ({parameters} parameters, {:?} decoder)",
             opts.preset, cfg.decoder
         ));
+        if let Some(init) = &opts.init {
+            Self::load_init(&varmap, init, observer)?;
+        }
         let mut state = TrainState {
             lr: opts.lr,
             ..Default::default()
@@ -388,6 +418,15 @@ impl<'a> Trainer<'a> {
             state,
             smoothed_loss: None,
         })
+    }
+
+    /// Loads `--init`'s weights into `varmap` (`validate` checked its card).
+    fn load_init(varmap: &VarMap, init: &Path, observer: &mut dyn TrainObserver) -> Result<()> {
+        let mut vm = varmap.clone();
+        vm.load(init)
+            .with_context(|| format!("--init {}: cannot load its weights", init.display()))?;
+        observer.note(&format!("starting from the weights of {}", init.display()));
+        Ok(())
     }
 
     /// Loads the checkpoint beside `out` into `varmap`, if there is one.
