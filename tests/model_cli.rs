@@ -345,7 +345,10 @@ fn intent_misses_are_listed_only_when_asked_for() {
     };
     let quiet = run(&[]);
     assert!(!quiet.contains("miss:"), "{quiet}");
-    assert!(quiet.contains("1 runs ask a ground robot"), "{quiet}");
+    assert!(
+        quiet.contains("1 runs ask what the platform cannot do"),
+        "{quiet}"
+    );
     let listed = run(&["--show-misses"]);
     assert!(
         listed.contains("miss: \"go up a bit\"") && listed.contains("drives on the ground"),
@@ -462,4 +465,67 @@ fn a_speed_change_near_an_object_stays_near_it() {
             "{command}: nothing changed near the {object}"
         );
     }
+}
+
+/// A path that already runs at the scene's top speed cannot go faster: the edit says so, names
+/// the setting to change, and `latte eval --intent` counts the run as one the platform cannot do.
+#[test]
+fn faster_at_the_speed_limit_is_reported_as_impossible() {
+    let dir = out_dir("speed-limit");
+    let file = dir.join("intent.jsonl");
+    std::fs::write(
+        &file,
+        "{\"text\": \"go faster\", \"effect\": \"faster\"}\n{\"text\": \"go to the left\", \"effect\": \"left\"}\n",
+    )
+    .unwrap();
+    // The warehouse drone flies at 1.0 m/s, the default top speed.
+    let scene = root().join("assets/eval/scenes/warehouse.ron");
+    for engine in ["field", "model"] {
+        let out = run_ok(
+            latte()
+                .args([
+                    "apply",
+                    "--engine",
+                    engine,
+                    "--command",
+                    "go faster",
+                    "--scene",
+                ])
+                .arg(&scene),
+        );
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        let warnings = v["warnings"].to_string();
+        assert!(
+            warnings.contains("cannot go faster") && warnings.contains("speed_limits.max"),
+            "{engine}: {warnings}"
+        );
+        let out = run_ok(
+            latte()
+                .args(["eval", "--engine", engine, "--intent"])
+                .arg(&file)
+                .arg("--scene")
+                .arg(&scene),
+        );
+        let text = String::from_utf8_lossy(&out.stdout);
+        // The share without it counts only the possible run, which moved as asked.
+        assert!(
+            text.contains("1 runs ask what the platform cannot do")
+                && text.contains("as asked 100.0% / 100.0% of 1"),
+            "{engine}: {text}"
+        );
+    }
+    // The tabletop arm has room to speed up: no such warning there.
+    let out = run_ok(
+        latte()
+            .args([
+                "apply",
+                "--engine",
+                "field",
+                "--command",
+                "go faster",
+                "--scene",
+            ])
+            .arg(root().join("scenes/tabletop.ron")),
+    );
+    assert!(!String::from_utf8_lossy(&out.stdout).contains("cannot go faster"));
 }

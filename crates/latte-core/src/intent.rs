@@ -214,6 +214,43 @@ pub fn effect_of(sample: &crate::dataset::Sample) -> Option<Effect> {
 }
 
 /// How `output` moved relative to `original` for `effect` (`object` for the object effects).
+/// The `NEAREST_WAYPOINTS` waypoints of `original` nearest `p`: where a change near an object
+/// is judged.
+fn nearest_waypoints(original: &Trajectory, p: [f64; 3]) -> Vec<usize> {
+    let mut idx: Vec<usize> = (0..original.len()).collect();
+    idx.sort_by(|&a, &b| {
+        distance3(original.waypoints[a].position, p)
+            .total_cmp(&distance3(original.waypoints[b].position, p))
+    });
+    idx.truncate(NEAREST_WAYPOINTS);
+    idx
+}
+
+/// Whether the platform's speed limits leave no room for the speed change `effect` asks: the
+/// waypoints `judge` looks at already run so close to the top speed (or the speed floor) that
+/// a change of `SPEED_CHANGE` would cross it.
+pub fn speed_limited(
+    effect: Effect,
+    original: &Trajectory,
+    object: Option<[f64; 3]>,
+    limits: &crate::execution::Limits,
+) -> bool {
+    let idx = match (effect, object) {
+        (Effect::SlowerNear | Effect::FasterNear, Some(p)) => nearest_waypoints(original, p),
+        (Effect::Slower | Effect::Faster, _) => (0..original.len()).collect(),
+        _ => return false,
+    };
+    let mean = idx
+        .iter()
+        .map(|&i| original.waypoints[i].speed)
+        .sum::<f64>()
+        / idx.len().max(1) as f64;
+    match effect {
+        Effect::Faster | Effect::FasterNear => mean * (1.0 + SPEED_CHANGE) > limits.max_speed,
+        _ => mean * (1.0 - SPEED_CHANGE) < limits.speed_floor,
+    }
+}
+
 pub fn judge(
     effect: Effect,
     original: &Trajectory,
@@ -229,15 +266,6 @@ pub fn judge(
             Outcome::Unmoved
         }
     };
-    let near = |p: [f64; 3]| -> Vec<usize> {
-        let mut idx: Vec<usize> = (0..original.len()).collect();
-        idx.sort_by(|&a, &b| {
-            distance3(original.waypoints[a].position, p)
-                .total_cmp(&distance3(original.waypoints[b].position, p))
-        });
-        idx.truncate(NEAREST_WAYPOINTS);
-        idx
-    };
     let mean = |t: &Trajectory, idx: &[usize], f: &dyn Fn(usize, &Trajectory) -> f64| {
         idx.iter().map(|&i| f(i, t)).sum::<f64>() / idx.len().max(1) as f64
     };
@@ -249,7 +277,7 @@ pub fn judge(
             let Some(p) = object else {
                 return Outcome::Unmoved;
             };
-            let idx = near(p);
+            let idx = nearest_waypoints(original, p);
             let dist = |i: usize, t: &Trajectory| distance3(t.waypoints[i].position, p);
             match effect {
                 Effect::Closer | Effect::Further => sign(
@@ -299,14 +327,20 @@ pub struct IntentScore {
     /// The same, judged on the final trajectory.
     pub modified_as_asked: usize,
     pub modified_opposite: usize,
-    /// Runs a platform cannot do (a vertical shift for a ground robot), among `runs`.
+    /// Runs a platform cannot do (a vertical shift for a ground robot, a speed change past the
+    /// scene's speed limits), among `runs`.
     pub impossible: usize,
+    /// Moved as asked (before / after post-processing) among the possible runs.
+    pub possible_predicted_as_asked: usize,
+    pub possible_modified_as_asked: usize,
 }
 
 impl IntentScore {
     fn add(&mut self, predicted: Outcome, modified: Outcome, possible: bool) {
         self.runs += 1;
         self.impossible += (!possible) as usize;
+        self.possible_predicted_as_asked += (possible && predicted == Outcome::AsAsked) as usize;
+        self.possible_modified_as_asked += (possible && modified == Outcome::AsAsked) as usize;
         self.predicted_as_asked += (predicted == Outcome::AsAsked) as usize;
         self.predicted_opposite += (predicted == Outcome::Opposite) as usize;
         self.modified_as_asked += (modified == Outcome::AsAsked) as usize;
@@ -393,8 +427,10 @@ pub fn evaluate(
                     ..EditRequest::new(scene, &text)
                 })
                 .with_context(|| format!("{name}: {text:?}"))?;
-            let possible = !(matches!(case.effect, Effect::Up | Effect::Down)
-                && matches!(scene.platform, crate::scene::Platform::Ground { .. }));
+            let vertical_on_ground = matches!(case.effect, Effect::Up | Effect::Down)
+                && matches!(scene.platform, crate::scene::Platform::Ground { .. });
+            let possible = !vertical_on_ground
+                && !speed_limited(case.effect, &edit.original, position, &edit.limits);
             let predicted = judge(case.effect, &edit.original, &edit.predicted, position);
             let modified = judge(case.effect, &edit.original, &edit.modified, position);
             if modified != Outcome::AsAsked {
@@ -460,10 +496,10 @@ pub fn format_table(r: &IntentReport) -> String {
     if o.impossible > 0 {
         let possible = o.runs - o.impossible;
         s += &format!(
-            "{} runs ask a ground robot to move up or down (it refuses); without them, as asked {:.1}% / {:.1}% of {possible}\n",
+            "{} runs ask what the platform cannot do (up or down on a ground robot, past a speed limit); without them, as asked {:.1}% / {:.1}% of {possible}\n",
             o.impossible,
-            IntentScore::share(o.predicted_as_asked, possible),
-            IntentScore::share(o.modified_as_asked, possible),
+            IntentScore::share(o.possible_predicted_as_asked, possible),
+            IntentScore::share(o.possible_modified_as_asked, possible),
         );
     }
     for m in &r.misses {

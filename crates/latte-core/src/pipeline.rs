@@ -444,6 +444,25 @@ impl Pipeline {
                 (adjusted, modified, timing_warnings) = unchanged;
             }
         }
+        if let Some(read) = read
+            && crate::intent::speed_limited(read, &framed.original, object, &limits)
+        {
+            let near = grounding
+                .referred
+                .filter(|_| read.needs_object())
+                .map(|i| format!(" near the {}", names[i]))
+                .unwrap_or_default();
+            warnings.push(match read {
+                Effect::Faster | Effect::FasterNear => format!(
+                    "the path already runs at or near the top speed{near} ({:.2} m/s), so it cannot go faster: raise speed_limits.max in the scene file",
+                    limits.max_speed
+                ),
+                _ => format!(
+                    "the path already runs at or near the slowest speed allowed{near} ({:.2} m/s), so it cannot go slower: lower speed_limits.min in the scene file",
+                    limits.speed_floor
+                ),
+            });
+        }
         warnings.extend(adjusted.warnings.iter().cloned());
         if !adjusted.adjusted.is_empty() {
             warnings.push(format!(
