@@ -251,6 +251,8 @@ pub const SPEED: &[Phrase] = &[
     rel("gently", Slower, false),
     rel("gingerly", Slower, false),
     rel("at a crawl", Slower, false),
+    rel("half as fast", Slower, true),
+    rel("half as quickly", Slower, true),
     pred("slow down", Slower),
     pred("decelerate", Slower),
     pred("reduce the speed", Slower),
@@ -660,6 +662,12 @@ pub const QUANTITIES: &[(&str, Sense)] = &[
     ("elevation", UP),
 ];
 
+/// Whether `word` names a quantity a command changes ("speed", "gap") or a side of the scene
+/// ("front"): after "the" it is not an object.
+pub fn is_quantity_or_side(word: &str) -> bool {
+    QUANTITIES.iter().any(|(q, _)| *q == word) || SIDES.iter().any(|(s, _)| *s == word)
+}
+
 /// Words that ask for more of a quantity ("raise the speed", "more room").
 pub const MORE_WORDS: &[&str] = &[
     "more", "up", "raise", "increase", "boost", "bump", "higher", "add", "extra", "widen",
@@ -671,7 +679,7 @@ pub const MORE_WORDS: &[&str] = &[
 pub const LESS_WORDS: &[&str] = &[
     "less", "down", "lower", "reduce", "cut", "decrease", "drop", "smaller", "narrow", "tighten",
     "shrink", "minimum", "min", "lessen", "limit", "off", "back", "fewer", "trim", "lose", "low",
-    "tone", "dial", "relax", "ease", "slacken", "close", "shave",
+    "tone", "dial", "relax", "ease", "slacken", "close", "shave", "half", "halve",
 ];
 
 /// Words before a plain phrase that make it a complaint ("too far to the front" means back).
@@ -896,7 +904,15 @@ fn scan(text: &str) -> Scan {
         // "right next to", "right by", "up against": "just", not a side, unless a longer
         // phrase of the table starts here ("right next to").
         let next_to = |k: usize| is(k, &["next"]) && is(k + 1, &["to"]);
-        let just = (w[i] == "right" && (is(i + 1, AFTER_JUST) || next_to(i + 1)))
+        // "move it right by a bit" is a side with an amount, not "just by".
+        let amount = |k: usize| {
+            is(
+                k,
+                &["slightly", "somewhat", "some", "more", "further", "abit"],
+            ) || (is(k, &["a"]) && is(k + 1, &["bit", "little", "touch", "tad", "notch", "hair"]))
+        };
+        let just = (w[i] == "right"
+            && ((is(i + 1, AFTER_JUST) && !amount(i + 2)) || next_to(i + 1)))
             || (w[i] == "up" && (is(i + 1, &["against", "alongside", "beside"]) || next_to(i + 1)));
         if just && hit.is_none_or(|(ws, _)| ws.len() == 1) {
             i += 1;

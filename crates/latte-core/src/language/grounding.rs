@@ -93,7 +93,9 @@ pub fn reference_phrases(command: &str) -> Vec<String> {
             let generic = [
                 "thing", "one", "object", "item", "stuff", "there", "here", "over",
             ];
-            if !phrase.iter().all(|w| generic.contains(w)) {
+            // "the speed", "the gap", "the front": what the command changes, not an object.
+            let quantity = phrase.len() == 1 && crate::lexicon::is_quantity_or_side(phrase[0]);
+            if !quantity && !phrase.iter().all(|w| generic.contains(w)) {
                 out.push(phrase.join(" "));
             }
         }

@@ -185,8 +185,22 @@ fn quantities_descriptions_and_sides_read_as_people_mean_them() {
         ("could you go slower", false, Slower),
         ("the speed is too high near the cup", true, Slower),
         ("crawling past the cup", true, Slower),
+        ("half the speed", false, Slower),
+        ("halve the speed near the cup", true, Slower),
+        ("half as fast near the cup", true, Slower),
+        ("double the speed", false, Faster),
+        ("move the whole path right by a bit", false, RIGHT),
+        ("go right a little", false, RIGHT),
     ];
     assert_reads(cases);
+}
+
+#[test]
+fn the_speed_or_a_side_after_the_is_not_an_object() {
+    use crate::language::grounding::reference_phrases;
+    assert!(reference_phrases("half the speed").is_empty());
+    assert!(reference_phrases("move toward the front").is_empty());
+    assert_eq!(reference_phrases("reduce the gap to the cup"), ["cup"]);
 }
 
 #[test]
