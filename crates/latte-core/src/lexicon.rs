@@ -229,6 +229,12 @@ pub const DISTANCE: &[Phrase] = &[
     pred("swerve around", Away),
     pred("dodge", Away),
     pred("shy away from", Away),
+    rel("within an inch of", Toward, false),
+    rel("within a hair of", Toward, false),
+    rel("within reach of", Toward, false),
+    pred("come up to", Toward),
+    pred("walk up to", Toward),
+    pred("drive up to", Toward),
     complaint("too close to", Away),
     complaint("too near", Away),
     complaint("too near to", Away),
@@ -337,6 +343,10 @@ pub const SPEED: &[Phrase] = &[
     complaint("too slow", Faster),
     complaint("too slowly", Faster),
     complaint("too sluggish", Faster),
+    rel("speedy", Faster, false),
+    rel("speedily", Faster, false),
+    pred("chop chop", Faster),
+    pred("pedal to the metal", Faster),
 ];
 
 /// Cartesian phrases; transitive verbs put "the path" before relations.
@@ -357,6 +367,9 @@ pub const DIRECTION: &[Phrase] = &[
     rel("over to the right", RIGHT, false),
     rel("on the right", RIGHT, false),
     rel("on the right side", RIGHT, false),
+    rel("starboard", RIGHT, false),
+    rel("to starboard", RIGHT, false),
+    rel("to port", LEFT, false),
     rel("forward", FRONT, false),
     rel("forwards", FRONT, false),
     rel("ahead", FRONT, false),
@@ -829,6 +842,22 @@ fn entries() -> &'static [(Vec<String>, Token)] {
 /// distance phrases when the command names an object, then directions), flipped by a negation
 /// before a plain phrase, and the intensity. `None` when no phrase of the table occurs.
 pub fn read(text: &str, names_object: bool) -> Option<LexicalReading> {
+    // "the speed is fine but stay further from the cup": what follows "but" is the request;
+    // "but not near the cup" is an exception to it, not a request of its own.
+    let lower = text.to_lowercase();
+    if let Some(at) = lower.rfind(" but ") {
+        let after = &text[at + " but ".len()..];
+        let exception = words(after)
+            .first()
+            .is_some_and(|w| matches!(w.as_str(), "not" | "never" | "except"));
+        if let Some(r) = read_clause(after, names_object).filter(|_| !exception) {
+            return Some(r);
+        }
+    }
+    read_clause(text, names_object)
+}
+
+fn read_clause(text: &str, names_object: bool) -> Option<LexicalReading> {
     let Scan {
         found, strength, ..
     } = scan(text);

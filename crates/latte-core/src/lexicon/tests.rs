@@ -191,6 +191,14 @@ fn quantities_descriptions_and_sides_read_as_people_mean_them() {
         ("double the speed", false, Faster),
         ("move the whole path right by a bit", false, RIGHT),
         ("go right a little", false, RIGHT),
+        ("speed is fine but stay further from the cup", true, Away),
+        ("slow down, but not near the cup", true, Slower),
+        ("get within an inch of the cup", true, Toward),
+        ("come up to the cup", true, Toward),
+        ("too speedy", false, Slower),
+        ("chop chop", false, Faster),
+        ("starboard a bit", false, RIGHT),
+        ("to port a little", false, LEFT),
     ];
     assert_reads(cases);
 }
