@@ -71,10 +71,17 @@ pub struct ModelConfig {
     /// (`intent::Effect`) a command asks for: what the model understood, and how sure it is.
     #[serde(default)]
     pub intent_head: bool,
+    /// The parallel decoder's queries also carry the unit direction to the referred object,
+    /// which a distance change moves each waypoint along; without it the network learned a
+    /// translation toward the object, which moves a path that passes close to the object away
+    /// from it.
+    #[serde(default)]
+    pub query_direction: bool,
 }
 
 /// Per-waypoint query inputs of the parallel decoder: waypoint (4), offset to the referred
-/// object (3), its distance, the locality factor and locality minus distance.
+/// object (3), its distance, the locality factor and locality minus distance; with
+/// `query_direction`, the unit offset (3) after them.
 pub const QUERY_DIM: usize = 10;
 
 impl ModelConfig {
@@ -148,7 +155,7 @@ impl ModelConfig {
     }
 
     pub fn query_dim(&self) -> usize {
-        QUERY_DIM
+        QUERY_DIM + if self.query_direction { 3 } else { 0 }
     }
 
     fn base(d_model: usize, heads: usize, enc_layers: usize, dec_layers: usize) -> Self {
@@ -169,6 +176,7 @@ impl ModelConfig {
             pre_norm: true,
             concat_features: false,
             intent_head: false,
+            query_direction: false,
         }
     }
 
@@ -191,6 +199,7 @@ impl ModelConfig {
             decoder: DecoderKind::Parallel,
             concat_features: true,
             intent_head: true,
+            query_direction: true,
             ..Self::base(128, 4, 1, 3)
         }
     }

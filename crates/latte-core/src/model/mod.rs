@@ -102,6 +102,7 @@ pub fn make_batch(inputs: &[&ModelInput], cfg: &ModelConfig, device: &Device) ->
                 std::array::from_fn(|c| w[c] - referent[c])
             };
             let dist = crate::trajectory::norm3(rel);
+            let unit = rel.map(|c| c / dist.max(1e-6));
             let vals = [
                 w[0],
                 w[1],
@@ -113,7 +114,9 @@ pub fn make_batch(inputs: &[&ModelInput], cfg: &ModelConfig, device: &Device) ->
                 dist,
                 inp.locality,
                 inp.locality - dist,
-            ];
+            ]
+            .into_iter()
+            .chain(unit.into_iter().filter(|_| cfg.query_direction));
             for (dst, v) in qr.iter_mut().zip(vals) {
                 *dst = v as f32;
             }

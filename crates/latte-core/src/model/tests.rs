@@ -283,3 +283,50 @@ fn outputs_are_finite_for_extreme_inputs() {
         assert!(out.iter().all(|v| v.is_finite()), "{decoder:?}");
     }
 }
+
+#[test]
+fn queries_carry_the_unit_direction_to_the_referred_object_when_configured() {
+    let with = tiny(DecoderKind::Parallel);
+    assert!(
+        with.query_direction,
+        "the small preset carries the direction"
+    );
+    let without = ModelConfig {
+        query_direction: false,
+        ..with.clone()
+    };
+    let input = ModelInput {
+        text: fake_text("", with.text_dim),
+        locality: 0.5,
+        grounding: vec![1.0, 0.0],
+        objects: vec![[0.0, 0.0, 0.0], [0.2, 0.2, 0.2]],
+        waypoints: (0..40)
+            .map(|i| Waypoint::new([0.01 * i as f64 - 0.2, 0.1, 0.0], 0.0))
+            .collect(),
+    };
+    let queries = |cfg: &ModelConfig| {
+        let b = make_batch(&[&input], cfg, &Device::Cpu).unwrap();
+        b.query_features
+            .squeeze(0)
+            .unwrap()
+            .to_vec2::<f32>()
+            .unwrap()
+    };
+    let (q, q0) = (queries(&with), queries(&without));
+    assert_eq!((q[0].len(), q0[0].len()), (13, 10));
+    for (i, (row, row0)) in q.iter().zip(&q0).enumerate() {
+        assert_eq!(
+            &row[..10],
+            &row0[..],
+            "the first ten features are unchanged"
+        );
+        let p = input.waypoints[i].position;
+        let d = (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt();
+        for c in 0..3 {
+            assert!(
+                (row[10 + c] as f64 - p[c] / d).abs() < 1e-5,
+                "waypoint {i}, axis {c}"
+            );
+        }
+    }
+}
