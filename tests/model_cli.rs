@@ -28,6 +28,34 @@ fn generate(path: &std::path::Path, n: usize, seed: u64) {
     assert!(st.success());
 }
 
+/// `latte train --preset small` on `train`/`val` into `out`, batches of 16, with `extra` flags.
+fn train_tiny(
+    train: &std::path::Path,
+    val: &std::path::Path,
+    out: &std::path::Path,
+    extra: &[&str],
+) {
+    run_ok(
+        latte()
+            .args([
+                "train",
+                "--preset",
+                "small",
+                "--batch-size",
+                "16",
+                "--val-samples",
+                "32",
+            ])
+            .args(extra)
+            .arg("--data")
+            .arg(train)
+            .arg("--val")
+            .arg(val)
+            .arg("--out")
+            .arg(out),
+    );
+}
+
 #[test]
 fn train_then_eval_a_tiny_model() {
     let dir = out_dir("train");
@@ -36,27 +64,11 @@ fn train_then_eval_a_tiny_model() {
     generate(&val, 32, 2);
     let model = dir.join("tiny.safetensors");
     let _ = std::fs::remove_file(&model);
-    run_ok(
-        latte()
-            .args([
-                "train",
-                "--preset",
-                "small",
-                "--minutes",
-                "0.15",
-                "--eval-every",
-                "4",
-                "--batch-size",
-                "16",
-                "--val-samples",
-                "32",
-                "--data",
-            ])
-            .arg(&train)
-            .arg("--val")
-            .arg(&val)
-            .arg("--out")
-            .arg(&model),
+    train_tiny(
+        &train,
+        &val,
+        &model,
+        &["--minutes", "0.15", "--eval-every", "4"],
     );
     assert!(model.exists() && model.with_extension("json").exists());
     let card: serde_json::Value =
@@ -101,33 +113,21 @@ fn train_then_eval_a_tiny_model() {
     // the model it started from.
     let tuned = dir.join("tuned.safetensors");
     let _ = std::fs::remove_file(&tuned);
-    run_ok(
-        latte()
-            .args([
-                "train",
-                "--preset",
-                "small",
-                "--minutes",
-                "0.05",
-                "--eval-every",
-                "2",
-            ])
-            .args([
-                "--batch-size",
-                "16",
-                "--val-samples",
-                "32",
-                "--lr",
-                "1e-12",
-                "--data",
-            ])
-            .arg(&train)
-            .arg("--val")
-            .arg(&val)
-            .arg("--init")
-            .arg(&model)
-            .arg("--out")
-            .arg(&tuned),
+    let init = model.to_str().unwrap();
+    train_tiny(
+        &train,
+        &val,
+        &tuned,
+        &[
+            "--minutes",
+            "0.05",
+            "--eval-every",
+            "2",
+            "--lr",
+            "1e-12",
+            "--init",
+            init,
+        ],
     );
     let mse = |weights: &std::path::Path| -> f64 {
         let out = run_ok(
