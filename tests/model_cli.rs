@@ -529,3 +529,38 @@ fn faster_at_the_speed_limit_is_reported_as_impossible() {
     );
     assert!(!String::from_utf8_lossy(&out.stdout).contains("cannot go faster"));
 }
+
+/// A change near an object that the locality does not reach from the path says so, for both
+/// engines, and names the locality it would take.
+#[test]
+fn an_object_beyond_the_locality_is_reported() {
+    let scene = root().join("scenes/tabletop.ron");
+    let warnings = |engine: &str, locality: &str| {
+        let out = run_ok(
+            latte()
+                .args([
+                    "apply",
+                    "--engine",
+                    engine,
+                    "--command",
+                    "go slower near the laptop",
+                ])
+                .args(["--locality", locality, "--scene"])
+                .arg(&scene),
+        );
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        v["warnings"].to_string()
+    };
+    for engine in ["field", "model"] {
+        let far = warnings(engine, "0.05");
+        assert!(
+            far.contains("nothing near the laptop changes")
+                && far.contains("raise the locality above"),
+            "{engine}: {far}"
+        );
+        assert!(
+            !warnings(engine, "0.5").contains("nothing near"),
+            "{engine}"
+        );
+    }
+}

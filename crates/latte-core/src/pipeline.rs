@@ -376,6 +376,27 @@ impl Pipeline {
             ));
             acted = false;
         }
+        // A change near an object reaches only `locality` from it (the generator's fields and
+        // the model's kept change alike): an object beyond that from every waypoint gets none.
+        if let (Some(effect), Some(i)) = (
+            understanding.as_ref().map(|u| u.effect()),
+            grounding.referred,
+        ) && acted
+            && effect.needs_object()
+        {
+            let gap = framed
+                .input
+                .waypoints
+                .iter()
+                .map(|w| crate::trajectory::distance3(w.position, framed.objects[i]))
+                .fold(f64::INFINITY, f64::min);
+            if gap >= req.locality {
+                warnings.push(format!(
+                    "nothing near the {} changes: it is {gap:.2} from the path, farther than the locality {:.2} reaches (both in the model frame); raise the locality above {gap:.2}",
+                    names[i], req.locality
+                ));
+            }
+        }
         // Unchanged means unchanged: no round trip through the model frame.
         let from_model = acted.then(|| framed.frame.from_model(&predicted_model));
         // The network's output is checked against its own reading of the command: a path that
