@@ -62,6 +62,29 @@ fn every_generated_command_reads_back_as_its_own_meaning() {
     );
 }
 
+/// The paper's own templates are commands too: each reads as the change it was made for.
+#[test]
+fn every_paper_template_reads_as_its_own_meaning() {
+    let names = names();
+    let mut wrong = Vec::new();
+    for change_type in crate::vocab::ChangeType::ALL {
+        for i in 0..crate::vocab::label_count(change_type, names.len()) {
+            let label = crate::vocab::label_at(change_type, &names, i);
+            let sense = sense_of(&label.field);
+            let got = read(&label.text, label.field.object().is_some()).map(|r| r.sense);
+            if got != Some(sense) {
+                wrong.push(format!("{:?} → {got:?} (want {sense:?})", label.text));
+            }
+        }
+    }
+    assert!(
+        wrong.is_empty(),
+        "{} misread:\n{}",
+        wrong.len(),
+        wrong.join("\n")
+    );
+}
+
 #[test]
 fn generation_is_deterministic_and_varied() {
     let names = names();
@@ -199,6 +222,8 @@ fn quantities_descriptions_and_sides_read_as_people_mean_them() {
         ("chop chop", false, Faster),
         ("starboard a bit", false, RIGHT),
         ("to port a little", false, LEFT),
+        ("drop it", false, DOWN),
+        ("drop the speed", false, Slower),
     ];
     assert_reads(cases);
 }
