@@ -431,7 +431,6 @@ pub const DIRECTION: &[Phrase] = &[
     pred("sink", DOWN),
     pred("lower the path", DOWN),
     pred("drop the path", DOWN),
-    pred("drop it", DOWN),
     pred("drop down", DOWN),
     pred("lose height", DOWN),
     complaint("too far left", RIGHT),

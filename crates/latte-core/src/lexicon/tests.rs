@@ -222,7 +222,7 @@ fn quantities_descriptions_and_sides_read_as_people_mean_them() {
         ("chop chop", false, Faster),
         ("starboard a bit", false, RIGHT),
         ("to port a little", false, LEFT),
-        ("drop it", false, DOWN),
+        ("drop down a bit", false, DOWN),
         ("drop the speed", false, Slower),
     ];
     assert_reads(cases);
