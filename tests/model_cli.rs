@@ -229,9 +229,8 @@ fn intent_eval_scores_each_effect_before_and_after_post_processing() {
     assert!(String::from_utf8_lossy(&bad.stderr).contains("intent.jsonl:1"));
 }
 
-/// The model never moves the path the opposite way of what it read: on the floor scene it
-/// reads "closer to the crate" but its network pushes the path away; the pipeline notices, leaves
-/// the path unchanged and says so.
+/// The shipped model, on the floor scene's crate (which the network that shipped before it
+/// got wrong), never moves the path away for "closer".
 #[test]
 fn the_model_never_acts_against_its_own_reading() {
     use latte_core::intent::{Effect, Outcome, judge};
@@ -239,7 +238,6 @@ fn the_model_never_acts_against_its_own_reading() {
     let scene = common::scene("floor");
     let crate_at = position_of(&scene, "crate");
     let pipeline = builtin_pipeline();
-    let mut refused = 0;
     for command in [
         "stay closer to the crate",
         "pass a bit closer to the crate",
@@ -247,36 +245,14 @@ fn the_model_never_acts_against_its_own_reading() {
         "keep a smaller distance from the crate",
     ] {
         let edit = pipeline.edit(&EditRequest::new(&scene, command)).unwrap();
-        let moved = judge(
-            Effect::Closer,
-            &edit.original,
-            &edit.predicted,
-            Some(crate_at),
-        );
-        assert_ne!(
-            moved,
-            Outcome::Opposite,
-            "{command:?} moved away from the crate"
-        );
-        if edit
-            .warnings
-            .iter()
-            .any(|w| w.contains("moves the opposite way"))
-        {
-            refused += 1;
-            assert_eq!(moved, Outcome::Unmoved);
-            assert!(
-                edit.warnings
-                    .iter()
-                    .any(|w| w.contains("closer to the crate"))
+        for path in [&edit.predicted, &edit.modified] {
+            assert_ne!(
+                judge(Effect::Closer, &edit.original, path, Some(crate_at)),
+                Outcome::Opposite,
+                "{command:?} moved away from the crate"
             );
         }
     }
-    // With the shipped weights the network gets these wrong; the check is what stops them.
-    assert!(
-        refused > 0,
-        "no command needed the check: update this test's premise"
-    );
 }
 
 /// Both engines read a command with the lexicon first: the model is given the paper's template
@@ -379,46 +355,6 @@ fn position_of(scene: &latte_core::scene::Scene, name: &str) -> [f64; 3] {
         .find(|o| o.name == name)
         .unwrap()
         .position
-}
-
-/// Post-processing cannot turn an edit into its opposite: on the floor scene the network sinks
-/// the path toward the floor and in on the crate for "further"; flattened onto the ground robot's
-/// plane that would be closer, so the path is left unchanged with a warning.
-#[test]
-fn the_final_path_never_moves_against_the_reading() {
-    use latte_core::intent::{Effect, Outcome, judge};
-    use latte_core::pipeline::EditRequest;
-    let scene = common::scene("floor");
-    let crate_at = position_of(&scene, "crate");
-    let pipeline = builtin_pipeline();
-    let mut refused = 0;
-    for command in [
-        "stay further away from the crate",
-        "keep off the crate",
-        "get further from the crate",
-        "more clearance around the crate",
-    ] {
-        let edit = pipeline.edit(&EditRequest::new(&scene, command)).unwrap();
-        let moved = judge(
-            Effect::Further,
-            &edit.original,
-            &edit.modified,
-            Some(crate_at),
-        );
-        assert_ne!(
-            moved,
-            Outcome::Opposite,
-            "{command:?} ended closer to the crate"
-        );
-        refused += edit
-            .warnings
-            .iter()
-            .any(|w| w.contains("after the constraints")) as usize;
-    }
-    assert!(
-        refused > 0,
-        "no command needed the check: update this test's premise"
-    );
 }
 
 /// "Slower near the X" changes speeds only, and only within the locality radius of the X: the
@@ -561,6 +497,131 @@ fn an_object_beyond_the_locality_is_reported() {
         assert!(
             !warnings(engine, "0.5").contains("nothing near"),
             "{engine}"
+        );
+    }
+}
+
+/// A network that ignores its input: every waypoint but the first moves by `shift`
+/// (model frame, `[x, y, z, v]`), and its intent head reads `reads` with near certainty. The
+/// checks that stop a wrong move must not depend on the shipped model making one.
+fn rigged_pipeline(
+    name: &str,
+    shift: [f32; 4],
+    reads: latte_core::intent::Effect,
+) -> latte_core::pipeline::Pipeline {
+    use candle_core::{DType, Device, Tensor};
+    use candle_nn::{VarBuilder, VarMap};
+    use latte_core::model::{Latte, LoadedModel, ModelCard, ModelConfig};
+    let cfg = ModelConfig::small();
+    let vm = VarMap::new();
+    Latte::new(VarBuilder::from_varmap(&vm, DType::F32, &Device::Cpu), &cfg).unwrap();
+    for (var_name, var) in vm.data().lock().unwrap().iter() {
+        let value = match var_name.as_str() {
+            "out.bias" => Tensor::new(&shift, &Device::Cpu).unwrap(),
+            "intent1.bias" => {
+                let logits: Vec<f32> = latte_core::intent::Effect::ALL
+                    .iter()
+                    .map(|&e| if e == reads { 20.0 } else { 0.0 })
+                    .collect();
+                Tensor::new(logits.as_slice(), &Device::Cpu).unwrap()
+            }
+            _ => var.zeros_like().unwrap(),
+        };
+        var.set(&value).unwrap();
+    }
+    let path = out_dir("rigged").join(format!("{name}.safetensors"));
+    let card = ModelCard {
+        config: cfg,
+        sentence_encoder: "sentence-transformers/all-MiniLM-L6-v2".into(),
+        training: serde_json::Value::Null,
+    };
+    latte_core::model::save(&vm, &card, &path).unwrap();
+    latte_core::pipeline::Pipeline::new(
+        common::encoder(),
+        Some(std::sync::Arc::new(LoadedModel::load(&path).unwrap())),
+    )
+    .unwrap()
+}
+
+/// Check 2: a path that moves against the model's own reading is not acted on.
+#[test]
+fn a_network_that_moves_against_its_reading_is_not_acted_on() {
+    use latte_core::intent::Effect;
+    use latte_core::pipeline::EditRequest;
+    let scene = common::scene("tabletop");
+    // Reads "left", moves right; the lexicon cannot read the command, so the head decides.
+    let pipeline = rigged_pipeline("right-reads-left", [0.05, 0.0, 0.0, 0.0], Effect::Left);
+    let edit = pipeline
+        .edit(&EditRequest::new(&scene, "frobnicate"))
+        .unwrap();
+    assert!(
+        edit.warnings
+            .iter()
+            .any(|w| w.contains("moves the opposite way")),
+        "{:?}",
+        edit.warnings
+    );
+    assert_eq!(edit.modified.waypoints, edit.original.waypoints);
+    // The same network, reading what it does, acts.
+    let honest = rigged_pipeline("right-reads-right", [0.05, 0.0, 0.0, 0.0], Effect::Right);
+    let edit = honest
+        .edit(&EditRequest::new(&scene, "frobnicate"))
+        .unwrap();
+    assert!(
+        edit.modified.waypoints[20].position[0] > edit.original.waypoints[20].position[0] + 0.01
+    );
+}
+
+/// Check 3: post-processing cannot turn an edit into its opposite. On the floor scene a path
+/// that sinks (away from the crate's centre, above the ground robot's plane) while moving in
+/// toward the crate is further in 3-D, but flattened onto the plane it is closer.
+#[test]
+fn the_final_path_never_moves_against_the_reading() {
+    use latte_core::intent::{Effect, Outcome, judge};
+    use latte_core::pipeline::EditRequest;
+    let scene = common::scene("floor");
+    let crate_at = position_of(&scene, "crate");
+    let pipeline = rigged_pipeline("sink-toward", [0.0, 0.02, -0.1, 0.0], Effect::Further);
+    let edit = pipeline
+        .edit(&EditRequest::new(
+            &scene,
+            "stay further away from the crate",
+        ))
+        .unwrap();
+    // The engine's own path passed check 2 (it is not closer in 3-D); the final one would be.
+    assert!(
+        !edit
+            .warnings
+            .iter()
+            .any(|w| w.contains("moves the opposite way")),
+        "{:?}",
+        edit.warnings
+    );
+    assert!(
+        edit.warnings
+            .iter()
+            .any(|w| w.contains("after the constraints")),
+        "{:?}",
+        edit.warnings
+    );
+    assert_eq!(edit.modified.waypoints, edit.original.waypoints);
+    // The shipped model, on commands it once got wrong there, never ends closer either.
+    let shipped = builtin_pipeline();
+    for command in [
+        "stay further away from the crate",
+        "keep off the crate",
+        "get further from the crate",
+    ] {
+        let edit = shipped.edit(&EditRequest::new(&scene, command)).unwrap();
+        assert_ne!(
+            judge(
+                Effect::Further,
+                &edit.original,
+                &edit.modified,
+                Some(crate_at)
+            ),
+            Outcome::Opposite,
+            "{command:?} ended closer to the crate"
         );
     }
 }

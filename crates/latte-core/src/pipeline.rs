@@ -447,15 +447,11 @@ impl Pipeline {
         // (An original the limits themselves slow down is not the edit's doing.)
         let read = understanding.as_ref().map(|u| u.effect()).filter(|_| acted);
         let object = grounding.referred.map(|i| req.scene.objects[i].position);
-        let opposite = |t: &Trajectory, read: Effect| {
-            crate::intent::judge(read, &framed.original, t, object)
-                == crate::intent::Outcome::Opposite
-        };
         if let Some(read) = read
-            && opposite(&modified, read)
+            && moves_against(read, &framed.original, &modified, object)
         {
             let unchanged = finish(&framed.original);
-            if !opposite(&unchanged.1, read) {
+            if !moves_against(read, &framed.original, &unchanged.1, object) {
                 let referred = grounding.referred.map(|i| names[i].as_str());
                 warnings.push(format!(
                     "after the constraints the path for \"{command}\" would move opposite to \"{}\"; the trajectory is unchanged: try the other engine",
@@ -667,6 +663,18 @@ impl Pipeline {
             }
         }
     }
+}
+
+/// Whether `path` moves the opposite way of `read`, as `latte eval --intent` judges it. The
+/// final path is refused when it does and the unchanged path, through the same constraints,
+/// does not (an original the limits themselves change is not the edit's doing).
+fn moves_against(
+    read: Effect,
+    original: &Trajectory,
+    path: &Trajectory,
+    object: Option<[f64; 3]>,
+) -> bool {
+    crate::intent::judge(read, original, path, object) == crate::intent::Outcome::Opposite
 }
 
 /// The network's output with only what `effect` changes kept (`confine::to_effect`).
