@@ -288,13 +288,7 @@ fn the_model_is_given_the_template_of_what_the_lexicon_read() {
                 ..EditRequest::new(&floor, "go up a bit")
             })
             .unwrap();
-        assert!(
-            edit.warnings
-                .iter()
-                .any(|w| w.contains("drives on the ground")),
-            "{:?}",
-            edit.warnings
-        );
+        assert!(warns(&edit, "drives on the ground"), "{:?}", edit.warnings);
         assert_eq!(
             judge(Effect::Up, &edit.original, &edit.modified, None),
             Outcome::Unmoved
@@ -403,6 +397,19 @@ fn a_speed_change_near_an_object_stays_near_it() {
     }
 }
 
+/// The warnings of `latte apply --engine ENGINE --command COMMAND [EXTRA] --scene SCENE`, as JSON.
+fn apply_warnings(scene: &std::path::Path, engine: &str, command: &str, extra: &[&str]) -> String {
+    let out = run_ok(
+        latte()
+            .args(["apply", "--engine", engine, "--command", command])
+            .args(extra)
+            .arg("--scene")
+            .arg(scene),
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    v["warnings"].to_string()
+}
+
 /// A path that already runs at the scene's top speed cannot go faster: the edit says so, names
 /// the setting to change, and `latte eval --intent` counts the run as one the platform cannot do.
 #[test]
@@ -417,20 +424,7 @@ fn faster_at_the_speed_limit_is_reported_as_impossible() {
     // The warehouse drone flies at 1.0 m/s, the default top speed.
     let scene = root().join("assets/eval/scenes/warehouse.ron");
     for engine in ["field", "model"] {
-        let out = run_ok(
-            latte()
-                .args([
-                    "apply",
-                    "--engine",
-                    engine,
-                    "--command",
-                    "go faster",
-                    "--scene",
-                ])
-                .arg(&scene),
-        );
-        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-        let warnings = v["warnings"].to_string();
+        let warnings = apply_warnings(&scene, engine, "go faster", &[]);
         assert!(
             warnings.contains("cannot go faster") && warnings.contains("speed_limits.max"),
             "{engine}: {warnings}"
@@ -451,19 +445,8 @@ fn faster_at_the_speed_limit_is_reported_as_impossible() {
         );
     }
     // The tabletop arm has room to speed up: no such warning there.
-    let out = run_ok(
-        latte()
-            .args([
-                "apply",
-                "--engine",
-                "field",
-                "--command",
-                "go faster",
-                "--scene",
-            ])
-            .arg(root().join("scenes/tabletop.ron")),
-    );
-    assert!(!String::from_utf8_lossy(&out.stdout).contains("cannot go faster"));
+    let tabletop = root().join("scenes/tabletop.ron");
+    assert!(!apply_warnings(&tabletop, "field", "go faster", &[]).contains("cannot go faster"));
 }
 
 /// A change near an object that the locality does not reach from the path says so, for both
@@ -472,25 +455,18 @@ fn faster_at_the_speed_limit_is_reported_as_impossible() {
 fn an_object_beyond_the_locality_is_reported() {
     let scene = root().join("scenes/tabletop.ron");
     let warnings = |engine: &str, locality: &str| {
-        let out = run_ok(
-            latte()
-                .args([
-                    "apply",
-                    "--engine",
-                    engine,
-                    "--command",
-                    "go slower near the laptop",
-                ])
-                .args(["--locality", locality, "--scene"])
-                .arg(&scene),
-        );
-        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-        v["warnings"].to_string()
+        apply_warnings(
+            &scene,
+            engine,
+            "go slower near the laptop",
+            &["--locality", locality],
+        )
     };
     for engine in ["field", "model"] {
         let far = warnings(engine, "0.05");
         assert!(
-            far.contains("nothing near the laptop changes")
+            far.contains("the laptop is")
+                && far.contains("little or nothing near it changes")
                 && far.contains("raise the locality above"),
             "{engine}: {far}"
         );
@@ -499,6 +475,11 @@ fn an_object_beyond_the_locality_is_reported() {
             "{engine}"
         );
     }
+}
+
+/// Whether one of the edit's warnings contains `text`.
+fn warns(edit: &latte_core::pipeline::Edit, text: &str) -> bool {
+    edit.warnings.iter().any(|w| w.contains(text))
 }
 
 /// A network that ignores its input: every waypoint but the first moves by `shift`
@@ -555,9 +536,7 @@ fn a_network_that_moves_against_its_reading_is_not_acted_on() {
         .edit(&EditRequest::new(&scene, "frobnicate"))
         .unwrap();
     assert!(
-        edit.warnings
-            .iter()
-            .any(|w| w.contains("moves the opposite way")),
+        warns(&edit, "moves the opposite way"),
         "{:?}",
         edit.warnings
     );
@@ -597,13 +576,7 @@ fn the_final_path_never_moves_against_the_reading() {
         "{:?}",
         edit.warnings
     );
-    assert!(
-        edit.warnings
-            .iter()
-            .any(|w| w.contains("after the constraints")),
-        "{:?}",
-        edit.warnings
-    );
+    assert!(warns(&edit, "after the constraints"), "{:?}", edit.warnings);
     assert_eq!(edit.modified.waypoints, edit.original.waypoints);
     // The shipped model, on commands it once got wrong there, never ends closer either.
     let shipped = builtin_pipeline();

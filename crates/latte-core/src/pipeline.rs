@@ -392,7 +392,7 @@ impl Pipeline {
                 .fold(f64::INFINITY, f64::min);
             if gap >= req.locality {
                 warnings.push(format!(
-                    "nothing near the {} changes: it is {gap:.2} from the path, farther than the locality {:.2} reaches (both in the model frame); raise the locality above {gap:.2}",
+                    "the {} is {gap:.2} from the path, farther than the locality {:.2} reaches (both in the model frame), so little or nothing near it changes: raise the locality above {gap:.2}",
                     names[i], req.locality
                 ));
             }
