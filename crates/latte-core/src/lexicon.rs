@@ -858,7 +858,8 @@ fn entries() -> &'static [(Vec<String>, Token)] {
 pub fn read(text: &str, names_object: bool) -> Option<LexicalReading> {
     // "the speed is fine but stay further from the cup": what follows "but" is the request;
     // "but not near the cup" is an exception to it, not a request of its own.
-    let lower = text.to_lowercase();
+    // ASCII lowercasing keeps byte offsets, so `at` indexes `text` too.
+    let lower = text.to_ascii_lowercase();
     if let Some(at) = lower.rfind(" but ") {
         let after = &text[at + " but ".len()..];
         let exception = words(after)

@@ -216,6 +216,11 @@ fn quantities_descriptions_and_sides_read_as_people_mean_them() {
         ("go right a little", false, RIGHT),
         ("speed is fine but stay further from the cup", true, Away),
         ("slow down, but not near the cup", true, Slower),
+        (
+            "İ think the speed is fine BUT stay further from the cup",
+            true,
+            Away,
+        ),
         ("get within an inch of the cup", true, Toward),
         ("come up to the cup", true, Toward),
         ("too speedy", false, Slower),
