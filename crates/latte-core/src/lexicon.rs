@@ -230,6 +230,9 @@ pub const DISTANCE: &[Phrase] = &[
     pred("dodge", Away),
     pred("shy away from", Away),
     rel("within an inch of", Toward, false),
+    rel("right up to", Toward, false),
+    pred("get up to", Toward),
+    pred("go up to", Toward),
     rel("within a hair of", Toward, false),
     rel("within reach of", Toward, false),
     pred("come up to", Toward),
@@ -344,6 +347,8 @@ pub const SPEED: &[Phrase] = &[
     complaint("too slowly", Faster),
     complaint("too sluggish", Faster),
     rel("speedy", Faster, false),
+    rel("sluggish", Slower, false),
+    rel("sluggishly", Slower, false),
     rel("speedily", Faster, false),
     pred("chop chop", Faster),
     pred("pedal to the metal", Faster),
@@ -699,14 +704,15 @@ pub fn is_quantity_or_side(word: &str) -> bool {
 pub const MORE_WORDS: &[&str] = &[
     "more", "up", "raise", "increase", "boost", "bump", "higher", "add", "extra", "widen",
     "bigger", "larger", "greater", "plenty", "lots", "maximum", "max", "full", "gain", "grow",
-    "expand", "double", "high", "enlarge", "ramp",
+    "expand", "double", "high", "enlarge", "ramp", "large", "big", "wide", "huge",
 ];
 
 /// Words that ask for less of a quantity ("bring the speed down", "less room").
 pub const LESS_WORDS: &[&str] = &[
     "less", "down", "lower", "reduce", "cut", "decrease", "drop", "smaller", "narrow", "tighten",
     "shrink", "minimum", "min", "lessen", "limit", "off", "back", "fewer", "trim", "lose", "low",
-    "tone", "dial", "relax", "ease", "slacken", "close", "shave", "half", "halve",
+    "tone", "dial", "relax", "ease", "slacken", "close", "shave", "half", "halve", "small", "tiny",
+    "gentler", "calmer",
 ];
 
 /// Words before a plain phrase that make it a complaint ("too far to the front" means back).
@@ -1005,7 +1011,12 @@ fn scan(text: &str) -> Scan {
         {
             continue;
         }
-        let window = q.saturating_sub(3)..(q + 4).min(w.len());
+        // "the gap to the cup is too large": past the object, up to three words after a
+        // copula that follows the quantity.
+        let copula = (q + 1..(q + 7).min(w.len()))
+            .find(|&j| is(j, &["is", "are", "was", "seems", "feels", "looks"]));
+        let end = copula.map_or(q + 4, |c| (c + 4).max(q + 4));
+        let window = q.saturating_sub(3)..end.min(w.len());
         let change = window
             .filter(|&j| j != q)
             .filter_map(|j| {

@@ -228,6 +228,12 @@ fn quantities_descriptions_and_sides_read_as_people_mean_them() {
         ("starboard a bit", false, RIGHT),
         ("to port a little", false, LEFT),
         ("drop down a bit", false, DOWN),
+        ("the gap to the cup is too large", true, Toward),
+        ("the distance to the cup is too small", true, Away),
+        ("the speed near the cup is too high", true, Slower),
+        ("a gentler speed please", false, Slower),
+        ("not so sluggish", false, Faster),
+        ("could you get right up to the cup", true, Toward),
         ("drop the speed", false, Slower),
     ];
     assert_reads(cases);
