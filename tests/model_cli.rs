@@ -598,3 +598,28 @@ fn the_final_path_never_moves_against_the_reading() {
         );
     }
 }
+
+/// "hello" asks for nothing: neither engine guesses at it (the model's intent head had read it as
+/// "faster", 91 % sure), and the edit says why.
+#[test]
+fn a_command_with_no_word_for_a_change_leaves_the_path_alone() {
+    let scene = root().join("scenes/tabletop.ron");
+    for engine in ["model", "field"] {
+        for command in ["hello", "thanks"] {
+            let out = run_ok(
+                latte()
+                    .args(["apply", "--engine", engine, "--command", command, "--scene"])
+                    .arg(&scene),
+            );
+            let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+            assert_eq!(v["modified"], v["original"], "{engine}: {command}");
+            assert!(
+                v["warnings"]
+                    .to_string()
+                    .contains("has no word latte reads as a change"),
+                "{engine}: {command}: {}",
+                v["warnings"]
+            );
+        }
+    }
+}

@@ -858,6 +858,53 @@ fn entries() -> &'static [(Vec<String>, Token)] {
     })
 }
 
+/// Words of the table's phrases that say nothing about a change on their own.
+const FUNCTION_WORDS: &[&str] = &[
+    "the", "a", "an", "to", "of", "on", "in", "at", "by", "past", "around", "from", "for", "it",
+    "its", "you", "your", "me", "my", "we", "our", "us", "is", "are", "be", "get", "go", "keep",
+    "stay", "make", "do", "so", "as", "with", "and", "or", "that", "this", "there", "here", "up",
+    "down", "over", "out", "off", "into", "through", "when", "while", "way", "put", "take", "give",
+    "let", "bit", "little",
+];
+
+/// Whether the command has a word the table uses to ask for a change (a stem of a phrase word
+/// that is not a function word, a quantity, a word that changes one, or a side). A command
+/// with none ("hello", "asdf", "thanks") is far from everything latte was built to read: a
+/// guess by similarity or by the model's intent head is not made on it.
+pub fn has_change_word(text: &str) -> bool {
+    static VOCABULARY: std::sync::OnceLock<std::collections::HashSet<String>> =
+        std::sync::OnceLock::new();
+    let vocabulary = VOCABULARY.get_or_init(|| {
+        DISTANCE
+            .iter()
+            .chain(SPEED)
+            .chain(DIRECTION)
+            .flat_map(|p| p.text.split(' '))
+            .chain(QUANTITIES.iter().map(|(q, _)| *q))
+            .chain(MORE_WORDS.iter().copied())
+            .chain(LESS_WORDS.iter().copied())
+            .chain(SIDES.iter().map(|(s, _)| *s))
+            .filter(|w| !FUNCTION_WORDS.contains(w))
+            .flat_map(word_forms)
+            .collect()
+    });
+    words(text)
+        .iter()
+        .any(|w| word_forms(w).iter().any(|f| vocabulary.contains(f)))
+}
+
+/// A word's stem and the stems of what it may be formed from: comparatives and adverbs of a
+/// table word count as that word ("wider", "tighter", "tighten").
+fn word_forms(word: &str) -> Vec<String> {
+    let mut forms = vec![word.to_string()];
+    for (suffix, base) in [("ier", "y"), ("er", ""), ("r", ""), ("ly", ""), ("en", "")] {
+        if let Some(stem) = word.strip_suffix(suffix).filter(|s| s.len() >= 3) {
+            forms.push(format!("{stem}{base}"));
+        }
+    }
+    stems(&forms)
+}
+
 /// Reads a command with the table: the sense of its main phrase (speed phrases win, then
 /// distance phrases when the command names an object, then directions), flipped by a negation
 /// before a plain phrase, and the intensity. `None` when no phrase of the table occurs.

@@ -592,6 +592,10 @@ impl Pipeline {
                     };
                     return Ok((out, Some(understanding), true));
                 }
+                if !crate::lexicon::has_change_word(command) {
+                    warnings.push(unknown_words_warning(command));
+                    return Ok((unchanged, None, false));
+                }
                 let input = self.model_input(req, command, framed, grounding)?;
                 let understanding = model.read_intent(&input)?.map(Understanding::Model);
                 if let Some(Understanding::Model(e)) = &understanding {
@@ -624,6 +628,10 @@ impl Pipeline {
                     .field
                     .read(&self.grounder.encoder, command, names, grounding)?
                 {
+                    Some(r) if r.similarity < 1.0 && !crate::lexicon::has_change_word(command) => {
+                        warnings.push(unknown_words_warning(command));
+                        Ok((unchanged, None, false))
+                    }
                     Some(r) => {
                         // A reading by similarity to a template is a guess: the model's intent
                         // head, when there is one, reads the command too, and a confident
@@ -663,6 +671,13 @@ impl Pipeline {
             }
         }
     }
+}
+
+/// A command the table cannot read and that has none of its words for a change.
+fn unknown_words_warning(command: &str) -> String {
+    format!(
+        "\"{command}\" has no word latte reads as a change (of speed, of distance to an object, or of direction), so it is not guessed at; the trajectory is unchanged: rephrase it"
+    )
 }
 
 /// Whether `path` moves the opposite way of `read`, as `latte eval --intent` judges it. The

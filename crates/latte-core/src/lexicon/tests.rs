@@ -300,3 +300,19 @@ fn assert_reads(cases: &[(&str, bool, Sense)]) {
         .collect();
     assert!(wrong.is_empty(), "misread:\n{}", wrong.join("\n"));
 }
+
+#[test]
+fn a_command_without_a_word_for_a_change_is_not_guessed_at() {
+    for text in ["hello", "asdf", "thanks", "nice work", "what is this"] {
+        assert!(!has_change_word(text), "{text:?}");
+    }
+    // Words of the table, their comparatives and adverbs, count.
+    for text in [
+        "make a wider loop around the cup",
+        "hold tighter to the cup",
+        "ease by the cup",
+        "more altitude",
+    ] {
+        assert!(has_change_word(text), "{text:?}");
+    }
+}
