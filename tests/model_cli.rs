@@ -530,10 +530,11 @@ fn a_network_that_moves_against_its_reading_is_not_acted_on() {
     use latte_core::intent::Effect;
     use latte_core::pipeline::EditRequest;
     let scene = common::scene("tabletop");
-    // Reads "left", moves right; the lexicon cannot read the command, so the head decides.
+    // Reads "left", moves right; the lexicon cannot read the command (it has a table word,
+    // "wider", so it is not refused outright), so the head decides.
     let pipeline = rigged_pipeline("right-reads-left", [0.05, 0.0, 0.0, 0.0], Effect::Left);
     let edit = pipeline
-        .edit(&EditRequest::new(&scene, "frobnicate"))
+        .edit(&EditRequest::new(&scene, "make a wider loop"))
         .unwrap();
     assert!(
         warns(&edit, "moves the opposite way"),
@@ -544,7 +545,7 @@ fn a_network_that_moves_against_its_reading_is_not_acted_on() {
     // The same network, reading what it does, acts.
     let honest = rigged_pipeline("right-reads-right", [0.05, 0.0, 0.0, 0.0], Effect::Right);
     let edit = honest
-        .edit(&EditRequest::new(&scene, "frobnicate"))
+        .edit(&EditRequest::new(&scene, "make a wider loop"))
         .unwrap();
     assert!(
         edit.modified.waypoints[20].position[0] > edit.original.waypoints[20].position[0] + 0.01
