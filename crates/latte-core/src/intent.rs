@@ -213,7 +213,6 @@ pub fn effect_of(sample: &crate::dataset::Sample) -> Option<Effect> {
         .find(|&e| judge(e, &original, &output, position) == Outcome::AsAsked)
 }
 
-/// How `output` moved relative to `original` for `effect` (`object` for the object effects).
 /// The `NEAREST_WAYPOINTS` waypoints of `original` nearest `p`: where a change near an object
 /// is judged.
 fn nearest_waypoints(original: &Trajectory, p: [f64; 3]) -> Vec<usize> {
@@ -251,6 +250,7 @@ pub fn speed_limited(
     }
 }
 
+/// How `output` moved relative to `original` for `effect` (`object` for the object effects).
 pub fn judge(
     effect: Effect,
     original: &Trajectory,

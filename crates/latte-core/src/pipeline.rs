@@ -363,10 +363,11 @@ impl Pipeline {
         }
         let (predicted_model, understanding, mut acted) =
             self.run_engine(req, command, &framed, &names, &grounding, &mut warnings)?;
+        let effect = understanding.as_ref().map(Understanding::effect);
+        let object = grounding.referred.map(|i| req.scene.objects[i].position);
         // A ground robot moves in its plane: a vertical shift is refused, not faked.
         let ground = matches!(req.scene.platform, crate::scene::Platform::Ground { .. });
-        if let Some(shift @ (Effect::Up | Effect::Down)) =
-            understanding.as_ref().map(|u| u.effect())
+        if let Some(shift @ (Effect::Up | Effect::Down)) = effect
             && acted
             && ground
         {
@@ -378,10 +379,8 @@ impl Pipeline {
         }
         // A change near an object reaches only `locality` from it (the generator's fields and
         // the model's kept change alike): an object beyond that from every waypoint gets none.
-        if let (Some(effect), Some(i)) = (
-            understanding.as_ref().map(|u| u.effect()),
-            grounding.referred,
-        ) && acted
+        if let (Some(effect), Some(i)) = (effect, grounding.referred)
+            && acted
             && effect.needs_object()
         {
             let gap = framed
@@ -407,10 +406,7 @@ impl Pipeline {
             _ => None,
         };
         if let (Some(out), Some(read)) = (&from_model, model_read) {
-            let object = grounding.referred.map(|i| req.scene.objects[i].position);
-            if crate::intent::judge(read, &framed.original, out, object)
-                == crate::intent::Outcome::Opposite
-            {
+            if moves_against(read, &framed.original, out, object) {
                 let referred = grounding.referred.map(|i| names[i].as_str());
                 warnings.push(format!(
                     "the model read \"{command}\" as \"{}\" but its path moves the opposite way; the trajectory is unchanged: rephrase it, or try --engine field",
@@ -445,8 +441,7 @@ impl Pipeline {
         // sinks toward the floor and moves in on the crate keeps its 3-D distance; flattened
         // onto the ground it is closer).
         // (An original the limits themselves slow down is not the edit's doing.)
-        let read = understanding.as_ref().map(|u| u.effect()).filter(|_| acted);
-        let object = grounding.referred.map(|i| req.scene.objects[i].position);
+        let read = effect.filter(|_| acted);
         if let Some(read) = read
             && moves_against(read, &framed.original, &modified, object)
         {
@@ -680,9 +675,10 @@ fn unknown_words_warning(command: &str) -> String {
     )
 }
 
-/// Whether `path` moves the opposite way of `read`, as `latte eval --intent` judges it. The
-/// final path is refused when it does and the unchanged path, through the same constraints,
-/// does not (an original the limits themselves change is not the edit's doing).
+/// Whether `path` moves the opposite way of `read`, as `latte eval --intent` judges it: the
+/// network's output then is not acted on, nor a final path that does while the unchanged path,
+/// through the same constraints, does not (an original the limits change is not the edit's
+/// doing).
 fn moves_against(
     read: Effect,
     original: &Trajectory,

@@ -108,18 +108,18 @@ pub fn target_accuracy(samples: &[Sample], grounder: &Grounder) -> Result<Option
     Ok((total > 0).then(|| hits as f64 / total as f64))
 }
 
-/// What `latte apply` keeps of each prediction (`confine::to_effect`), with the effect read as
-/// the pipeline reads it (the lexicon, else the model's intent head) and the grounded object.
+/// Each prediction kept as the model engine keeps its network's change (`confine::to_effect`):
+/// to the effect the lexicon reads (else the model's intent head's best reading) and the
+/// grounded object.
 fn confined(
     model: &LoadedModel,
     samples: &[Sample],
     prepared: &[Prepared],
     preds: &[Vec<Waypoint>],
-    grounder: &Grounder,
 ) -> Result<Vec<Vec<Waypoint>>> {
     let mut out = Vec::with_capacity(preds.len());
     for ((s, p), pred) in samples.iter().zip(prepared).zip(preds) {
-        let referred = grounder.ground_names(&s.text, &s.obj_names)?.referred;
+        let referred = p.referred;
         let effect = match crate::lexicon::read(&s.text, referred.is_some()) {
             Some(r) => Some(r.sense.effect(referred.is_some())),
             None => model.read_intent(&p.input)?.map(|e| e[0].0),
@@ -196,7 +196,7 @@ pub fn evaluate(
     for m in models {
         let (preds, ms) = predict_all(m, &inputs)?;
         rows.push(row(&m.name, samples, &preds, accuracy, ms));
-        let kept = confined(m, samples, &prepared, &preds, grounder)?;
+        let kept = confined(m, samples, &prepared, &preds)?;
         rows.push(row(
             &format!("{} kept", m.name),
             samples,

@@ -109,6 +109,8 @@ impl TrainOptions {
 pub struct Prepared {
     pub input: ModelInput,
     pub target: Vec<Waypoint>,
+    /// The object grounding settled on, if any (`Grounding::referred`).
+    pub referred: Option<usize>,
     /// What the intent head should read (`intent::effect_of`); `None`: not learned from.
     pub effect: Option<crate::intent::Effect>,
 }
@@ -158,6 +160,7 @@ pub fn prepare(
                     waypoints: s.input_traj.clone(),
                 },
                 target: s.output_traj.clone(),
+                referred: g.referred,
                 effect: crate::intent::effect_of(s),
             })
         })
@@ -191,6 +194,7 @@ fn augment(p: &Prepared, rng: &mut impl Rng, shift: f64, scale: f64) -> Prepared
             ..p.input.clone()
         },
         target: p.target.iter().map(map_w).collect(),
+        referred: p.referred,
         effect: p.effect,
     }
 }
