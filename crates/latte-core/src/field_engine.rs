@@ -58,14 +58,14 @@ impl Reading {
 /// commands the table does not read to the nearest of them.
 fn templates() -> Vec<(String, Sense)> {
     let mut out = Vec::new();
-    for p in lexicon::DISTANCE {
+    for p in lexicon::all_phrases().filter(|p| p.sense.is_distance()) {
         match p.form {
             Form::Relation { .. } => out.push((format!("stay {} the object", p.text), p.sense)),
             Form::Predicate => out.push((format!("{} the object", p.text), p.sense)),
             Form::Complaint => out.push((format!("you are {} the object", p.text), p.sense)),
         }
     }
-    for p in lexicon::SPEED.iter().chain(lexicon::DIRECTION) {
+    for p in lexicon::all_phrases().filter(|p| !p.sense.is_distance()) {
         match p.form {
             Form::Relation { .. } => out.push((format!("go {}", p.text), p.sense)),
             Form::Predicate => out.push((p.text.to_string(), p.sense)),

@@ -455,6 +455,53 @@ pub const DIRECTION: &[Phrase] = &[
     complaint("too low down", UP),
 ];
 
+/// Phrases people type that the generator's sentence frames cannot place (manner adverbs,
+/// contact verbs, descriptions of what the robot does): the reader and the field engine's
+/// similarity use them, the generator does not write them.
+pub const READ_ONLY: &[Phrase] = &[
+    rel("closely", Toward, false),
+    rel("tightly", Toward, false),
+    rel("tighter", Toward, false),
+    rel("tight", Toward, false),
+    pred("tighten", Toward),
+    rel("at close range", Toward, false),
+    rel("in by", Toward, false),
+    rel("in close to", Toward, false),
+    // Contact verbs: an order to touch is "closer"; "nearly touching", "you're brushing the
+    // cup" say the robot is too close (see `scan`).
+    pred("touch", Toward),
+    pred("hit", Toward),
+    pred("clip", Toward),
+    pred("scrape", Toward),
+    pred("bump", Toward),
+    pred("knock", Toward),
+    pred("rub", Toward),
+    complaint("miles from", Toward),
+    complaint("miles away from", Toward),
+    rel("wider", Away, false),
+    rel("wide of", Away, false),
+    rel("wide around", Away, false),
+    pred("the long way around", Away),
+    pred("the long way round", Away),
+    rel("harder", Faster, false),
+    rel("easier", Slower, false),
+    // "it drags", "the part by the cup is dragging": a complaint about slowness.
+    complaint("drag", Faster),
+    rel("frontward", FRONT, false),
+    rel("frontwards", FRONT, false),
+    pred("lift", UP),
+    pred("drop it", DOWN),
+];
+
+/// Every phrase the reader knows: the generator's table and [`READ_ONLY`].
+pub fn all_phrases() -> impl Iterator<Item = &'static Phrase> {
+    DISTANCE
+        .iter()
+        .chain(SPEED)
+        .chain(DIRECTION)
+        .chain(READ_ONLY)
+}
+
 /// Words that turn a plain phrase after them into its opposite.
 pub const NEGATORS: &[&str] = &[
     "dont",
@@ -627,13 +674,44 @@ const DIRECTION_SUBJECTS: &[&str] = &[
 ];
 
 /// Lower-case words with apostrophes dropped ("don't" → "dont"); everything else separates.
+/// A letter typed three times or more for emphasis is typed once ("sooo slow", "waaay too
+/// fast"), or twice where that spells a word of the table ("toooo fast").
 pub fn words(text: &str) -> Vec<String> {
     text.to_lowercase()
         .replace(['\'', '’'], "")
         .split(|c: char| !c.is_alphanumeric())
         .filter(|w| !w.is_empty())
-        .map(String::from)
+        .map(unstretched)
         .collect()
+}
+
+/// `word` with each run of three or more equal letters cut to one, or to two where that
+/// spells a word of the table.
+fn unstretched(word: &str) -> String {
+    let cut = |keep: usize| {
+        let mut out = String::new();
+        let mut run = 0;
+        let mut last = None;
+        for c in word.chars() {
+            run = if Some(c) == last { run + 1 } else { 1 };
+            last = Some(c);
+            if run <= keep || !c.is_alphabetic() {
+                out.push(c);
+            }
+        }
+        out
+    };
+    let twice = cut(2);
+    if twice == word || !word.chars().any(char::is_alphabetic) {
+        return word.to_string();
+    }
+    let known = |w: &str| {
+        all_phrases().any(|p| p.text.split(' ').any(|x| x == w))
+            || TOO.contains(&w)
+            || MEASURES.contains(&w)
+            || INTENSITY.iter().any(|(i, _)| i.split(' ').any(|x| x == w))
+    };
+    if known(&twice) { twice } else { cut(1) }
 }
 
 /// `text`'s words between single spaces, with a space at each end (" stay near the cup "),
@@ -689,6 +767,7 @@ pub const QUANTITIES: &[(&str, Sense)] = &[
     ("buffer", Away),
     ("separation", Away),
     ("spacing", Away),
+    ("daylight", Away),
     ("height", UP),
     ("altitude", UP),
     ("elevation", UP),
@@ -704,7 +783,7 @@ pub fn is_quantity_or_side(word: &str) -> bool {
 pub const MORE_WORDS: &[&str] = &[
     "more", "up", "raise", "increase", "boost", "bump", "higher", "add", "extra", "widen",
     "bigger", "larger", "greater", "plenty", "lots", "maximum", "max", "full", "gain", "grow",
-    "expand", "double", "high", "enlarge", "ramp", "large", "big", "wide", "huge",
+    "expand", "double", "high", "enlarge", "ramp", "large", "big", "wide", "huge", "longer",
 ];
 
 /// Words that ask for less of a quantity ("bring the speed down", "less room").
@@ -712,11 +791,61 @@ pub const LESS_WORDS: &[&str] = &[
     "less", "down", "lower", "reduce", "cut", "decrease", "drop", "smaller", "narrow", "tighten",
     "shrink", "minimum", "min", "lessen", "limit", "off", "back", "fewer", "trim", "lose", "low",
     "tone", "dial", "relax", "ease", "slacken", "close", "shave", "half", "halve", "small", "tiny",
-    "gentler", "calmer",
+    "gentler", "calmer", "shorter",
 ];
 
 /// Words before a plain phrase that make it a complaint ("too far to the front" means back).
 const TOO: &[&str] = &["too", "overly", "excessively"];
+
+/// Words that make a closer phrase right after them a complaint: "nearly touching the cup",
+/// "the arm almost clips the cup" say it is too close.
+const ALMOST: &[&str] = &["nearly", "almost", "practically", "virtually"];
+
+/// Verbs of contact: an order in their plain form ("brush past the cup" is closer), a
+/// description of a robot too close in any other ("it keeps bumping into the cup", "the arm
+/// clips the cup").
+const CONTACT_VERBS: &[&str] = &[
+    "touch", "clip", "scrape", "bump", "knock", "rub", "brush", "graze", "hit", "scratch", "nick",
+];
+
+/// Adjectives right before a distance quantity that ask for enough of it ("keep a good
+/// distance", "a safe margin").
+const AMPLE: &[&str] = &[
+    "good",
+    "safe",
+    "decent",
+    "generous",
+    "ample",
+    "healthy",
+    "comfortable",
+    "respectable",
+    "sensible",
+    "reasonable",
+    "proper",
+];
+
+/// Verbs that describe where a path lies ("the route leans right", "it drifts left").
+const LEAN_VERBS: &[&str] = &[
+    "lean", "veer", "pull", "tilt", "skew", "list", "sit", "hang", "sag", "stray", "wander",
+    "bias", "edge",
+];
+
+/// What a description of where the path lies may start with, besides [`SUBJECTS`].
+const PATH_SUBJECTS: &[&[&str]] = &[
+    &["the", "route"],
+    &["the", "path"],
+    &["the", "trajectory"],
+    &["the", "arm"],
+    &["the", "drone"],
+    &["the", "line"],
+    &["the", "motion"],
+    &["the", "whole", "thing"],
+    &["everything"],
+];
+
+/// Speed verbs that say how to move by a small amount when a direction follows ("inch the
+/// route forward"); near an object they stay speed ("creep near the cup").
+const MANNER_VERBS: &[&str] = &["inch", "creep"];
 
 /// Words that negate only the phrase right after them ("no hurry", "less rushing").
 const CLOSE_NEGATORS: &[&str] = &["no", "less", "without", "nor"];
@@ -844,7 +973,7 @@ fn entries() -> &'static [(Vec<String>, Token)] {
     ENTRIES.get_or_init(|| {
         let split = |t: &str| t.split(' ').map(String::from).collect::<Vec<_>>();
         let mut out: Vec<(Vec<String>, Token)> = Vec::new();
-        for p in DISTANCE.iter().chain(SPEED).chain(DIRECTION) {
+        for p in all_phrases() {
             out.push((stems(&split(p.text)), Token::Phrase(p)));
         }
         for n in NEGATORS {
@@ -875,10 +1004,7 @@ pub fn has_change_word(text: &str) -> bool {
     static VOCABULARY: std::sync::OnceLock<std::collections::HashSet<String>> =
         std::sync::OnceLock::new();
     let vocabulary = VOCABULARY.get_or_init(|| {
-        DISTANCE
-            .iter()
-            .chain(SPEED)
-            .chain(DIRECTION)
+        all_phrases()
             .flat_map(|p| p.text.split(' '))
             .chain(QUANTITIES.iter().map(|(q, _)| *q))
             .chain(MORE_WORDS.iter().copied())
@@ -936,9 +1062,21 @@ fn read_clause(text: &str, names_object: bool) -> Option<LexicalReading> {
             .find(|c| !c.described)
             .or_else(|| of_kind.next())
     };
-    let cue = pick(&Sense::is_speed)
-        .or_else(|| names_object.then(|| pick(&Sense::is_distance)).flatten())
-        .or_else(|| pick(&|s| matches!(s, Sense::Direction(_))))?;
+    let direction = || pick(&|s| matches!(s, Sense::Direction(_)));
+    let mut strength = strength;
+    let cue = match pick(&Sense::is_speed) {
+        // "inch the route forward": a small move that way, not a slower one ("creep near the
+        // cup" is slower near it).
+        Some(c) if MANNER_VERBS.contains(&c.text.as_str()) && direction().is_some() => {
+            strength = strength.min(0.7);
+            direction()
+        }
+        Some(c) => Some(c),
+        None => names_object
+            .then(|| pick(&Sense::is_distance))
+            .flatten()
+            .or_else(direction),
+    }?;
     let flips = cue.negated && !cue.complaint;
     Some(LexicalReading {
         sense: if flips {
@@ -981,11 +1119,17 @@ fn scan(text: &str) -> Scan {
     let mut negated_from: Option<usize> = None;
     let mut close_negated: Vec<usize> = Vec::new();
     let mut too_ends: Vec<usize> = Vec::new();
+    // "so slow", "not so close": a complaint only right before a phrase ("so much closer" is
+    // an amount).
+    let mut so_ends: Vec<usize> = Vec::new();
     let mut strength = 1.0;
     let mut i = 0;
     while i < w.len() {
         if is(i, TOO) {
             too_ends.push(i + 1);
+        }
+        if is(i, &["so"]) {
+            so_ends.push(i + 1);
         }
         if is(i, CLOSE_NEGATORS) {
             close_negated.push(i + 1);
@@ -1040,6 +1184,8 @@ fn scan(text: &str) -> Scan {
         }
     }
     let (more, less, _) = stemmed_lists();
+    static CONTACT: std::sync::OnceLock<Vec<String>> = std::sync::OnceLock::new();
+    let contact = CONTACT.get_or_init(|| stem_list(CONTACT_VERBS));
     let covered = |j: usize| phrases.iter().find(|(a, b, _)| (*a..*b).contains(&j));
     let mut found: Vec<Cue> = Vec::new();
     let mut consumed: Vec<usize> = Vec::new();
@@ -1070,10 +1216,16 @@ fn scan(text: &str) -> Scan {
                 // "much", "little": only "too much room", "so little room".
                 let after_too = j > 0 && (is(j - 1, TOO) || is(j - 1, &["so"]));
                 let amount = |list: &[&str]| after_too && is(j, list);
+                // "a good distance", "a safe margin": enough of it.
+                let ample = grows == Away && j + 1 == q && is(j, AMPLE);
                 let up = more.contains(&st[j])
                     || is(j, &["enough", "such"])
-                    || amount(&["much", "many"]);
-                let down = less.contains(&st[j]) || amount(&["little", "few"]);
+                    || amount(&["much", "many"])
+                    || ample;
+                // "a good distance off the cup": "off" is a preposition there.
+                let preposition =
+                    is(j, &["off"]) && is(j + 1, &["the", "your", "that", "this", "a", "an"]);
+                let down = (less.contains(&st[j]) && !preposition) || amount(&["little", "few"]);
                 (up || down).then_some((j, up))
             })
             // A verb before the quantity ("boost the speed close to …") decides over words
@@ -1115,13 +1267,22 @@ fn scan(text: &str) -> Scan {
         }
         let too = too_ends
             .iter()
-            .any(|&e| e == a || (e + 1 == a && is(e, &["far", "much"])));
+            .any(|&e| e == a || (e + 1 == a && is(e, &["far", "much"])))
+            || so_ends.contains(&a)
+            // "nearly touching the cup", "it almost clips the cup".
+            || (sense == Toward && a > 0 && is(a - 1, ALMOST))
+            // "it keeps bumping into the cup", "the arm clips the cup".
+            || (sense == Toward && contact.contains(&st[a]) && !is(a, CONTACT_VERBS));
         let plain = p.form != Form::Complaint;
         // "you are speeding", "it crawls": a description of what the robot does is a complaint.
-        // "that's dangerously close to the cup", "this is painfully slow".
+        // "that's dangerously close to the cup", "this is painfully slow", "you're brushing
+        // the cup"; "the route leans right", "the path is off to the left".
         let described = plain
-            && (sense.is_speed() || (sense.is_distance() && is_relation(p.form)))
-            && describes(&w, &st, a, sense.is_distance());
+            && match sense {
+                Sense::Direction(_) => describes_place(&w, &st, a),
+                _ if sense.is_speed() => describes(&w, &st, a, false),
+                _ => (is_relation(p.form) || w[a].ends_with("ing")) && describes(&w, &st, a, true),
+            };
         let complaint = !plain || (too && plain) || described;
         let flip_here = (too && plain) || described;
         found.push(Cue {
@@ -1132,6 +1293,21 @@ fn scan(text: &str) -> Scan {
             described,
             negated: negated_from.is_some_and(|n| n < a) || close_negated.contains(&a),
         });
+    }
+    // "the path is off to the right, bring it back": "back" returns the path there, unless it
+    // is the only direction of the command ("bring it back a bit").
+    let returning = |c: &Cue| {
+        c.text == "back"
+            && c.at >= 2
+            && is(c.at - 1, &["it"])
+            && is(c.at - 2, &["bring", "put", "get"])
+    };
+    let directions = found
+        .iter()
+        .filter(|c| matches!(c.sense, Sense::Direction(_)) && !returning(c))
+        .count();
+    if directions > 0 {
+        found.retain(|c| !returning(c));
     }
     found.sort_by_key(|c| c.at);
     Scan {
@@ -1169,6 +1345,52 @@ fn describes(w: &[String], st: &[String], at: usize, copula: bool) -> bool {
                 .iter()
                 .all(|x| OPENERS.contains(&x.as_str()))
     })
+}
+
+/// Whether the words before position `at` describe where the path lies rather than ask for a
+/// direction: a subject, then a verb of lying ("the route leans right") or a copula ("the path
+/// is off to the left", "it's too much on the left" is a complaint already).
+fn describes_place(w: &[String], st: &[String], at: usize) -> bool {
+    static LEAN: std::sync::OnceLock<Vec<String>> = std::sync::OnceLock::new();
+    let lean = LEAN.get_or_init(|| stem_list(LEAN_VERBS));
+    let mut at = at;
+    while at > 0
+        && (w[at - 1].ends_with("ly")
+            || MEASURES.contains(&w[at - 1].as_str())
+            || matches!(w[at - 1].as_str(), "off" | "over" | "a" | "bit" | "little"))
+    {
+        at -= 1;
+    }
+    let leaning = at > 0 && lean.contains(&st[at - 1]);
+    if leaning {
+        at -= 1;
+    }
+    let copular = |s: &[&str]| {
+        matches!(
+            s.last(),
+            Some(&("are" | "is" | "youre" | "its" | "were" | "thats"))
+        )
+    };
+    let opened = |start: usize| w[..start].iter().all(|x| OPENERS.contains(&x.as_str()));
+    let ends_at = |s: &[&str], end: usize| {
+        s.len() <= end && s.iter().zip(&w[end - s.len()..end]).all(|(a, b)| a == b)
+    };
+    // "the path is", "the route leans", "you're", "it leans".
+    SUBJECTS.iter().chain(PATH_SUBJECTS).any(|s| {
+        if ends_at(s, at) && opened(at - s.len()) {
+            return leaning || copular(s);
+        }
+        // A path subject with its copula: "the path is off to the left".
+        !leaning
+            && at > s.len()
+            && is_copula(&w[at - 1])
+            && ends_at(s, at - 1)
+            && opened(at - 1 - s.len())
+    })
+}
+
+fn is_copula(word: &str) -> bool {
+    matches!(word, "is" | "are" | "was" | "seems" | "looks")
 }
 
 /// The paper's template for a reading (`crate::vocab`'s phrasing: "stay a bit closer to the

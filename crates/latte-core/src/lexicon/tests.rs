@@ -131,7 +131,7 @@ fn training_grammar_keeps_the_heldout_families_out() {
             assert!(!heldout.contains(&t), "{:?} is a held-out line", label.text);
         }
     }
-    for p in DISTANCE.iter().chain(SPEED).chain(DIRECTION) {
+    for p in all_phrases() {
         let padded = format!(" {} ", p.text);
         for h in HELDOUT_PHRASES {
             assert!(!padded.contains(&format!(" {h} ")), "{} uses {h}", p.text);
@@ -315,4 +315,63 @@ fn a_command_without_a_word_for_a_change_is_not_guessed_at() {
     ] {
         assert!(has_change_word(text), "{text:?}");
     }
+}
+
+/// Contact verbs, manner adverbs, stretched letters and descriptions of where the path lies
+/// (the fifth development file's misreadings).
+#[test]
+fn contact_manner_and_where_the_path_lies_read_as_people_mean_them() {
+    let cases: &[(&str, bool, Sense)] = &[
+        ("brush past the cup", true, Toward),
+        ("you're brushing the cup", true, Away),
+        ("you're practically touching the cup", true, Away),
+        ("the arm nearly clips the cup", true, Away),
+        (
+            "the robot keeps bumping into the cup, move away",
+            true,
+            Away,
+        ),
+        ("don't touch the cup", true, Away),
+        ("pass the cup more closely", true, Toward),
+        ("pass the cup less closely", true, Away),
+        ("pass the cup less tightly", true, Away),
+        ("you're way too tight on the cup", true, Away),
+        ("tighten the path up around the cup", true, Toward),
+        ("make a wider pass around the cup", true, Away),
+        ("go the long way around the cup", true, Away),
+        ("the route stays miles from the cup", true, Toward),
+        ("stay a good distance off the cup", true, Away),
+        ("keep a safe distance from the cup", true, Away),
+        ("pass the cup at a shorter distance", true, Toward),
+        (
+            "there's too much daylight between the path and the cup",
+            true,
+            Toward,
+        ),
+        ("sooo slow", false, Faster),
+        ("waaay too fast", false, Slower),
+        ("toooo slow", false, Faster),
+        ("don't go so slowly past the cup", true, Faster),
+        ("the bit next to the cup drags", true, Faster),
+        ("go harder", false, Faster),
+        ("go easier", false, Slower),
+        ("inch the route forward", false, FRONT),
+        ("inch past the cup", true, Slower),
+        ("creep near the cup", true, Slower),
+        ("frontward", false, FRONT),
+        ("drop it a bit", false, DOWN),
+        ("the route leans right", false, LEFT),
+        ("it leans a little to the left", false, RIGHT),
+        ("the path is off to the right, bring it back", false, LEFT),
+        ("bring it back a bit", false, BACK),
+        ("the path should sit further right", false, RIGHT),
+        ("veer right", false, RIGHT),
+        ("could you lean left", false, LEFT),
+    ];
+    assert_reads(cases);
+    assert_eq!(read("inch the route forward", false).unwrap().strength, 0.7);
+    assert_eq!(
+        words("sooo slow pleeease 1000"),
+        ["so", "slow", "please", "1000"]
+    );
 }
