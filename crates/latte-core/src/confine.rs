@@ -5,15 +5,23 @@
 //! object falls to zero at the locality radius (paper §III-D). The network only approximates
 //! this, and spreads small changes elsewhere ("slow down near the bottle" slowed the whole
 //! path). Once the command's effect is read, what falls outside that support is not what was
-//! asked, so it is taken out.
+//! asked, so it is taken out. A distance field's support is not a radius (the path's springs
+//! carry the change along it), so it is found by running that field on the input.
 
+use crate::geometry::field::{DEFAULT_ITERATIONS, relax};
 use crate::intent::Effect;
 use crate::trajectory::{Trajectory, Waypoint, distance3};
+use crate::vocab::Field;
 
 /// The near-object speed change is kept whole within `1 − TAPER` of the locality radius and
 /// tapers linearly to zero at the radius, so the cut is smooth where the generator's own
 /// change is already small (a quarter of its peak or less).
 pub const TAPER: f64 = 0.25;
+
+/// A distance change is kept whole where the generator's own field moves the path by at least
+/// this share of its largest move, and in proportion below it: waypoints it leaves still keep
+/// (almost) nothing.
+pub const SUPPORT_SHARE: f64 = 0.1;
 
 /// `output` with only the channel `effect` changes (and, for a speed change near `object`,
 /// only within `locality` of it) changed from `input`; both in the model frame.
@@ -32,14 +40,25 @@ pub fn to_effect(
         Effect::SlowerNear | Effect::FasterNear => object,
         _ => None,
     };
+    let support = match (effect, object) {
+        (Effect::Closer | Effect::Further, Some(o)) => {
+            Some(distance_support(effect, input, o, locality))
+        }
+        _ => None,
+    };
     Trajectory::new(
         input
             .waypoints
             .iter()
             .zip(&output.waypoints)
-            .map(|(a, b)| {
+            .enumerate()
+            .map(|(i, (a, b))| {
                 if !speed {
-                    return Waypoint::new(b.position, a.speed);
+                    let keep = support.as_ref().map_or(1.0, |s| s[i]);
+                    let p = std::array::from_fn(|c| {
+                        a.position[c] + keep * (b.position[c] - a.position[c])
+                    });
+                    return Waypoint::new(p, a.speed);
                 }
                 let keep = near.map_or(1.0, |o| {
                     let d = distance3(a.position, o);
@@ -49,6 +68,38 @@ pub fn to_effect(
             })
             .collect(),
     )
+}
+
+/// Per waypoint, how much of a distance change to keep (0 to 1): where the generator's field
+/// for `effect` around `object` moves the input, relative to its largest move.
+fn distance_support(
+    effect: Effect,
+    input: &Trajectory,
+    object: [f64; 3],
+    locality: f64,
+) -> Vec<f64> {
+    let sign = if effect == Effect::Closer { -1.0 } else { 1.0 };
+    let field = Field::Repel {
+        object: 0,
+        sign,
+        weight: 1.0,
+    };
+    let moved = relax(input, &field, &[object], locality, DEFAULT_ITERATIONS);
+    let shift: Vec<f64> = input
+        .waypoints
+        .iter()
+        .zip(&moved.waypoints)
+        .map(|(a, b)| distance3(a.position, b.position))
+        .collect();
+    let largest = shift.iter().copied().fold(0.0, f64::max);
+    if largest <= 0.0 {
+        // The object is beyond the locality: the generator changes nothing.
+        return vec![0.0; shift.len()];
+    }
+    shift
+        .iter()
+        .map(|s| (s / (SUPPORT_SHARE * largest)).min(1.0))
+        .collect()
 }
 
 #[cfg(test)]
@@ -120,10 +171,68 @@ mod tests {
                 (left.waypoints[i].position, left.waypoints[i].speed),
                 (o.position, a.speed)
             );
-            assert_eq!(
-                (closer.waypoints[i].position, closer.waypoints[i].speed),
-                (o.position, a.speed)
+            assert_eq!(closer.waypoints[i].speed, a.speed);
+            let (dz, full) = (
+                closer.waypoints[i].position[2] - a.position[2],
+                o.position[2] - a.position[2],
+            );
+            assert!(
+                (0.0..=full + 1e-12).contains(&dz),
+                "closer moved waypoint {i} by {dz}"
             );
         }
+    }
+
+    #[test]
+    fn a_distance_change_stays_where_the_generators_field_moves_the_path() {
+        // A long path with the object by its start: the generator's field moves the first
+        // waypoints and leaves the far end still; a network change spread over the whole path
+        // is kept only where the field acts.
+        let input = Trajectory::new(
+            (0..40)
+                .map(|i| Waypoint::new([-0.6 + 0.04 * i as f64, 0.0, 0.0], 0.1))
+                .collect(),
+        );
+        let output = shifted(&input, 0.03, 0.0);
+        let object = [-0.4, 0.1, 0.0];
+        let locality = 0.3;
+        let kept = to_effect(Effect::Further, &input, &output, Some(object), locality);
+        let truth = relax(
+            &input,
+            &Field::Repel {
+                object: 0,
+                sign: 1.0,
+                weight: 1.0,
+            },
+            &[object],
+            locality,
+            DEFAULT_ITERATIONS,
+        );
+        let mut near = 0;
+        for ((a, k), t) in input
+            .waypoints
+            .iter()
+            .zip(&kept.waypoints)
+            .zip(&truth.waypoints)
+        {
+            let moved = distance3(a.position, k.position);
+            let generator_moved = distance3(a.position, t.position);
+            if generator_moved <= 1e-4 {
+                assert!(
+                    moved < 0.03 * 0.01,
+                    "kept {moved} where the generator moves nothing"
+                );
+            }
+            if distance3(a.position, object) < 0.5 * locality {
+                assert!(
+                    (moved - 0.03).abs() < 1e-9,
+                    "the change by the object was cut: {moved}"
+                );
+                near += 1;
+            }
+        }
+        assert!(near >= 3, "the test path passes the object");
+        // The far end of the path is untouched by the generator, so the test checks the cut.
+        assert!(distance3(input.waypoints[39].position, truth.waypoints[39].position) <= 1e-4);
     }
 }

@@ -74,17 +74,43 @@ fn tiny(decoder: DecoderKind) -> ModelConfig {
     }
 }
 
-/// A random network. Its output layer is randomised too: zero-initialised (as for training), the
-/// model would ignore its inputs and the equalities below could not fail.
+/// A random network, the same on every run: candle's CPU generator cannot be seeded, so each
+/// randomly initialised variable is drawn again from a seeded generator at the scale of its
+/// fan-in (constant ones, such as layer norms, are kept). Its output layer is randomised too:
+/// zero-initialised (as for training), the model would ignore its inputs and the equalities
+/// below could not fail.
 fn net(cfg: &ModelConfig) -> (VarMap, Latte) {
+    use rand::{Rng, SeedableRng};
     let vm = VarMap::new();
     let n = Latte::new(VarBuilder::from_varmap(&vm, DType::F32, &Device::Cpu), cfg).unwrap();
-    for (name, var) in vm.data().lock().unwrap().iter() {
-        if name.starts_with("out.") {
-            let noise = Tensor::randn(0f32, 0.5, var.shape(), &Device::Cpu).unwrap();
-            var.set(&noise).unwrap();
+    let data = vm.data().lock().unwrap();
+    let mut names: Vec<&String> = data.keys().collect();
+    names.sort();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(17);
+    for name in names {
+        let var = &data[name];
+        let values: Vec<f32> = var.as_tensor().flatten_all().unwrap().to_vec1().unwrap();
+        let constant = values.iter().all(|v| *v == values[0]);
+        let out = name.starts_with("out.");
+        if constant && !out {
+            continue;
         }
+        let dims = var.shape().dims();
+        let fan_in: usize = dims.iter().skip(1).product::<usize>().max(1);
+        // Uniform with the variance of N(0, 1/fan_in), or N(0, 0.5²) for the output layer.
+        let std = if out {
+            0.5
+        } else {
+            (1.0 / fan_in as f64).sqrt()
+        };
+        let bound = 3f64.sqrt() * std;
+        let drawn: Vec<f32> = (0..values.len())
+            .map(|_| rng.random_range(-bound..bound) as f32)
+            .collect();
+        var.set(&Tensor::from_vec(drawn, var.shape(), &Device::Cpu).unwrap())
+            .unwrap();
     }
+    drop(data);
     (vm, n)
 }
 
