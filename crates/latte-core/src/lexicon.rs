@@ -476,6 +476,14 @@ pub const READ_ONLY: &[Phrase] = &[
     pred("bump", Toward),
     pred("knock", Toward),
     pred("rub", Toward),
+    pred("collide with", Toward),
+    pred("crash into", Toward),
+    pred("run into", Toward),
+    rel("cut close to", Toward, false),
+    rel("cut it close to", Toward, false),
+    rel("on top of", Toward, false),
+    pred("keep your hands off", Away),
+    pred("hands off", Away),
     complaint("miles from", Toward),
     complaint("miles away from", Toward),
     rel("wider", Away, false),
@@ -488,6 +496,10 @@ pub const READ_ONLY: &[Phrase] = &[
     // "it drags", "the part by the cup is dragging": a complaint about slowness.
     complaint("drag", Faster),
     rel("frontward", FRONT, false),
+    rel("at the front", FRONT, false),
+    // "it sags in the middle": too low.
+    complaint("sag", UP),
+    complaint("droop", UP),
     rel("frontwards", FRONT, false),
     pred("lift", UP),
     pred("drop it", DOWN),
@@ -830,17 +842,67 @@ const LEAN_VERBS: &[&str] = &[
     "bias", "edge",
 ];
 
-/// What a description of where the path lies may start with, besides [`SUBJECTS`].
-const PATH_SUBJECTS: &[&[&str]] = &[
-    &["the", "route"],
-    &["the", "path"],
-    &["the", "trajectory"],
-    &["the", "arm"],
-    &["the", "drone"],
-    &["the", "line"],
-    &["the", "motion"],
-    &["the", "whole", "thing"],
-    &["everything"],
+/// Nouns a description of where the path lies may be about ("the whole route leans right").
+const PATH_NOUNS_SAID: &[&str] = &[
+    "route",
+    "path",
+    "trajectory",
+    "arm",
+    "drone",
+    "line",
+    "motion",
+    "thing",
+    "run",
+];
+
+/// Words that may open a description before its subject ("well, it crawls", "i think it …").
+const OPENERS: &[&str] = &[
+    "ok",
+    "okay",
+    "well",
+    "so",
+    "hey",
+    "look",
+    "honestly",
+    "but",
+    "and",
+    "now",
+    "robot",
+    "man",
+    "oh",
+    "wow",
+    "ugh",
+    "hmm",
+    "i",
+    "think",
+    "feel",
+    "guess",
+    "reckon",
+    "seriously",
+    "dude",
+    "yeah",
+    "no",
+];
+
+/// Words before a subject that make what follows a request or a condition, not a description
+/// ("could you …", "make sure you are …", "when you are …").
+const REQUESTS: &[&str] = &[
+    "could", "can", "would", "will", "please", "want", "need", "like", "make", "sure", "should",
+    "must", "try", "let", "lets", "if", "when", "while", "whenever", "once", "until", "wish",
+    "hope", "prefer", "rather",
+];
+
+/// Adjectives right before a speed quantity that ask for less of it ("a safe speed").
+const CAUTIOUS: &[&str] = &[
+    "safe",
+    "careful",
+    "gentle",
+    "moderate",
+    "sensible",
+    "reasonable",
+    "modest",
+    "calm",
+    "slow",
 ];
 
 /// Speed verbs that say how to move by a small amount when a direction follows ("inch the
@@ -868,12 +930,6 @@ const SIDES: &[(&str, Dir)] = &[
 const MEASURES: &[&str] = &[
     "miles", "way", "far", "so", "really", "very", "quite", "pretty", "rather", "much", "still",
     "always", "just",
-];
-
-/// Words that may open a description before its subject ("well, it crawls").
-const OPENERS: &[&str] = &[
-    "ok", "okay", "well", "so", "hey", "look", "honestly", "but", "and", "now", "robot", "man",
-    "oh", "wow", "ugh", "hmm",
 ];
 
 /// Words after which "right" means "just" ("right next to", "right by"), not a side.
@@ -1077,7 +1133,8 @@ fn read_clause(text: &str, names_object: bool) -> Option<LexicalReading> {
             .flatten()
             .or_else(direction),
     }?;
-    let flips = cue.negated && !cue.complaint;
+    // "don't go too fast" is still slower; "you're not close to the cup" asks for closer.
+    let flips = cue.negated && (!cue.complaint || cue.described);
     Some(LexicalReading {
         sense: if flips {
             cue.sense.opposite()
@@ -1160,8 +1217,15 @@ fn scan(text: &str) -> Scan {
             continue;
         }
         // "watch the speed": a quantity after a determiner is a noun, not the verb "speed".
+        // "a safe speed": after an article and an adjective too.
+        let determiner = |k: usize| {
+            is(
+                k,
+                &["the", "your", "its", "my", "our", "this", "that", "a", "an"],
+            )
+        };
         let noun = i > 0
-            && is(i - 1, &["the", "your", "its", "my", "our", "this", "that"])
+            && (determiner(i - 1) || (i > 1 && determiner(i - 2) && is(i - 1, CAUTIOUS)))
             && QUANTITIES.iter().any(|(q, _)| *q == w[i]);
         let hit = hit.filter(|(ws, _)| !(noun && ws.len() == 1));
         match hit {
@@ -1225,7 +1289,11 @@ fn scan(text: &str) -> Scan {
                 // "a good distance off the cup": "off" is a preposition there.
                 let preposition =
                     is(j, &["off"]) && is(j + 1, &["the", "your", "that", "this", "a", "an"]);
-                let down = (less.contains(&st[j]) && !preposition) || amount(&["little", "few"]);
+                // "a safe speed", "a gentle pace": less of it.
+                let cautious = grows == Faster && j + 1 == q && is(j, CAUTIOUS);
+                let down = (less.contains(&st[j]) && !preposition)
+                    || amount(&["little", "few"])
+                    || cautious;
                 (up || down).then_some((j, up))
             })
             // A verb before the quantity ("boost the speed close to …") decides over words
@@ -1265,9 +1333,14 @@ fn scan(text: &str) -> Scan {
                 sense = Sense::Direction(if p.sense == Away { d.opposite() } else { *d });
             }
         }
+        // "too far to the left", "too far out in front".
         let too = too_ends
             .iter()
-            .any(|&e| e == a || (e + 1 == a && is(e, &["far", "much"])))
+            .any(|&e| {
+                e == a
+                    || (e + 1 == a && is(e, &["far", "much"]))
+                    || (e + 2 == a && is(e, &["far", "much"]) && is(e + 1, &["out", "over", "off"]))
+            })
             || so_ends.contains(&a)
             // "nearly touching the cup", "it almost clips the cup".
             || (sense == Toward && a > 0 && is(a - 1, ALMOST))
@@ -1325,10 +1398,18 @@ fn describes(w: &[String], st: &[String], at: usize, copula: bool) -> bool {
     let mut at = at;
     // An adverb or a measure ("dangerously close", "miles away from", "way too slow"), then a
     // motion verb ("going fast").
-    while at > 0 && (w[at - 1].ends_with("ly") || MEASURES.contains(&w[at - 1].as_str())) {
+    // "you're not even close to the cup" describes too (a negation of it asks for the phrase).
+    // "you're right on top of the cup": "right" as "just".
+    let skipped = |x: &str| {
+        x.ends_with("ly") || MEASURES.contains(&x) || matches!(x, "not" | "even" | "right")
+    };
+    while at > 0 && skipped(&w[at - 1]) {
         at -= 1;
     }
     if at > 0 && verbs.contains(&st[at - 1]) {
+        at -= 1;
+    }
+    while at > 0 && skipped(&w[at - 1]) {
         at -= 1;
     }
     // "you stay close to the cup" is an order; "you are close to the cup" a complaint.
@@ -1341,10 +1422,24 @@ fn describes(w: &[String], st: &[String], at: usize, copula: bool) -> bool {
     SUBJECTS.iter().filter(|s| !copula || copular(s)).any(|s| {
         s.len() <= at
             && s.iter().zip(&w[at - s.len()..at]).all(|(a, b)| a == b)
-            && w[..at - s.len()]
-                .iter()
-                .all(|x| OPENERS.contains(&x.as_str()))
+            && unrequested(w, at - s.len())
     })
+}
+
+/// Whether the words before `start` (where a subject begins) leave it a subject that is
+/// described: none, words that open a remark ("well, it crawls", "i think you are …"), or a
+/// place first ("at the cup you're zooming"), with no request or condition ("make sure you
+/// are …", "when you are …"); "take it more slowly" has a verb before "it", its object.
+fn unrequested(w: &[String], start: usize) -> bool {
+    let prefix = &w[..start];
+    let place_first = prefix.first().is_some_and(|x| {
+        matches!(
+            x.as_str(),
+            "at" | "near" | "by" | "around" | "past" | "beside" | "next" | "close"
+        )
+    });
+    !prefix.iter().any(|x| REQUESTS.contains(&x.as_str()))
+        && (place_first || prefix.iter().all(|x| OPENERS.contains(&x.as_str())))
 }
 
 /// Whether the words before position `at` describe where the path lies rather than ask for a
@@ -1371,22 +1466,37 @@ fn describes_place(w: &[String], st: &[String], at: usize) -> bool {
             Some(&("are" | "is" | "youre" | "its" | "were" | "thats"))
         )
     };
-    let opened = |start: usize| w[..start].iter().all(|x| OPENERS.contains(&x.as_str()));
     let ends_at = |s: &[&str], end: usize| {
         s.len() <= end && s.iter().zip(&w[end - s.len()..end]).all(|(a, b)| a == b)
     };
-    // "the path is", "the route leans", "you're", "it leans".
-    SUBJECTS.iter().chain(PATH_SUBJECTS).any(|s| {
-        if ends_at(s, at) && opened(at - s.len()) {
-            return leaning || copular(s);
+    // "the whole route", "your path", "everything": where such a subject ending at `end` starts
+    // (a determiner is needed: "robot, veer right" is an order).
+    let path_subject = |end: usize| {
+        let last = end.checked_sub(1)?;
+        if w[last] == "everything" {
+            return Some(last);
         }
-        // A path subject with its copula: "the path is off to the left".
-        !leaning
-            && at > s.len()
+        let mut k = Some(last).filter(|&k| PATH_NOUNS_SAID.contains(&w[k].as_str()))?;
+        if k > 0 && matches!(w[k - 1].as_str(), "whole" | "entire") {
+            k -= 1;
+        }
+        let determined = k > 0
+            && matches!(
+                w[k - 1].as_str(),
+                "the" | "this" | "that" | "your" | "my" | "our"
+            );
+        determined.then(|| k - 1)
+    };
+    // "you're", "the path is", "it leans", "the whole route sits", "the path is off".
+    let said = SUBJECTS
+        .iter()
+        .any(|s| ends_at(s, at) && unrequested(w, at - s.len()) && (leaning || copular(s)));
+    let path = path_subject(at).is_some_and(|k| leaning && unrequested(w, k))
+        || (!leaning
+            && at > 0
             && is_copula(&w[at - 1])
-            && ends_at(s, at - 1)
-            && opened(at - 1 - s.len())
-    })
+            && path_subject(at - 1).is_some_and(|k| unrequested(w, k)));
+    said || path
 }
 
 fn is_copula(word: &str) -> bool {

@@ -367,6 +367,24 @@ fn contact_manner_and_where_the_path_lies_read_as_people_mean_them() {
         ("the path should sit further right", false, RIGHT),
         ("veer right", false, RIGHT),
         ("could you lean left", false, LEFT),
+        // The sixth development file's.
+        ("you're not even close to the cup", true, Toward),
+        ("you are not going fast", false, Faster),
+        ("at the cup you're zooming", true, Slower),
+        ("make sure you are going slowly", false, Slower),
+        ("a safe speed around the cup", true, Slower),
+        ("that's cutting close to the cup", true, Away),
+        ("cut close to the cup", true, Toward),
+        ("keep your hands off the cup", true, Away),
+        ("this nearly collides with the cup", true, Away),
+        ("don't crash into the cup", true, Away),
+        ("the whole route sits over on the right", false, LEFT),
+        ("the whole route sits at the front", false, BACK),
+        ("the route is too far out in front", false, BACK),
+        ("robot, veer more to the right", false, RIGHT),
+        ("it sags", false, UP),
+        ("take it more slowly", false, Slower),
+        ("you're right on top of the cup", true, Away),
     ];
     assert_reads(cases);
     assert_eq!(read("inch the route forward", false).unwrap().strength, 0.7);
