@@ -467,6 +467,8 @@ pub const READ_ONLY: &[Phrase] = &[
     rel("at close range", Toward, false),
     rel("in by", Toward, false),
     rel("in close to", Toward, false),
+    rel("beside", Toward, false),
+    rel("alongside", Toward, false),
     // Contact verbs: an order to touch is "closer"; "nearly touching", "you're brushing the
     // cup" say the robot is too close (see `scan`).
     pred("touch", Toward),
@@ -524,6 +526,10 @@ pub const NEGATORS: &[&str] = &[
     "no need to",
     "quit",
     "cannot",
+    "cant",
+    "shouldnt",
+    "mustnt",
+    "wont",
 ];
 
 /// Intensity words and their strength (the vocabulary's 0.7 and 1.5).
@@ -780,6 +786,7 @@ pub const QUANTITIES: &[(&str, Sense)] = &[
     ("separation", Away),
     ("spacing", Away),
     ("daylight", Away),
+    ("dist", Away),
     ("height", UP),
     ("altitude", UP),
     ("elevation", UP),
@@ -796,6 +803,7 @@ pub const MORE_WORDS: &[&str] = &[
     "more", "up", "raise", "increase", "boost", "bump", "higher", "add", "extra", "widen",
     "bigger", "larger", "greater", "plenty", "lots", "maximum", "max", "full", "gain", "grow",
     "expand", "double", "high", "enlarge", "ramp", "large", "big", "wide", "huge", "longer",
+    "maximise", "maximize",
 ];
 
 /// Words that ask for less of a quantity ("bring the speed down", "less room").
@@ -803,7 +811,7 @@ pub const LESS_WORDS: &[&str] = &[
     "less", "down", "lower", "reduce", "cut", "decrease", "drop", "smaller", "narrow", "tighten",
     "shrink", "minimum", "min", "lessen", "limit", "off", "back", "fewer", "trim", "lose", "low",
     "tone", "dial", "relax", "ease", "slacken", "close", "shave", "half", "halve", "small", "tiny",
-    "gentler", "calmer", "shorter",
+    "gentler", "calmer", "shorter", "minimise", "minimize",
 ];
 
 /// Words before a plain phrase that make it a complaint ("too far to the front" means back).
@@ -882,6 +890,19 @@ const OPENERS: &[&str] = &[
     "dude",
     "yeah",
     "no",
+];
+
+/// Adjectives that say how much of a quantity there is ("a huge gap", "the speed is high"):
+/// said of what the robot does, they are a complaint.
+const STATE_WORDS: &[&str] = &[
+    "big", "bigger", "large", "larger", "huge", "wide", "wider", "great", "greater", "high",
+    "higher", "long", "longer", "massive", "enormous", "small", "smaller", "tiny", "low", "lower",
+    "narrow", "short", "shorter",
+];
+
+/// Verbs by which a subject has an amount ("you leave a huge gap", "it keeps a small margin").
+const HAVING_VERBS: &[&str] = &[
+    "leave", "have", "keep", "give", "allow", "get", "put", "hold",
 ];
 
 /// Words before a subject that make what follows a request or a condition, not a description
@@ -1304,8 +1325,12 @@ fn scan(text: &str) -> Scan {
         // "such a distance" is too much of it.
         let too = (j > 0 && (is(j - 1, TOO) || is(j - 1, &["so"]))) || w[j] == "such";
         let not_enough = w[j] == "enough" && negated_from.is_some_and(|n| n < j);
-        let complaint = too || not_enough;
-        let more_wanted = if too { !up } else { up };
+        // "we're leaving a huge gap by the cup", "the speed near the cup is high": how much
+        // there is, so the other way is wanted.
+        let state =
+            is(j, STATE_WORDS) && (copula.is_some_and(|c| c < j) || states(&w, &st, q.min(j)));
+        let complaint = too || not_enough || state;
+        let more_wanted = if too || state { !up } else { up };
         let sense = if more_wanted { grows } else { grows.opposite() };
         consumed.extend([j, q]);
         found.push(Cue {
@@ -1420,6 +1445,37 @@ fn describes(w: &[String], st: &[String], at: usize, copula: bool) -> bool {
         )
     };
     SUBJECTS.iter().filter(|s| !copula || copular(s)).any(|s| {
+        s.len() <= at
+            && s.iter().zip(&w[at - s.len()..at]).all(|(a, b)| a == b)
+            && unrequested(w, at - s.len())
+    })
+}
+
+/// Whether the words before position `at` (an amount: "a huge gap") say that the robot has it:
+/// "there's", or a subject with a verb of having ("we're leaving", "you keep").
+fn states(w: &[String], st: &[String], at: usize) -> bool {
+    static HAVING: std::sync::OnceLock<Vec<String>> = std::sync::OnceLock::new();
+    let having = HAVING.get_or_init(|| stem_list(HAVING_VERBS));
+    let mut at = at;
+    while at > 0
+        && (matches!(
+            w[at - 1].as_str(),
+            "a" | "an" | "the" | "such" | "this" | "that" | "quite"
+        ) || w[at - 1].ends_with("ly")
+            || MEASURES.contains(&w[at - 1].as_str()))
+    {
+        at -= 1;
+    }
+    let there = (at > 0 && w[at - 1] == "theres")
+        || (at > 1 && w[at - 2] == "there" && is_copula(&w[at - 1]));
+    if there {
+        return true;
+    }
+    if at == 0 || !having.contains(&st[at - 1]) {
+        return false;
+    }
+    let at = at - 1;
+    SUBJECTS.iter().any(|s| {
         s.len() <= at
             && s.iter().zip(&w[at - s.len()..at]).all(|(a, b)| a == b)
             && unrequested(w, at - s.len())

@@ -385,6 +385,17 @@ fn contact_manner_and_where_the_path_lies_read_as_people_mean_them() {
         ("it sags", false, UP),
         ("take it more slowly", false, Slower),
         ("you're right on top of the cup", true, Away),
+        // The seventh development file's.
+        ("dist to cup smaller", true, Toward),
+        ("the path could sit right beside the cup", true, Toward),
+        ("we're leaving a huge gap by the cup", true, Toward),
+        ("there's a big gap to the cup", true, Toward),
+        ("the speed near the cup is high", true, Slower),
+        ("keep the speed high", false, Faster),
+        ("keep a bigger distance from the cup", true, Away),
+        ("the path shouldn't be anywhere near the cup", true, Away),
+        ("minimise speed", false, Slower),
+        ("maximise the distance to the cup", true, Away),
     ];
     assert_reads(cases);
     assert_eq!(read("inch the route forward", false).unwrap().strength, 0.7);
