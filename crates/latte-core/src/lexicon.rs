@@ -485,6 +485,20 @@ pub const READ_ONLY: &[Phrase] = &[
     rel("cut it close to", Toward, false),
     rel("on top of", Toward, false),
     pred("keep your hands off", Away),
+    rel("closer", Toward, false),
+    rel("close enough to", Toward, false),
+    rel("far enough from", Away, false),
+    rel("inside", Toward, false),
+    pred("cut the corner", Toward),
+    rel("out of", Away, false),
+    rel("at bay", Away, false),
+    pred("make room for", Away),
+    // "keep away", "move away": with no "from" ("away from" is longer and wins where it is).
+    rel("away", Away, false),
+    rel("looser", Away, false),
+    rel("loosely", Away, false),
+    pred("loosen", Away),
+    complaint("danger close to", Away),
     pred("hands off", Away),
     complaint("miles from", Toward),
     complaint("miles away from", Toward),
@@ -785,17 +799,25 @@ pub const QUANTITIES: &[(&str, Sense)] = &[
     ("buffer", Away),
     ("separation", Away),
     ("spacing", Away),
-    ("daylight", Away),
-    ("dist", Away),
     ("height", UP),
     ("altitude", UP),
     ("elevation", UP),
 ];
 
+/// Quantities people type that the generator does not write ("dist to the cup smaller",
+/// "too much daylight between the path and the cup").
+const READ_ONLY_QUANTITIES: &[(&str, Sense)] =
+    &[("dist", Away), ("daylight", Away), ("detour", Away)];
+
+/// Every quantity the reader knows: [`QUANTITIES`] and [`READ_ONLY_QUANTITIES`].
+fn quantities() -> impl Iterator<Item = &'static (&'static str, Sense)> + Clone {
+    QUANTITIES.iter().chain(READ_ONLY_QUANTITIES)
+}
+
 /// Whether `word` names a quantity a command changes ("speed", "gap") or a side of the scene
 /// ("front"): after "the" it is not an object.
 pub fn is_quantity_or_side(word: &str) -> bool {
-    QUANTITIES.iter().any(|(q, _)| *q == word) || SIDES.iter().any(|(s, _)| *s == word)
+    quantities().any(|(q, _)| *q == word) || SIDES.iter().any(|(s, _)| *s == word)
 }
 
 /// Words that ask for more of a quantity ("raise the speed", "more room").
@@ -803,7 +825,7 @@ pub const MORE_WORDS: &[&str] = &[
     "more", "up", "raise", "increase", "boost", "bump", "higher", "add", "extra", "widen",
     "bigger", "larger", "greater", "plenty", "lots", "maximum", "max", "full", "gain", "grow",
     "expand", "double", "high", "enlarge", "ramp", "large", "big", "wide", "huge", "longer",
-    "maximise", "maximize",
+    "great", "maximise", "maximize",
 ];
 
 /// Words that ask for less of a quantity ("bring the speed down", "less room").
@@ -1083,7 +1105,7 @@ pub fn has_change_word(text: &str) -> bool {
     let vocabulary = VOCABULARY.get_or_init(|| {
         all_phrases()
             .flat_map(|p| p.text.split(' '))
-            .chain(QUANTITIES.iter().map(|(q, _)| *q))
+            .chain(quantities().map(|(q, _)| *q))
             .chain(MORE_WORDS.iter().copied())
             .chain(LESS_WORDS.iter().copied())
             .chain(SIDES.iter().map(|(s, _)| *s))
@@ -1141,6 +1163,7 @@ fn read_clause(text: &str, names_object: bool) -> Option<LexicalReading> {
     };
     let direction = || pick(&|s| matches!(s, Sense::Direction(_)));
     let mut strength = strength;
+    let distance = || names_object.then(|| pick(&Sense::is_distance)).flatten();
     let cue = match pick(&Sense::is_speed) {
         // "inch the route forward": a small move that way, not a slower one ("creep near the
         // cup" is slower near it).
@@ -1148,11 +1171,15 @@ fn read_clause(text: &str, names_object: bool) -> Option<LexicalReading> {
             strength = strength.min(0.7);
             direction()
         }
+        // "you are too cautious around the cup, get closer": a request beats a complaint (but
+        // "too slow near the cup" is a speed near it).
+        Some(c)
+            if c.complaint && distance().is_some_and(|d| !d.complaint && !says_where(&d.text)) =>
+        {
+            distance()
+        }
         Some(c) => Some(c),
-        None => names_object
-            .then(|| pick(&Sense::is_distance))
-            .flatten()
-            .or_else(direction),
+        None => distance().or_else(direction),
     }?;
     // "don't go too fast" is still slower; "you're not close to the cup" asks for closer.
     let flips = cue.negated && (!cue.complaint || cue.described);
@@ -1247,7 +1274,7 @@ fn scan(text: &str) -> Scan {
         };
         let noun = i > 0
             && (determiner(i - 1) || (i > 1 && determiner(i - 2) && is(i - 1, CAUTIOUS)))
-            && QUANTITIES.iter().any(|(q, _)| *q == w[i]);
+            && quantities().any(|(q, _)| *q == w[i]);
         let hit = hit.filter(|(ws, _)| !(noun && ws.len() == 1));
         match hit {
             Some((ws, token)) => {
@@ -1274,25 +1301,25 @@ fn scan(text: &str) -> Scan {
     let covered = |j: usize| phrases.iter().find(|(a, b, _)| (*a..*b).contains(&j));
     let mut found: Vec<Cue> = Vec::new();
     let mut consumed: Vec<usize> = Vec::new();
+    // Quantities a copula describes: a phrase over them says nothing more.
+    let mut described_quantities: Vec<usize> = Vec::new();
     // A quantity with the word that changes it, within three words either side, unless a
     // speed or distance phrase of the table already reads those words.
     for (q, word) in w.iter().enumerate() {
-        let Some(&(_, grows)) = QUANTITIES
-            .iter()
-            .find(|(s, _)| word == s || word.strip_suffix('s') == Some(s))
+        let Some(&(_, grows)) =
+            quantities().find(|(s, _)| word == s || word.strip_suffix('s') == Some(s))
         else {
             continue;
         };
         // A longer speed or distance phrase of the table already reads it ("reduce the
         // speed"); the verb "speed" alone does not.
-        if covered(q).is_some_and(|(a, b, p)| b - a > 1 && !matches!(p.sense, Sense::Direction(_)))
-        {
-            continue;
-        }
         // "the gap to the cup is too large": past the object, up to three words after a
         // copula that follows the quantity.
         let copula = (q + 1..(q + 7).min(w.len()))
             .find(|&j| is(j, &["is", "are", "was", "seems", "feels", "looks"]));
+        let phrased = copula.is_none()
+            && covered(q)
+                .is_some_and(|(a, b, p)| b - a > 1 && !matches!(p.sense, Sense::Direction(_)));
         let end = copula.map_or(q + 4, |c| (c + 4).max(q + 4));
         let window = q.saturating_sub(3)..end.min(w.len());
         let change = window
@@ -1321,9 +1348,17 @@ fn scan(text: &str) -> Scan {
             // after it; then the nearest.
             .min_by_key(|(j, _)| (*j > q, j.abs_diff(q)));
         let Some((j, up)) = change else { continue };
+        // Unless a verb before it changes it ("cut the detour around the cup") or a copula
+        // describes it ("the detour around the cup is too big").
+        if phrased && j > q {
+            continue;
+        }
         // "too much room" asks for less; "not enough room", "too little room" for more.
         // "such a distance" is too much of it.
-        let too = (j > 0 && (is(j - 1, TOO) || is(j - 1, &["so"]))) || w[j] == "such";
+        // "such a big gap" too.
+        let too = (j > 0 && (is(j - 1, TOO) || is(j - 1, &["so"])))
+            || w[j] == "such"
+            || (j > 1 && is(j - 2, &["such"]) && is(j - 1, &["a", "an"]));
         let not_enough = w[j] == "enough" && negated_from.is_some_and(|n| n < j);
         // "we're leaving a huge gap by the cup", "the speed near the cup is high": how much
         // there is, so the other way is wanted.
@@ -1333,6 +1368,9 @@ fn scan(text: &str) -> Scan {
         let more_wanted = if too || state { !up } else { up };
         let sense = if more_wanted { grows } else { grows.opposite() };
         consumed.extend([j, q]);
+        if copula.is_some() {
+            described_quantities.push(q);
+        }
         found.push(Cue {
             at: q.min(j),
             sense,
@@ -1349,6 +1387,22 @@ fn scan(text: &str) -> Scan {
         {
             continue;
         }
+        if (a..b).any(|j| described_quantities.contains(&j)) {
+            continue;
+        }
+        // What follows the phrase (and its object), up to the next phrase: "you avoid the cup
+        // too much" is a complaint; "you don't avoid the cup enough" asks for more of it.
+        let next = phrases
+            .iter()
+            .map(|&(a2, _, _)| a2)
+            .filter(|&a2| a2 >= b)
+            .min()
+            .unwrap_or(w.len());
+        let tail = b..next.min(b + 6);
+        let excess = tail.clone().any(|k| {
+            is(k, &["too", "so"]) && is(k + 1, &["much", "often", "widely", "hard", "strongly"])
+        });
+        let enough = !p.text.contains("enough") && tail.clone().any(|k| is(k, &["enough"]));
         let mut sense = p.sense;
         // "toward the front" is a side, not an object.
         if p.sense.is_distance() {
@@ -1381,8 +1435,8 @@ fn scan(text: &str) -> Scan {
                 _ if sense.is_speed() => describes(&w, &st, a, false),
                 _ => (is_relation(p.form) || w[a].ends_with("ing")) && describes(&w, &st, a, true),
             };
-        let complaint = !plain || (too && plain) || described;
-        let flip_here = (too && plain) || described;
+        let complaint = !plain || (too && plain) || described || excess || enough;
+        let flip_here = (too && plain) || described || excess;
         found.push(Cue {
             at: a,
             sense: if flip_here { sense.opposite() } else { sense },
@@ -1496,6 +1550,16 @@ fn unrequested(w: &[String], start: usize) -> bool {
     });
     !prefix.iter().any(|x| REQUESTS.contains(&x.as_str()))
         && (place_first || prefix.iter().all(|x| OPENERS.contains(&x.as_str())))
+}
+
+/// Whether a distance phrase is also how a speed command says where ("too slow near the cup",
+/// "slower beside the cup").
+fn says_where(phrase: &str) -> bool {
+    NEAR_FORMS.contains(&phrase)
+        || matches!(
+            phrase,
+            "beside" | "alongside" | "right next to" | "near" | "close to" | "next to"
+        )
 }
 
 /// Whether the words before position `at` describe where the path lies rather than ask for a

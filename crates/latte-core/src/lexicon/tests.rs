@@ -396,6 +396,33 @@ fn contact_manner_and_where_the_path_lies_read_as_people_mean_them() {
         ("the path shouldn't be anywhere near the cup", true, Away),
         ("minimise speed", false, Slower),
         ("maximise the distance to the cup", true, Away),
+        // The eighth development file's.
+        ("you avoid the cup too much", true, Toward),
+        ("you don't avoid the cup enough", true, Away),
+        ("you're not close enough to the cup", true, Toward),
+        ("you're not far enough from the cup", true, Away),
+        (
+            "you are too cautious around the cup, get closer",
+            true,
+            Toward,
+        ),
+        ("you're going too slow near the cup", true, Faster),
+        ("the detour around the cup is too big", true, Toward),
+        ("cut the detour around the cup", true, Toward),
+        (
+            "there's no need for such a big gap to the cup",
+            true,
+            Toward,
+        ),
+        ("you keep the cup at too great a distance", true, Toward),
+        ("keep the cup at bay", true, Away),
+        ("make room for the cup", true, Away),
+        ("looser around the cup", true, Away),
+        ("you're inside the cup's safety zone", true, Away),
+        ("stay out of the cup's space", true, Away),
+        ("you are too careless around the cup, keep away", true, Away),
+        ("stay away from the floor", false, UP),
+        ("don't slow down so much near the cup", true, Faster),
     ];
     assert_reads(cases);
     assert_eq!(read("inch the route forward", false).unwrap().strength, 0.7);
