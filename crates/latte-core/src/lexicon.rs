@@ -459,16 +459,24 @@ pub const DIRECTION: &[Phrase] = &[
 /// contact verbs, descriptions of what the robot does): the reader and the field engine's
 /// similarity use them, the generator does not write them.
 pub const READ_ONLY: &[Phrase] = &[
+    // Closer.
+    rel("closer", Toward, false),
     rel("closely", Toward, false),
     rel("tightly", Toward, false),
     rel("tighter", Toward, false),
     rel("tight", Toward, false),
     pred("tighten", Toward),
     rel("at close range", Toward, false),
+    rel("close enough to", Toward, false),
     rel("in by", Toward, false),
     rel("in close to", Toward, false),
+    rel("inside", Toward, false),
     rel("beside", Toward, false),
     rel("alongside", Toward, false),
+    rel("on top of", Toward, false),
+    rel("cut close to", Toward, false),
+    rel("cut it close to", Toward, false),
+    pred("cut the corner", Toward),
     // Contact verbs: an order to touch is "closer"; "nearly touching", "you're brushing the
     // cup" say the robot is too close (see `scan`).
     pred("touch", Toward),
@@ -481,44 +489,40 @@ pub const READ_ONLY: &[Phrase] = &[
     pred("collide with", Toward),
     pred("crash into", Toward),
     pred("run into", Toward),
-    rel("cut close to", Toward, false),
-    rel("cut it close to", Toward, false),
-    rel("on top of", Toward, false),
-    pred("keep your hands off", Away),
-    rel("closer", Toward, false),
-    rel("close enough to", Toward, false),
-    rel("far enough from", Away, false),
-    rel("inside", Toward, false),
-    pred("cut the corner", Toward),
-    rel("out of", Away, false),
-    rel("at bay", Away, false),
-    pred("make room for", Away),
-    // "keep away", "move away": with no "from" ("away from" is longer and wins where it is).
-    rel("away", Away, false),
-    rel("looser", Away, false),
-    rel("loosely", Away, false),
-    pred("loosen", Away),
-    complaint("danger close to", Away),
-    pred("hands off", Away),
     complaint("miles from", Toward),
     complaint("miles away from", Toward),
+    // Further.
+    // "keep away", "move away": with no "from" ("away from" is longer and wins where it is).
+    rel("away", Away, false),
+    rel("far enough from", Away, false),
+    rel("out of", Away, false),
+    rel("at bay", Away, false),
     rel("wider", Away, false),
     rel("wide of", Away, false),
     rel("wide around", Away, false),
+    rel("looser", Away, false),
+    rel("loosely", Away, false),
+    pred("loosen", Away),
+    pred("make room for", Away),
+    pred("keep your hands off", Away),
+    pred("hands off", Away),
     pred("the long way around", Away),
     pred("the long way round", Away),
+    complaint("danger close to", Away),
+    // Speed.
     rel("harder", Faster, false),
     rel("easier", Slower, false),
     // "it drags", "the part by the cup is dragging": a complaint about slowness.
     complaint("drag", Faster),
+    // Directions.
     rel("frontward", FRONT, false),
+    rel("frontwards", FRONT, false),
     rel("at the front", FRONT, false),
+    pred("lift", UP),
+    pred("drop it", DOWN),
     // "it sags in the middle": too low.
     complaint("sag", UP),
     complaint("droop", UP),
-    rel("frontwards", FRONT, false),
-    pred("lift", UP),
-    pred("drop it", DOWN),
 ];
 
 /// Every phrase the reader knows: the generator's table and [`READ_ONLY`].
@@ -866,7 +870,7 @@ const AMPLE: &[&str] = &[
     "proper",
 ];
 
-/// Verbs that describe where a path lies ("the route leans right", "it drifts left").
+/// Verbs that describe where a path lies ("the route leans right", "it sits too far left").
 const LEAN_VERBS: &[&str] = &[
     "lean", "veer", "pull", "tilt", "skew", "list", "sit", "hang", "sag", "stray", "wander",
     "bias", "edge",
