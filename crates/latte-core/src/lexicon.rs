@@ -1319,8 +1319,7 @@ fn scan(text: &str) -> Scan {
         // speed"); the verb "speed" alone does not.
         // "the gap to the cup is too large": past the object, up to three words after a
         // copula that follows the quantity.
-        let copula = (q + 1..(q + 7).min(w.len()))
-            .find(|&j| is(j, &["is", "are", "was", "seems", "feels", "looks"]));
+        let copula = (q + 1..(q + 7).min(w.len())).find(|&j| is_copula(&w[j]));
         let phrased = copula.is_none()
             && covered(q)
                 .is_some_and(|(a, b, p)| b - a > 1 && !matches!(p.sense, Sense::Direction(_)));
@@ -1495,18 +1494,26 @@ fn describes(w: &[String], st: &[String], at: usize, copula: bool) -> bool {
     while at > 0 && skipped(&w[at - 1]) {
         at -= 1;
     }
-    // "you stay close to the cup" is an order; "you are close to the cup" a complaint.
-    let copular = |s: &[&str]| {
-        matches!(
-            s.last(),
-            Some(&("are" | "is" | "youre" | "its" | "were" | "thats"))
-        )
-    };
-    SUBJECTS.iter().filter(|s| !copula || copular(s)).any(|s| {
+    subject_before(w, at).is_some_and(|s| !copula || copular(s))
+}
+
+/// The subject of [`SUBJECTS`] that ends right before `at`, with nothing before it that asks
+/// for or conditions what follows ([`unrequested`]).
+fn subject_before(w: &[String], at: usize) -> Option<&'static [&'static str]> {
+    SUBJECTS.iter().copied().find(|s| {
         s.len() <= at
             && s.iter().zip(&w[at - s.len()..at]).all(|(a, b)| a == b)
             && unrequested(w, at - s.len())
     })
+}
+
+/// Whether a subject ends in its copula: "you are close to the cup" is a complaint, "you stay
+/// close to the cup" an order.
+fn copular(subject: &[&str]) -> bool {
+    matches!(
+        subject.last(),
+        Some(&("are" | "is" | "youre" | "its" | "were" | "thats"))
+    )
 }
 
 /// Whether the words before position `at` (an amount: "a huge gap") say that the robot has it:
@@ -1532,12 +1539,7 @@ fn states(w: &[String], st: &[String], at: usize) -> bool {
     if at == 0 || !having.contains(&st[at - 1]) {
         return false;
     }
-    let at = at - 1;
-    SUBJECTS.iter().any(|s| {
-        s.len() <= at
-            && s.iter().zip(&w[at - s.len()..at]).all(|(a, b)| a == b)
-            && unrequested(w, at - s.len())
-    })
+    subject_before(w, at - 1).is_some()
 }
 
 /// Whether the words before `start` (where a subject begins) leave it a subject that is
@@ -1584,15 +1586,6 @@ fn describes_place(w: &[String], st: &[String], at: usize) -> bool {
     if leaning {
         at -= 1;
     }
-    let copular = |s: &[&str]| {
-        matches!(
-            s.last(),
-            Some(&("are" | "is" | "youre" | "its" | "were" | "thats"))
-        )
-    };
-    let ends_at = |s: &[&str], end: usize| {
-        s.len() <= end && s.iter().zip(&w[end - s.len()..end]).all(|(a, b)| a == b)
-    };
     // "the whole route", "your path", "everything": where such a subject ending at `end` starts
     // (a determiner is needed: "robot, veer right" is an order).
     let path_subject = |end: usize| {
@@ -1612,9 +1605,7 @@ fn describes_place(w: &[String], st: &[String], at: usize) -> bool {
         determined.then(|| k - 1)
     };
     // "you're", "the path is", "it leans", "the whole route sits", "the path is off".
-    let said = SUBJECTS
-        .iter()
-        .any(|s| ends_at(s, at) && unrequested(w, at - s.len()) && (leaning || copular(s)));
+    let said = subject_before(w, at).is_some_and(|s| leaning || copular(s));
     let path = path_subject(at).is_some_and(|k| leaning && unrequested(w, k))
         || (!leaning
             && at > 0
@@ -1624,7 +1615,7 @@ fn describes_place(w: &[String], st: &[String], at: usize) -> bool {
 }
 
 fn is_copula(word: &str) -> bool {
-    matches!(word, "is" | "are" | "was" | "seems" | "looks")
+    matches!(word, "is" | "are" | "was" | "seems" | "feels" | "looks")
 }
 
 /// The paper's template for a reading (`crate::vocab`'s phrasing: "stay a bit closer to the
