@@ -29,6 +29,8 @@ pub struct Reading {
     pub cue: String,
     /// 1 for a lexicon phrase; the cosine of the matched template otherwise.
     pub similarity: f32,
+    /// Whether the words state a problem and the reading is its fix (`LexicalReading::stated`).
+    pub stated: bool,
     #[serde(skip)]
     pub field: Field,
 }
@@ -41,7 +43,7 @@ impl Reading {
             None => meaning.to_string(),
         };
         let how = if self.similarity >= 1.0 {
-            format!("read \"{}\"", self.cue)
+            lexicon::how_read(&self.cue, self.stated)
         } else {
             format!("like \"{}\", match {:.2}", self.cue, self.similarity)
         };
@@ -121,17 +123,18 @@ impl FieldEngine {
         grounding: &Grounding,
     ) -> Result<Option<Reading>> {
         let object = grounding.referred;
-        let (sense, strength, cue, similarity) = match lexicon::read(command, object.is_some()) {
-            Some(r) => (r.sense, r.strength, r.cue.to_string(), 1.0),
-            None => {
-                let Some((sense, cue, similarity)) =
-                    self.nearest(encoder, command, names, object)?
-                else {
-                    return Ok(None);
-                };
-                (sense, lexicon::strength(command), cue, similarity)
-            }
-        };
+        let (sense, strength, cue, similarity, stated) =
+            match lexicon::read(command, object.is_some()) {
+                Some(r) => (r.sense, r.strength, r.cue.to_string(), 1.0, r.stated),
+                None => {
+                    let Some((sense, cue, similarity)) =
+                        self.nearest(encoder, command, names, object)?
+                    else {
+                        return Ok(None);
+                    };
+                    (sense, lexicon::strength(command), cue, similarity, false)
+                }
+            };
         let near = object.filter(|_| !matches!(sense, Sense::Direction(_)));
         let Some(field) = field_of(sense, near, strength) else {
             return Ok(None);
@@ -148,6 +151,7 @@ impl FieldEngine {
             },
             cue,
             similarity,
+            stated,
             field,
         }))
     }

@@ -510,6 +510,18 @@ pub const READ_ONLY: &[Phrase] = &[
     pred("the long way round", Away),
     complaint("danger close to", Away),
     // Speed.
+    pred("sped up", Faster),
+    pred("knock it up", Faster),
+    pred("kick it up", Faster),
+    pred("crank it up", Faster),
+    pred("turn it up", Faster),
+    pred("dial it up", Faster),
+    pred("ramp it up", Faster),
+    pred("take it up a notch", Faster),
+    pred("knock it down", Slower),
+    pred("turn it down", Slower),
+    pred("dial it down", Slower),
+    pred("take it down a notch", Slower),
     rel("harder", Faster, false),
     rel("easier", Slower, false),
     // "it drags", "the part by the cup is dragging": a complaint about slowness.
@@ -518,6 +530,7 @@ pub const READ_ONLY: &[Phrase] = &[
     rel("frontward", FRONT, false),
     rel("frontwards", FRONT, false),
     rel("at the front", FRONT, false),
+    rel("up front", FRONT, false),
     pred("lift", UP),
     pred("drop it", DOWN),
     // "it sags in the middle": too low.
@@ -783,6 +796,16 @@ pub struct LexicalReading {
     pub cue: String,
     /// Whether a negation flipped it.
     pub negated: bool,
+    /// Whether the words state a problem and the sense is its fix ("the route leans right" is
+    /// left, "sooo slow" faster); a complaint phrase of the table ("too close to") says so
+    /// itself.
+    pub stated: bool,
+}
+
+/// `read "CUE"`, and ` as a complaint` when the sense is the fix for what the words state.
+pub fn how_read(cue: &str, stated: bool) -> String {
+    let complaint = if stated { " as a complaint" } else { "" };
+    format!("read \"{cue}\"{complaint}")
 }
 
 /// Things a command can ask to change by an amount, with the sense of more of it: "bring the
@@ -1015,6 +1038,8 @@ const AFTER_JUST: &[&str] = &[
 /// Who a sentence is about when it describes what the robot does ("you are speeding", "it
 /// crawls"): the words a state complaint starts with, after an opener at most.
 const SUBJECTS: &[&[&str]] = &[
+    &["youve"],
+    &["weve"],
     &["you", "are"],
     &["youre"],
     &["you"],
@@ -1196,6 +1221,8 @@ fn read_clause(text: &str, names_object: bool) -> Option<LexicalReading> {
         strength,
         cue: cue.text.clone(),
         negated: flips,
+        // A negated description ("you're not close to the cup") asks for its phrase again.
+        stated: cue.stated && !flips,
     })
 }
 
@@ -1210,6 +1237,8 @@ struct Cue {
     /// command ("…, speed it up") wins over it.
     described: bool,
     negated: bool,
+    /// The sense is the opposite of the words' own: they state a problem.
+    stated: bool,
 }
 
 /// The senses found in a command, left to right.
@@ -1263,7 +1292,9 @@ fn scan(text: &str) -> Scan {
         };
         let just = (w[i] == "right"
             && ((is(i + 1, AFTER_JUST) && !amount(i + 2)) || next_to(i + 1)))
-            || (w[i] == "up" && (is(i + 1, &["against", "alongside", "beside"]) || next_to(i + 1)));
+            || (w[i] == "up" && (is(i + 1, &["against", "alongside", "beside"]) || next_to(i + 1)))
+            // "you ended up too high": a particle.
+            || (w[i] == "up" && i > 0 && st[i - 1] == "end");
         if just && hit.is_none_or(|(ws, _)| ws.len() == 1) {
             i += 1;
             continue;
@@ -1381,6 +1412,7 @@ fn scan(text: &str) -> Scan {
             complaint,
             described: false,
             negated: negated_from.is_some_and(|n| n < q.min(j)) && !not_enough,
+            stated: too || state,
         });
     }
     for &(a, b, p) in &phrases {
@@ -1447,6 +1479,7 @@ fn scan(text: &str) -> Scan {
             complaint,
             described,
             negated: negated_from.is_some_and(|n| n < a) || close_negated.contains(&a),
+            stated: flip_here,
         });
     }
     // "the path is off to the right, bring it back": "back" returns the path there, unless it
@@ -1582,9 +1615,19 @@ fn describes_place(w: &[String], st: &[String], at: usize) -> bool {
     {
         at -= 1;
     }
-    let leaning = at > 0 && lean.contains(&st[at - 1]);
+    // A verb of lying ("leans"), or a report of a move ("it got pushed right", "it has slipped
+    // backwards"), perhaps after an auxiliary.
+    let leaning = at > 0 && (lean.contains(&st[at - 1]) || w[at - 1].ends_with("ed"));
     if leaning {
         at -= 1;
+        if at > 0
+            && matches!(
+                w[at - 1].as_str(),
+                "got" | "has" | "have" | "had" | "was" | "been"
+            )
+        {
+            at -= 1;
+        }
     }
     // "the whole route", "your path", "everything": where such a subject ending at `end` starts
     // (a determiner is needed: "robot, veer right" is an order).

@@ -170,6 +170,8 @@ pub enum Understanding {
     Words {
         effect: Effect,
         cue: String,
+        /// The words state a problem and the effect is its fix.
+        stated: bool,
         template: String,
     },
 }
@@ -201,10 +203,12 @@ impl Understanding {
             Understanding::Words {
                 effect,
                 cue,
+                stated,
                 template,
             } => format!(
-                "{} (read \"{cue}\"; the model was given \"{template}\")",
-                effect.describe_with(object)
+                "{} ({}; the model was given \"{template}\")",
+                effect.describe_with(object),
+                crate::lexicon::how_read(cue, *stated)
             ),
         }
     }
@@ -583,6 +587,7 @@ impl Pipeline {
                     let understanding = Understanding::Words {
                         effect,
                         cue: r.cue,
+                        stated: r.stated,
                         template,
                     };
                     return Ok((out, Some(understanding), true));

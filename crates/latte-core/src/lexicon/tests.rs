@@ -423,9 +423,28 @@ fn contact_manner_and_where_the_path_lies_read_as_people_mean_them() {
         ("you are too careless around the cup, keep away", true, Away),
         ("stay away from the floor", false, UP),
         ("don't slow down so much near the cup", true, Faster),
+        // The ninth development file's.
+        ("you ended up too high", false, DOWN),
+        ("you ended up too far left", false, RIGHT),
+        ("it got pushed right, undo that", false, LEFT),
+        ("it has slipped backwards", false, FRONT),
+        ("could you get it moved left", false, LEFT),
+        ("move it up front", false, FRONT),
+        ("knock it up a notch", false, Faster),
+        ("knock it down a notch", false, Slower),
+        ("you sped up too much near the cup", true, Slower),
     ];
     assert_reads(cases);
     assert_eq!(read("inch the route forward", false).unwrap().strength, 0.7);
+    // What the words state is said to be a complaint, so "right" read as left is explained.
+    let stated = |text: &str, object: bool| read(text, object).unwrap().stated;
+    assert!(stated("the route leans right", false));
+    assert!(stated("don't go so fast", false));
+    assert!(stated("we're leaving a huge gap by the cup", true));
+    assert!(!stated("go right", false));
+    assert!(!stated("don't go close to the cup", true));
+    assert!(!stated("you're not even close to the cup", true));
+    assert_eq!(how_read("right", true), "read \"right\" as a complaint");
     assert_eq!(
         words("sooo slow pleeease 1000"),
         ["so", "slow", "please", "1000"]
