@@ -1346,11 +1346,11 @@ fn scan(text: &str) -> Scan {
         else {
             continue;
         };
-        // A longer speed or distance phrase of the table already reads it ("reduce the
-        // speed"); the verb "speed" alone does not.
         // "the gap to the cup is too large": past the object, up to three words after a
         // copula that follows the quantity.
         let copula = (q + 1..(q + 7).min(w.len())).find(|&j| is_copula(&w[j]));
+        // A longer speed or distance phrase of the table already reads it ("reduce the
+        // speed"); the verb "speed" alone does not.
         let phrased = copula.is_none()
             && covered(q)
                 .is_some_and(|(a, b, p)| b - a > 1 && !matches!(p.sense, Sense::Direction(_)));
