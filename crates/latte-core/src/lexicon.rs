@@ -474,6 +474,11 @@ pub const READ_ONLY: &[Phrase] = &[
     rel("beside", Toward, false),
     rel("alongside", Toward, false),
     rel("on top of", Toward, false),
+    rel("snug against", Toward, false),
+    rel("snug to", Toward, false),
+    rel("snug up to", Toward, false),
+    // "you're all over the cup": on it, so too close (see `scan`).
+    rel("all over", Toward, false),
     rel("cut close to", Toward, false),
     rel("cut it close to", Toward, false),
     pred("cut the corner", Toward),
@@ -487,6 +492,7 @@ pub const READ_ONLY: &[Phrase] = &[
     pred("knock", Toward),
     pred("rub", Toward),
     pred("collide with", Toward),
+    pred("smack into", Toward),
     pred("crash into", Toward),
     pred("run into", Toward),
     complaint("miles from", Toward),
@@ -495,6 +501,10 @@ pub const READ_ONLY: &[Phrase] = &[
     // "keep away", "move away": with no "from" ("away from" is longer and wins where it is).
     rel("away", Away, false),
     rel("far enough from", Away, false),
+    rel("back from", Away, false),
+    rel("a good way off", Away, false),
+    rel("a long way from", Away, false),
+    rel("a long way off", Away, false),
     rel("out of", Away, false),
     rel("at bay", Away, false),
     rel("wider", Away, false),
@@ -524,6 +534,11 @@ pub const READ_ONLY: &[Phrase] = &[
     pred("take it down a notch", Slower),
     rel("harder", Faster, false),
     rel("easier", Slower, false),
+    rel("lively", Faster, false),
+    rel("livelier", Faster, false),
+    // "you're too hesitant", "you're dithering": too slow.
+    rel("hesitant", Slower, false),
+    rel("dither", Slower, false),
     // "it drags", "the part by the cup is dragging": a complaint about slowness.
     complaint("drag", Faster),
     // Directions.
@@ -875,6 +890,7 @@ const ALMOST: &[&str] = &["nearly", "almost", "practically", "virtually"];
 /// clips the cup").
 const CONTACT_VERBS: &[&str] = &[
     "touch", "clip", "scrape", "bump", "knock", "rub", "brush", "graze", "hit", "scratch", "nick",
+    "smack",
 ];
 
 /// Adjectives right before a distance quantity that ask for enough of it ("keep a good
@@ -891,6 +907,7 @@ const AMPLE: &[&str] = &[
     "sensible",
     "reasonable",
     "proper",
+    "respectful",
 ];
 
 /// Verbs that describe where a path lies ("the route leans right", "it sits too far left").
@@ -1434,8 +1451,11 @@ fn scan(text: &str) -> Scan {
             .min()
             .unwrap_or(w.len());
         let tail = b..next.min(b + 6);
+        // "…, too clear": "too" with a word of the phrase itself.
+        let own = |k: usize| k < w.len() && st[a..b].contains(&st[k]);
         let excess = tail.clone().any(|k| {
-            is(k, &["too", "so"]) && is(k + 1, &["much", "often", "widely", "hard", "strongly"])
+            is(k, &["too", "so"])
+                && (is(k + 1, &["much", "often", "widely", "hard", "strongly"]) || own(k + 1))
         });
         let enough = !p.text.contains("enough") && tail.clone().any(|k| is(k, &["enough"]));
         let mut sense = p.sense;
@@ -1455,7 +1475,8 @@ fn scan(text: &str) -> Scan {
                     || (e + 1 == a && is(e, &["far", "much"]))
                     || (e + 2 == a && is(e, &["far", "much"]) && is(e + 1, &["out", "over", "off"]))
             })
-            || so_ends.contains(&a)
+            // "so slow", "don't keep so far back from the cup".
+            || so_ends.iter().any(|&e| e == a || (e + 1 == a && is(e, &["far"])))
             // "nearly touching the cup", "it almost clips the cup".
             || (sense == Toward && a > 0 && is(a - 1, ALMOST))
             // "it keeps bumping into the cup", "the arm clips the cup".
@@ -1569,6 +1590,15 @@ fn states(w: &[String], st: &[String], at: usize) -> bool {
     if there {
         return true;
     }
+    // "you give the cup a huge detour": the verb's object may come first.
+    if at > 0 && !having.contains(&st[at - 1]) {
+        if let Some(k) = (at.saturating_sub(4)..at)
+            .rev()
+            .find(|&k| k > 0 && is_determiner(&w[k]) && having.contains(&st[k - 1]))
+        {
+            at = k;
+        }
+    }
     if at == 0 || !having.contains(&st[at - 1]) {
         return false;
     }
@@ -1655,6 +1685,10 @@ fn describes_place(w: &[String], st: &[String], at: usize) -> bool {
             && is_copula(&w[at - 1])
             && path_subject(at - 1).is_some_and(|k| unrequested(w, k)));
     said || path
+}
+
+fn is_determiner(word: &str) -> bool {
+    matches!(word, "the" | "this" | "that" | "your" | "my" | "our")
 }
 
 fn is_copula(word: &str) -> bool {

@@ -433,6 +433,21 @@ fn contact_manner_and_where_the_path_lies_read_as_people_mean_them() {
         ("knock it up a notch", false, Faster),
         ("knock it down a notch", false, Slower),
         ("you sped up too much near the cup", true, Slower),
+        // The tenth development file's.
+        (
+            "the path steers well clear of the cup, too clear",
+            true,
+            Toward,
+        ),
+        ("you give the cup a huge detour", true, Toward),
+        ("don't keep so far back from the cup", true, Toward),
+        ("you're all over the cup", true, Away),
+        ("stay a good way off the cup", true, Away),
+        ("keep a respectful gap to the cup", true, Away),
+        ("run the path snug against the cup", true, Toward),
+        ("you're dithering", false, Faster),
+        ("you're too hesitant by the cup", true, Faster),
+        ("livelier please", false, Faster),
     ];
     assert_reads(cases);
     assert_eq!(read("inch the route forward", false).unwrap().strength, 0.7);
