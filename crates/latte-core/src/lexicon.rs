@@ -1670,12 +1670,7 @@ fn describes_place(w: &[String], st: &[String], at: usize) -> bool {
         if k > 0 && matches!(w[k - 1].as_str(), "whole" | "entire") {
             k -= 1;
         }
-        let determined = k > 0
-            && matches!(
-                w[k - 1].as_str(),
-                "the" | "this" | "that" | "your" | "my" | "our"
-            );
-        determined.then(|| k - 1)
+        (k > 0 && is_determiner(&w[k - 1])).then(|| k - 1)
     };
     // "you're", "the path is", "it leans", "the whole route sits", "the path is off".
     let said = subject_before(w, at).is_some_and(|s| leaning || copular(s));
