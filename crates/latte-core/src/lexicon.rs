@@ -1092,16 +1092,25 @@ fn stem_list(list: &[&str]) -> Vec<String> {
     stems(&list.iter().map(|w| w.to_string()).collect::<Vec<_>>())
 }
 
-/// The stems of [`MORE_WORDS`], [`LESS_WORDS`] and the speed verbs, made once.
-fn stemmed_lists() -> &'static (Vec<String>, Vec<String>, Vec<String>) {
-    static LISTS: std::sync::OnceLock<(Vec<String>, Vec<String>, Vec<String>)> =
-        std::sync::OnceLock::new();
-    LISTS.get_or_init(|| {
-        (
-            stem_list(MORE_WORDS),
-            stem_list(LESS_WORDS),
-            stem_list(SPEED_VERBS),
-        )
+/// The stems of the word lists the reader compares stems with, made once.
+struct Stemmed {
+    more: Vec<String>,
+    less: Vec<String>,
+    speed_verbs: Vec<String>,
+    contact_verbs: Vec<String>,
+    having_verbs: Vec<String>,
+    lean_verbs: Vec<String>,
+}
+
+fn stemmed() -> &'static Stemmed {
+    static LISTS: std::sync::OnceLock<Stemmed> = std::sync::OnceLock::new();
+    LISTS.get_or_init(|| Stemmed {
+        more: stem_list(MORE_WORDS),
+        less: stem_list(LESS_WORDS),
+        speed_verbs: stem_list(SPEED_VERBS),
+        contact_verbs: stem_list(CONTACT_VERBS),
+        having_verbs: stem_list(HAVING_VERBS),
+        lean_verbs: stem_list(LEAN_VERBS),
     })
 }
 
@@ -1207,25 +1216,25 @@ fn read_clause(text: &str, names_object: bool) -> Option<LexicalReading> {
             .find(|c| !c.described)
             .or_else(|| of_kind.next())
     };
-    let direction = || pick(&|s| matches!(s, Sense::Direction(_)));
+    let direction = pick(&|s| matches!(s, Sense::Direction(_)));
+    let distance = names_object.then(|| pick(&Sense::is_distance)).flatten();
     let mut strength = strength;
-    let distance = || names_object.then(|| pick(&Sense::is_distance)).flatten();
     let cue = match pick(&Sense::is_speed) {
         // "inch the route forward": a small move that way, not a slower one ("creep near the
         // cup" is slower near it).
-        Some(c) if MANNER_VERBS.contains(&c.text.as_str()) && direction().is_some() => {
+        Some(c) if MANNER_VERBS.contains(&c.text.as_str()) && direction.is_some() => {
             strength = strength.min(0.7);
-            direction()
+            direction
         }
         // "you are too cautious around the cup, get closer": a request beats a complaint (but
         // "too slow near the cup" is a speed near it).
         Some(c)
-            if c.complaint && distance().is_some_and(|d| !d.complaint && !says_where(&d.text)) =>
+            if c.complaint && distance.is_some_and(|d| !d.complaint && !says_where(&d.text)) =>
         {
-            distance()
+            distance
         }
         Some(c) => Some(c),
-        None => distance().or_else(direction),
+        None => distance.or(direction),
     }?;
     // "don't go too fast" is still slower; "you're not close to the cup" asks for closer.
     let flips = cue.negated && (!cue.complaint || cue.described);
@@ -1347,9 +1356,12 @@ fn scan(text: &str) -> Scan {
             None => i += 1,
         }
     }
-    let (more, less, _) = stemmed_lists();
-    static CONTACT: std::sync::OnceLock<Vec<String>> = std::sync::OnceLock::new();
-    let contact = CONTACT.get_or_init(|| stem_list(CONTACT_VERBS));
+    let Stemmed {
+        more,
+        less,
+        contact_verbs: contact,
+        ..
+    } = stemmed();
     let covered = |j: usize| phrases.iter().find(|(a, b, _)| (*a..*b).contains(&j));
     let mut found: Vec<Cue> = Vec::new();
     let mut consumed: Vec<usize> = Vec::new();
@@ -1530,7 +1542,7 @@ fn scan(text: &str) -> Scan {
 /// a motion verb ("you are going"), and no request before it ("could you …"): the sentence
 /// says what the robot does.
 fn describes(w: &[String], st: &[String], at: usize, copula: bool) -> bool {
-    let verbs = &stemmed_lists().2;
+    let verbs = &stemmed().speed_verbs;
     let mut at = at;
     // An adverb or a measure ("dangerously close", "miles away from", "way too slow"), then a
     // motion verb ("going fast").
@@ -1573,8 +1585,7 @@ fn copular(subject: &[&str]) -> bool {
 /// Whether the words before position `at` (an amount: "a huge gap") say that the robot has it:
 /// "there's", or a subject with a verb of having ("we're leaving", "you keep").
 fn states(w: &[String], st: &[String], at: usize) -> bool {
-    static HAVING: std::sync::OnceLock<Vec<String>> = std::sync::OnceLock::new();
-    let having = HAVING.get_or_init(|| stem_list(HAVING_VERBS));
+    let having = &stemmed().having_verbs;
     let mut at = at;
     while at > 0
         && (matches!(
@@ -1635,8 +1646,7 @@ fn says_where(phrase: &str) -> bool {
 /// direction: a subject, then a verb of lying ("the route leans right") or a copula ("the path
 /// is off to the left", "it's too much on the left" is a complaint already).
 fn describes_place(w: &[String], st: &[String], at: usize) -> bool {
-    static LEAN: std::sync::OnceLock<Vec<String>> = std::sync::OnceLock::new();
-    let lean = LEAN.get_or_init(|| stem_list(LEAN_VERBS));
+    let lean = &stemmed().lean_verbs;
     let mut at = at;
     while at > 0
         && (w[at - 1].ends_with("ly")
