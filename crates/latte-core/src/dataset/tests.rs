@@ -449,32 +449,26 @@ fn without_the_planar_and_near_path_shares_the_datasets_are_as_before() {
     // SHA-256 of `latte dataset generate --samples 20 --seed 300 --language templates` as
     // written before the two options existed: the paper's distribution is untouched. (Free
     // language follows the lexicon's table, which grows.)
-    for (language, digest) in [(
-        Language::Templates,
-        "a4a7a9b0880b0c28349a81b2ee57639bf220916eae18708242130310ad3210fe",
-    )] {
-        let dir = tempfile::tempdir().unwrap();
-        let path = dir.path().join("d.jsonl");
-        let cfg = GeneratorConfig {
-            language,
-            ..Default::default()
-        };
-        generate_to_file(
-            &path,
-            20,
-            Shard { index: 0, count: 1 },
-            300,
-            &cfg,
-            Format::Jsonl,
-            &|_| {},
-        )
-        .unwrap();
-        assert_eq!(
-            crate::durable::sha256_file(&path).unwrap(),
-            digest,
-            "{language:?}"
-        );
-    }
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("d.jsonl");
+    let cfg = GeneratorConfig {
+        language: Language::Templates,
+        ..Default::default()
+    };
+    generate_to_file(
+        &path,
+        20,
+        Shard { index: 0, count: 1 },
+        300,
+        &cfg,
+        Format::Jsonl,
+        &|_| {},
+    )
+    .unwrap();
+    assert_eq!(
+        crate::durable::sha256_file(&path).unwrap(),
+        "a4a7a9b0880b0c28349a81b2ee57639bf220916eae18708242130310ad3210fe"
+    );
 }
 
 #[test]
