@@ -349,7 +349,6 @@ pub const SPEED: &[Phrase] = &[
     rel("speedy", Faster, false),
     rel("sluggish", Slower, false),
     rel("sluggishly", Slower, false),
-    rel("speedily", Faster, false),
     pred("chop chop", Faster),
     pred("pedal to the metal", Faster),
 ];

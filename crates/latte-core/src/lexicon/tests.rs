@@ -465,3 +465,13 @@ fn contact_manner_and_where_the_path_lies_read_as_people_mean_them() {
         ["so", "slow", "please", "1000"]
     );
 }
+
+/// Each phrase is in the table once: a second copy would draw it twice as often in generated
+/// commands and read the same.
+#[test]
+fn no_phrase_is_in_the_table_twice() {
+    let mut seen = std::collections::HashSet::new();
+    for p in all_phrases() {
+        assert!(seen.insert(p.text), "{:?} is in the table twice", p.text);
+    }
+}
