@@ -131,7 +131,8 @@ fn training_grammar_keeps_the_heldout_families_out() {
             assert!(!heldout.contains(&t), "{:?} is a held-out line", label.text);
         }
     }
-    for p in all_phrases() {
+    // The reader-only table may hold them: the generator never writes it.
+    for p in DISTANCE.iter().chain(SPEED).chain(DIRECTION) {
         let padded = format!(" {} ", p.text);
         for h in HELDOUT_PHRASES {
             assert!(!padded.contains(&format!(" {h} ")), "{} uses {h}", p.text);
@@ -474,4 +475,90 @@ fn no_phrase_is_in_the_table_twice() {
     for p in all_phrases() {
         assert!(seen.insert(p.text), "{:?} is in the table twice", p.text);
     }
+}
+
+/// Everyday idioms (the first held-out set's families among them, reader-only), warnings and
+/// reports of contact, similes of speed, and verbs that say how the path bends.
+#[test]
+fn idioms_warnings_and_bends_read_as_people_mean_them() {
+    let cases: &[(&str, bool, Sense)] = &[
+        ("give the cup a wide berth", true, Away),
+        ("give the cup less of a berth", true, Toward),
+        ("back off from the cup", true, Away),
+        ("back off a little from the cup", true, Away),
+        ("steer clear of the cup", true, Away),
+        ("keep clear, the cup is fragile", true, Away),
+        ("get near the cup", true, Toward),
+        ("stay an arm's length from the cup", true, Away),
+        ("keep the cup at arm's length", true, Away),
+        ("come within a hand's width of the cup", true, Toward),
+        ("step on it", false, Faster),
+        ("easy does it", false, Slower),
+        ("no need to rush", false, Slower),
+        ("you're rushing", false, Slower),
+        ("zip past the cup", true, Faster),
+        ("go like a rocket", false, Faster),
+        ("you move like a snail", false, Faster),
+        ("hit the gas", false, Faster),
+        ("hit the cup", true, Toward),
+        ("i'm worried you'll hit the cup", true, Away),
+        ("it might clip the cup", true, Away),
+        ("that was a close call with the cup", true, Away),
+        (
+            "the route bends away from the cup for no reason",
+            true,
+            Toward,
+        ),
+        ("the path swings close to the cup", true, Away),
+        ("swing close to the cup", true, Toward),
+        ("you're drifting left", false, RIGHT),
+        ("drift left a bit", false, Sense::Direction(Dir::Left)),
+        ("it has dropped too far", false, UP),
+        ("drop the path a bit", false, Sense::Direction(Dir::Down)),
+        ("drop the speed", false, Slower),
+        ("drop back a bit", false, BACK),
+        ("step it up", false, Faster),
+        ("the path swoops in close to the cup", true, Away),
+        // The amount decides: "within a safe distance" is at one.
+        ("keep within a safe distance of the cup", true, Away),
+        ("stay within reach of the cup", true, Toward),
+        ("you cleared the cup by a mile", true, Toward),
+        ("clear the cup by a mile", true, Away),
+        ("you barely cleared the cup", true, Away),
+        ("mind the cup, give it room", true, Away),
+        ("leave the cup some space", true, Away),
+        ("you leave the cup a huge gap", true, Toward),
+        // What the robot should not do, said after it.
+        ("it gets near the cup, stop that", true, Away),
+        ("rushing past the cup isn't safe", true, Slower),
+        ("you're too close to the cup, stop that", true, Away),
+        (
+            "going right is a bad idea",
+            false,
+            Sense::Direction(Dir::Left),
+        ),
+        ("you're too shy of the cup", true, Toward),
+        ("don't get cozy with the cup", true, Away),
+        ("once at the cup, pick it up", true, Faster),
+        ("you slowed down too much, pick it up", false, Faster),
+        ("blast past the cup", true, Faster),
+        (
+            "take a few centimetres off the gap to the cup",
+            true,
+            Toward,
+        ),
+        ("stay a good distance off the cup", true, Away),
+        ("add five centimetres of clearance to the cup", true, Away),
+        ("move the path a few inches away from the cup", true, Away),
+        ("inch toward the cup", true, Toward),
+        ("creep closer to the cup", true, Toward),
+        ("creep near the cup", true, Slower),
+        (
+            "the right side is too crowded, move left",
+            false,
+            Sense::Direction(Dir::Left),
+        ),
+        ("the cup gets passed at a crawl", true, Faster),
+    ];
+    assert_reads(cases);
 }
