@@ -65,6 +65,23 @@ fn fresh_paraphrases_mostly_move_as_asked() {
     assert!(ok as f64 >= 0.7 * total as f64, "{ok}/{total}");
 }
 
+/// A misspelt command edits as the command meant, and says how it was read.
+#[test]
+fn misspelt_commands_are_read_as_meant() {
+    let pipeline = Pipeline::new(encoder(), None).unwrap();
+    let scene = scene("tabletop");
+    let typed = field_edit(&pipeline, &scene, "go slwoer near the glas").unwrap();
+    let meant = field_edit(&pipeline, &scene, "go slower near the glass").unwrap();
+    assert_eq!(typed.modified.waypoints, meant.modified.waypoints);
+    assert_eq!(typed.command, "go slwoer near the glas");
+    let understood = typed.understood().unwrap();
+    assert!(
+        understood.contains("spelling: read \"slwoer\" as \"slower\", \"glas\" as \"glass\""),
+        "{understood}"
+    );
+    assert!(meant.corrections.is_empty());
+}
+
 #[test]
 fn nonsense_is_reported_not_forced() {
     let pipeline = Pipeline::new(encoder(), None).unwrap();

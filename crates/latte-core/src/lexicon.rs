@@ -2349,3 +2349,129 @@ fn draw_label(rng: &mut impl Rng, names: &[String]) -> Label {
 
 #[cfg(test)]
 mod tests;
+
+/// A command with its misspelt change words corrected, and each correction (typed, read).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Spelling {
+    pub text: String,
+    pub fixes: Vec<(String, String)>,
+}
+
+/// The words the reader's table is made of, as spelt: what a misspelling is corrected to.
+fn spelling_targets() -> &'static [String] {
+    static TARGETS: std::sync::OnceLock<Vec<String>> = std::sync::OnceLock::new();
+    TARGETS.get_or_init(|| {
+        let mut out: Vec<String> = all_phrases()
+            .flat_map(|p| p.text.split(' '))
+            .chain(quantities().map(|(q, _)| *q))
+            .chain(MORE_WORDS.iter().copied())
+            .chain(LESS_WORDS.iter().copied())
+            .chain(SIDES.iter().map(|(s, _)| *s))
+            .chain(INTENSITY.iter().flat_map(|(w, _)| w.split(' ')))
+            .chain(NEGATORS.iter().flat_map(|w| w.split(' ')))
+            .chain(NEAR_FORMS.iter().flat_map(|w| w.split(' ')))
+            .chain(TOO.iter().copied())
+            .filter(|w| w.len() >= 3)
+            .map(str::to_string)
+            .collect();
+        out.sort();
+        out.dedup();
+        out
+    })
+}
+
+/// Corrects misspelt words of a command to the table's words ("go slwoer near the cup" →
+/// "slower", "mvoe left" → "move") and to the words of the scene's object names (`names`: "the
+/// glas" → "glass"). A word is left as typed when it is a real word (`is_word`: the sentence
+/// encoder's vocabulary), a word the reader reads already (a form of a table word), shorter
+/// than four letters, or as close to two words. One typing slip is allowed ([`one_slip`]);
+/// between words a slip away, the more similar by Jaro-Winkler wins ("slowr" is "slower",
+/// not "slow").
+pub fn correct_spelling(text: &str, names: &[String], is_word: impl Fn(&str) -> bool) -> Spelling {
+    let mut targets: Vec<String> = names.iter().flat_map(|n| words(n)).collect();
+    targets.extend(spelling_targets().iter().cloned());
+    let mut out = String::with_capacity(text.len());
+    let mut fixes = Vec::new();
+    let mut rest = text;
+    while let Some(start) = rest.find(|c: char| c.is_alphabetic()) {
+        out.push_str(&rest[..start]);
+        let run = &rest[start..];
+        let end = run.find(|c: char| !c.is_alphabetic()).unwrap_or(run.len());
+        let typed = &run[..end];
+        let lower = typed.to_lowercase();
+        let known = lower.chars().count() < 4
+            || !lower.is_ascii()
+            || targets.contains(&lower)
+            || is_word(&lower)
+            || reads_already(&lower);
+        match (!known).then(|| closest(&lower, &targets)).flatten() {
+            Some(fixed) => {
+                out.push_str(&fixed);
+                fixes.push((lower, fixed));
+            }
+            None => out.push_str(typed),
+        }
+        rest = &run[end..];
+    }
+    out.push_str(rest);
+    Spelling { text: out, fixes }
+}
+
+/// The one target a single typing slip away from `word` ([`one_slip`]), if no other is, or
+/// if it is the most similar by Jaro-Winkler.
+fn closest(word: &str, targets: &[String]) -> Option<String> {
+    let mut scored: Vec<(f64, &String)> = targets
+        .iter()
+        .filter(|t| one_slip(word, t))
+        .map(|t| (strsim::jaro_winkler(word, t), t))
+        .collect();
+    scored.sort_by(|a, b| b.0.total_cmp(&a.0));
+    scored.dedup_by(|a, b| a.1 == b.1);
+    match scored.as_slice() {
+        [] => None,
+        [(_, t)] => Some((*t).clone()),
+        [(j, t), (j2, _), ..] => (j > j2).then(|| (*t).clone()),
+    }
+}
+
+/// Whether `typed` is `word` with one typing slip: two neighbouring letters swapped, a letter
+/// dropped or added, or a letter replaced by a neighbour on the keyboard ("slwoer", "closr",
+/// "speeed", "lwft"). A far replacement is a different word ("scoot" is not "shoot").
+fn one_slip(typed: &str, word: &str) -> bool {
+    if strsim::osa_distance(typed, word) != 1 {
+        return false;
+    }
+    let (a, b): (Vec<char>, Vec<char>) = (typed.chars().collect(), word.chars().collect());
+    if a.len() != b.len() {
+        return true;
+    }
+    let differ: Vec<usize> = (0..a.len()).filter(|&i| a[i] != b[i]).collect();
+    match differ.as_slice() {
+        [i] => keys_touch(a[*i], b[*i]),
+        _ => true,
+    }
+}
+
+/// Whether two letters are neighbours on a QWERTY keyboard.
+fn keys_touch(x: char, y: char) -> bool {
+    const ROWS: [(&str, f64); 3] = [("qwertyuiop", 0.0), ("asdfghjkl", 0.25), ("zxcvbnm", 0.75)];
+    let place = |c: char| {
+        ROWS.iter()
+            .enumerate()
+            .find_map(|(r, (keys, shift))| keys.find(c).map(|col| (r as f64, col as f64 + shift)))
+    };
+    match (place(x), place(y)) {
+        (Some((r1, c1)), Some((r2, c2))) => (r1 - r2).abs() <= 1.0 && (c1 - c2).abs() <= 1.0,
+        _ => false,
+    }
+}
+
+/// Whether the reader already reads `word`: its stem is a stem of the table ("slowed").
+fn reads_already(word: &str) -> bool {
+    static STEMS: std::sync::OnceLock<std::collections::HashSet<String>> =
+        std::sync::OnceLock::new();
+    let table = STEMS.get_or_init(|| stems(spelling_targets()).into_iter().collect());
+    stems(&[word.to_string()])
+        .pop()
+        .is_some_and(|s| table.contains(&s))
+}

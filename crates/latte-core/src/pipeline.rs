@@ -69,7 +69,12 @@ pub const DEFAULT_LOCALITY: f64 = 0.5;
 /// What one edit produced, in scene units.
 #[derive(Clone, Debug)]
 pub struct Edit {
+    /// The command as typed.
     pub command: String,
+    /// Misspelt words read as the table's words ("slwoer" as "slower"), in order.
+    pub corrections: Vec<SpellingFix>,
+    /// The command as it was read: the typed one with those corrections.
+    pub command_read: String,
     pub locality: f64,
     pub engine: Engine,
     /// The scene's object names, in the order of the grounding scores.
@@ -114,9 +119,8 @@ impl Edit {
     pub fn needs_object(&self) -> bool {
         match &self.understanding {
             Some(u) => u.effect().needs_object(),
-            None => {
-                crate::lexicon::read(&self.command, true).is_some_and(|r| r.sense.is_distance())
-            }
+            None => crate::lexicon::read(&self.command_read, true)
+                .is_some_and(|r| r.sense.is_distance()),
         }
     }
 
@@ -134,15 +138,26 @@ impl Edit {
     }
 
     pub fn understood(&self) -> Option<String> {
-        self.understanding
-            .as_ref()
-            .map(|u| u.describe(self.referred()))
+        let spelling: Vec<String> = self
+            .corrections
+            .iter()
+            .map(|f| format!("\"{}\" as \"{}\"", f.typed, f.read))
+            .collect();
+        self.understanding.as_ref().map(|u| {
+            let what = u.describe(self.referred());
+            if spelling.is_empty() {
+                what
+            } else {
+                format!("{what}; spelling: read {}", spelling.join(", "))
+            }
+        })
     }
 
     /// The JSON report `latte apply` writes.
     pub fn report(&self) -> EditReport {
         EditReport {
             command: self.command.clone(),
+            corrections: self.corrections.clone(),
             locality: self.locality,
             engine: self.engine,
             grounding: self.object_scores(),
@@ -214,6 +229,13 @@ impl Understanding {
     }
 }
 
+/// A misspelt word of a command and the table's word it was read as.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SpellingFix {
+    pub typed: String,
+    pub read: String,
+}
+
 /// The grounding score of one object, for display.
 #[derive(Clone, Debug, Serialize)]
 pub struct ObjectScore {
@@ -225,6 +247,7 @@ pub struct ObjectScore {
 #[derive(Clone, Debug, Serialize)]
 pub struct EditReport {
     pub command: String,
+    pub corrections: Vec<SpellingFix>,
     pub locality: f64,
     pub engine: Engine,
     pub grounding: Vec<ObjectScore>,
@@ -355,12 +378,18 @@ impl Pipeline {
     /// Applies one command: check it, frame the scene, ground, run the engine, move back and
     /// post-process into the admissible region.
     pub fn edit(&self, req: &EditRequest) -> Result<Edit> {
-        let command = check_command(req.command)?;
+        let typed = check_command(req.command)?;
         check_locality(req.locality)?;
         check_strength(req.strength)?;
         let mut warnings = Vec::new();
         let framed = frame_scene(req.scene, &mut warnings);
         let names = req.scene.object_names();
+        // "go slwoer near the cup": misspelt change words are read as the table's words
+        // before grounding and the engines see the command.
+        let spelling = crate::lexicon::correct_spelling(typed, &names, |w| {
+            self.grounder.encoder.knows_word(w)
+        });
+        let command = spelling.text.as_str();
         let mut grounding = self.ground(req, command, &names, &mut warnings)?;
         if let Some(object) = req.object {
             bind(&mut grounding, &names, object)?;
@@ -494,7 +523,16 @@ impl Pipeline {
             req.scene.clearance,
         );
         let mut edit = Edit {
-            command: command.to_string(),
+            command: typed.to_string(),
+            command_read: command.to_string(),
+            corrections: spelling
+                .fixes
+                .iter()
+                .map(|(typed, read)| SpellingFix {
+                    typed: typed.clone(),
+                    read: read.clone(),
+                })
+                .collect(),
             locality: req.locality,
             engine: req.engine,
             object_names: names,

@@ -194,6 +194,12 @@ impl SentenceEncoder {
         &self.warnings
     }
 
+    /// Whether `word` (lowercase) is a whole word of the encoder's vocabulary: a real word,
+    /// not a misspelling to correct.
+    pub fn knows_word(&self, word: &str) -> bool {
+        self.tokenizer.token_to_id(word).is_some()
+    }
+
     pub fn dim(&self) -> usize {
         self.dim
     }

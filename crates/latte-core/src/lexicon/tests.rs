@@ -562,3 +562,37 @@ fn idioms_warnings_and_bends_read_as_people_mean_them() {
     ];
     assert_reads(cases);
 }
+
+/// Misspelt change words and object names are read as the table's and the scene's words; real
+/// words, words the reader reads already and far slips are left as typed.
+#[test]
+fn misspellings_are_read_as_the_words_meant() {
+    const REAL: &[&str] = &[
+        "go", "near", "the", "cup", "stay", "from", "lamp", "left", "down", "please", "scoot",
+    ];
+    let names = vec!["cup".to_string(), "glass".to_string()];
+    let fix = |text: &str| correct_spelling(text, &names, |w| REAL.contains(&w));
+    let cases = [
+        ("go slwoer near the cup", "go slower near the cup"),
+        ("Mvoe LEFT", "move LEFT"),
+        ("get closr to the cup", "get closer to the cup"),
+        // Jaro-Winkler picks "slower" over "slow", both a slip away.
+        ("slowr please", "slower please"),
+        ("speeed it up", "speed it up"),
+        ("stay awya from the glas", "stay away from the glass"),
+        // A real word a slip from a table word ("ramp"), a far replacement ("shoot"), a form
+        // the reader reads ("slowed") and short words stay.
+        ("go slower near the lamp", "go slower near the lamp"),
+        ("scoot left", "scoot left"),
+        ("it slowed down", "it slowed down"),
+        ("go lft", "go lft"),
+    ];
+    for (typed, read) in cases {
+        assert_eq!(fix(typed).text, read, "{typed:?}");
+    }
+    assert_eq!(
+        fix("go slwoer near the cup").fixes,
+        [("slwoer".to_string(), "slower".to_string())]
+    );
+    assert!(fix("go slower near the cup").fixes.is_empty());
+}
