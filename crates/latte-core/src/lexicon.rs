@@ -1118,6 +1118,17 @@ const SUBJECTS: &[&[&str]] = &[
     &["the", "robot", "is"],
     &["the", "robot"],
     &["the", "path", "is"],
+    // The robot's parts: "the tool dawdles past the cup", "the gripper is too fast".
+    &["the", "arm", "is"],
+    &["the", "arm"],
+    &["the", "gripper", "is"],
+    &["the", "gripper"],
+    &["the", "tool", "is"],
+    &["the", "tool"],
+    &["the", "drone", "is"],
+    &["the", "drone"],
+    &["the", "end", "effector", "is"],
+    &["the", "end", "effector"],
 ];
 
 /// The stem of each word, so "crawling", "crawls" and "crawl" read alike.
@@ -1236,6 +1247,25 @@ fn word_forms(word: &str) -> Vec<String> {
 /// distance phrases when the command names an object, then directions), flipped by a negation
 /// before a plain phrase, and the intensity. `None` when no phrase of the table occurs.
 pub fn read(text: &str, names_object: bool) -> Option<LexicalReading> {
+    // "Good speed. More distance from the cup though.": when only one sentence asks for a
+    // change, that one is read on its own (words of the others do not reach into it).
+    let sentences: Vec<&str> = text
+        .split(['.', '!', '?', ';'])
+        .filter(|s| !words(s).is_empty())
+        .collect();
+    if sentences.len() > 1 {
+        let mut readings: Vec<LexicalReading> = sentences
+            .iter()
+            .filter_map(|s| read_sentence(s, names_object))
+            .collect();
+        if readings.len() == 1 {
+            return readings.pop();
+        }
+    }
+    read_sentence(text, names_object)
+}
+
+fn read_sentence(text: &str, names_object: bool) -> Option<LexicalReading> {
     // "the speed is fine but stay further from the cup": what follows "but" is the request;
     // "but not near the cup" is an exception to it, not a request of its own.
     // ASCII lowercasing keeps byte offsets, so `at` indexes `text` too.
@@ -1296,6 +1326,9 @@ const REJECTIONS: &[&[&str]] = &[
     &["is", "bad"],
     &["i", "dont", "like", "that"],
     &["i", "dont", "like", "it"],
+    &["fix", "it"],
+    &["fix", "that"],
+    &["undo", "that"],
 ];
 
 fn read_clause(text: &str, names_object: bool) -> Option<LexicalReading> {
@@ -1381,6 +1414,7 @@ fn scan(text: &str) -> Scan {
     let mut phrases: Vec<(usize, usize, &'static Phrase)> = Vec::new();
     let mut negated_from: Option<usize> = None;
     let mut close_negated: Vec<usize> = Vec::new();
+    let mut not_next = false;
     let mut too_ends: Vec<usize> = Vec::new();
     // "so slow", "not so close": a complaint only right before a phrase ("so much closer" is
     // an amount).
@@ -1396,6 +1430,13 @@ fn scan(text: &str) -> Scan {
         }
         if is(i, CLOSE_NEGATORS) {
             close_negated.push(i + 1);
+        }
+        // "instead of going left, go right", "lower rather than higher", "the opposite of
+        // right": the next phrase is what is not wanted.
+        if (is(i, &["instead", "opposite"]) && is(i + 1, &["of"]))
+            || (is(i, &["rather"]) && is(i + 1, &["than"]))
+        {
+            not_next = true;
         }
         let hit = entries().iter().find(|(ws, token)| {
             let text = if matches!(token, Token::Phrase(_)) {
@@ -1439,7 +1480,12 @@ fn scan(text: &str) -> Scan {
         match hit {
             Some((ws, token)) => {
                 match token {
-                    Token::Phrase(p) => phrases.push((i, i + ws.len(), p)),
+                    Token::Phrase(p) => {
+                        if std::mem::take(&mut not_next) {
+                            close_negated.push(i);
+                        }
+                        phrases.push((i, i + ws.len(), p))
+                    }
                     Token::Negator => negated_from = negated_from.or(Some(i)),
                     // "too much room" is an amount, not "much closer".
                     Token::Intensity(_) if w[i] == "much" && i > 0 && is(i - 1, TOO) => {}
@@ -1568,6 +1614,19 @@ fn scan(text: &str) -> Scan {
         }
         // "a few inches away": a measure, not the verb "inch".
         if p.text == "inch" && a > 0 && (is(a - 1, COUNTS) || w[a - 1].parse::<f64>().is_ok()) {
+            continue;
+        }
+        // "Good speed.": a quantity praised, not the verb "speed".
+        if b - a == 1
+            && a > 0
+            && is(
+                a - 1,
+                &[
+                    "good", "nice", "great", "fine", "perfect", "decent", "ok", "okay",
+                ],
+            )
+            && quantities().any(|(q, _)| *q == w[a])
+        {
             continue;
         }
         // "keep within a safe distance of the cup": the amount decides.

@@ -596,3 +596,26 @@ fn misspellings_are_read_as_the_words_meant() {
     );
     assert!(fix("go slower near the cup").fixes.is_empty());
 }
+
+/// Several sentences, "instead of" and "rather than", the robot's parts as subjects, and a
+/// request to fix what was described.
+#[test]
+fn sentences_alternatives_and_parts_read_as_people_mean_them() {
+    let cases: &[(&str, bool, Sense)] = &[
+        ("Good speed. More distance from the cup though.", true, Away),
+        ("The speed is fine. Just closer to the cup.", true, Toward),
+        ("Slow down near the cup. It's fragile.", true, Slower),
+        ("Too close. Keep away from the cup.", true, Away),
+        ("instead of going left, go right", false, RIGHT),
+        ("rather than speeding up, slow down", false, Slower),
+        ("rather than getting closer to the cup, back away", true, Away),
+        ("lower rather than higher", false, DOWN),
+        ("up instead of down", false, UP),
+        ("the opposite of right", false, LEFT),
+        ("the tool dawdles past the cup, fix it", true, Faster),
+        ("the gripper is too far from the cup, fix that", true, Toward),
+        ("the end effector moves too fast", false, Slower),
+        ("the arm creeps along", false, Faster),
+    ];
+    assert_reads(cases);
+}
