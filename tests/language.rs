@@ -427,6 +427,11 @@ fn objects_are_found_by_colour_shape_and_size_words() {
             "stay away from the coffee cup",
             "cup",
         ),
+        // Kind words: a carton is a box, a saucer a plate.
+        ("scenes/floor.ron", "avoid the carton", "crate"),
+        ("scenes/kitchen.ron", "pass by the saucer", "plate"),
+        // A misspelt name is read as the name.
+        ("scenes/kitchen.ron", "keep away from the kettel", "kettle"),
     ];
     for (scene, command, want) in cases {
         assert_eq!(

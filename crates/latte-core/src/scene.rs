@@ -361,10 +361,12 @@ fn objects_with_unique_names<'de, D: Deserializer<'de>>(
 /// A scene problem, located in its file.
 #[derive(Debug, thiserror::Error)]
 pub enum SceneError {
-    #[error("{file}: cannot read the scene: {source}")]
+    // The I/O error is part of the message, not a `source`: a chain printed with `{:#}`
+    // would say it twice.
+    #[error("{file}: cannot read the scene: {cause}")]
     Io {
         file: PathBuf,
-        source: std::io::Error,
+        cause: std::io::Error,
     },
     #[error("{file}:{line}:{column}: {path}: {message}")]
     Invalid {
@@ -397,9 +399,9 @@ const BUILTIN_TABLETOP: &str = include_str!("../../../scenes/tabletop.ron");
 
 impl Scene {
     pub fn load(path: &Path) -> Result<LoadedScene, SceneError> {
-        let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io {
+        let text = std::fs::read_to_string(path).map_err(|cause| SceneError::Io {
             file: path.into(),
-            source,
+            cause,
         })?;
         let scene = Self::parse(&text, path)?;
         let mut warnings = Vec::new();

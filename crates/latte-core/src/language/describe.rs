@@ -149,11 +149,16 @@ const CATEGORIES: &[(&[&str], &[&str])] = &[
             "guy",
             "lady",
             "gentleman",
+            "bystander",
+            "visitor",
+            "somebody",
+            "passerby",
+            "coworker",
         ],
     ),
     (
         &["forklift", "truck", "car", "cart", "vehicle", "tractor"],
-        &["vehicle", "machine", "truck", "loader"],
+        &["vehicle", "machine", "truck", "loader", "lift truck"],
     ),
     (
         &[
@@ -165,7 +170,10 @@ const CATEGORIES: &[(&[&str], &[&str])] = &[
         &["barrel", "drum", "cask", "keg"],
         &["barrel", "drum", "cask", "keg"],
     ),
-    (&["crate", "box"], &["box", "case", "crate"]),
+    (
+        &["crate", "box"],
+        &["box", "case", "crate", "carton", "package", "parcel"],
+    ),
     (&["pallet"], &["skid", "platform", "wooden platform"]),
     (
         &["knife", "spoon", "fork"],
@@ -190,15 +198,22 @@ const CATEGORIES: &[(&[&str], &[&str])] = &[
     (&["laptop", "computer"], &["computer", "notebook", "pc"]),
     (
         &["phone"],
-        &["cellphone", "mobile", "handset", "smartphone"],
+        &["cellphone", "mobile", "handset", "smartphone", "iphone"],
     ),
     (
         &["television", "tv", "monitor"],
-        &["screen", "tv", "telly", "display"],
+        &["screen", "tv", "telly", "display", "flat screen"],
     ),
     (
         &["multimeter", "meter"],
-        &["meter", "tester", "measuring device", "instrument"],
+        &[
+            "meter",
+            "tester",
+            "measuring device",
+            "instrument",
+            "voltmeter",
+            "ammeter",
+        ],
     ),
     (
         &[
@@ -207,10 +222,19 @@ const CATEGORIES: &[(&[&str], &[&str])] = &[
         &["furniture"],
     ),
     (&["sofa", "couch", "chair", "stool"], &["seat"]),
-    (&["sofa", "couch"], &["couch", "settee"]),
+    (&["sofa", "couch"], &["couch", "settee", "loveseat"]),
+    (&["chair"], &["armchair", "stool"]),
     (
         &["bookcase", "shelving", "shelf", "rack"],
-        &["shelf", "shelves", "rack", "shelf unit"],
+        &[
+            "shelf",
+            "shelves",
+            "rack",
+            "shelf unit",
+            "bookshelf",
+            "bookshelves",
+            "shelving",
+        ],
     ),
     (&["cup", "mug", "glass", "bottle"], &["drink", "beverage"]),
     (&["glass"], &["tumbler"]),
@@ -218,13 +242,25 @@ const CATEGORIES: &[(&[&str], &[&str])] = &[
         &["plate", "bowl", "dish"],
         &["dish", "crockery", "tableware"],
     ),
+    (&["plate"], &["saucer", "platter"]),
+    (&["knife"], &["blade", "cleaver"]),
+    (&["spoon"], &["ladle", "teaspoon", "tablespoon"]),
+    (&["bottle"], &["flask"]),
+    (&["glass"], &["goblet"]),
     (&["ball", "toy"], &["toy", "football"]),
     (&["cone"], &["cone", "pylon", "marker"]),
     (
         &["plant", "flower", "tree"],
-        &["greenery", "houseplant", "flower pot", "pot plant"],
+        &[
+            "greenery",
+            "houseplant",
+            "flower pot",
+            "pot plant",
+            "potted plant",
+            "fern",
+        ],
     ),
-    (&["lamp", "light"], &["light", "lamp"]),
+    (&["lamp", "light"], &["light", "lamp", "lantern"]),
     (
         &[
             "iron",
@@ -238,8 +274,9 @@ const CATEGORIES: &[(&[&str], &[&str])] = &[
         ],
         &["tool"],
     ),
-    (&["vise", "clamp"], &["clamp"]),
-    (&["bin", "tray"], &["bin", "tray"]),
+    (&["vise", "clamp"], &["clamp", "vice"]),
+    (&["bin", "tray"], &["bin", "tray", "tote"]),
+    (&["soldering iron"], &["soldering pen", "solder pen"]),
 ];
 
 /// The category words of an object named `name` (see [`CATEGORIES`]).
@@ -365,6 +402,8 @@ mod tests {
         assert!(words("soldering iron").contains(&"tool"));
         assert!(words("shelving rack").contains(&"furniture"));
         assert!(words("traffic cone").contains(&"pylon"));
+        assert!(words("crate").contains(&"carton"));
+        assert!(words("plate").contains(&"saucer"));
         // Whole words only: an "ironing board" is no tool, a "carton" no car.
         assert!(!words("ironing board").contains(&"tool"));
         assert!(words("carton").is_empty());

@@ -608,12 +608,20 @@ fn sentences_alternatives_and_parts_read_as_people_mean_them() {
         ("Too close. Keep away from the cup.", true, Away),
         ("instead of going left, go right", false, RIGHT),
         ("rather than speeding up, slow down", false, Slower),
-        ("rather than getting closer to the cup, back away", true, Away),
+        (
+            "rather than getting closer to the cup, back away",
+            true,
+            Away,
+        ),
         ("lower rather than higher", false, DOWN),
         ("up instead of down", false, UP),
         ("the opposite of right", false, LEFT),
         ("the tool dawdles past the cup, fix it", true, Faster),
-        ("the gripper is too far from the cup, fix that", true, Toward),
+        (
+            "the gripper is too far from the cup, fix that",
+            true,
+            Toward,
+        ),
         ("the end effector moves too fast", false, Slower),
         ("the arm creeps along", false, Faster),
     ];
