@@ -140,14 +140,19 @@ impl Admissible {
     /// Distance from `p` to the nearest object's surface (not grown by the clearance); `None`
     /// without objects.
     pub fn clearance(&self, p: [f64; 3]) -> Option<f64> {
-        self.obstacles
-            .iter()
-            .map(|o| {
-                o.inflated
-                    .distance_to_point(&o.pose, local(self.origin, p), true) as f64
-                    + self.clearance
-            })
+        (0..self.obstacles.len())
+            .map(|i| self.surface_distance(i, p))
             .reduce(f64::min)
+    }
+
+    /// Distance from `p` to the surface of the scene's object `object` (its index in the
+    /// scene); infinite for an index the scene does not have.
+    pub fn surface_distance(&self, object: usize, p: [f64; 3]) -> f64 {
+        self.obstacles.get(object).map_or(f64::INFINITY, |o| {
+            o.inflated
+                .distance_to_point(&o.pose, local(self.origin, p), true) as f64
+                + self.clearance
+        })
     }
 
     /// Why a position is outside K (empty when admissible).

@@ -333,6 +333,10 @@ pub struct IntentScore {
     /// Moved as asked (before / after post-processing) among the possible runs.
     pub possible_predicted_as_asked: usize,
     pub possible_modified_as_asked: usize,
+    /// Runs not moved as asked (after post-processing) whose command states an amount smaller
+    /// than the judge's thresholds ("5 mm to the right") that the final path meets, read as
+    /// the effect wanted.
+    pub small_amount_met: usize,
 }
 
 impl IntentScore {
@@ -445,11 +449,13 @@ pub fn evaluate(
                     warnings: edit.warnings.clone(),
                 });
             }
-            per_effect
-                .entry(case.effect)
-                .or_default()
-                .add(predicted, modified, possible);
-            overall.add(predicted, modified, possible);
+            let small_amount_met = modified != Outcome::AsAsked
+                && edit.amount.as_ref().is_some_and(|a| a.met)
+                && edit.understanding.as_ref().map(|u| u.effect()) == Some(case.effect);
+            for score in [per_effect.entry(case.effect).or_default(), &mut overall] {
+                score.add(predicted, modified, possible);
+                score.small_amount_met += small_amount_met as usize;
+            }
         }
     }
     progress.end();
@@ -500,6 +506,12 @@ pub fn format_table(r: &IntentReport) -> String {
             o.impossible,
             IntentScore::share(o.possible_predicted_as_asked, possible),
             IntentScore::share(o.possible_modified_as_asked, possible),
+        );
+    }
+    if o.small_amount_met > 0 {
+        s += &format!(
+            "{} runs not counted as asked state an amount under the judge's thresholds (\"5 mm to the right\") that the final path meets\n",
+            o.small_amount_met
         );
     }
     for m in &r.misses {

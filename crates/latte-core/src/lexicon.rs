@@ -498,12 +498,12 @@ pub const READ_ONLY: &[Phrase] = &[
     pred("crash into", Toward),
     pred("run into", Toward),
     complaint("miles from", Toward),
+    complaint("miles away from", Toward),
     // "you're too shy of the cup", "it stops short of the cup": it does not reach it.
     complaint("shy of", Toward),
     complaint("short of", Toward),
     rel("cozy with", Toward, false),
     rel("cosy with", Toward, false),
-    complaint("miles away from", Toward),
     // Further.
     // "keep away", "move away": with no "from" ("away from" is longer and wins where it is).
     rel("away", Away, false),
@@ -1115,9 +1115,15 @@ const SUBJECTS: &[&[&str]] = &[
     &["this", "is"],
     &["thats"],
     &["that", "is"],
+    // Reports of what it did: "you were within an inch of the cup".
+    &["you", "were"],
+    &["it", "was"],
+    &["we", "were"],
     &["the", "robot", "is"],
+    &["the", "robot", "was"],
     &["the", "robot"],
     &["the", "path", "is"],
+    &["the", "path", "was"],
     // The robot's parts: "the tool dawdles past the cup", "the gripper is too fast".
     &["the", "arm", "is"],
     &["the", "arm"],
@@ -1247,22 +1253,104 @@ fn word_forms(word: &str) -> Vec<String> {
 /// distance phrases when the command names an object, then directions), flipped by a negation
 /// before a plain phrase, and the intensity. `None` when no phrase of the table occurs.
 pub fn read(text: &str, names_object: bool) -> Option<LexicalReading> {
+    let reading = read_sentences(text, names_object);
+    // "run it at half speed", "twice as fast", "3x slower": the factor says which way, unless
+    // the words describe what the robot does ("you're going at half speed").
+    let Some((factor, said)) = crate::amount::stated_speed_factor(text) else {
+        return reading;
+    };
+    let sense = if factor < 1.0 {
+        Sense::Slower
+    } else {
+        Sense::Faster
+    };
+    match reading {
+        Some(r) if r.stated || r.negated || !r.sense.is_speed() => Some(r),
+        Some(r) => Some(LexicalReading { sense, ..r }),
+        None => Some(LexicalReading {
+            sense,
+            strength: 1.0,
+            cue: said,
+            negated: false,
+            stated: false,
+        }),
+    }
+}
+
+fn read_sentences(text: &str, names_object: bool) -> Option<LexicalReading> {
     // "Good speed. More distance from the cup though.": when only one sentence asks for a
     // change, that one is read on its own (words of the others do not reach into it).
-    let sentences: Vec<&str> = text
-        .split(['.', '!', '?', ';'])
-        .filter(|s| !words(s).is_empty())
-        .collect();
+    let sentences = sentences(text);
     if sentences.len() > 1 {
-        let mut readings: Vec<LexicalReading> = sentences
+        // "within a hair of the cup? no, keep away": a sentence that opens with "no" corrects
+        // what came before it; it is read without that "no".
+        if let Some(last) = sentences.last()
+            && let Some(rest) = correction(last)
+            && let Some(r) = read_sentence(rest, names_object)
+        {
+            return Some(r);
+        }
+        // "Careful! The cup is right there. Back away.": a one-word call for attention is no
+        // request when another sentence asks for something.
+        let readings: Vec<(usize, LexicalReading)> = sentences
             .iter()
-            .filter_map(|s| read_sentence(s, names_object))
+            .enumerate()
+            .filter_map(|(i, s)| read_sentence(s, names_object).map(|r| (i, r)))
             .collect();
+        let asking: Vec<&LexicalReading> = readings
+            .iter()
+            .filter(|(i, _)| !is_exclamation(sentences[*i]))
+            .map(|(_, r)| r)
+            .collect();
+        if asking.len() == 1 {
+            return Some(asking[0].clone());
+        }
         if readings.len() == 1 {
-            return readings.pop();
+            return readings.into_iter().next().map(|(_, r)| r);
         }
     }
     read_sentence(text, names_object)
+}
+
+/// The sentences of a command: split at ! ? ; and at a full stop that is not a decimal point
+/// ("raise it by 0.5 m").
+fn sentences(text: &str) -> Vec<&str> {
+    let b = text.as_bytes();
+    let mut out = Vec::new();
+    let mut start = 0;
+    for (i, c) in text.char_indices() {
+        let decimal = c == '.' && b.get(i + 1).is_some_and(|n| n.is_ascii_digit());
+        if matches!(c, '!' | '?' | ';') || (c == '.' && !decimal) {
+            out.push(&text[start..i]);
+            start = i + 1;
+        }
+    }
+    out.push(&text[start..]);
+    out.retain(|s| !words(s).is_empty());
+    out
+}
+
+/// A sentence that opens with "no," ("no, keep away"): what follows the "no".
+fn correction(sentence: &str) -> Option<&str> {
+    let t = sentence.trim_start();
+    ["no,", "nope,", "wrong,", "no -", "no –"].iter().find_map(|p| {
+        t.get(..p.len())
+            .filter(|h| h.eq_ignore_ascii_case(p))
+            .map(|_| &t[p.len()..])
+    })
+}
+
+/// "Careful", "easy", "whoa", "watch out": a call for attention of one or two words.
+fn is_exclamation(sentence: &str) -> bool {
+    let w = words(sentence);
+    w.len() <= 2
+        && w.iter().all(|x| {
+            matches!(
+                x.as_str(),
+                "careful" | "easy" | "whoa" | "woah" | "hey" | "watch" | "out" | "look" | "oi"
+                    | "attention" | "caution"
+            )
+        })
 }
 
 fn read_sentence(text: &str, names_object: bool) -> Option<LexicalReading> {
@@ -1528,6 +1616,11 @@ fn scan(text: &str) -> Scan {
         let phrased = copula.is_none()
             && covered(q)
                 .is_some_and(|(a, b, p)| b - a > 1 && !matches!(p.sense, Sense::Direction(_)));
+        // "speed it up", "slow things down": the quantity is the verb, its particle the change.
+        let particle = (q + 2 < w.len()
+            && is(q + 1, &["it", "that", "this", "things", "everything"])
+            && (more.contains(&st[q + 2]) || less.contains(&st[q + 2])))
+        .then(|| (q + 2, more.contains(&st[q + 2])));
         let end = copula.map_or(q + 4, |c| (c + 4).max(q + 4));
         let window = q.saturating_sub(4)..end.min(w.len());
         let change = window
@@ -1557,6 +1650,7 @@ fn scan(text: &str) -> Scan {
             // A verb before the quantity ("boost the speed close to …") decides over words
             // after it; then the nearest.
             .min_by_key(|(j, _)| (*j > q, j.abs_diff(q)));
+        let change = particle.or(change);
         // "give the cup room", "leave it some space": an order to have it is more of it.
         let change = change.or_else(|| {
             (grows == Away)
@@ -1689,6 +1783,8 @@ fn scan(text: &str) -> Scan {
                 && is(a, CONTACT_VERBS)
                 && a > 0
                 && (is(a - 1, &["youll", "itll", "will", "might", "gonna"])
+                    // "the cup gets hit a lot", "it was clipped": a passive report.
+                    || is(a - 1, &["gets", "got", "getting", "being", "been", "was", "is"])
                     || subject_before(&w, a).is_some()));
         let plain = p.form != Form::Complaint;
         // "you are speeding", "it crawls": a description of what the robot does is a complaint.
@@ -1798,7 +1894,7 @@ fn subject_before(w: &[String], at: usize) -> Option<&'static [&'static str]> {
 fn copular(subject: &[&str]) -> bool {
     matches!(
         subject.last(),
-        Some(&("are" | "is" | "youre" | "its" | "were" | "thats"))
+        Some(&("are" | "is" | "youre" | "its" | "were" | "was" | "thats"))
     )
 }
 
@@ -2406,9 +2502,6 @@ fn draw_label(rng: &mut impl Rng, names: &[String]) -> Label {
     }
 }
 
-#[cfg(test)]
-mod tests;
-
 /// A command with its misspelt change words corrected, and each correction (typed, read).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Spelling {
@@ -2447,8 +2540,8 @@ fn spelling_targets() -> &'static [String] {
 /// between words a slip away, the more similar by Jaro-Winkler wins ("slowr" is "slower",
 /// not "slow").
 pub fn correct_spelling(text: &str, names: &[String], is_word: impl Fn(&str) -> bool) -> Spelling {
-    let mut targets: Vec<String> = names.iter().flat_map(|n| words(n)).collect();
-    targets.extend(spelling_targets().iter().cloned());
+    let name_words: Vec<String> = names.iter().flat_map(|n| words(n)).collect();
+    let targets = || name_words.iter().chain(spelling_targets());
     let mut out = String::with_capacity(text.len());
     let mut fixes = Vec::new();
     let mut rest = text;
@@ -2460,10 +2553,10 @@ pub fn correct_spelling(text: &str, names: &[String], is_word: impl Fn(&str) -> 
         let lower = typed.to_lowercase();
         let known = lower.chars().count() < 4
             || !lower.is_ascii()
-            || targets.contains(&lower)
+            || targets().any(|t| *t == lower)
             || is_word(&lower)
             || reads_already(&lower);
-        match (!known).then(|| closest(&lower, &targets)).flatten() {
+        match (!known).then(|| closest(&lower, targets())).flatten() {
             Some(fixed) => {
                 out.push_str(&fixed);
                 fixes.push((lower, fixed));
@@ -2478,9 +2571,8 @@ pub fn correct_spelling(text: &str, names: &[String], is_word: impl Fn(&str) -> 
 
 /// The one target a single typing slip away from `word` ([`one_slip`]), if no other is, or
 /// if it is the most similar by Jaro-Winkler.
-fn closest(word: &str, targets: &[String]) -> Option<String> {
+fn closest<'a>(word: &str, targets: impl Iterator<Item = &'a String>) -> Option<String> {
     let mut scored: Vec<(f64, &String)> = targets
-        .iter()
         .filter(|t| one_slip(word, t))
         .map(|t| (strsim::jaro_winkler(word, t), t))
         .collect();
@@ -2534,3 +2626,6 @@ fn reads_already(word: &str) -> bool {
         .pop()
         .is_some_and(|s| table.contains(&s))
 }
+
+#[cfg(test)]
+mod tests;

@@ -7,6 +7,7 @@
 //! pipeline that ties one edit together. It knows nothing of Bevy, Rerun or the command line:
 //! progress reaches callers through callbacks, options arrive as plain structs.
 
+pub mod amount;
 pub mod confine;
 pub mod constraints;
 pub mod dataset;

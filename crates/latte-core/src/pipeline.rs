@@ -9,6 +9,7 @@ use anyhow::{Context, Result, bail};
 use serde::Serialize;
 
 use crate::Choice;
+use crate::amount::{Amount, Place, Target};
 use crate::constraints::Admissible;
 use crate::execution::{self, Limits, WaypointFeasibility};
 use crate::field_engine::{FieldEngine, Reading};
@@ -89,6 +90,8 @@ pub struct Edit {
     pub warnings: Vec<String>,
     /// What the engine understood (none when it understood nothing).
     pub understanding: Option<Understanding>,
+    /// The amount the command states and what the final path achieves of it.
+    pub amount: Option<AmountOutcome>,
     /// The limits `modified` was timed within.
     pub limits: Limits,
     /// What each waypoint of `modified` asks of the robot.
@@ -144,12 +147,14 @@ impl Edit {
             .map(|f| format!("\"{}\" as \"{}\"", f.typed, f.read))
             .collect();
         self.understanding.as_ref().map(|u| {
-            let what = u.describe(self.referred());
-            if spelling.is_empty() {
-                what
-            } else {
-                format!("{what}; spelling: read {}", spelling.join(", "))
+            let mut what = u.describe(self.referred());
+            if let Some(a) = &self.amount {
+                what.push_str(&format!("; amount: {}", a.target.describe(a.achieved)));
             }
+            if !spelling.is_empty() {
+                what.push_str(&format!("; spelling: read {}", spelling.join(", ")));
+            }
+            what
         })
     }
 
@@ -168,6 +173,7 @@ impl Edit {
             adjusted: self.adjusted.clone(),
             warnings: self.warnings.clone(),
             understood: self.understood(),
+            amount: self.amount.clone(),
             feasibility: self.feasibility.clone(),
         }
     }
@@ -204,6 +210,16 @@ impl Understanding {
         }
     }
 
+    /// Whether the words state a problem and the reading is its fix ("you were within an inch
+    /// of the cup").
+    pub fn stated(&self) -> bool {
+        match self {
+            Understanding::Field(r) => r.stated,
+            Understanding::Words { stated, .. } => *stated,
+            Understanding::Model(_) => false,
+        }
+    }
+
     pub fn describe(&self, object: Option<&str>) -> String {
         match self {
             Understanding::Field(r) => r.describe(),
@@ -227,6 +243,17 @@ impl Understanding {
             ),
         }
     }
+}
+
+/// An amount a command states ("5 cm to the left") and what the final path achieves of it, in
+/// the target's unit (metres, a speed ratio, or m/s).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct AmountOutcome {
+    pub asked: Amount,
+    pub target: Target,
+    pub achieved: f64,
+    /// Whether the achieved value is within a fifth of the asked change.
+    pub met: bool,
 }
 
 /// A misspelt word of a command and the table's word it was read as.
@@ -258,6 +285,8 @@ pub struct EditReport {
     pub adjusted: Vec<usize>,
     pub warnings: Vec<String>,
     pub understood: Option<String>,
+    /// The amount the command states, the target it sets and what the final path achieves.
+    pub amount: Option<AmountOutcome>,
     /// Per waypoint of `modified`: time, speed, acceleration, clearance, active limit.
     pub feasibility: Vec<WaypointFeasibility>,
 }
@@ -394,6 +423,26 @@ impl Pipeline {
         if let Some(object) = req.object {
             bind(&mut grounding, &names, object)?;
         }
+        let region = Admissible::from_scene(req.scene);
+        // "stay 14 cm from the laptop": a distance to keep, with no word for which way, is
+        // closer or further by where the path is now.
+        let stated_amount = crate::amount::parse(command);
+        let keeping = match (stated_amount, grounding.referred) {
+            (Some(Amount::Distance { metres, .. }), Some(i))
+                if crate::lexicon::read(command, true).is_none() =>
+            {
+                let now = framed
+                    .original
+                    .waypoints
+                    .iter()
+                    .map(|w| region.surface_distance(i, w.position))
+                    .fold(f64::INFINITY, f64::min);
+                let way = if metres < now { "closer to" } else { "further from" };
+                Some(format!("{command}, {way} the {}", names[i]))
+            }
+            _ => None,
+        };
+        let command = keeping.as_deref().unwrap_or(command);
         let (predicted_model, understanding, mut acted) =
             self.run_engine(req, command, &framed, &names, &grounding, &mut warnings)?;
         let effect = understanding.as_ref().map(Understanding::effect);
@@ -448,8 +497,64 @@ impl Pipeline {
                 acted = false;
             }
         }
-        let mut predicted = match from_model.filter(|_| acted) {
-            Some(out) => scale_change(&framed.original, &out, req.strength),
+        let surface = |p: [f64; 3]| {
+            grounding
+                .referred
+                .map_or(f64::INFINITY, |i| region.surface_distance(i, p))
+        };
+        let place = Place {
+            object,
+            surface: &surface,
+        };
+        // "5 cm to the left", "stay 20 cm from the cup", "20 % slower": the amount typed sets
+        // the size of the engine's change.
+        let mut size = req.strength;
+        let mut amount = None;
+        // A distance in a report is the state it reports, not one to keep: "you were within an
+        // inch of the cup" asks for further, not for an inch ("5 cm too close" is an excess).
+        let reported = understanding.as_ref().is_some_and(Understanding::stated);
+        let asked = stated_amount
+            .filter(|a| !(reported && matches!(a, Amount::Distance { .. })));
+        if let (Some(asked), Some(read), Some(out)) =
+            (asked, effect.filter(|_| acted), &from_model)
+        {
+            let referred = grounding.referred.map(|i| names[i].as_str());
+            match crate::amount::target(asked, read) {
+                None => warnings.push(format!(
+                    "\"{}\" is no amount of \"{}\"; the engine's own size of change is kept",
+                    asked.describe(),
+                    read.describe_with(referred)
+                )),
+                Some(target) => {
+                    if let Some(now) =
+                        crate::amount::already_met(&target, read, &framed.original, &place)
+                    {
+                        warnings.push(format!(
+                            "the path already keeps {:.1} cm from the {}, which meets \"{}\"; the trajectory is unchanged",
+                            100.0 * now,
+                            referred.unwrap_or("object"),
+                            asked.describe()
+                        ));
+                        acted = false;
+                    } else {
+                        match crate::amount::fit(&target, read, &framed.original, out, &place) {
+                            Some(s) => {
+                                size *= s;
+                                amount = Some((asked, target, read));
+                            }
+                            None => warnings.push(format!(
+                                "the {} engine's change does not move the path toward \"{}\", so that amount cannot be met; its own size of change is kept",
+                                req.engine.name(),
+                                asked.describe()
+                            )),
+                        }
+                    }
+                }
+            }
+        }
+        let from_model = from_model.filter(|_| acted);
+        let mut predicted = match &from_model {
+            Some(out) => crate::amount::scale_change(&framed.original, out, size),
             None => framed.original.clone(),
         };
         if predicted.waypoints.iter().any(|w| !w.is_finite()) {
@@ -460,7 +565,6 @@ impl Pipeline {
         }
         // What a robot can follow: blended in from the fixed ends and evenly spaced, then
         // inside the admissible region, then timed within the speed limits.
-        let region = Admissible::from_scene(req.scene);
         let limits = req.scene.limits(&framed.original);
         let finish = |predicted: &Trajectory| {
             let adjusted = region.shape(&framed.original, predicted, req.scene.fixed);
@@ -469,6 +573,32 @@ impl Pipeline {
             (adjusted, modified, timing)
         };
         let (mut adjusted, mut modified, mut timing_warnings) = finish(&predicted);
+        // The constraints may hold an amount short (the change is smoothed in from the fixed
+        // ends, kept off obstacles): the engine's change is rescaled until the final path
+        // meets it, eight times at most.
+        if let (Some((_, target, read)), Some(out)) = (&amount, &from_model) {
+            let base = target.measure(*read, &framed.original, &framed.original, &place);
+            let want = target.wanted() - base;
+            for _ in 0..8 {
+                let got = target.measure(*read, &framed.original, &modified, &place) - base;
+                if (got - want).abs() <= 0.02 * want.abs() {
+                    break;
+                }
+                // Past a limit the final path can turn the other way ("double the speed" where
+                // the top speed and acceleration cap it): less of the change, then.
+                let next = if got * want <= 0.0 {
+                    0.5 * size
+                } else {
+                    (size * want / got).min(req.strength * crate::amount::MAX_SCALE)
+                };
+                if (next - size).abs() <= 1e-6 * size.abs() {
+                    break;
+                }
+                size = next;
+                predicted = crate::amount::scale_change(&framed.original, out, size);
+                (adjusted, modified, timing_warnings) = finish(&predicted);
+            }
+        }
         // The final path is checked against the reading too: post-processing can turn a change
         // the platform cannot make into the opposite one (a ground robot's network output that
         // sinks toward the floor and moves in on the crate keeps its 3-D distance; flattened
@@ -487,8 +617,27 @@ impl Pipeline {
                 ));
                 predicted = framed.original.clone();
                 (adjusted, modified, timing_warnings) = unchanged;
+                acted = false;
             }
         }
+        // What the final path achieves of the amount, after the constraints.
+        let amount = amount.filter(|_| acted).map(|(asked, target, read)| {
+            let achieved = target.measure(read, &framed.original, &modified, &place);
+            let met = target.met(achieved);
+            if !met {
+                warnings.push(format!(
+                    "\"{}\" asks for {}: the constraints (workspace, obstacles, the platform's limits) allow only that",
+                    asked.describe(),
+                    target.describe(achieved)
+                ));
+            }
+            AmountOutcome {
+                asked,
+                target,
+                achieved,
+                met,
+            }
+        });
         if let Some(read) = read
             && crate::intent::speed_limited(read, &framed.original, object, &limits)
         {
@@ -543,6 +692,7 @@ impl Pipeline {
             adjusted: adjusted.adjusted,
             warnings,
             understanding,
+            amount,
             limits,
             feasibility,
         };
@@ -756,25 +906,6 @@ fn bind(grounding: &mut Grounding, names: &[String], object: &str) -> Result<()>
         .map(|j| if j == i { 1.0 } else { 0.0 })
         .collect();
     Ok(())
-}
-
-/// `predicted`'s change from `original` (positions and speeds), times `strength`.
-fn scale_change(original: &Trajectory, predicted: &Trajectory, strength: f64) -> Trajectory {
-    if strength == 1.0 {
-        return predicted.clone();
-    }
-    let waypoints = original
-        .waypoints
-        .iter()
-        .zip(&predicted.waypoints)
-        .map(|(a, b)| {
-            let (a, b) = (a.to_array(), b.to_array());
-            let mut w: [f64; 4] = std::array::from_fn(|c| a[c] + strength * (b[c] - a[c]));
-            w[3] = w[3].max(0.0);
-            Waypoint::from_array(w)
-        })
-        .collect();
-    Trajectory::new(waypoints)
 }
 
 /// The model's intent head and the lexicon's words read opposite changes: acting on either

@@ -627,3 +627,29 @@ fn sentences_alternatives_and_parts_read_as_people_mean_them() {
     ];
     assert_reads(cases);
 }
+
+#[test]
+fn corrections_exclamations_reports_and_factors_read_as_people_mean_them() {
+    let cases: &[(&str, bool, Sense)] = &[
+        // A sentence that opens with "no," corrects the one before it.
+        ("within a hair of the cup? no, keep away", true, Away),
+        ("Closer to the cup? No, further away.", true, Away),
+        // A one-word call for attention is no request beside one.
+        ("Careful! The cup is right there. Back away.", true, Away),
+        ("Watch out. Speed up past the cup.", true, Faster),
+        // A passive report of contact is a warning.
+        ("the cup gets hit a lot, keep away from it", true, Away),
+        ("the cup got clipped", true, Away),
+        // A past report of where it was.
+        ("you were within an inch of the cup", true, Away),
+        ("it was too far from the cup", true, Toward),
+        // The quantity as a verb with its particle.
+        ("the cup section is slow, speed it up", true, Faster),
+        // A stated factor decides the way; a decimal point is no full stop.
+        ("run it at half speed", false, Slower),
+        ("twice as fast please", false, Faster),
+        ("go 3x slower near the cup", true, Slower),
+        ("raise it by 0.5 m", false, UP),
+    ];
+    assert_reads(cases);
+}
