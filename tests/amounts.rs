@@ -51,21 +51,32 @@ fn distance_changes(scene: &Scene, name: &str, e: &Edit) -> Vec<f64> {
         .waypoints
         .iter()
         .zip(&e.modified.waypoints)
-        .map(|(a, b)| region.surface_distance(i, b.position) - region.surface_distance(i, a.position))
+        .map(|(a, b)| {
+            region.surface_distance(i, b.position) - region.surface_distance(i, a.position)
+        })
         .collect()
 }
 
 fn largest_gain(scene: &Scene, name: &str, e: &Edit) -> f64 {
-    distance_changes(scene, name, e).into_iter().fold(0.0, f64::max)
+    distance_changes(scene, name, e)
+        .into_iter()
+        .fold(0.0, f64::max)
 }
 
 fn least_change(scene: &Scene, name: &str, e: &Edit) -> f64 {
-    distance_changes(scene, name, e).into_iter().fold(0.0, f64::min)
+    distance_changes(scene, name, e)
+        .into_iter()
+        .fold(0.0, f64::min)
 }
 
 /// Speed at the original waypoint nearest `name`, modified over original.
 fn speed_ratio_near(scene: &Scene, name: &str, e: &Edit) -> f64 {
-    let p = scene.objects.iter().find(|o| o.name == name).unwrap().position;
+    let p = scene
+        .objects
+        .iter()
+        .find(|o| o.name == name)
+        .unwrap()
+        .position;
     let i = (0..e.original.len())
         .min_by(|&a, &b| {
             distance3(e.original.waypoints[a].position, p)
@@ -90,7 +101,10 @@ fn a_shift_by_an_amount_moves_the_path_that_far() {
     for engine in [Engine::Field, Engine::Model] {
         let small = edit(&p, &scene, "move 2 cm to the left", engine);
         let large = edit(&p, &scene, "shift the path 6cm left", engine);
-        let (s, l) = (largest_shift(&small, 0, -1.0), largest_shift(&large, 0, -1.0));
+        let (s, l) = (
+            largest_shift(&small, 0, -1.0),
+            largest_shift(&large, 0, -1.0),
+        );
         assert!(near(s, 0.02, 0.1), "{engine:?}: 2 cm moved {s}");
         assert!(near(l, 0.06, 0.1), "{engine:?}: 6 cm moved {l}");
         let amount = large.amount.as_ref().expect("an amount");
@@ -109,20 +123,42 @@ fn a_distance_amount_changes_the_clearance_by_that_much() {
     let scene = scene("tabletop");
     for engine in [Engine::Field, Engine::Model] {
         // Where the path moves most, it is 5 cm further from the laptop's surface.
-        let e = edit(&p, &scene, "add 5 cm of clearance around the laptop", engine);
+        let e = edit(
+            &p,
+            &scene,
+            "add 5 cm of clearance around the laptop",
+            engine,
+        );
         let gain = largest_gain(&scene, "laptop", &e);
-        assert!(near(gain, 0.05, 0.2), "{engine:?}: {gain}; {:?}", e.warnings);
+        assert!(
+            near(gain, 0.05, 0.2),
+            "{engine:?}: {gain}; {:?}",
+            e.warnings
+        );
         let closer = edit(&p, &scene, "go 3 cm closer to the laptop", engine);
         let gain = largest_gain(&scene, "laptop", &closer);
         assert!(gain < 1e-9, "{engine:?}: moved away by {gain}");
         let loss = -least_change(&scene, "laptop", &closer);
-        assert!(near(loss, 0.03, 0.2), "{engine:?}: {loss}; {:?}", closer.warnings);
+        assert!(
+            near(loss, 0.03, 0.2),
+            "{engine:?}: {loss}; {:?}",
+            closer.warnings
+        );
         // A distance to keep: the path's least distance becomes it.
         let keep = edit(&p, &scene, "stay 14 cm from the laptop", engine);
         let least = least_distance(&scene, "laptop", &keep.modified.waypoints);
-        assert!(near(least, 0.14, 0.2), "{engine:?}: least {least}; {:?}", keep.warnings);
+        assert!(
+            near(least, 0.14, 0.2),
+            "{engine:?}: least {least}; {:?}",
+            keep.warnings
+        );
         // A distance to keep that the path already keeps changes nothing, and says so.
-        let kept = edit(&p, &scene, "keep at least 1 cm away from the laptop", engine);
+        let kept = edit(
+            &p,
+            &scene,
+            "keep at least 1 cm away from the laptop",
+            engine,
+        );
         assert_eq!(kept.modified.waypoints, kept.original.waypoints);
         assert!(
             kept.warnings.iter().any(|w| w.contains("already keeps")),
@@ -168,9 +204,19 @@ fn an_amount_that_cannot_be_met_or_does_not_fit_is_reported() {
     );
     // A distance in a report is the state reported: "within an inch" asks for further, not for
     // an inch.
-    let report = edit(&p, &scene, "you were within an inch of the laptop", Engine::Field);
+    let report = edit(
+        &p,
+        &scene,
+        "you were within an inch of the laptop",
+        Engine::Field,
+    );
     assert!(report.amount.is_none(), "{:?}", report.amount);
-    let laptop = scene.objects.iter().find(|o| o.name == "laptop").unwrap().position;
+    let laptop = scene
+        .objects
+        .iter()
+        .find(|o| o.name == "laptop")
+        .unwrap()
+        .position;
     assert!(moved_as_asked(
         Effect::Further,
         &report.original.waypoints,
@@ -190,12 +236,14 @@ fn an_amount_that_cannot_be_met_or_does_not_fit_is_reported() {
 fn latte_apply_reports_the_amount() {
     let path = out_dir("amounts").join("right-3cm.json");
     run_ok(
-        apply_field("move 3 cm to the right", &root().join("scenes/tabletop.ron"))
-            .arg("--out")
-            .arg(&path),
+        apply_field(
+            "move 3 cm to the right",
+            &root().join("scenes/tabletop.ron"),
+        )
+        .arg("--out")
+        .arg(&path),
     );
-    let report: serde_json::Value =
-        serde_json::from_slice(&std::fs::read(&path).unwrap()).unwrap();
+    let report: serde_json::Value = serde_json::from_slice(&std::fs::read(&path).unwrap()).unwrap();
     let amount = &report["amount"];
     assert_eq!(amount["target"]["kind"], "shift", "{report}");
     assert!((amount["target"]["metres"].as_f64().unwrap() - 0.03).abs() < 1e-9);

@@ -35,7 +35,11 @@ impl Amount {
         match *self {
             Amount::Length { metres } => length(metres),
             Amount::Distance { metres, at_least } => {
-                format!("{}{} from it", if at_least { "at least " } else { "" }, length(metres))
+                format!(
+                    "{}{} from it",
+                    if at_least { "at least " } else { "" },
+                    length(metres)
+                )
             }
             Amount::Percent { percent } => format!("{percent} %"),
             Amount::SpeedFactor { factor } => format!("{factor:.2}× the speed"),
@@ -72,12 +76,20 @@ pub enum Target {
 
 impl Target {
     /// What is measured, in the target's own unit, on `path` against `original`.
-    pub fn measure(&self, effect: Effect, original: &Trajectory, path: &Trajectory, at: &Place) -> f64 {
+    pub fn measure(
+        &self,
+        effect: Effect,
+        original: &Trajectory,
+        path: &Trajectory,
+        at: &Place,
+    ) -> f64 {
         match *self {
             Target::Shift { .. } => shift(effect, original, path),
             Target::DistanceChange { metres } => at.largest_change(original, path, metres.signum()),
             Target::DistanceTo { .. } => at.least_distance(path),
-            Target::SpeedRatio { .. } => speed(effect, path, at) / speed(effect, original, at).max(1e-9),
+            Target::SpeedRatio { .. } => {
+                speed(effect, path, at) / speed(effect, original, at).max(1e-9)
+            }
             Target::SpeedTo { .. } => speed(effect, path, at),
         }
     }
@@ -126,7 +138,11 @@ impl Target {
                 signed_length(achieved)
             ),
             Target::DistanceTo { metres } => {
-                format!("{} from it (the path: {})", length(metres), length(achieved))
+                format!(
+                    "{} from it (the path: {})",
+                    length(metres),
+                    length(achieved)
+                )
             }
             Target::SpeedRatio { ratio } => format!(
                 "{:.0} % of the speed (the path: {:.0} %)",
@@ -198,10 +214,9 @@ fn shift(effect: Effect, original: &Trajectory, path: &Trajectory) -> f64 {
 /// it, the mean over the path otherwise.
 fn speed(effect: Effect, t: &Trajectory, at: &Place) -> f64 {
     match effect {
-        Effect::SlowerNear | Effect::FasterNear => at
-            .nearest(t)
-            .map(|i| t.waypoints[i].speed)
-            .unwrap_or(0.0),
+        Effect::SlowerNear | Effect::FasterNear => {
+            at.nearest(t).map(|i| t.waypoints[i].speed).unwrap_or(0.0)
+        }
         _ => t.waypoints.iter().map(|w| w.speed).sum::<f64>() / t.len().max(1) as f64,
     }
 }
@@ -239,7 +254,12 @@ pub fn target(amount: Amount, effect: Effect) -> Option<Target> {
 
 /// A distance target the path already meets in the direction asked ("stay at least 20 cm from
 /// the cup" on a path 30 cm from it): nothing is to change.
-pub fn already_met(target: &Target, effect: Effect, original: &Trajectory, at: &Place) -> Option<f64> {
+pub fn already_met(
+    target: &Target,
+    effect: Effect,
+    original: &Trajectory,
+    at: &Place,
+) -> Option<f64> {
     let Target::DistanceTo { metres } = *target else {
         return None;
     };
@@ -282,12 +302,14 @@ pub fn fit(
     predicted: &Trajectory,
     at: &Place,
 ) -> Option<f64> {
-    let measure = |s: f64| target.measure(effect, original, &scale_change(original, predicted, s), at);
+    let measure =
+        |s: f64| target.measure(effect, original, &scale_change(original, predicted, s), at);
     let wanted = target.wanted();
     let at_zero = measure(0.0);
     let at_one = measure(1.0);
     // The engine's change must move the measure toward what is wanted.
-    if (at_one - at_zero).abs() < 1e-9 || (at_one - at_zero).signum() != (wanted - at_zero).signum() {
+    if (at_one - at_zero).abs() < 1e-9 || (at_one - at_zero).signum() != (wanted - at_zero).signum()
+    {
         return None;
     }
     // Bisection on the factor: every measure here grows monotonically with it for the small
@@ -360,8 +382,23 @@ const NUMBER_WORDS: &[(&str, f64)] = &[
 /// Words that make a length a change rather than a distance to keep: "5 cm closer", "add
 /// 10 cm of clearance", "another 5 cm".
 const COMPARATIVES: &[&str] = &[
-    "closer", "nearer", "further", "farther", "more", "less", "extra", "another", "additional",
-    "add", "increase", "reduce", "decrease", "widen", "narrow", "shrink", "cut",
+    "closer",
+    "nearer",
+    "further",
+    "farther",
+    "more",
+    "less",
+    "extra",
+    "another",
+    "additional",
+    "add",
+    "increase",
+    "reduce",
+    "decrease",
+    "widen",
+    "narrow",
+    "shrink",
+    "cut",
 ];
 
 /// Verbs and words of keeping a distance: "stay 20 cm from the cup", "keep 10 cm between you
@@ -458,11 +495,14 @@ pub fn parse(text: &str) -> Option<Amount> {
         // of room": a change.
         let before = &t[..i];
         let keeping = before.iter().any(|w| KEEP_WORDS.contains(&w.as_str()));
-        let at_least = before.iter().any(|w| matches!(w.as_str(), "least" | "minimum"))
+        let at_least = before
+            .iter()
+            .any(|w| matches!(w.as_str(), "least" | "minimum"))
             || is(at + 1, &["minimum"]);
-        let compared = is(i.wrapping_sub(1), &["by"])
-            || t.iter().any(|w| COMPARATIVES.contains(&w.as_str()));
-        let from = is(at + 1, &["from", "between"]) || (is(at + 1, &["of"]) && is(at + 2, &["the"]));
+        let compared =
+            is(i.wrapping_sub(1), &["by"]) || t.iter().any(|w| COMPARATIVES.contains(&w.as_str()));
+        let from =
+            is(at + 1, &["from", "between"]) || (is(at + 1, &["of"]) && is(at + 2, &["the"]));
         if !compared && (keeping || at_least || from) {
             return Some(Amount::Distance { metres, at_least });
         }
@@ -512,7 +552,12 @@ fn speed_factor_at(t: &[String], i: usize) -> Option<(f64, usize)> {
     let quantity = ["speed", "pace", "velocity", "tempo", "rate"];
     let fast = ["fast", "quick", "quickly", "rapid", "rapidly"];
     let slow = ["slow", "slowly"];
-    let k = if is(next, &["the", "your", "its", "our", "my", "current", "normal", "usual"]) {
+    let k = if is(
+        next,
+        &[
+            "the", "your", "its", "our", "my", "current", "normal", "usual",
+        ],
+    ) {
         next + 1
     } else {
         next
@@ -553,10 +598,16 @@ mod tests {
         assert!(close(length("shift the path 5cm left"), 0.05));
         assert!(close(length("raise it by 0.1 m"), 0.1));
         assert!(close(length("go 20 mm closer to the cup"), 0.02));
-        assert!(close(length("add 10 cm of clearance around the glass"), 0.1));
+        assert!(close(
+            length("add 10 cm of clearance around the glass"),
+            0.1
+        ));
         assert!(close(length("lower the path by two inches"), 0.0508));
         assert!(close(length("half a metre to the right"), 0.5));
-        assert!(close(length("move 5 centimetres further from the laptop"), 0.05));
+        assert!(close(
+            length("move 5 centimetres further from the laptop"),
+            0.05
+        ));
         assert!(close(length("move 2 cm away from the cup"), 0.02));
         assert!(close(length("stay another 3 cm away from the glass"), 0.03));
         let distance = |t: &str| match parse(t) {
@@ -571,22 +622,41 @@ mod tests {
         assert!(close(m, 0.1));
         let (m, _) = distance("pass 5 cm from the glass");
         assert!(close(m, 0.05));
-        assert_eq!(parse("cut the speed by 20%"), Some(Amount::Percent { percent: 20.0 }));
-        assert_eq!(parse("go 30 percent faster"), Some(Amount::Percent { percent: 30.0 }));
-        assert_eq!(parse("run it at half speed"), Some(Amount::SpeedFactor { factor: 0.5 }));
-        assert_eq!(parse("twice as fast please"), Some(Amount::SpeedFactor { factor: 2.0 }));
-        assert_eq!(parse("3x faster"), Some(Amount::SpeedFactor { factor: 3.0 }));
+        assert_eq!(
+            parse("cut the speed by 20%"),
+            Some(Amount::Percent { percent: 20.0 })
+        );
+        assert_eq!(
+            parse("go 30 percent faster"),
+            Some(Amount::Percent { percent: 30.0 })
+        );
+        assert_eq!(
+            parse("run it at half speed"),
+            Some(Amount::SpeedFactor { factor: 0.5 })
+        );
+        assert_eq!(
+            parse("twice as fast please"),
+            Some(Amount::SpeedFactor { factor: 2.0 })
+        );
+        assert_eq!(
+            parse("3x faster"),
+            Some(Amount::SpeedFactor { factor: 3.0 })
+        );
         assert_eq!(
             parse("go three times slower near the cup"),
             Some(Amount::SpeedFactor { factor: 1.0 / 3.0 })
         );
         assert_eq!(
             parse("slow to 0.05 m/s near the glass"),
-            Some(Amount::Speed { metres_per_second: 0.05 })
+            Some(Amount::Speed {
+                metres_per_second: 0.05
+            })
         );
         assert_eq!(
             parse("10 cm per second"),
-            Some(Amount::Speed { metres_per_second: 0.1 })
+            Some(Amount::Speed {
+                metres_per_second: 0.1
+            })
         );
         // No number, no unit, or a number that is no amount.
         assert_eq!(parse("stay further from the cup"), None);
@@ -599,17 +669,29 @@ mod tests {
     #[test]
     fn amounts_set_targets_that_fit_the_change() {
         let cm5 = Amount::Length { metres: 0.05 };
-        assert_eq!(target(cm5, Effect::Left), Some(Target::Shift { metres: 0.05 }));
+        assert_eq!(
+            target(cm5, Effect::Left),
+            Some(Target::Shift { metres: 0.05 })
+        );
         assert_eq!(
             target(cm5, Effect::Closer),
             Some(Target::DistanceChange { metres: -0.05 })
         );
         assert_eq!(target(cm5, Effect::Slower), None);
         let pct = Amount::Percent { percent: 20.0 };
-        assert_eq!(target(pct, Effect::SlowerNear), Some(Target::SpeedRatio { ratio: 0.8 }));
-        assert_eq!(target(pct, Effect::Faster), Some(Target::SpeedRatio { ratio: 1.2 }));
+        assert_eq!(
+            target(pct, Effect::SlowerNear),
+            Some(Target::SpeedRatio { ratio: 0.8 })
+        );
+        assert_eq!(
+            target(pct, Effect::Faster),
+            Some(Target::SpeedRatio { ratio: 1.2 })
+        );
         // "half speed" read as faster is a contradiction, not a target.
-        assert_eq!(target(Amount::SpeedFactor { factor: 0.5 }, Effect::Faster), None);
+        assert_eq!(
+            target(Amount::SpeedFactor { factor: 0.5 }, Effect::Faster),
+            None
+        );
     }
 
     #[test]
@@ -645,7 +727,9 @@ mod tests {
             Target::DistanceChange { metres: -0.03 },
             Target::DistanceTo { metres: 0.2 },
             Target::SpeedRatio { ratio: 0.5 },
-            Target::SpeedTo { metres_per_second: 0.07 },
+            Target::SpeedTo {
+                metres_per_second: 0.07,
+            },
         ] {
             let effect = match target {
                 Target::Shift { .. } => Effect::Front,
@@ -663,13 +747,24 @@ mod tests {
         }
         // A change that moves the other way is not turned around.
         assert_eq!(
-            fit(&Target::Shift { metres: 0.04 }, Effect::Back, &original, &predicted, &at),
+            fit(
+                &Target::Shift { metres: 0.04 },
+                Effect::Back,
+                &original,
+                &predicted,
+                &at
+            ),
             None
         );
         // "at least 20 cm" on a path already further is met as it is.
         assert!(
-            already_met(&Target::DistanceTo { metres: 0.05 }, Effect::Further, &original, &at)
-                .is_some()
+            already_met(
+                &Target::DistanceTo { metres: 0.05 },
+                Effect::Further,
+                &original,
+                &at
+            )
+            .is_some()
         );
     }
 }

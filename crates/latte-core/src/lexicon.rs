@@ -1333,11 +1333,13 @@ fn sentences(text: &str) -> Vec<&str> {
 /// A sentence that opens with "no," ("no, keep away"): what follows the "no".
 fn correction(sentence: &str) -> Option<&str> {
     let t = sentence.trim_start();
-    ["no,", "nope,", "wrong,", "no -", "no –"].iter().find_map(|p| {
-        t.get(..p.len())
-            .filter(|h| h.eq_ignore_ascii_case(p))
-            .map(|_| &t[p.len()..])
-    })
+    ["no,", "nope,", "wrong,", "no -", "no –"]
+        .iter()
+        .find_map(|p| {
+            t.get(..p.len())
+                .filter(|h| h.eq_ignore_ascii_case(p))
+                .map(|_| &t[p.len()..])
+        })
 }
 
 /// "Careful", "easy", "whoa", "watch out": a call for attention of one or two words.
@@ -1347,8 +1349,17 @@ fn is_exclamation(sentence: &str) -> bool {
         && w.iter().all(|x| {
             matches!(
                 x.as_str(),
-                "careful" | "easy" | "whoa" | "woah" | "hey" | "watch" | "out" | "look" | "oi"
-                    | "attention" | "caution"
+                "careful"
+                    | "easy"
+                    | "whoa"
+                    | "woah"
+                    | "hey"
+                    | "watch"
+                    | "out"
+                    | "look"
+                    | "oi"
+                    | "attention"
+                    | "caution"
             )
         })
 }

@@ -437,7 +437,11 @@ impl Pipeline {
                     .iter()
                     .map(|w| region.surface_distance(i, w.position))
                     .fold(f64::INFINITY, f64::min);
-                let way = if metres < now { "closer to" } else { "further from" };
+                let way = if metres < now {
+                    "closer to"
+                } else {
+                    "further from"
+                };
                 Some(format!("{command}, {way} the {}", names[i]))
             }
             _ => None,
@@ -513,10 +517,8 @@ impl Pipeline {
         // A distance in a report is the state it reports, not one to keep: "you were within an
         // inch of the cup" asks for further, not for an inch ("5 cm too close" is an excess).
         let reported = understanding.as_ref().is_some_and(Understanding::stated);
-        let asked = stated_amount
-            .filter(|a| !(reported && matches!(a, Amount::Distance { .. })));
-        if let (Some(asked), Some(read), Some(out)) =
-            (asked, effect.filter(|_| acted), &from_model)
+        let asked = stated_amount.filter(|a| !(reported && matches!(a, Amount::Distance { .. })));
+        if let (Some(asked), Some(read), Some(out)) = (asked, effect.filter(|_| acted), &from_model)
         {
             let referred = grounding.referred.map(|i| names[i].as_str());
             match crate::amount::target(asked, read) {
