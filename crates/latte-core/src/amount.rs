@@ -10,7 +10,7 @@
 use serde::Serialize;
 
 use crate::intent::Effect;
-use crate::trajectory::{Trajectory, Waypoint, distance3};
+use crate::trajectory::{Trajectory, Waypoint};
 
 /// An amount as the command states it.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
@@ -169,7 +169,8 @@ pub struct Place<'a> {
 }
 
 impl Place<'_> {
-    fn least_distance(&self, t: &Trajectory) -> f64 {
+    /// The least distance of `t`'s waypoints to the object's surface.
+    pub fn least_distance(&self, t: &Trajectory) -> f64 {
         t.waypoints
             .iter()
             .map(|w| (self.surface)(w.position))
@@ -190,10 +191,9 @@ impl Place<'_> {
 
     /// The waypoint of `t` nearest the object.
     fn nearest(&self, t: &Trajectory) -> Option<usize> {
-        let p = self.object?;
-        (0..t.len()).min_by(|&a, &b| {
-            distance3(t.waypoints[a].position, p).total_cmp(&distance3(t.waypoints[b].position, p))
-        })
+        crate::intent::nearest_waypoints(t, self.object?)
+            .first()
+            .copied()
     }
 }
 
@@ -583,6 +583,7 @@ fn speed_factor_at(t: &[String], i: usize) -> Option<(f64, usize)> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::trajectory::distance3;
 
     fn close(a: f64, b: f64) -> bool {
         (a - b).abs() < 1e-9

@@ -215,7 +215,7 @@ pub fn effect_of(sample: &crate::dataset::Sample) -> Option<Effect> {
 
 /// The `NEAREST_WAYPOINTS` waypoints of `original` nearest `p`: where a change near an object
 /// is judged.
-fn nearest_waypoints(original: &Trajectory, p: [f64; 3]) -> Vec<usize> {
+pub(crate) fn nearest_waypoints(original: &Trajectory, p: [f64; 3]) -> Vec<usize> {
     let mut idx: Vec<usize> = (0..original.len()).collect();
     idx.sort_by(|&a, &b| {
         distance3(original.waypoints[a].position, p)

@@ -424,6 +424,17 @@ impl Pipeline {
             bind(&mut grounding, &names, object)?;
         }
         let region = Admissible::from_scene(req.scene);
+        let object = grounding.referred.map(|i| req.scene.objects[i].position);
+        // Where amounts are measured: the referred object and the distance to its surface.
+        let surface = |p: [f64; 3]| {
+            grounding
+                .referred
+                .map_or(f64::INFINITY, |i| region.surface_distance(i, p))
+        };
+        let place = Place {
+            object,
+            surface: &surface,
+        };
         // "stay 14 cm from the laptop": a distance to keep, with no word for which way, is
         // closer or further by where the path is now.
         let stated_amount = crate::amount::parse(command);
@@ -431,12 +442,7 @@ impl Pipeline {
             (Some(Amount::Distance { metres, .. }), Some(i))
                 if crate::lexicon::read(command, true).is_none() =>
             {
-                let now = framed
-                    .original
-                    .waypoints
-                    .iter()
-                    .map(|w| region.surface_distance(i, w.position))
-                    .fold(f64::INFINITY, f64::min);
+                let now = place.least_distance(&framed.original);
                 let way = if metres < now {
                     "closer to"
                 } else {
@@ -450,7 +456,6 @@ impl Pipeline {
         let (predicted_model, understanding, mut acted) =
             self.run_engine(req, command, &framed, &names, &grounding, &mut warnings)?;
         let effect = understanding.as_ref().map(Understanding::effect);
-        let object = grounding.referred.map(|i| req.scene.objects[i].position);
         // A ground robot moves in its plane: a vertical shift is refused, not faked.
         let ground = matches!(req.scene.platform, crate::scene::Platform::Ground { .. });
         if let Some(shift @ (Effect::Up | Effect::Down)) = effect
@@ -501,15 +506,6 @@ impl Pipeline {
                 acted = false;
             }
         }
-        let surface = |p: [f64; 3]| {
-            grounding
-                .referred
-                .map_or(f64::INFINITY, |i| region.surface_distance(i, p))
-        };
-        let place = Place {
-            object,
-            surface: &surface,
-        };
         // "5 cm to the left", "stay 20 cm from the cup", "20 % slower": the amount typed sets
         // the size of the engine's change.
         let mut size = req.strength;
