@@ -174,11 +174,30 @@ fn run(cli: Cli) -> Result<()> {
             for line in models::list(&models_dir) {
                 say(line)?;
             }
+            say(wordnet_line())?;
             Ok(())
         }
         Some(Command::Models(ModelsCommand::Verify)) => models_verify(&models_dir),
         Some(Command::Bench(b)) => bench(b.json, &models_dir),
     }
+}
+
+/// Whether grounding has WordNet, for `latte models list`.
+fn wordnet_line() -> String {
+    use latte_core::language::thesaurus::Thesaurus;
+    let (state, place) = match Thesaurus::locate() {
+        Some(dir) if dir.as_os_str() == "off" => ("off", "switched off (LATTE_WORDNET=off)".into()),
+        Some(dir) if Thesaurus::shared().is_some() => ("present", dir.display().to_string()),
+        Some(dir) => ("missing", format!("{} (unreadable)", dir.display())),
+        None => (
+            "missing",
+            "not installed: apt install wordnet-base, or set LATTE_WORDNET".into(),
+        ),
+    };
+    format!(
+        "{state:8} {:40} {place}  (grounding: synonyms and kinds of things no table lists)",
+        "WordNet 3.0 nouns"
+    )
 }
 
 /// Every installed file of the sentence encoder against its pinned digest; exit 1 on a mismatch.

@@ -443,6 +443,45 @@ fn objects_are_found_by_colour_shape_and_size_words() {
 }
 
 #[test]
+fn objects_no_table_lists_are_found_through_the_dictionary() {
+    // WordNet (Debian's wordnet-base, in the README's apt line): a digger is an excavator (one
+    // synset), an outhouse a kind of toilet, a kid the only person on the supermarket floor.
+    let cases = [
+        (
+            "assets/eval/scenes/dev-building-site.ron",
+            "stay away from the digger",
+            "excavator",
+        ),
+        (
+            "assets/eval/scenes/dev-building-site.ron",
+            "stay away from the outhouse",
+            "portable toilet",
+        ),
+        (
+            "assets/eval/scenes/dev-supermarket.ron",
+            "slow down near the kid",
+            "shopper",
+        ),
+    ];
+    for (scene, command, want) in cases {
+        assert_eq!(
+            referred_on(scene, command).as_deref(),
+            Some(want),
+            "{command}"
+        );
+        // Without the dictionary the names and embeddings alone get these wrong.
+        let mut without = apply_field(command, &root().join(scene));
+        let out = run_ok(without.env("LATTE_WORDNET", "off"));
+        let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        assert_ne!(
+            report["referred"].as_str(),
+            Some(want),
+            "{command} without WordNet"
+        );
+    }
+}
+
+#[test]
 fn a_command_that_names_no_object_is_left_unchanged_with_the_candidates() {
     let out = run_ok(&mut apply_field(
         "keep away from the xylophone",

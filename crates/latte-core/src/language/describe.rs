@@ -46,6 +46,17 @@ pub fn colour_names(rgb: [f32; 3]) -> &'static [&'static str] {
     }
 }
 
+/// Every word [`colour_names`] can give.
+const COLOUR_WORDS: &[&str] = &[
+    "black", "dark", "white", "grey", "gray", "silver", "red", "brown", "wooden", "orange",
+    "olive", "yellow", "green", "cyan", "teal", "blue", "purple", "violet", "pink", "magenta",
+];
+
+/// Whether `word` is one of the colour names objects are described by.
+pub fn is_colour_word(word: &str) -> bool {
+    COLOUR_WORDS.contains(&word)
+}
+
 /// Shape nouns of a collision shape.
 pub fn shape_words(shape: &Shape) -> &'static [&'static str] {
     match *shape {

@@ -9,6 +9,7 @@ use serde::Serialize;
 
 use super::clip::Clip;
 use super::sentence::{SentenceEncoder, cosine};
+use super::thesaurus::{Relation, SPECIFIC_DEPTH, Thesaurus};
 
 /// Softmax temperature over name similarities (calibrated on generated data; see the README).
 pub const TEXT_TEMPERATURE: f32 = 0.05;
@@ -17,6 +18,11 @@ pub const TEXT_MIN_SCORE: f32 = 0.35;
 /// A noun phrase counts as naming an object's kind ("the technician" for a person) only this
 /// close to one of the kind's words (see `describe::category_words`).
 pub const KIND_MIN_SIMILARITY: f32 = 0.6;
+/// The score of the object clearly the nearest kind of thing to a phrase in WordNet (see
+/// `Grounder::thesaurus_scores`): over a loose embedding match, under a synonym or a near kind.
+pub const NEAREST_KIND_SCORE: f32 = 0.7;
+/// How much nearer (in Wu–Palmer similarity) than every other object that object must be.
+pub const NEAREST_KIND_MARGIN: f32 = 0.1;
 /// Two objects whose scores are closer than this are too close to call: the user is asked.
 pub const AMBIGUITY_MARGIN: f32 = 0.05;
 
@@ -68,11 +74,12 @@ const SIZE_WORD_SCORE: f32 = 0.9;
 const PHRASE_ENDS: &[&str] = &[
     "please", "thanks", "thank", "if", "for", "from", "this", "that", "next", "now", "okay", "ok",
     "a", "much", "more", "when", "while", "and", "so", "then", "too", "as", "but", "or", "at",
-    "with", "to", "on", "in", "by", "of", "is", "are", "again",
+    "with", "to", "on", "in", "by", "of", "is", "are", "again", "some", "any", "enough", "plenty",
+    "lots", "extra", "no",
 ];
 
-/// The noun phrases of a command: up to three words after each "the", "that", "this" or
-/// "those", ending at punctuation or a word of `PHRASE_ENDS` ("keep away from the red box
+/// The noun phrases of a command: up to three words after each "the", "that", "this",
+/// "those", "these", "my" or "our", ending at punctuation or a word of `PHRASE_ENDS` ("keep away from the red box
 /// please" → "red box").
 pub fn reference_phrases(command: &str) -> Vec<String> {
     let lower = command.to_lowercase();
@@ -80,7 +87,11 @@ pub fn reference_phrases(command: &str) -> Vec<String> {
     for clause in lower.split([',', '.', '!', '?', ';']) {
         let w = crate::lexicon::words(clause);
         for (i, word) in w.iter().enumerate() {
-            if !matches!(word.as_str(), "the" | "that" | "this" | "those" | "these") {
+            // Not "your": "keep your distance", "your arm" are the robot's.
+            if !matches!(
+                word.as_str(),
+                "the" | "that" | "this" | "those" | "these" | "my" | "our"
+            ) {
                 continue;
             }
             let phrase: Vec<&str> = w[i + 1..]
@@ -108,6 +119,9 @@ pub fn reference_phrases(command: &str) -> Vec<String> {
 pub struct Grounder {
     pub encoder: Arc<SentenceEncoder>,
     pub clip: Option<Arc<Clip>>,
+    /// WordNet, for references no name or table covers (see `thesaurus`); `None` when it
+    /// is not installed.
+    pub thesaurus: Option<Arc<Thesaurus>>,
     pub temperature: f32,
     pub min_score: f32,
 }
@@ -117,6 +131,7 @@ impl Grounder {
         Self {
             encoder,
             clip: None,
+            thesaurus: Thesaurus::shared(),
             temperature: TEXT_TEMPERATURE,
             min_score: TEXT_MIN_SCORE,
         }
@@ -124,7 +139,8 @@ impl Grounder {
 
     /// Text mode: the command against each object name.
     pub fn ground_names(&self, command: &str, names: &[String]) -> Result<Grounding> {
-        let scores = self.text_scores(command, &reference_phrases(command), names, &[], &[])?;
+        let scores =
+            self.text_scores(command, &reference_phrases(command), names, &[], &[], &[])?;
         Ok(self.finish(GroundingMode::Text, scores, self.min_score))
     }
 
@@ -138,7 +154,13 @@ impl Grounder {
             .iter()
             .map(|n| super::describe::category_words(n).collect())
             .collect();
-        let mut scores = self.text_scores(command, &phrases, &names, &descriptions, &kinds)?;
+        let colours: Vec<&[&str]> = scene
+            .objects
+            .iter()
+            .map(|o| o.color.map(super::describe::colour_names).unwrap_or(&[]))
+            .collect();
+        let mut scores =
+            self.text_scores(command, &phrases, &names, &descriptions, &kinds, &colours)?;
         for phrase in &phrases {
             if let Some(i) = super::describe::size_referent(scene, phrase) {
                 scores[i] = scores[i].max(SIZE_WORD_SCORE);
@@ -150,7 +172,9 @@ impl Grounder {
     /// Text scores: an object the command names word for word scores 1; otherwise its score is
     /// the best similarity of the whole command with its name, or of one of the command's noun
     /// `phrases` ("the red box", "the worker") with its name or one of its `descriptions`
-    /// (colour, shape and size words, see `describe`; objects beyond the slice have none).
+    /// (colour, shape and size words, see `describe`; objects beyond the slice have none), or
+    /// what WordNet says of a phrase and the name (`thesaurus`), for an object of the phrase's
+    /// colour if it names one (`colours`: each object's colour names).
     fn text_scores(
         &self,
         command: &str,
@@ -158,6 +182,7 @@ impl Grounder {
         names: &[String],
         descriptions: &[Vec<String>],
         kinds: &[Vec<&str>],
+        colours: &[&[&str]],
     ) -> Result<Vec<f32>> {
         let mut texts: Vec<&str> = vec![command];
         texts.extend(phrases.iter().map(|s| s.as_str()));
@@ -171,6 +196,7 @@ impl Grounder {
         let (mut description_e, mut kind_e) =
             rest.split_at(descriptions.iter().map(Vec::len).sum());
         let said = crate::lexicon::padded_words(command);
+        let related = self.thesaurus_scores(phrases, names, colours);
         let mut scores = Vec::with_capacity(names.len());
         for (i, name) in names.iter().enumerate() {
             let (own, next) = description_e.split_at(descriptions.get(i).map_or(0, Vec::len));
@@ -193,9 +219,67 @@ impl Grounder {
                     }
                 }
             }
+            best = best.max(related[i]);
             scores.push(best);
         }
         Ok(scores)
+    }
+
+    /// What WordNet says each object's score is from the noun `phrases` (0 without evidence):
+    /// a synonym, a near kind or a definition counts on its own (`Relation::score`); failing
+    /// that, the one object clearly the nearest kind of thing to a phrase ("the kid" in a scene
+    /// with one person) gets [`NEAREST_KIND_SCORE`]. A phrase's colour words must be the
+    /// object's (`colours`): "the green bin" is no evidence for a grey one.
+    fn thesaurus_scores(
+        &self,
+        phrases: &[String],
+        names: &[String],
+        colours: &[&[&str]],
+    ) -> Vec<f32> {
+        let mut out = vec![0.0f32; names.len()];
+        let Some(thesaurus) = &self.thesaurus else {
+            return out;
+        };
+        for phrase in phrases {
+            let words = crate::lexicon::words(phrase);
+            let (colour, noun): (Vec<&String>, Vec<&String>) = words
+                .iter()
+                .partition(|w| super::describe::is_colour_word(w));
+            let noun = noun
+                .iter()
+                .map(|w| w.as_str())
+                .collect::<Vec<_>>()
+                .join(" ");
+            let relations: Vec<Option<Relation>> = names
+                .iter()
+                .enumerate()
+                .map(|(i, name)| {
+                    let own = colours.get(i).copied().unwrap_or(&[]);
+                    let same_colour = colour.iter().all(|c| own.contains(&c.as_str()));
+                    same_colour
+                        .then(|| thesaurus.relation(&noun, name))
+                        .flatten()
+                })
+                .collect();
+            for (i, r) in relations.iter().enumerate() {
+                if let Some(score) = r.and_then(|r| r.score()) {
+                    out[i] = out[i].max(score);
+                }
+            }
+            let similarity = |r: &Option<Relation>| r.map_or(0.0, |r| r.similarity);
+            let mut order: Vec<usize> = (0..names.len()).collect();
+            order.sort_by(|&a, &b| similarity(&relations[b]).total_cmp(&similarity(&relations[a])));
+            if let [first, rest @ ..] = order.as_slice()
+                && let Some(r) = relations[*first]
+                && r.common_depth >= SPECIFIC_DEPTH
+                && rest.first().is_none_or(|s| {
+                    r.similarity - similarity(&relations[*s]) >= NEAREST_KIND_MARGIN
+                })
+            {
+                out[*first] = out[*first].max(NEAREST_KIND_SCORE);
+            }
+        }
+        out
     }
 
     /// Image mode: CLIP similarity of the command with each object's image (one image per

@@ -7,6 +7,7 @@ pub mod grounding;
 pub mod models;
 pub mod row_bert;
 pub mod sentence;
+pub mod thesaurus;
 
 pub use grounding::{Grounder, Grounding, GroundingMode};
 pub use sentence::{Backend, Embedding, SentenceEncoder};

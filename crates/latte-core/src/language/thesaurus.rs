@@ -1,0 +1,443 @@
+//! What a dictionary of English knows about the nouns of a reference, from WordNet: that a
+//! "glasshouse" is a greenhouse (one synset), that "the seat" may be a chair (a kind of seat),
+//! that "the scope" may be a microscope (telescopes and microscopes are both magnifiers), and
+//! that "the bees" belong to a beehive (its gloss: "a structure that provides a place for
+//! colonies of bees"). Grounding uses it for objects whose names no table in latte lists.
+//!
+//! The database is the one the operating system ships (Debian's `wordnet-base`); without it
+//! grounding works from names and embeddings alone. Only the noun files are read, by a small
+//! reader here: the `wordnet` crate (0.1.2) loops forever on some lookups ("customer") and
+//! `wordnet-db` (0.1.3) parses every part of speech at start-up (1.1 s on a laptop core); the
+//! noun index loads in a few tens of milliseconds and synsets are parsed when asked for.
+
+use std::collections::{HashMap, HashSet};
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex, OnceLock};
+
+use anyhow::{Context, Result, bail};
+
+/// Where WordNet is looked for, after `$LATTE_WORDNET`.
+pub const SEARCH_DIRS: &[&str] = &[
+    "/usr/share/wordnet",
+    "/usr/local/share/wordnet",
+    "/opt/homebrew/share/wordnet",
+];
+
+/// Two concepts count as the same kind of thing from this Wu–Palmer similarity up: siblings
+/// under a close parent ("trash can" and "recycling bin" are both bins), or one a near kind of
+/// the other ("seat" and "chair"). Below it the common ancestor is too general ("device",
+/// "artifact") to say the phrase means this object.
+pub const RELATED_MIN: f32 = 0.8;
+/// The score of an object whose concept the phrase names exactly (a synonym): above any
+/// relative, under a name said word for word (1.0).
+pub const SYNONYM_SCORE: f32 = 0.95;
+/// The score of an object whose definition uses the phrase's noun ("the bees" → beehive).
+pub const GLOSS_SCORE: f32 = 0.8;
+/// A common ancestor from this depth down is a specific kind of thing ("person", "container",
+/// "device"), not a category as broad as "artifact" (5) or "whole" (4): grounding may then pick
+/// the one object clearly nearest a phrase ("the kid" → the shopper) without other evidence.
+pub const SPECIFIC_DEPTH: u32 = 7;
+/// Senses of a word that are considered, most frequent first (WordNet's order): rarer senses
+/// ("bee": a social gathering) would relate any phrase to anything.
+const MAX_SENSES: usize = 4;
+/// The synset "physical entity": objects, people and substances descend from it.
+const PHYSICAL_ENTITY: u32 = 1930;
+
+/// How a phrase's concept and an object's concept relate.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Relation {
+    /// Wu–Palmer similarity of the closest pair of senses (1: the same synset).
+    pub similarity: f32,
+    /// Depth of their deepest common ancestor ("person" is 7, "artifact" 5).
+    pub common_depth: u32,
+    /// One's definition uses the other's noun ("beehive: … a place for colonies of bees").
+    pub in_definition: bool,
+}
+
+impl Relation {
+    /// The score this is as evidence on its own: [`SYNONYM_SCORE`] for one concept, the
+    /// similarity scaled by it from [`RELATED_MIN`] up, at least [`GLOSS_SCORE`] for a
+    /// definition; `None` for anything weaker.
+    pub fn score(&self) -> Option<f32> {
+        let kind = (self.similarity >= RELATED_MIN).then_some(SYNONYM_SCORE * self.similarity);
+        let gloss = self.in_definition.then_some(GLOSS_SCORE);
+        kind.into_iter().chain(gloss).reduce(f32::max)
+    }
+}
+
+/// One noun synset, as parsed from `data.noun`.
+struct Node {
+    hypernyms: Vec<u32>,
+    /// Nodes from the root "entity" (1) down to this one, along the longest path.
+    depth: u32,
+    lemmas: Vec<String>,
+    gloss_words: HashSet<String>,
+    physical: bool,
+}
+
+/// WordNet's noun files: the index (lemma → synset offsets) in memory, the data file as bytes,
+/// parsed synset by synset (a synset's offset is its byte offset in `data.noun`).
+struct Nouns {
+    index: HashMap<String, Vec<u32>>,
+    data: Vec<u8>,
+}
+
+impl Nouns {
+    fn open(dir: &Path) -> Result<Self> {
+        let index_path = dir.join("index.noun");
+        let index_text = std::fs::read_to_string(&index_path)
+            .with_context(|| format!("cannot read {}", index_path.display()))?;
+        let data_path = dir.join("data.noun");
+        let data = std::fs::read(&data_path)
+            .with_context(|| format!("cannot read {}", data_path.display()))?;
+        let mut index = HashMap::new();
+        // Lines: lemma pos synset_cnt p_cnt [ptr_symbol]* sense_cnt tagsense_cnt [offset]*; the
+        // licence header's lines start with spaces.
+        for line in index_text.lines().filter(|l| !l.starts_with(' ')) {
+            let fields: Vec<&str> = line.split_ascii_whitespace().collect();
+            let Some(count) = fields.get(2).and_then(|c| c.parse::<usize>().ok()) else {
+                continue;
+            };
+            let offsets: Vec<u32> = fields
+                .iter()
+                .rev()
+                .take(count)
+                .rev()
+                .filter_map(|o| o.parse().ok())
+                .collect();
+            if offsets.len() == count {
+                index.insert(fields[0].replace('_', " "), offsets);
+            }
+        }
+        if index.is_empty() {
+            bail!(
+                "{} lists no nouns: not a WordNet index",
+                index_path.display()
+            );
+        }
+        Ok(Self { index, data })
+    }
+
+    /// The synset at `offset`: its lemmas, noun hypernyms (`@`, `@i`) and gloss; `None` when
+    /// the line is not a synset.
+    fn synset(&self, offset: u32) -> Option<(Vec<String>, Vec<u32>, &str)> {
+        let rest = self.data.get(offset as usize..)?;
+        let line = &rest[..rest.iter().position(|&b| b == b'\n').unwrap_or(rest.len())];
+        let line = std::str::from_utf8(line).ok()?;
+        let (fields, gloss) = line.split_once(" | ").unwrap_or((line, ""));
+        let f: Vec<&str> = fields.split_ascii_whitespace().collect();
+        if f.first()?.parse::<u32>().ok()? != offset {
+            return None;
+        }
+        let words = usize::from_str_radix(f.get(3)?, 16).ok()?;
+        let lemmas = (0..words)
+            .map(|i| f.get(4 + 2 * i).map(|w| clean_lemma(w)))
+            .collect::<Option<Vec<_>>>()?;
+        let at = 4 + 2 * words;
+        let pointers: usize = f.get(at)?.parse().ok()?;
+        let hypernyms = (0..pointers)
+            .filter_map(|i| {
+                let p = f.get(at + 1 + 4 * i..at + 5 + 4 * i)?;
+                (matches!(p[0], "@" | "@i") && p[2] == "n").then(|| p[1].parse().ok())?
+            })
+            .collect();
+        Some((lemmas, hypernyms, gloss.trim()))
+    }
+}
+
+/// A data-file lemma as said: underscores are spaces, adjective markers ("(a)") dropped.
+fn clean_lemma(word: &str) -> String {
+    let word = word.split('(').next().unwrap_or(word);
+    word.replace('_', " ").to_lowercase()
+}
+
+#[derive(Default)]
+struct Graph {
+    nodes: HashMap<u32, Node>,
+    /// A word's physical-object noun senses (synset offsets), as looked up.
+    words: HashMap<String, Arc<Vec<u32>>>,
+}
+
+pub struct Thesaurus {
+    nouns: Nouns,
+    /// Irregular plurals ("mice" → "mouse"), from `noun.exc`.
+    exceptions: HashMap<String, String>,
+    graph: Mutex<Graph>,
+}
+
+impl Thesaurus {
+    /// Opens the WordNet database in `dir` (the directory of `index.noun` and `data.noun`).
+    pub fn open(dir: &Path) -> Result<Self> {
+        let nouns = Nouns::open(dir)?;
+        let exceptions = std::fs::read_to_string(dir.join("noun.exc"))
+            .unwrap_or_default()
+            .lines()
+            .filter_map(|l| {
+                let mut w = l.split_whitespace();
+                Some((w.next()?.replace('_', " "), w.next()?.replace('_', " ")))
+            })
+            .collect();
+        Ok(Self {
+            nouns,
+            exceptions,
+            graph: Mutex::new(Graph::default()),
+        })
+    }
+
+    /// The directory WordNet is read from: `$LATTE_WORDNET`, else the first of [`SEARCH_DIRS`]
+    /// that holds it.
+    pub fn locate() -> Option<PathBuf> {
+        if let Some(dir) = std::env::var_os("LATTE_WORDNET").filter(|d| !d.is_empty()) {
+            return Some(PathBuf::from(dir));
+        }
+        SEARCH_DIRS
+            .iter()
+            .map(PathBuf::from)
+            .find(|d| d.join("index.noun").is_file())
+    }
+
+    /// The process's thesaurus, opened once; `None` when WordNet is not installed (or
+    /// `$LATTE_WORDNET` is `off`).
+    pub fn shared() -> Option<Arc<Thesaurus>> {
+        static SHARED: OnceLock<Option<Arc<Thesaurus>>> = OnceLock::new();
+        SHARED
+            .get_or_init(|| {
+                let dir = Self::locate()?;
+                if dir.as_os_str() == "off" {
+                    return None;
+                }
+                match Self::open(&dir) {
+                    Ok(t) => Some(Arc::new(t)),
+                    Err(e) => {
+                        eprintln!("latte: grounding without WordNet: {e:#}");
+                        None
+                    }
+                }
+            })
+            .clone()
+    }
+
+    /// What WordNet says of the noun phrase `phrase` ("glasshouse", from "the glasshouse") as
+    /// a name for an object called `name`, over their senses; `None` when either is unknown
+    /// or not a physical thing. Both are read whole ("straw man"), then by their last words,
+    /// the head noun ("garden shed" is a shed).
+    pub fn relation(&self, phrase: &str, name: &str) -> Option<Relation> {
+        let mut graph = self.graph.lock().unwrap_or_else(|e| e.into_inner());
+        let p = self.concepts(&mut graph, phrase);
+        let n = self.concepts(&mut graph, name);
+        if p.is_empty() || n.is_empty() {
+            return None;
+        }
+        let phrase_words = noun_heads(&graph, &p);
+        let name_words = noun_heads(&graph, &n);
+        let mut best = Relation {
+            similarity: 0.0,
+            common_depth: 0,
+            in_definition: false,
+        };
+        for &a in p.iter() {
+            for &b in n.iter() {
+                let (similarity, common_depth) = wu_palmer(&graph, a, b);
+                if similarity > best.similarity {
+                    best.similarity = similarity;
+                    best.common_depth = common_depth;
+                }
+                let (na, nb) = (&graph.nodes[&a], &graph.nodes[&b]);
+                best.in_definition |= name_words.iter().any(|w| na.gloss_words.contains(w))
+                    || phrase_words.iter().any(|w| nb.gloss_words.contains(w));
+            }
+        }
+        Some(best)
+    }
+
+    /// The physical-object senses of `text`: of the whole text if WordNet has it, else of its
+    /// last words, the head noun ("garden shed" is a shed); failing those, of words ending
+    /// earlier ("furniture you sit on" → furniture).
+    fn concepts(&self, graph: &mut Graph, text: &str) -> Arc<Vec<u32>> {
+        let words = crate::lexicon::words(text);
+        for end in (1..=words.len()).rev() {
+            for start in 0..end {
+                let senses = self.word_senses(graph, &words[start..end].join(" "));
+                if !senses.is_empty() {
+                    return senses;
+                }
+            }
+        }
+        Arc::new(Vec::new())
+    }
+
+    /// The physical-object noun senses of one word or compound, after WordNet's noun
+    /// morphology ("bees" → "bee", "shelves" → "shelf", "mice" → "mouse").
+    fn word_senses(&self, graph: &mut Graph, word: &str) -> Arc<Vec<u32>> {
+        if let Some(found) = graph.words.get(word) {
+            return found.clone();
+        }
+        let offsets = self
+            .base_forms(word)
+            .iter()
+            .find_map(|form| self.nouns.index.get(form))
+            .cloned()
+            .unwrap_or_default();
+        let ids: Vec<u32> = offsets
+            .into_iter()
+            .take(MAX_SENSES)
+            .filter(|&o| self.intern(graph, o, 0) && graph.nodes[&o].physical)
+            .collect();
+        let ids = Arc::new(ids);
+        graph.words.insert(word.to_string(), ids.clone());
+        ids
+    }
+
+    /// `word` itself, its irregular singular, and the singulars of WordNet's noun suffix rules
+    /// (morphy's table), in that order.
+    fn base_forms(&self, word: &str) -> Vec<String> {
+        const RULES: &[(&str, &str)] = &[
+            ("s", ""),
+            ("ses", "s"),
+            ("ves", "f"),
+            ("xes", "x"),
+            ("zes", "z"),
+            ("ches", "ch"),
+            ("shes", "sh"),
+            ("men", "man"),
+            ("ies", "y"),
+        ];
+        let mut out = vec![word.to_string()];
+        if let Some(base) = self.exceptions.get(word) {
+            out.push(base.clone());
+        }
+        for (suffix, ending) in RULES {
+            if let Some(stem) = word.strip_suffix(suffix).filter(|s| !s.is_empty()) {
+                out.push(format!("{stem}{ending}"));
+            }
+        }
+        out
+    }
+
+    /// Parses the synset at `offset` and its hypernyms (first, so depths are known) into the
+    /// graph; false when the file has no synset there.
+    fn intern(&self, graph: &mut Graph, offset: u32, level: usize) -> bool {
+        if graph.nodes.contains_key(&offset) {
+            return true;
+        }
+        // The noun hierarchy is about twenty deep; anything deeper is a malformed file.
+        if level > 64 {
+            return false;
+        }
+        let Some((lemmas, parents, gloss)) = self.nouns.synset(offset) else {
+            return false;
+        };
+        let hypernyms: Vec<u32> = parents
+            .into_iter()
+            .filter(|&h| self.intern(graph, h, level + 1))
+            .collect();
+        let depth = 1 + hypernyms
+            .iter()
+            .map(|h| graph.nodes[h].depth)
+            .max()
+            .unwrap_or(0);
+        let physical =
+            offset == PHYSICAL_ENTITY || hypernyms.iter().any(|h| graph.nodes[h].physical);
+        let definition = gloss.split(';').next().unwrap_or_default();
+        let gloss_words = crate::lexicon::words(definition)
+            .into_iter()
+            .flat_map(|w| self.base_forms(&w))
+            .collect();
+        graph.nodes.insert(
+            offset,
+            Node {
+                hypernyms,
+                depth,
+                lemmas,
+                gloss_words,
+                physical,
+            },
+        );
+        true
+    }
+}
+
+/// The single-word lemmas of `ids` (the head nouns a definition may use).
+fn noun_heads(graph: &Graph, ids: &[u32]) -> HashSet<String> {
+    ids.iter()
+        .flat_map(|i| graph.nodes[i].lemmas.iter())
+        .filter(|l| !l.contains(' '))
+        .cloned()
+        .collect()
+}
+
+/// Each ancestor of `id` (itself included).
+fn ancestors(graph: &Graph, id: u32) -> HashSet<u32> {
+    let mut seen = HashSet::new();
+    let mut stack = vec![id];
+    while let Some(n) = stack.pop() {
+        if seen.insert(n) {
+            stack.extend(graph.nodes[&n].hypernyms.iter().copied());
+        }
+    }
+    seen
+}
+
+/// Wu–Palmer similarity (twice the depth of the deepest common ancestor over the sum of the
+/// two depths: 1 for the same concept, small for concepts that only share "entity"), and that
+/// ancestor's depth.
+fn wu_palmer(graph: &Graph, a: u32, b: u32) -> (f32, u32) {
+    let up_a = ancestors(graph, a);
+    let common = ancestors(graph, b)
+        .into_iter()
+        .filter(|n| up_a.contains(n))
+        .map(|n| graph.nodes[&n].depth)
+        .max()
+        .unwrap_or(0);
+    let similarity = 2.0 * common as f32 / (graph.nodes[&a].depth + graph.nodes[&b].depth) as f32;
+    (similarity, common)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// WordNet is a test dependency (Debian `wordnet-base`, in the README's apt line): a
+    /// machine without it fails here rather than skipping what grounding relies on.
+    fn thesaurus() -> Arc<Thesaurus> {
+        Thesaurus::shared().expect(
+            "WordNet not found: install Debian's wordnet-base (see README) or set LATTE_WORDNET",
+        )
+    }
+
+    #[test]
+    fn synonyms_kinds_relatives_and_definitions_relate_a_phrase_to_a_name() {
+        let t = thesaurus();
+        let score = |p: &str, n: &str| t.relation(p, n).and_then(|r| r.score());
+        assert_eq!(score("glasshouse", "greenhouse"), Some(SYNONYM_SCORE));
+        assert_eq!(
+            score("trash bins", "dustbin"),
+            Some(SYNONYM_SCORE),
+            "plural as singular"
+        );
+        assert!(
+            score("seat", "chair").unwrap() >= SYNONYM_SCORE * RELATED_MIN,
+            "a kind of seat"
+        );
+        assert_eq!(
+            score("bees", "beehive"),
+            Some(GLOSS_SCORE),
+            "its definition names bees"
+        );
+        assert_eq!(
+            score("tool shed", "garden shed"),
+            Some(SYNONYM_SCORE),
+            "head nouns"
+        );
+        // People of different walks are related through "person", too far for evidence alone.
+        let kid = t.relation("kid", "shopper").unwrap();
+        assert!(kid.score().is_none() && kid.common_depth >= SPECIFIC_DEPTH);
+        // Unrelated things share only general ancestors.
+        assert_eq!(score("bees", "laptop"), None);
+        assert_eq!(score("ladder", "kettle"), None);
+        assert!(t.relation("ladder", "kettle").unwrap().common_depth < SPECIFIC_DEPTH);
+        // Words WordNet does not know, and abstract senses, give no relation.
+        assert_eq!(t.relation("xqzzy", "kettle"), None);
+        assert_eq!(t.relation("speed", "kettle"), None);
+    }
+}
