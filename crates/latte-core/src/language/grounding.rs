@@ -227,8 +227,9 @@ impl Grounder {
 
     /// What WordNet says each object's score is from the noun `phrases` (0 without evidence):
     /// a synonym, a near kind or a definition counts on its own (`Relation::score`); failing
-    /// that, the one object clearly the nearest kind of thing to a phrase ("the kid" in a scene
-    /// with one person) gets [`NEAREST_KIND_SCORE`]. A phrase's colour words must be the
+    /// that, the one object clearly the nearest kind of thing to a phrase in its commonest
+    /// sense ("the kid" in a scene with one person; not "the con", a convict only in a rarer
+    /// sense) gets [`NEAREST_KIND_SCORE`]. A phrase's colour words must be the
     /// object's (`colours`): "the green bin" is no evidence for a grey one.
     fn thesaurus_scores(
         &self,
@@ -266,15 +267,17 @@ impl Grounder {
                     out[i] = out[i].max(score);
                 }
             }
-            let similarity = |r: &Option<Relation>| r.map_or(0.0, |r| r.similarity);
+            // The nearest kind through the phrase's commonest sense only.
+            let commonest = |r: &Option<Relation>| r.and_then(|r| r.commonest);
+            let similarity = |r: &Option<Relation>| commonest(r).map_or(0.0, |(s, _)| s);
             let mut order: Vec<usize> = (0..names.len()).collect();
             order.sort_by(|&a, &b| similarity(&relations[b]).total_cmp(&similarity(&relations[a])));
             if let [first, rest @ ..] = order.as_slice()
-                && let Some(r) = relations[*first]
-                && r.common_depth >= SPECIFIC_DEPTH
-                && rest.first().is_none_or(|s| {
-                    r.similarity - similarity(&relations[*s]) >= NEAREST_KIND_MARGIN
-                })
+                && let Some((best, depth)) = commonest(&relations[*first])
+                && depth >= SPECIFIC_DEPTH
+                && rest
+                    .first()
+                    .is_none_or(|s| best - similarity(&relations[*s]) >= NEAREST_KIND_MARGIN)
             {
                 out[*first] = out[*first].max(NEAREST_KIND_SCORE);
             }

@@ -31,8 +31,10 @@ pub const RELATED_MIN: f32 = 0.8;
 /// The score of an object whose concept the phrase names exactly (a synonym): above any
 /// relative, under a name said word for word (1.0).
 pub const SYNONYM_SCORE: f32 = 0.95;
-/// The score of an object whose definition uses the phrase's noun ("the bees" → beehive).
-pub const GLOSS_SCORE: f32 = 0.8;
+/// The score of an object whose definition uses the phrase's noun ("the bees" → beehive), or
+/// the other way round: an association, under a fair embedding match (a bench is "a long seat
+/// for more than one person", and no person).
+pub const GLOSS_SCORE: f32 = 0.55;
 /// A common ancestor from this depth down is a specific kind of thing ("person", "container",
 /// "device"), not a category as broad as "artifact" (5) or "whole" (4): grounding may then pick
 /// the one object clearly nearest a phrase ("the kid" → the shopper) without other evidence.
@@ -40,8 +42,6 @@ pub const SPECIFIC_DEPTH: u32 = 7;
 /// Senses of a word that are considered, most frequent first (WordNet's order): rarer senses
 /// ("bee": a social gathering) would relate any phrase to anything.
 const MAX_SENSES: usize = 4;
-/// The synset "physical entity": objects, people and substances descend from it.
-const PHYSICAL_ENTITY: u32 = 1930;
 
 /// How a phrase's concept and an object's concept relate.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -50,6 +50,9 @@ pub struct Relation {
     pub similarity: f32,
     /// Depth of their deepest common ancestor ("person" is 7, "artifact" 5).
     pub common_depth: u32,
+    /// The similarity and common depth through the phrase's commonest sense alone ("kid": a
+    /// child; "con": an argument against, so none), when that sense is a physical thing.
+    pub commonest: Option<(f32, u32)>,
     /// One's definition uses the other's noun ("beehive: … a place for colonies of bees").
     pub in_definition: bool,
 }
@@ -151,11 +154,19 @@ fn clean_lemma(word: &str) -> String {
     word.replace('_', " ").to_lowercase()
 }
 
+/// A word's physical noun senses, commonest first.
+#[derive(Default)]
+struct Senses {
+    ids: Vec<u32>,
+    /// The word's commonest noun sense of all is the first of `ids`.
+    commonest_is_physical: bool,
+}
+
 #[derive(Default)]
 struct Graph {
     nodes: HashMap<u32, Node>,
     /// A word's physical-object noun senses (synset offsets), as looked up.
-    words: HashMap<String, Arc<Vec<u32>>>,
+    words: HashMap<String, Arc<Senses>>,
 }
 
 pub struct Thesaurus {
@@ -225,22 +236,29 @@ impl Thesaurus {
         let mut graph = self.graph.lock().unwrap_or_else(|e| e.into_inner());
         let p = self.concepts(&mut graph, phrase);
         let n = self.concepts(&mut graph, name);
-        if p.is_empty() || n.is_empty() {
+        if p.ids.is_empty() || n.ids.is_empty() {
             return None;
         }
-        let phrase_words = noun_heads(&graph, &p);
-        let name_words = noun_heads(&graph, &n);
+        let phrase_words = noun_heads(&graph, &p.ids);
+        let name_words = noun_heads(&graph, &n.ids);
         let mut best = Relation {
             similarity: 0.0,
             common_depth: 0,
+            commonest: None,
             in_definition: false,
         };
-        for &a in p.iter() {
-            for &b in n.iter() {
+        for (rank, &a) in p.ids.iter().enumerate() {
+            for &b in n.ids.iter() {
                 let (similarity, common_depth) = wu_palmer(&graph, a, b);
                 if similarity > best.similarity {
                     best.similarity = similarity;
                     best.common_depth = common_depth;
+                }
+                if rank == 0
+                    && p.commonest_is_physical
+                    && best.commonest.is_none_or(|(s, _)| similarity > s)
+                {
+                    best.commonest = Some((similarity, common_depth));
                 }
                 let (na, nb) = (&graph.nodes[&a], &graph.nodes[&b]);
                 best.in_definition |= name_words.iter().any(|w| na.gloss_words.contains(w))
@@ -251,24 +269,36 @@ impl Thesaurus {
     }
 
     /// The physical-object senses of `text`: of the whole text if WordNet has it, else of its
-    /// last words, the head noun ("garden shed" is a shed); failing those, of words ending
-    /// earlier ("furniture you sit on" → furniture).
-    fn concepts(&self, graph: &mut Graph, text: &str) -> Arc<Vec<u32>> {
+    /// last words, the head noun ("garden shed" is a shed). Only when the last word is no noun
+    /// at all are words ending earlier read ("furniture you sit on" → furniture): a head noun
+    /// WordNet knows as something abstract ("bench vice": a vice is a moral failing there) is
+    /// no licence to read its modifier as the thing meant.
+    fn concepts(&self, graph: &mut Graph, text: &str) -> Arc<Senses> {
         let words = crate::lexicon::words(text);
         for end in (1..=words.len()).rev() {
             for start in 0..end {
                 let senses = self.word_senses(graph, &words[start..end].join(" "));
-                if !senses.is_empty() {
+                if !senses.ids.is_empty() {
                     return senses;
                 }
             }
+            if self.is_noun(&words[end - 1]) {
+                break;
+            }
         }
-        Arc::new(Vec::new())
+        Arc::new(Senses::default())
+    }
+
+    /// Whether WordNet has `word` as a noun in any sense.
+    fn is_noun(&self, word: &str) -> bool {
+        self.base_forms(word)
+            .iter()
+            .any(|f| self.nouns.index.contains_key(f))
     }
 
     /// The physical-object noun senses of one word or compound, after WordNet's noun
     /// morphology ("bees" → "bee", "shelves" → "shelf", "mice" → "mouse").
-    fn word_senses(&self, graph: &mut Graph, word: &str) -> Arc<Vec<u32>> {
+    fn word_senses(&self, graph: &mut Graph, word: &str) -> Arc<Senses> {
         if let Some(found) = graph.words.get(word) {
             return found.clone();
         }
@@ -278,14 +308,16 @@ impl Thesaurus {
             .find_map(|form| self.nouns.index.get(form))
             .cloned()
             .unwrap_or_default();
-        let ids: Vec<u32> = offsets
-            .into_iter()
-            .take(MAX_SENSES)
-            .filter(|&o| self.intern(graph, o, 0) && graph.nodes[&o].physical)
-            .collect();
-        let ids = Arc::new(ids);
-        graph.words.insert(word.to_string(), ids.clone());
-        ids
+        let mut senses = Senses::default();
+        for (rank, offset) in offsets.into_iter().take(MAX_SENSES).enumerate() {
+            if self.intern(graph, offset, 0) && graph.nodes[&offset].physical {
+                senses.commonest_is_physical |= rank == 0;
+                senses.ids.push(offset);
+            }
+        }
+        let senses = Arc::new(senses);
+        graph.words.insert(word.to_string(), senses.clone());
+        senses
     }
 
     /// `word` itself, its irregular singular, and the singulars of WordNet's noun suffix rules
@@ -336,8 +368,10 @@ impl Thesaurus {
             .map(|h| graph.nodes[h].depth)
             .max()
             .unwrap_or(0);
-        let physical =
-            offset == PHYSICAL_ENTITY || hypernyms.iter().any(|h| graph.nodes[h].physical);
+        // Objects, people and substances descend from "physical entity" (found by its lemma:
+        // offsets differ between WordNet releases).
+        let physical = lemmas.iter().any(|l| l == "physical entity")
+            || hypernyms.iter().any(|h| graph.nodes[h].physical);
         let definition = gloss.split(';').next().unwrap_or_default();
         let gloss_words = crate::lexicon::words(definition)
             .into_iter()
@@ -432,6 +466,20 @@ mod tests {
         // People of different walks are related through "person", too far for evidence alone.
         let kid = t.relation("kid", "shopper").unwrap();
         assert!(kid.score().is_none() && kid.common_depth >= SPECIFIC_DEPTH);
+        assert!(
+            kid.commonest
+                .is_some_and(|(_, depth)| depth >= SPECIFIC_DEPTH)
+        );
+        // A convict only in a rarer sense: no nearest kind from "the con".
+        let con = t.relation("con", "technician").unwrap();
+        assert_eq!(con.commonest, None);
+        // A known but abstract head noun is not skipped for its modifier ("bench" is "a long
+        // seat for more than one person").
+        assert_eq!(t.relation("bench vice", "person"), None);
+        assert!(
+            t.relation("furniture you sit", "sofa").is_some(),
+            "'sit' is no noun"
+        );
         // Unrelated things share only general ancestors.
         assert_eq!(score("bees", "laptop"), None);
         assert_eq!(score("ladder", "kettle"), None);
