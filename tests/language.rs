@@ -482,6 +482,27 @@ fn objects_no_table_lists_are_found_through_the_dictionary() {
 }
 
 #[test]
+fn a_broken_dictionary_is_reported_and_grounding_goes_on_without_it() {
+    // A directory that is no WordNet: one clear line on stderr, and names still ground.
+    let dir = out_dir("broken-wordnet");
+    std::fs::write(dir.join("index.noun"), "not a wordnet index\n").unwrap();
+    let mut apply = apply_field(
+        "keep away from the laptop",
+        &root().join("scenes/tabletop.ron"),
+    );
+    let out = run_ok(apply.env("LATTE_WORDNET", &dir));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains("grounding without WordNet")
+            && stderr.contains("data.noun")
+            && stderr.contains("wordnet-base"),
+        "{stderr}"
+    );
+    let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(report["referred"], "laptop");
+}
+
+#[test]
 fn a_command_that_names_no_object_is_left_unchanged_with_the_candidates() {
     let out = run_ok(&mut apply_field(
         "keep away from the xylophone",

@@ -220,7 +220,11 @@ impl Thesaurus {
                 match Self::open(&dir) {
                     Ok(t) => Some(Arc::new(t)),
                     Err(e) => {
-                        eprintln!("latte: grounding without WordNet: {e:#}");
+                        eprintln!(
+                            "latte: grounding without WordNet: {e:#} ($LATTE_WORDNET must \
+                             name a WordNet dictionary directory; on Debian: apt install \
+                             wordnet-base)"
+                        );
                         None
                     }
                 }
