@@ -559,7 +559,9 @@ fn eval_grounding_scores_a_reference_file_and_names_a_bad_line() {
     };
     let quiet = eval(&[]);
     assert!(
-        quiet.contains("1 missed") && !quiet.contains("miss: "),
+        quiet.contains("1 missed")
+            && !quiet.contains("miss: ")
+            && quiet.contains("dictionary: WordNet in"),
         "{quiet}"
     );
     let shown = eval(&["--show-misses"]);

@@ -627,6 +627,8 @@ pub struct GroundingReport {
     pub correct: usize,
     pub total: usize,
     pub misses: Vec<ReferenceMiss>,
+    /// The WordNet directory grounding read, `None` without one: figures differ with it.
+    pub dictionary: Option<std::path::PathBuf>,
 }
 
 /// Grounds every line on its scene, as `latte apply` does (names, colour, shape and size words).
@@ -642,6 +644,7 @@ pub fn evaluate_grounding(
         correct: 0,
         total: 0,
         misses: Vec::new(),
+        dictionary: grounder.thesaurus.as_ref().map(|t| t.dir().to_path_buf()),
     };
     for (i, line) in text
         .lines()
@@ -708,6 +711,10 @@ pub fn format_grounding(r: &GroundingReport) -> String {
         r.total,
         IntentScore::share(r.correct, r.total)
     );
+    out += &match &r.dictionary {
+        Some(dir) => format!("dictionary: WordNet in {}\n", dir.display()),
+        None => "dictionary: none (WordNet not found, or LATTE_WORDNET=off)\n".to_string(),
+    };
     let missed = r.total - r.correct;
     if r.misses.is_empty() && missed > 0 {
         out += &format!("({missed} missed; --show-misses lists them)\n");

@@ -170,6 +170,8 @@ struct Graph {
 }
 
 pub struct Thesaurus {
+    /// The directory the files were read from.
+    dir: PathBuf,
     nouns: Nouns,
     /// Irregular plurals ("mice" → "mouse"), from `noun.exc`.
     exceptions: HashMap<String, String>,
@@ -189,10 +191,16 @@ impl Thesaurus {
             })
             .collect();
         Ok(Self {
+            dir: dir.to_path_buf(),
             nouns,
             exceptions,
             graph: Mutex::new(Graph::default()),
         })
+    }
+
+    /// The directory the dictionary was read from.
+    pub fn dir(&self) -> &Path {
+        &self.dir
     }
 
     /// The directory WordNet is read from: `$LATTE_WORDNET`, else the first of [`SEARCH_DIRS`]
