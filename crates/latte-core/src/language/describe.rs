@@ -5,7 +5,28 @@
 
 use crate::scene::{Scene, SceneObject, Shape};
 
-/// Everyday colour names of an sRGB colour (several where people use several).
+/// Colour names by kind of colour (several where people use several).
+const BLACK: &[&str] = &["black", "dark"];
+const WHITE: &[&str] = &["white"];
+const LIGHT_GREY: &[&str] = &["grey", "gray", "silver"];
+const DARK_GREY: &[&str] = &["grey", "gray", "dark"];
+const RED: &[&str] = &["red"];
+const BROWN: &[&str] = &["brown", "wooden"];
+const ORANGE: &[&str] = &["orange"];
+const OLIVE: &[&str] = &["brown", "olive"];
+const YELLOW: &[&str] = &["yellow"];
+const GREEN: &[&str] = &["green"];
+const CYAN: &[&str] = &["cyan", "teal"];
+const BLUE: &[&str] = &["blue"];
+const PURPLE: &[&str] = &["purple", "violet"];
+const PINK: &[&str] = &["pink", "magenta"];
+/// Every entry [`colour_names`] can give; [`is_colour_word`] reads the same table.
+const PALETTE: &[&[&str]] = &[
+    BLACK, WHITE, LIGHT_GREY, DARK_GREY, RED, BROWN, ORANGE, OLIVE, YELLOW, GREEN, CYAN, BLUE,
+    PURPLE, PINK,
+];
+
+/// Everyday colour names of an sRGB colour (an entry of [`PALETTE`]).
 pub fn colour_names(rgb: [f32; 3]) -> &'static [&'static str] {
     let [r, g, b] = rgb;
     let max = r.max(g).max(b);
@@ -13,15 +34,15 @@ pub fn colour_names(rgb: [f32; 3]) -> &'static [&'static str] {
     let v = max;
     let s = if max > 0.0 { (max - min) / max } else { 0.0 };
     if v < 0.22 {
-        return &["black", "dark"];
+        return BLACK;
     }
     if s < 0.15 {
         return if v > 0.88 {
-            &["white"]
+            WHITE
         } else if v > 0.6 {
-            &["grey", "gray", "silver"]
+            LIGHT_GREY
         } else {
-            &["grey", "gray", "dark"]
+            DARK_GREY
         };
     }
     let d = max - min;
@@ -33,28 +54,22 @@ pub fn colour_names(rgb: [f32; 3]) -> &'static [&'static str] {
         60.0 * ((r - g) / d + 4.0)
     };
     match h {
-        h if !(15.0..345.0).contains(&h) => &["red"],
-        h if h < 45.0 && v < 0.7 => &["brown", "wooden"],
-        h if h < 45.0 => &["orange"],
-        h if h < 70.0 && v < 0.6 => &["brown", "olive"],
-        h if h < 70.0 => &["yellow"],
-        h if h < 170.0 => &["green"],
-        h if h < 200.0 => &["cyan", "teal"],
-        h if h < 260.0 => &["blue"],
-        h if h < 290.0 => &["purple", "violet"],
-        _ => &["pink", "magenta"],
+        h if !(15.0..345.0).contains(&h) => RED,
+        h if h < 45.0 && v < 0.7 => BROWN,
+        h if h < 45.0 => ORANGE,
+        h if h < 70.0 && v < 0.6 => OLIVE,
+        h if h < 70.0 => YELLOW,
+        h if h < 170.0 => GREEN,
+        h if h < 200.0 => CYAN,
+        h if h < 260.0 => BLUE,
+        h if h < 290.0 => PURPLE,
+        _ => PINK,
     }
 }
 
-/// Every word [`colour_names`] can give.
-const COLOUR_WORDS: &[&str] = &[
-    "black", "dark", "white", "grey", "gray", "silver", "red", "brown", "wooden", "orange",
-    "olive", "yellow", "green", "cyan", "teal", "blue", "purple", "violet", "pink", "magenta",
-];
-
 /// Whether `word` is one of the colour names objects are described by.
 pub fn is_colour_word(word: &str) -> bool {
-    COLOUR_WORDS.contains(&word)
+    PALETTE.iter().any(|names| names.contains(&word))
 }
 
 /// Shape nouns of a collision shape.

@@ -259,9 +259,12 @@ impl Thesaurus {
             commonest: None,
             in_definition: false,
         };
+        // Each sense's ancestors once, not once per pair.
+        let up_n: Vec<HashSet<u32>> = n.ids.iter().map(|&b| ancestors(&graph, b)).collect();
         for (rank, &a) in p.ids.iter().enumerate() {
-            for &b in n.ids.iter() {
-                let (similarity, common_depth) = wu_palmer(&graph, a, b);
+            let up_a = ancestors(&graph, a);
+            for (&b, up_b) in n.ids.iter().zip(&up_n) {
+                let (similarity, common_depth) = wu_palmer(&graph, (a, &up_a), (b, up_b));
                 if similarity > best.similarity {
                     best.similarity = similarity;
                     best.common_depth = common_depth;
@@ -424,15 +427,18 @@ fn ancestors(graph: &Graph, id: u32) -> HashSet<u32> {
     seen
 }
 
-/// Wu–Palmer similarity (twice the depth of the deepest common ancestor over the sum of the
-/// two depths: 1 for the same concept, small for concepts that only share "entity"), and that
-/// ancestor's depth.
-fn wu_palmer(graph: &Graph, a: u32, b: u32) -> (f32, u32) {
-    let up_a = ancestors(graph, a);
-    let common = ancestors(graph, b)
-        .into_iter()
+/// Wu–Palmer similarity of two senses, each given with its ancestors (twice the depth of the
+/// deepest common ancestor over the sum of the two depths: 1 for the same concept, small for
+/// concepts that only share "entity"), and that ancestor's depth.
+fn wu_palmer(
+    graph: &Graph,
+    (a, up_a): (u32, &HashSet<u32>),
+    (b, up_b): (u32, &HashSet<u32>),
+) -> (f32, u32) {
+    let common = up_b
+        .iter()
         .filter(|n| up_a.contains(n))
-        .map(|n| graph.nodes[&n].depth)
+        .map(|n| graph.nodes[n].depth)
         .max()
         .unwrap_or(0);
     let similarity = 2.0 * common as f32 / (graph.nodes[&a].depth + graph.nodes[&b].depth) as f32;
