@@ -165,6 +165,14 @@ fn a_distance_amount_changes_the_clearance_by_that_much() {
             "{:?}",
             kept.warnings
         );
+        // "At least", with no word for which way, is a floor: never closer.
+        let floor = edit(&p, &scene, "stay at least 1 cm from the laptop", engine);
+        assert_eq!(floor.modified.waypoints, floor.original.waypoints);
+        assert!(
+            floor.warnings.iter().any(|w| w.contains("already keeps")),
+            "{engine:?}: {:?}",
+            floor.warnings
+        );
     }
 }
 

@@ -624,3 +624,40 @@ fn a_command_with_no_word_for_a_change_leaves_the_path_alone() {
         }
     }
 }
+
+/// An engineer's axis notation and machine words move the path as meant with either engine,
+/// and the reading names what was typed.
+#[test]
+fn axis_notation_and_machine_words_edit_as_meant_with_both_engines() {
+    use latte_core::intent::{Effect, Outcome, judge};
+    use latte_core::pipeline::{EditRequest, Engine};
+    let pipeline = builtin_pipeline();
+    let scene = common::scene("tabletop");
+    let cases = [
+        ("translate along +x", Effect::Right, "+x"),
+        (
+            "shift in the negative y direction",
+            Effect::Back,
+            "negative y",
+        ),
+        ("drop the feed rate", Effect::Slower, "drop … rate"),
+        ("shorten the cycle time", Effect::Faster, "shorten … time"),
+    ];
+    for engine in [Engine::Model, Engine::Field] {
+        for (command, effect, cue) in cases {
+            let edit = pipeline
+                .edit(&EditRequest {
+                    engine,
+                    ..EditRequest::new(&scene, command)
+                })
+                .unwrap();
+            let outcome = judge(effect, &edit.original, &edit.modified, None);
+            assert_eq!(outcome, Outcome::AsAsked, "{engine:?}: {command:?}");
+            let understood = edit.understood().unwrap();
+            assert!(
+                understood.contains(cue),
+                "{engine:?}: {command:?}: {understood}"
+            );
+        }
+    }
+}

@@ -570,6 +570,8 @@ pub const READ_ONLY: &[Phrase] = &[
     rel("easier", Slower, false),
     rel("lively", Faster, false),
     rel("livelier", Faster, false),
+    rel("zippy", Faster, false),
+    rel("zippier", Faster, true),
     // "you're too hesitant", "you're dithering": too slow.
     rel("hesitant", Slower, false),
     rel("dither", Slower, false),
@@ -585,6 +587,7 @@ pub const READ_ONLY: &[Phrase] = &[
     // "drop the path a bit"; "it has dropped too far" reports it.
     pred("drop", DOWN),
     pred("drop back", BACK),
+    pred("withdraw", BACK),
     // "it sags in the middle": too low.
     complaint("sag", UP),
     complaint("droop", UP),
@@ -890,6 +893,30 @@ const READ_ONLY_QUANTITIES: &[(&str, Sense)] = &[
     ("daylight", Away),
     ("detour", Away),
     ("berth", Away),
+    ("standoff", Away),
+    // A machinist's word for speed: "drop the feed rate near the cup".
+    ("rate", Faster),
+    ("feedrate", Faster),
+    // How long the motion takes: more of it is slower ("shorten the cycle time"); "time" only
+    // in such a compound ([`TIME_KINDS`]), since "this time, go left" changes nothing.
+    ("time", Slower),
+    ("duration", Slower),
+    ("runtime", Slower),
+];
+
+/// Words before "time" that make it how long the motion takes ("cycle time", "run time").
+const TIME_KINDS: &[&str] = &[
+    "cycle",
+    "run",
+    "travel",
+    "execution",
+    "total",
+    "lap",
+    "transit",
+    "motion",
+    "trip",
+    "completion",
+    "traversal",
 ];
 
 /// Every quantity the reader knows: [`QUANTITIES`] and [`READ_ONLY_QUANTITIES`].
@@ -908,7 +935,7 @@ pub const MORE_WORDS: &[&str] = &[
     "more", "up", "raise", "increase", "boost", "bump", "higher", "add", "extra", "widen",
     "bigger", "larger", "greater", "plenty", "lots", "maximum", "max", "full", "gain", "grow",
     "expand", "double", "high", "enlarge", "ramp", "large", "big", "wide", "huge", "longer",
-    "great", "maximise", "maximize",
+    "great", "maximise", "maximize", "open", "lengthen", "extend",
 ];
 
 /// Words that ask for less of a quantity ("bring the speed down", "less room").
@@ -916,7 +943,7 @@ pub const LESS_WORDS: &[&str] = &[
     "less", "down", "lower", "reduce", "cut", "decrease", "drop", "smaller", "narrow", "tighten",
     "shrink", "minimum", "min", "lessen", "limit", "off", "back", "fewer", "trim", "lose", "low",
     "tone", "dial", "relax", "ease", "slacken", "close", "shave", "half", "halve", "small", "tiny",
-    "gentler", "calmer", "shorter", "minimise", "minimize",
+    "gentler", "calmer", "shorter", "minimise", "minimize", "shorten",
 ];
 
 /// Words before a plain phrase that make it a complaint ("too far to the front" means back).
@@ -1037,6 +1064,28 @@ const CAUTIOUS: &[&str] = &[
 /// Speed verbs that say how to move by a small amount when a direction follows ("inch the
 /// route forward"); near an object they stay speed ("creep near the cup").
 const MANNER_VERBS: &[&str] = &["inch", "creep"];
+
+/// Motion verbs in the past: before "within …" they report how close the robot came ("that
+/// came within a whisker of the cup"), they do not ask for it.
+const PAST_MOTION: &[&str] = &[
+    "came", "went", "got", "passed", "ran", "drove", "flew", "moved", "swung", "strayed",
+    "wandered", "drifted", "veered",
+];
+
+/// Who such a report is about ("you", "that", "the arm").
+const REPORTERS: &[&str] = &[
+    "you", "it", "that", "this", "we", "robot", "arm", "drone", "tool", "gripper", "path", "route",
+];
+
+/// Verbs whose particle ("up", "down") changes a quantity after it ("bump up the standoff").
+const PARTICLE_VERBS: &[&str] = &[
+    "bump", "crank", "ramp", "jack", "ratchet", "kick", "knock", "turn", "dial", "tone", "wind",
+];
+
+/// Stretches of a path a sentence may be about ("the stretch by the cup crawls").
+const SECTIONS: &[&str] = &[
+    "part", "bit", "stretch", "section", "segment", "portion", "leg", "pass", "approach",
+];
 
 /// Words that count a measure ("a few inches", "an inch").
 const COUNTS: &[&str] = &[
@@ -1232,7 +1281,7 @@ pub fn has_change_word(text: &str) -> bool {
             .flat_map(word_forms)
             .collect()
     });
-    words(text)
+    words(&axis_phrases(text).0)
         .iter()
         .any(|w| word_forms(w).iter().any(|f| vocabulary.contains(f)))
 }
@@ -1253,13 +1302,87 @@ fn word_forms(word: &str) -> Vec<String> {
 /// distance phrases when the command names an object, then directions), flipped by a negation
 /// before a plain phrase, and the intensity. `None` when no phrase of the table occurs.
 pub fn read(text: &str, names_object: bool) -> Option<LexicalReading> {
+    let (said, axes) = axis_phrases(text);
+    let mut reading = read_words(&said, names_object)?;
+    // The cue is shown as typed ("+x"), not as the words it was read as.
+    if let Some((typed, _)) = axes.iter().find(|(_, phrase)| *phrase == reading.cue) {
+        reading.cue = typed.clone();
+    }
+    Some(reading)
+}
+
+/// Axis notation as engineers type it ("translate along +x", "shift in the negative z
+/// direction", "move y-"), rewritten as the table's words for that side (left = −x, right = +x,
+/// front = +y, back = −y, up = +z), with each (typed, phrase) rewritten.
+fn axis_phrases(text: &str) -> (std::borrow::Cow<'_, str>, Vec<(String, &'static str)>) {
+    static AXIS: std::sync::OnceLock<regex::Regex> = std::sync::OnceLock::new();
+    let axis = AXIS.get_or_init(|| {
+        regex::Regex::new(
+            r"(?i)(?:\bthe\s+)?(?:(?P<sign>[+\-−]|\b(?:plus|positive|pos|minus|negative|neg)\s+)(?P<axis>[xyz])\b|\b(?P<axis2>[xyz]) ?(?P<sign2>[+\-−]))(?:[\s-]*(?:axis|direction)\b)?",
+        )
+        .expect("the axis pattern is valid")
+    });
+    let mut out = String::new();
+    let mut rewritten = Vec::new();
+    let mut last = 0;
+    for caps in axis.captures_iter(text) {
+        let whole = caps.get(0).expect("a match has its text");
+        // "x-ray", "z-axis" with no sign: a sign after the letter must end a word.
+        if caps.name("sign2").is_some()
+            && text[whole.end()..]
+                .chars()
+                .next()
+                .is_some_and(char::is_alphanumeric)
+        {
+            continue;
+        }
+        let sign = caps
+            .name("sign")
+            .or(caps.name("sign2"))
+            .map_or("", |m| m.as_str().trim());
+        let positive = matches!(
+            sign.to_ascii_lowercase().as_str(),
+            "+" | "plus" | "positive" | "pos"
+        );
+        let letter = caps
+            .name("axis")
+            .or(caps.name("axis2"))
+            .map_or("", |m| m.as_str())
+            .to_ascii_lowercase();
+        let phrase = match (letter.as_str(), positive) {
+            ("x", true) => "to the right",
+            ("x", false) => "to the left",
+            ("y", true) => "forward",
+            ("y", false) => "backward",
+            ("z", true) => "up",
+            _ => "down",
+        };
+        out.push_str(&text[last..whole.start()]);
+        out.push_str(phrase);
+        rewritten.push((whole.as_str().trim().to_string(), phrase));
+        last = whole.end();
+    }
+    if rewritten.is_empty() {
+        return (std::borrow::Cow::Borrowed(text), rewritten);
+    }
+    out.push_str(&text[last..]);
+    (std::borrow::Cow::Owned(out), rewritten)
+}
+
+fn read_words(text: &str, names_object: bool) -> Option<LexicalReading> {
     let reading = read_sentences(text, names_object);
     // "run it at half speed", "twice as fast", "3x slower": the factor says which way, unless
     // the words describe what the robot does ("you're going at half speed").
     let Some((factor, said)) = crate::amount::stated_speed_factor(text) else {
         return reading;
     };
-    let sense = if factor < 1.0 {
+    // "cut the cycle time in half": a factor of the time it takes is the inverse of speed.
+    let of_time = reading.as_ref().is_some_and(|r| {
+        r.cue
+            .split(" … ")
+            .any(|w| matches!(w, "time" | "duration" | "runtime"))
+    });
+    let sense = if (factor < 1.0) != of_time {
         Sense::Slower
     } else {
         Sense::Faster
@@ -1619,6 +1742,9 @@ fn scan(text: &str) -> Scan {
         else {
             continue;
         };
+        if word == "time" && !(q > 0 && is(q - 1, TIME_KINDS)) {
+            continue;
+        }
         // "the gap to the cup is too large": past the object, up to three words after a
         // copula that follows the quantity.
         let copula = (q + 1..(q + 7).min(w.len())).find(|&j| is_copula(&w[j]));
@@ -1674,6 +1800,11 @@ fn scan(text: &str) -> Scan {
                 .map(|j| (j, true))
         });
         let Some((j, up)) = change else { continue };
+        // "bump up the standoff", "crank up the speed": the verb of the particle is part of
+        // the change, not a phrase of its own ("bump" as contact).
+        if j > 0 && j < q && is(j, &["up", "down"]) && is(j - 1, PARTICLE_VERBS) {
+            consumed.push(j - 1);
+        }
         // Unless a verb before it changes it ("cut the detour around the cup") or a copula
         // describes it ("the detour around the cup is too big").
         if phrased && j > q {
@@ -1786,6 +1917,12 @@ fn scan(text: &str) -> Scan {
             || so_ends.iter().any(|&e| e == a || (e + 1 == a && is(e, &["far"])))
             // "nearly touching the cup", "it almost clips the cup".
             || (sense == Toward && a > 0 && is(a - 1, ALMOST))
+            // "that came within a whisker of the cup": how close it came.
+            || (sense == Toward
+                && p.text.starts_with("within")
+                && a > 0
+                && is(a - 1, PAST_MOTION)
+                && (a == 1 || is(a - 2, REPORTERS)))
             // "it keeps bumping into the cup", "the arm clips the cup".
             || (sense == Toward && contact.contains(&st[a]) && !is(a, CONTACT_VERBS))
             // "you'll hit the cup", "it might clip the cup", "you hit the cup": a warning or a
@@ -1866,6 +2003,18 @@ fn scan(text: &str) -> Scan {
 /// says what the robot does.
 fn describes(w: &[String], st: &[String], at: usize, copula: bool) -> bool {
     let verbs = &stemmed().speed_verbs;
+    // "the stretch by the cup crawls", "the part near the cup is sluggish": a stretch of the
+    // path as the subject of a verb in -s or a copula, with no request ("the part near the cup
+    // should be slower").
+    let section_subject = !copula
+        && at >= 2
+        && is_determiner(&w[0])
+        && SECTIONS.contains(&w[1].as_str())
+        && ((w[at].ends_with('s') && !w[at].ends_with("ss")) || is_copula(&w[at - 1]))
+        && !w[..at].iter().any(|x| REQUESTS.contains(&x.as_str()));
+    if section_subject {
+        return true;
+    }
     let mut at = at;
     // An adverb or a measure ("dangerously close", "miles away from", "way too slow"), then a
     // motion verb ("going fast").

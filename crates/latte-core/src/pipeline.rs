@@ -436,14 +436,15 @@ impl Pipeline {
             surface: &surface,
         };
         // "stay 14 cm from the laptop": a distance to keep, with no word for which way, is
-        // closer or further by where the path is now.
+        // closer or further by where the path is now. "At least 14 cm" is a floor: never
+        // closer (a path that keeps it already is left as it is).
         let stated_amount = crate::amount::parse(command);
         let keeping = match (stated_amount, grounding.referred) {
-            (Some(Amount::Distance { metres, .. }), Some(i))
+            (Some(Amount::Distance { metres, at_least }), Some(i))
                 if crate::lexicon::read(command, true).is_none() =>
             {
                 let now = place.least_distance(&framed.original);
-                let way = if metres < now {
+                let way = if metres < now && !at_least {
                     "closer to"
                 } else {
                     "further from"

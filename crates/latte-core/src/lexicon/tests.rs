@@ -653,3 +653,39 @@ fn corrections_exclamations_reports_and_factors_read_as_people_mean_them() {
     ];
     assert_reads(cases);
 }
+
+#[test]
+fn axis_notation_and_machine_words_read_as_engineers_mean_them() {
+    let cases: &[(&str, bool, Sense)] = &[
+        // Axis notation: left = −x, right = +x, front = +y, back = −y, up = +z.
+        ("translate along +x", false, RIGHT),
+        ("shift along -x by 3 cm", false, LEFT),
+        ("move in the positive y direction", false, FRONT),
+        ("offset the path in negative y", false, BACK),
+        ("go z+", false, UP),
+        ("translate along the negative z axis", false, DOWN),
+        ("don't go in -x", false, RIGHT),
+        // A letter with no sign is no axis ("x-ray"), nor is a sign with no axis letter.
+        ("slow down near the x-ray machine", true, Slower),
+        // Feed rate is speed; cycle time is its inverse.
+        ("drop the feed rate near the cup", true, Slower),
+        ("bump the feed rate up", false, Faster),
+        ("increase the cycle time", false, Slower),
+        ("shorten the run time", false, Faster),
+        ("cut the cycle time in half", false, Faster),
+        ("this time, go slower", false, Slower),
+        ("open the throttle", false, Faster),
+        // Standoff is distance; "bump up" is the change, not contact.
+        ("bump up the standoff from the cup", true, Away),
+        // A report of how close it came, and a stretch of the path as the subject.
+        ("that came within a whisker of the cup", true, Away),
+        ("come within a hand's width of the cup", true, Toward),
+        ("the stretch by the cup crawls, speed it up", true, Faster),
+        ("the part near the cup should be slower", true, Slower),
+        ("make the whole thing zippier", false, Faster),
+        ("withdraw the route a little", false, BACK),
+    ];
+    assert_reads(cases);
+    // The cue is what was typed.
+    assert_eq!(read("translate along +x", false).unwrap().cue, "+x");
+}
