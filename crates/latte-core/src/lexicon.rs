@@ -1313,7 +1313,7 @@ pub fn read(text: &str, names_object: bool) -> Option<LexicalReading> {
 
 /// Axis notation as engineers type it ("translate along +x", "shift in the negative z
 /// direction", "move y-"), rewritten as the table's words for that side (left = −x, right = +x,
-/// front = +y, back = −y, up = +z), with each (typed, phrase) rewritten.
+/// front = +y, back = −y, up = +z), and the (typed, phrase) pairs it rewrote.
 fn axis_phrases(text: &str) -> (std::borrow::Cow<'_, str>, Vec<(String, &'static str)>) {
     static AXIS: std::sync::OnceLock<regex::Regex> = std::sync::OnceLock::new();
     let axis = AXIS.get_or_init(|| {
@@ -1327,7 +1327,7 @@ fn axis_phrases(text: &str) -> (std::borrow::Cow<'_, str>, Vec<(String, &'static
     let mut last = 0;
     for caps in axis.captures_iter(text) {
         let whole = caps.get(0).expect("a match has its text");
-        // "x-ray", "z-axis" with no sign: a sign after the letter must end a word.
+        // "x-ray", "z-axis": a sign after the letter counts only where it ends the word.
         if caps.name("sign2").is_some()
             && text[whole.end()..]
                 .chars()
