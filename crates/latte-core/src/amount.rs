@@ -438,6 +438,18 @@ fn number(t: &[String], i: usize) -> Option<f64> {
         .or_else(|| NUMBER_WORDS.iter().find(|(n, _)| n == w).map(|(_, x)| *x))
 }
 
+/// Whether `word` is a unit of length or speed ("cm", "inches", "mps"): a number before it is
+/// an amount ("2 cm"), not text-message shorthand ("2 fast").
+pub fn is_unit_word(word: &str) -> bool {
+    let one = [word.to_string()];
+    unit(LENGTH_UNITS, &one, 0).is_some()
+        || unit(SPEED_UNITS, &one, 0).is_some()
+        || matches!(
+            word,
+            "km" | "kmh" | "mph" | "s" | "sec" | "secs" | "seconds" | "%"
+        )
+}
+
 fn unit(list: &[(&str, f64)], t: &[String], i: usize) -> Option<f64> {
     let w = t.get(i)?;
     // "metres", "feet" is listed; "ms" is no plural of "m".

@@ -579,6 +579,9 @@ pub const READ_ONLY: &[Phrase] = &[
     complaint("drag", Faster),
     // Directions.
     rel("frontward", FRONT, false),
+    // "it is too much at the right": the side as a place.
+    rel("at the left", LEFT, false),
+    rel("at the right", RIGHT, false),
     rel("frontwards", FRONT, false),
     rel("at the front", FRONT, false),
     rel("up front", FRONT, false),
@@ -781,12 +784,76 @@ const DIRECTION_SUBJECTS: &[&str] = &[
 /// A letter typed three times or more for emphasis is typed once ("sooo slow", "waaay too
 /// fast"), or twice where that spells a word of the table ("toooo fast").
 pub fn words(text: &str) -> Vec<String> {
-    text.to_lowercase()
+    let typed: Vec<String> = text
+        .to_lowercase()
         .replace(['\'', '’'], "")
         .split(|c: char| !c.is_alphanumeric())
         .filter(|w| !w.is_empty())
         .map(unstretched)
-        .collect()
+        .collect();
+    (0..typed.len()).map(|i| spelt_out(&typed, i)).collect()
+}
+
+/// Text-message spellings, as the words they stand for ("u r 2 fast" is "you are too fast").
+const SHORTHAND: &[(&str, &str)] = &[
+    ("u", "you"),
+    ("r", "are"),
+    ("ur", "youre"),
+    ("teh", "the"),
+    ("frm", "from"),
+    ("dwn", "down"),
+    ("fwd", "forward"),
+    ("fwds", "forwards"),
+    ("bwd", "backward"),
+    ("bwds", "backwards"),
+    ("abt", "about"),
+    ("wld", "would"),
+    ("cld", "could"),
+];
+
+/// Word `i` of `typed` spelt out: [`SHORTHAND`], a learner's "of" after a word of distance,
+/// and "2" as "to" before a verb or a
+/// determiner ("closer 2 the cup", "u need 2 get closer") or as "too" before other words ("2
+/// fast", "2 much left"); a "2" before a unit or a number stays a number ("2 cm").
+fn spelt_out(typed: &[String], i: usize) -> String {
+    let word = typed[i].as_str();
+    if let Some((_, full)) = SHORTHAND.iter().find(|(short, _)| *short == word) {
+        return full.to_string();
+    }
+    // A learner's "of" after a word of distance: "far of the cup" is "far from the cup",
+    // "close of the cup" "close to the cup".
+    let before = i.checked_sub(1).map(|k| typed[k].as_str());
+    if word == "of" {
+        return match before {
+            Some("far" | "farther" | "further" | "away" | "distant" | "distance") => "from",
+            Some("close" | "closer" | "near" | "nearer" | "next") => "to",
+            _ => word,
+        }
+        .to_string();
+    }
+    if word != "2" {
+        return word.to_string();
+    }
+    let Some(next) = typed.get(i + 1).map(String::as_str) else {
+        return word.to_string();
+    };
+    const TO_BEFORE: &[&str] = &[
+        "the", "a", "an", "teh", "get", "go", "be", "stay", "keep", "move", "come", "make", "it",
+        "its", "your", "my", "this", "that",
+    ];
+    let number_follows = next.chars().next().is_some_and(|c| c.is_ascii_digit())
+        || crate::amount::is_unit_word(next)
+        || matches!(
+            next,
+            "x" | "times" | "percent" | "of" | "or" | "and" | "more" | "less"
+        );
+    if TO_BEFORE.contains(&next) {
+        "to".to_string()
+    } else if number_follows {
+        word.to_string()
+    } else {
+        "too".to_string()
+    }
 }
 
 /// `word` with each run of three or more equal letters cut to one, or to two where that

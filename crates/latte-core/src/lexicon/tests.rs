@@ -689,3 +689,28 @@ fn axis_notation_and_machine_words_read_as_engineers_mean_them() {
     // The cue is what was typed.
     assert_eq!(read("translate along +x", false).unwrap().cue, "+x");
 }
+
+#[test]
+fn text_message_spelling_and_a_learners_grammar_read_as_meant() {
+    let cases: &[(&str, bool, Sense)] = &[
+        // "2" is "too" before a word of degree, "to" before a verb or a determiner.
+        ("u r 2 fast near the cup", true, Slower),
+        ("u r 2 close to the cup", true, Away),
+        ("2 much right", false, LEFT),
+        ("u need 2 get closer to the cup", true, Toward),
+        ("pls get closer 2 the cup", true, Toward),
+        ("fwd pls", false, FRONT),
+        ("ur too slow", false, Faster),
+        // "2 cm" is an amount, not "too".
+        ("move 2 cm to the left", false, LEFT),
+        // A learner's "of" and "at the side".
+        ("the path is too much far of the cup", true, Toward),
+        ("go more away of the cup", true, Away),
+        ("it is too much at the right", false, LEFT),
+    ];
+    assert_reads(cases);
+    assert_eq!(
+        words("u r 2 fast, 2 cm"),
+        ["you", "are", "too", "fast", "2", "cm"]
+    );
+}
