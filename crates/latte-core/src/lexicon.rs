@@ -572,6 +572,7 @@ pub const READ_ONLY: &[Phrase] = &[
     rel("livelier", Faster, false),
     rel("zippy", Faster, false),
     rel("zippier", Faster, true),
+    pred("quicken", Faster),
     // "you're too hesitant", "you're dithering": too slow.
     rel("hesitant", Slower, false),
     rel("dither", Slower, false),
@@ -1568,6 +1569,46 @@ fn read_sentence(text: &str, names_object: bool) -> Option<LexicalReading> {
             return Some(r);
         }
     }
+    // "ok so the cup is fragile, so keep off it", "the right is blocked, so go left": a reason,
+    // then the order it leads to, read on its own. "go left, so you don't hit the cup", "slow
+    // down so that it doesn't spill": a purpose (a clause with its subject) after the request,
+    // which is read on its own.
+    if let Some((at, sep)) = [", so ", ", therefore ", ", hence ", " so that "]
+        .iter()
+        .filter_map(|sep| lower.rfind(sep).map(|at| (at, *sep)))
+        .max()
+    {
+        let (before, after) = (&text[..at], &text[at + sep.len()..]);
+        let order = sep != " so that "
+            && words(after)
+                .first()
+                .is_some_and(|w| !SUBJECT_WORDS.contains(&w.as_str()));
+        let clause = if order { after } else { before };
+        if let Some(r) = read_clause(clause, names_object) {
+            return Some(r);
+        }
+    }
+    // "the right is blocked, go left", "the camera can't see from there, go up a bit": a
+    // statement, then an order after the last comma; the order is the request.
+    if let Some(at) = lower.rfind(", ") {
+        let (before, after) = (&text[..at], &text[at + 2..]);
+        let statement = words(before)
+            .iter()
+            .find(|w| !OPENERS.contains(&w.as_str()))
+            .is_some_and(|w| SUBJECT_WORDS.contains(&w.as_str()));
+        let ordered = words(after);
+        // "the path is off to the right, bring it back" returns it: the two are read together.
+        let returning = ordered.windows(3).any(|w| {
+            matches!(w[0].as_str(), "bring" | "put" | "get") && w[1] == "it" && w[2] == "back"
+        });
+        let order = ordered
+            .first()
+            .is_some_and(|w| !SUBJECT_WORDS.contains(&w.as_str()))
+            && !returning;
+        if let Some(r) = read_clause(after, names_object).filter(|_| statement && order) {
+            return Some(r);
+        }
+    }
     // "it gets near the cup, stop that", "rushing past the cup isn't safe": what comes before
     // is what the robot should not do.
     let w = words(text);
@@ -1589,6 +1630,12 @@ fn read_sentence(text: &str, names_object: bool) -> Option<LexicalReading> {
     }
     read_clause(text, names_object)
 }
+
+/// Words that open a clause with its subject rather than an order ("…, so you don't hit it").
+const SUBJECT_WORDS: &[&str] = &[
+    "you", "youre", "it", "its", "we", "were", "i", "im", "the", "that", "thats", "this", "they",
+    "he", "she", "there", "theres", "nothing",
+];
 
 /// What a command may end in to say the motion before it is unwanted.
 const REJECTIONS: &[&[&str]] = &[

@@ -714,3 +714,26 @@ fn text_message_spelling_and_a_learners_grammar_read_as_meant() {
         ["you", "are", "too", "fast", "2", "cm"]
     );
 }
+
+#[test]
+fn a_reason_then_a_request_reads_as_the_request() {
+    let cases: &[(&str, bool, Sense)] = &[
+        // "…, so …": the reason, then what it asks for.
+        ("ok so the right is blocked, so go left", false, LEFT),
+        ("ok so the cup is sturdy, so rush past it", true, Faster),
+        ("the cup is fragile, so keep off it", true, Away),
+        // A statement, then an order after the last comma.
+        ("the front is blocked, go back", false, BACK),
+        ("the camera can't see from there, go up a bit", false, UP),
+        // A purpose after "so" is no request; returning the path is read with what it returns from.
+        ("go left, so you don't hit the cup", true, LEFT),
+        (
+            "slow down so that it doesn't spill near the cup",
+            true,
+            Slower,
+        ),
+        ("the path is off to the right, bring it back", false, LEFT),
+        ("leave the rest, just quicken near the cup", true, Faster),
+    ];
+    assert_reads(cases);
+}
