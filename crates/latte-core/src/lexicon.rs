@@ -813,9 +813,9 @@ const SHORTHAND: &[(&str, &str)] = &[
 ];
 
 /// Word `i` of `typed` spelt out: [`SHORTHAND`], a learner's "of" after a word of distance,
-/// and "2" as "to" before a verb or a
-/// determiner ("closer 2 the cup", "u need 2 get closer") or as "too" before other words ("2
-/// fast", "2 much left"); a "2" before a unit or a number stays a number ("2 cm").
+/// and "2" as "to" before a verb or a determiner ("closer 2 the cup", "u need 2 get closer")
+/// or as "too" before other words ("2 fast", "2 much left"); a "2" before a unit or a number
+/// stays a number ("2 cm").
 fn spelt_out(typed: &[String], i: usize) -> String {
     let word = typed[i].as_str();
     if let Some((_, full)) = SHORTHAND.iter().find(|(short, _)| *short == word) {
@@ -826,7 +826,7 @@ fn spelt_out(typed: &[String], i: usize) -> String {
     let before = i.checked_sub(1).map(|k| typed[k].as_str());
     if word == "of" {
         return match before {
-            Some("far" | "farther" | "further" | "away" | "distant" | "distance") => "from",
+            Some("far" | "farther" | "further" | "away" | "distant") => "from",
             Some("close" | "closer" | "near" | "nearer" | "next") => "to",
             _ => word,
         }
