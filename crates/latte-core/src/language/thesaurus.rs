@@ -296,6 +296,14 @@ impl Thesaurus {
                 if !senses.ids.is_empty() {
                     return senses;
                 }
+                // A compound WordNet writes closed ("ice box" is its "icebox", "tool box" its
+                // "toolbox"): read whole before its head noun ("box").
+                if end - start > 1 {
+                    let senses = self.word_senses(graph, &words[start..end].concat());
+                    if !senses.ids.is_empty() {
+                        return senses;
+                    }
+                }
             }
             if self.is_noun(&words[end - 1]) {
                 break;
@@ -476,8 +484,13 @@ mod tests {
             Some(GLOSS_SCORE),
             "its definition names bees"
         );
+        // "tool shed" is WordNet's "toolshed", a kind of shed: close kin of a garden shed.
+        assert!(
+            score("tool shed", "garden shed").unwrap() >= SYNONYM_SCORE * RELATED_MIN,
+            "head nouns"
+        );
         assert_eq!(
-            score("tool shed", "garden shed"),
+            score("potting shed", "garden shed"),
             Some(SYNONYM_SCORE),
             "head nouns"
         );
@@ -502,6 +515,10 @@ mod tests {
         assert_eq!(score("bees", "laptop"), None);
         assert_eq!(score("ladder", "kettle"), None);
         assert!(t.relation("ladder", "kettle").unwrap().common_depth < SPECIFIC_DEPTH);
+        // A compound WordNet writes closed is read whole, not by its head noun: an ice box
+        // is a refrigerator, not a box.
+        assert_eq!(score("ice box", "refrigerator"), Some(SYNONYM_SCORE));
+        assert_eq!(score("ice box", "crate"), None);
         // Words WordNet does not know, and abstract senses, give no relation.
         assert_eq!(t.relation("xqzzy", "kettle"), None);
         assert_eq!(t.relation("speed", "kettle"), None);
