@@ -1445,10 +1445,11 @@ fn read_words(text: &str, names_object: bool) -> Option<LexicalReading> {
         return reading;
     };
     // "cut the cycle time in half": a factor of the time it takes is the inverse of speed.
+    // The inverse quantities are those whose more is slower ([`READ_ONLY_QUANTITIES`]).
     let of_time = reading.as_ref().is_some_and(|r| {
         r.cue
             .split(" … ")
-            .any(|w| matches!(w, "time" | "duration" | "runtime"))
+            .any(|w| quantities().any(|(q, more)| *q == w && *more == Sense::Slower))
     });
     let sense = if (factor < 1.0) != of_time {
         Sense::Slower
@@ -1598,9 +1599,7 @@ fn read_sentence(text: &str, names_object: bool) -> Option<LexicalReading> {
             .is_some_and(|w| SUBJECT_WORDS.contains(&w.as_str()));
         let ordered = words(after);
         // "the path is off to the right, bring it back" returns it: the two are read together.
-        let returning = ordered.windows(3).any(|w| {
-            matches!(w[0].as_str(), "bring" | "put" | "get") && w[1] == "it" && w[2] == "back"
-        });
+        let returning = (0..ordered.len()).any(|k| brings_it_back(&ordered, k));
         let order = ordered
             .first()
             .is_some_and(|w| !SUBJECT_WORDS.contains(&w.as_str()))
@@ -1629,6 +1628,15 @@ fn read_sentence(text: &str, names_object: bool) -> Option<LexicalReading> {
         }
     }
     read_clause(text, names_object)
+}
+
+/// Whether word `at` of `w` is the "back" of "bring it back" ("put", "get"): it returns the
+/// path to where it was, rather than asking for the back.
+fn brings_it_back(w: &[String], at: usize) -> bool {
+    at >= 2
+        && w[at] == "back"
+        && w[at - 1] == "it"
+        && matches!(w[at - 2].as_str(), "bring" | "put" | "get")
 }
 
 /// Words that open a clause with its subject rather than an order ("…, so you don't hit it").
@@ -2081,12 +2089,7 @@ fn scan(text: &str) -> Scan {
     }
     // "the path is off to the right, bring it back": "back" returns the path there, unless it
     // is the only direction of the command ("bring it back a bit").
-    let returning = |c: &Cue| {
-        c.text == "back"
-            && c.at >= 2
-            && is(c.at - 1, &["it"])
-            && is(c.at - 2, &["bring", "put", "get"])
-    };
+    let returning = |c: &Cue| c.text == "back" && brings_it_back(&w, c.at);
     // "the right side is too crowded, move left": a side named as what a sentence is about
     // is no request when another direction is asked for.
     let subject_side = |c: &Cue| {
