@@ -661,3 +661,30 @@ fn axis_notation_and_machine_words_edit_as_meant_with_both_engines() {
         }
     }
 }
+
+/// "Not … enough" asks for more of what it names, never the opposite: with both engines the
+/// path moves the way the denied words point.
+#[test]
+fn short_of_a_change_edits_as_meant_with_both_engines() {
+    use latte_core::intent::{Effect, Outcome, judge};
+    use latte_core::pipeline::{EditRequest, Engine};
+    let pipeline = builtin_pipeline();
+    let scene = common::scene("tabletop");
+    let cases = [
+        ("the path is not far enough to the left", Effect::Left),
+        ("the speed isn't slow enough", Effect::Slower),
+        ("the pace is not high enough", Effect::Faster),
+    ];
+    for engine in [Engine::Model, Engine::Field] {
+        for (command, effect) in cases {
+            let edit = pipeline
+                .edit(&EditRequest {
+                    engine,
+                    ..EditRequest::new(&scene, command)
+                })
+                .unwrap();
+            let outcome = judge(effect, &edit.original, &edit.modified, None);
+            assert_eq!(outcome, Outcome::AsAsked, "{engine:?}: {command:?}");
+        }
+    }
+}

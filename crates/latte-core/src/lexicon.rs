@@ -261,6 +261,9 @@ pub const SPEED: &[Phrase] = &[
     rel("carefully", Slower, false),
     rel("cautiously", Slower, false),
     rel("gently", Slower, false),
+    // "a gentler pass by the cup", "a calmer run": comparatives of manner.
+    rel("gentler", Slower, true),
+    rel("calmer", Slower, true),
     rel("gingerly", Slower, false),
     rel("at a crawl", Slower, false),
     rel("half as fast", Slower, true),
@@ -417,6 +420,9 @@ pub const DIRECTION: &[Phrase] = &[
     rel("to the top", UP, false),
     rel("at the top", UP, false),
     rel("up high", UP, false),
+    // "above where it is now": above the path itself, not an object.
+    rel("above where", UP, false),
+    rel("below where", DOWN, false),
     pred("climb", UP),
     pred("rise", UP),
     pred("raise the path", UP),
@@ -517,6 +523,7 @@ pub const READ_ONLY: &[Phrase] = &[
     rel("wider", Away, false),
     rel("wide of", Away, false),
     rel("wide around", Away, false),
+    pred("cut in", Toward),
     rel("looser", Away, false),
     rel("loosely", Away, false),
     pred("loosen", Away),
@@ -570,6 +577,8 @@ pub const READ_ONLY: &[Phrase] = &[
     rel("easier", Slower, false),
     rel("lively", Faster, false),
     rel("livelier", Faster, false),
+    rel("brisker", Faster, true),
+    rel("speedier", Faster, true),
     rel("zippy", Faster, false),
     rel("zippier", Faster, true),
     pred("quicken", Faster),
@@ -1127,6 +1136,32 @@ const CAUTIOUS: &[&str] = &[
     "modest",
     "calm",
     "slow",
+];
+
+/// Words that deny what follows in a statement as well as in an order: "the gap isn't small
+/// enough", "you never come close enough to the cup", "it doesn't go far enough left".
+const DENIALS: &[&str] = &[
+    "not", "never", "isnt", "arent", "wasnt", "werent", "doesnt", "didnt", "dont", "aint",
+    "hardly", "barely",
+];
+
+/// Adjectives of a quantity's scale that are not in [`MORE_WORDS`]: "the pace isn't brisk
+/// enough" asks for more of it.
+const HIGH_ON_SCALE: &[&str] = &[
+    "fast", "quick", "brisk", "rapid", "speedy", "swift", "lively", "far", "roomy", "generous",
+    "long",
+];
+
+/// Adjectives of a quantity's scale that are not in [`LESS_WORDS`] or [`CAUTIOUS`]: "the gap
+/// isn't tight enough" asks for less of it.
+const LOW_ON_SCALE: &[&str] = &[
+    "slow",
+    "tight",
+    "near",
+    "snug",
+    "leisurely",
+    "relaxed",
+    "short",
 ];
 
 /// Speed verbs that say how to move by a small amount when a direction follows ("inch the
@@ -1869,7 +1904,9 @@ fn scan(text: &str) -> Scan {
         }
         // "the gap to the cup is too large": past the object, up to three words after a
         // copula that follows the quantity.
-        let copula = (q + 1..(q + 7).min(w.len())).find(|&j| is_copula(&w[j]));
+        // "the speed at the cup isn't great enough": a denied copula too.
+        let copula = (q + 1..(q + 7).min(w.len()))
+            .find(|&j| is_copula(&w[j]) || is(j, &["isnt", "arent", "wasnt", "werent"]));
         // A longer speed or distance phrase of the table already reads it ("reduce the
         // speed"); the verb "speed" alone does not.
         let phrased = copula.is_none()
@@ -1922,6 +1959,23 @@ fn scan(text: &str) -> Scan {
                 .map(|j| (j, true))
         });
         let Some((j, up)) = change else { continue };
+        let denied = |k: usize| w[..k].iter().any(|x| DENIALS.contains(&x.as_str()));
+        // "the pace isn't gentle enough", "the gap is not small enough": the adjective before
+        // "enough" says which way, and a denial before it asks for more of that.
+        let scale = |k: usize| {
+            if more.contains(&st[k]) || is(k, HIGH_ON_SCALE) {
+                Some(true)
+            } else if less.contains(&st[k]) || is(k, CAUTIOUS) || is(k, LOW_ON_SCALE) {
+                Some(false)
+            } else {
+                None
+            }
+        };
+        let (j, up) = match w[j] == "enough" && j > 0 && j - 1 != q {
+            true => scale(j - 1).map_or((j, up), |u| (j - 1, u)),
+            false => (j, up),
+        };
+        let short_of = is(j + 1, &["enough"]) && denied(j) && j != q;
         // "bump up the standoff", "crank up the speed": the verb of the particle is part of
         // the change, not a phrase of its own ("bump" as contact).
         if j > 0 && j < q && is(j, &["up", "down"]) && is(j - 1, PARTICLE_VERBS) {
@@ -1938,11 +1992,13 @@ fn scan(text: &str) -> Scan {
         let too = (j > 0 && (is(j - 1, TOO) || is(j - 1, &["so"])))
             || w[j] == "such"
             || (j > 1 && is(j - 2, &["such"]) && is(j - 1, &["a", "an"]));
-        let not_enough = w[j] == "enough" && negated_from.is_some_and(|n| n < j);
+        let not_enough = (w[j] == "enough" && negated_from.is_some_and(|n| n < j)) || short_of;
         // "we're leaving a huge gap by the cup", "the speed near the cup is high": how much
         // there is, so the other way is wanted.
         let state =
             is(j, STATE_WORDS) && (copula.is_some_and(|c| c < j) || states(&w, &st, q.min(j)));
+        // "the pace is not high enough": a denied amount asks for more of it.
+        let (too, state) = (too && !short_of, state && !short_of);
         let complaint = too || not_enough || state;
         let more_wanted = if too || state { !up } else { up };
         let sense = if more_wanted { grows } else { grows.opposite() };
@@ -2075,8 +2131,16 @@ fn scan(text: &str) -> Scan {
                         && (describes(&w, &st, a, true) || describes_place(&w, &st, a, false))
                 }
             };
-        let complaint = !plain || (too && plain) || described || excess || enough;
-        let flip_here = (too && plain) || described || excess;
+        // "the path is not far enough to the left", "you never come close enough to the cup",
+        // "you don't keep far enough away from the cup": short of the phrase, so more of it.
+        let enough_before = a > 0
+            && (is(a - 1, &["enough"])
+                || (a > 1 && is(a - 2, &["enough"]) && is(a - 1, &["over", "out", "away"])));
+        let short_of = (enough_before || p.text.contains("enough") || enough)
+            && w[..a].iter().any(|x| DENIALS.contains(&x.as_str()));
+        let described = described && !short_of;
+        let complaint = !plain || (too && plain) || described || excess || enough || short_of;
+        let flip_here = ((too && plain) || described || excess) && !short_of;
         found.push(Cue {
             at: a,
             sense: if flip_here { sense.opposite() } else { sense },

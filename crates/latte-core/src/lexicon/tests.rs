@@ -737,3 +737,35 @@ fn a_reason_then_a_request_reads_as_the_request() {
     ];
     assert_reads(cases);
 }
+
+#[test]
+fn short_of_a_change_asks_for_more_of_it() {
+    let cases: &[(&str, bool, Sense)] = &[
+        // A denied adjective before "enough" says which way the quantity should go.
+        ("the pace isn't gentle enough", false, Slower),
+        ("the speed isn't slow enough", false, Slower),
+        ("the pace is not high enough", false, Faster),
+        ("the distance to the cup isn't short enough", true, Toward),
+        (
+            "the room you give the cup is not small enough",
+            true,
+            Toward,
+        ),
+        ("the margin around the cup is not big enough", true, Away),
+        ("the velocity at the cup isn't great enough", true, Faster),
+        // Not far or close enough: more of the phrase, not its opposite.
+        ("the path is not far enough to the left", false, LEFT),
+        ("the path is not far enough back", false, BACK),
+        ("you never come close enough to the cup", true, Toward),
+        ("you don't keep far enough away from the cup", true, Away),
+        // A plain "enough" still reads as before.
+        ("there's not enough room around the cup", true, Away),
+        ("the clearance at the cup isn't enough", true, Away),
+        // Manner comparatives and the path's own place.
+        ("what i'd like is a gentler pass by the cup", true, Slower),
+        ("instead of cutting in at the cup, swing wide", true, Away),
+        ("above where it is now", false, UP),
+        ("below where it is now", false, DOWN),
+    ];
+    assert_reads(cases);
+}
