@@ -432,6 +432,23 @@ fn objects_are_found_by_colour_shape_and_size_words() {
         ("scenes/kitchen.ron", "pass by the saucer", "plate"),
         // A misspelt name is read as the name.
         ("scenes/kitchen.ron", "keep away from the kettel", "kettle"),
+        // The longest side across the floor, and the longest against the shortest: the
+        // supermarket's display shelf is 2 m wide, the building site's ladder 16 cm deep.
+        (
+            "assets/eval/scenes/dev-supermarket.ron",
+            "keep away from the widest object",
+            "display shelf",
+        ),
+        (
+            "assets/eval/scenes/dev-building-site.ron",
+            "avoid the thinnest object",
+            "ladder",
+        ),
+        (
+            "assets/eval/scenes/dev-building-site.ron",
+            "stay clear of the massive one",
+            "excavator",
+        ),
     ];
     for (scene, command, want) in cases {
         assert_eq!(
@@ -462,7 +479,23 @@ fn objects_no_table_lists_are_found_through_the_dictionary() {
             "slow down near the kid",
             "shopper",
         ),
+        // People mean a person by "the human" (WordNet files it under the hominids).
+        (
+            "assets/eval/scenes/dev-supermarket.ron",
+            "steer clear of the human",
+            "shopper",
+        ),
     ];
+    // A general word for the one object of its kind: a freezer is an appliance (WordNet's
+    // sense of an appliance as a device had sent it to the display shelf, a support).
+    assert_eq!(
+        referred_on(
+            "assets/eval/scenes/dev-supermarket.ron",
+            "go around the appliance"
+        )
+        .as_deref(),
+        Some("freezer")
+    );
     for (scene, command, want) in cases {
         assert_eq!(
             referred_on(scene, command).as_deref(),

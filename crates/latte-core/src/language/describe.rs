@@ -115,6 +115,14 @@ fn measures(o: &SceneObject) -> (f64, f64) {
     }
 }
 
+/// An object's extent along x and y.
+fn footprint(o: &SceneObject) -> [f64; 2] {
+    match o.shape {
+        Shape::Sphere { radius } | Shape::Cylinder { radius, .. } => [2.0 * radius; 2],
+        Shape::Box { half_extents: h } => [2.0 * h[0], 2.0 * h[1]],
+    }
+}
+
 /// What each object may be called besides its name: "{colour} {shape}", "{colour} one",
 /// "{colour} thing", the shape nouns, and "{colour} {name}".
 pub fn descriptions(scene: &Scene) -> Vec<Vec<String>> {
@@ -329,6 +337,24 @@ const SIZE_WORDS: &[(&str, Size)] = &[
     ("larger", Size::Largest),
     ("largest", Size::Largest),
     ("huge", Size::Largest),
+    ("massive", Size::Largest),
+    ("enormous", Size::Largest),
+    ("giant", Size::Largest),
+    ("bulky", Size::Largest),
+    ("bulkiest", Size::Largest),
+    ("wide", Size::Widest),
+    ("wider", Size::Widest),
+    ("widest", Size::Widest),
+    ("broad", Size::Widest),
+    ("broadest", Size::Widest),
+    ("thin", Size::Slenderest),
+    ("thinner", Size::Slenderest),
+    ("thinnest", Size::Slenderest),
+    ("slim", Size::Slenderest),
+    ("slimmest", Size::Slenderest),
+    ("skinny", Size::Slenderest),
+    ("skinniest", Size::Slenderest),
+    ("slender", Size::Slenderest),
     ("small", Size::Smallest),
     ("smaller", Size::Smallest),
     ("smallest", Size::Smallest),
@@ -351,6 +377,10 @@ enum Size {
     Smallest,
     Tallest,
     Flattest,
+    /// The longest side across the floor.
+    Widest,
+    /// The longest side against the shortest: a ladder, a rolling pin, a person.
+    Slenderest,
 }
 
 /// The object a size phrase ("the tallest one", "the big cylinder") picks, if any.
@@ -378,11 +408,16 @@ pub fn size_referent(scene: &Scene, phrase: &str) -> Option<usize> {
         .collect();
     let key = |i: &usize| {
         let (height, volume) = measures(&scene.objects[*i]);
+        let [width, depth] = footprint(&scene.objects[*i]);
         match size {
             Size::Largest => volume,
             Size::Smallest => -volume,
             Size::Tallest => height,
             Size::Flattest => -height,
+            Size::Widest => width.max(depth),
+            Size::Slenderest => {
+                width.max(depth).max(height) / width.min(depth).min(height).max(1e-6)
+            }
         }
     };
     candidates

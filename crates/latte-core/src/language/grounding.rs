@@ -21,6 +21,10 @@ pub const KIND_MIN_SIMILARITY: f32 = 0.6;
 /// The score of the object clearly the nearest kind of thing to a phrase in WordNet (see
 /// `Grounder::thesaurus_scores`): over a loose embedding match, under a synonym or a near kind.
 pub const NEAREST_KIND_SCORE: f32 = 0.7;
+/// The score of the one object of a scene that is of the kind a phrase names ("the appliance"
+/// for the freezer, see `thesaurus::Relation::names_its_kind`): over a near kind, under a
+/// synonym.
+pub const KIND_SCORE: f32 = 0.9;
 /// How much nearer (in Wu–Palmer similarity) than every other object that object must be.
 pub const NEAREST_KIND_MARGIN: f32 = 0.1;
 /// Two objects whose scores are closer than this are too close to call: the user is asked.
@@ -266,6 +270,14 @@ impl Grounder {
                 if let Some(score) = r.and_then(|r| r.score()) {
                     out[i] = out[i].max(score);
                 }
+            }
+            // "the appliance" for the one appliance of the scene: a general word names an object
+            // when that object alone is of its kind (two appliances leave it to other evidence).
+            let of_kind: Vec<usize> = (0..names.len())
+                .filter(|&i| relations[i].is_some_and(|r| r.names_its_kind))
+                .collect();
+            if let [only] = of_kind.as_slice() {
+                out[*only] = out[*only].max(KIND_SCORE);
             }
             // The nearest kind through the phrase's commonest sense only.
             let commonest = |r: &Option<Relation>| r.and_then(|r| r.commonest);

@@ -55,6 +55,9 @@ pub struct Relation {
     pub commonest: Option<(f32, u32)>,
     /// One's definition uses the other's noun ("beehive: … a place for colonies of bees").
     pub in_definition: bool,
+    /// A sense of the phrase is a kind the object is, specific enough to name it ("the
+    /// appliance" for a freezer: a freezer is a home appliance, an appliance).
+    pub names_its_kind: bool,
 }
 
 impl Relation {
@@ -258,6 +261,7 @@ impl Thesaurus {
             common_depth: 0,
             commonest: None,
             in_definition: false,
+            names_its_kind: false,
         };
         // Each sense's ancestors once, not once per pair.
         let up_n: Vec<HashSet<u32>> = n.ids.iter().map(|&b| ancestors(&graph, b)).collect();
@@ -265,7 +269,12 @@ impl Thesaurus {
             let up_a = ancestors(&graph, a);
             for (&b, up_b) in n.ids.iter().zip(&up_n) {
                 let (similarity, common_depth) = wu_palmer(&graph, (a, &up_a), (b, up_b));
-                if similarity > best.similarity {
+                let kind_of_it = up_b.contains(&a);
+                best.names_its_kind |= kind_of_it && graph.nodes[&a].depth >= SPECIFIC_DEPTH;
+                // Through a rarer sense only the concept itself and its kinds count: "the till"
+                // is a cashbox there (so a cash register), not any box (a fruit crate).
+                let lineage = kind_of_it || up_a.contains(&b);
+                if (rank == 0 || lineage) && similarity > best.similarity {
                     best.similarity = similarity;
                     best.common_depth = common_depth;
                 }
@@ -322,6 +331,12 @@ impl Thesaurus {
     /// The physical-object noun senses of one word or compound, after WordNet's noun
     /// morphology ("bees" → "bee", "shelves" → "shelf", "mice" → "mouse").
     fn word_senses(&self, graph: &mut Graph, word: &str) -> Arc<Senses> {
+        // WordNet files "human" (homo) under the hominids, apart from "person", the kind every
+        // worker, shopper and mechanic is; people mean the person.
+        let word = match word {
+            "human" | "humans" | "human being" | "human beings" => "person",
+            _ => word,
+        };
         if let Some(found) = graph.words.get(word) {
             return found.clone();
         }
@@ -519,6 +534,24 @@ mod tests {
         // is a refrigerator, not a box.
         assert_eq!(score("ice box", "refrigerator"), Some(SYNONYM_SCORE));
         assert_eq!(score("ice box", "crate"), None);
+        // A general word names the kinds under it ("appliance" is too far from "freezer" for a
+        // near kind); "toolshed" is no kind of person.
+        assert!(t.relation("appliance", "freezer").unwrap().names_its_kind);
+        assert!(
+            !t.relation("appliance", "display shelf")
+                .unwrap()
+                .names_its_kind
+        );
+        assert!(t.relation("human", "shopper").unwrap().names_its_kind);
+        // Through a rarer sense only the concept and its kinds count: a till is a cashbox
+        // there (a cash register is one), not any box.
+        assert_eq!(score("till", "crate"), None);
+        assert!(
+            t.relation("till", "cash register")
+                .unwrap()
+                .score()
+                .is_some()
+        );
         // Words WordNet does not know, and abstract senses, give no relation.
         assert_eq!(t.relation("xqzzy", "kettle"), None);
         assert_eq!(t.relation("speed", "kettle"), None);
