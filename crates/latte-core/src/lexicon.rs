@@ -344,6 +344,17 @@ pub const SPEED: &[Phrase] = &[
     pred("scurry", Faster),
     pred("gun it", Faster),
     pred("floor it", Faster),
+    pred("pedal down", Faster),
+    pred("get cracking", Faster),
+    pred("hop to it", Faster),
+    // "we're losing time idling at the cup".
+    complaint("idling", Faster),
+    // "you're tearing past the cup": too fast.
+    complaint("tear past", Slower),
+    complaint("tear along", Slower),
+    complaint("tear by", Slower),
+    complaint("tear through", Slower),
+    rel("softly", Slower, false),
     pred("put your foot down", Faster),
     pred("get a move on", Faster),
     rel("speedily", Faster, false),
@@ -378,6 +389,13 @@ pub const DIRECTION: &[Phrase] = &[
     rel("on the right", RIGHT, false),
     rel("on the right side", RIGHT, false),
     rel("starboard", RIGHT, false),
+    // A ship's and an aircraft's words for the other sides.
+    rel("fore", FRONT, false),
+    rel("aft", BACK, false),
+    rel("skyward", UP, false),
+    rel("skywards", UP, false),
+    rel("earthward", DOWN, false),
+    rel("earthwards", DOWN, false),
     rel("to starboard", RIGHT, false),
     rel("to port", LEFT, false),
     // The paper's cartesian templates ("stay on the front", "go to the upper part", "bottom").
@@ -540,6 +558,13 @@ pub const READ_ONLY: &[Phrase] = &[
     rel("clear", Away, false),
     // "stay an arm's length from the cup", "keep the cup at arm's length".
     rel("arms length", Away, false),
+    // "cosy up to the cup": closer, not up.
+    pred("cosy up to", Toward),
+    pred("cozy up to", Toward),
+    pred("snuggle up to", Toward),
+    pred("nuzzle up to", Toward),
+    pred("sidle up to", Toward),
+    complaint("smother", Away),
     // "come within a hand's width of the cup" (the longer "within an inch of" wins).
     rel("within", Toward, false),
     // The first held-out set's families (see the module's note): reader-only, so the
@@ -1059,7 +1084,7 @@ const AMPLE: &[&str] = &[
 const LEAN_VERBS: &[&str] = &[
     "lean", "veer", "pull", "tilt", "skew", "list", "sit", "hang", "sag", "stray", "wander",
     "bias", "edge", "drift", "bend", "curve", "swing", "swerve", "bulge", "bow", "arc", "swoop",
-    "dip", "dive",
+    "dip", "dive", "hug", "favour", "favor",
 ];
 
 /// Nouns a description of where the path lies may be about ("the whole route leans right").
@@ -1166,7 +1191,7 @@ const LOW_ON_SCALE: &[&str] = &[
 
 /// Speed verbs that say how to move by a small amount when a direction follows ("inch the
 /// route forward"); near an object they stay speed ("creep near the cup").
-const MANNER_VERBS: &[&str] = &["inch", "creep"];
+const MANNER_VERBS: &[&str] = &["inch", "creep", "ease"];
 
 /// Motion verbs in the past: before "within …" they report how close the robot came ("that
 /// came within a whisker of the cup"), they do not ask for it.
@@ -1210,6 +1235,13 @@ const SIDES: &[(&str, Dir)] = &[
     ("ground", Dir::Down),
     ("floor", Dir::Down),
     ("ceiling", Dir::Up),
+];
+
+/// Hedges between a subject and what it says ("you're a touch far from the cup", "it's kind
+/// of slow").
+const HEDGES: &[&str] = &[
+    "a", "touch", "tad", "bit", "little", "smidge", "smidgen", "kind", "sort", "of", "kinda",
+    "sorta",
 ];
 
 /// Words of degree between a subject and what it says ("you're miles away from the cup").
@@ -1267,6 +1299,18 @@ const SUBJECTS: &[&[&str]] = &[
     &["this", "is"],
     &["thats"],
     &["that", "is"],
+    // Hedged: "that seems rather close to the cup", "it looks a bit slow".
+    &["that", "seems"],
+    &["it", "seems"],
+    &["this", "seems"],
+    &["you", "seem"],
+    &["that", "looks"],
+    &["it", "looks"],
+    &["this", "looks"],
+    &["you", "look"],
+    &["that", "feels"],
+    &["it", "feels"],
+    &["this", "feels"],
     // Reports of what it did: "you were within an inch of the cup".
     &["you", "were"],
     &["it", "was"],
@@ -1473,6 +1517,12 @@ fn axis_phrases(text: &str) -> (std::borrow::Cow<'_, str>, Vec<(String, &'static
 }
 
 fn read_words(text: &str, names_object: bool) -> Option<LexicalReading> {
+    // "from now on", "from here on": when, not a distance from something.
+    static FROM_NOW: std::sync::OnceLock<regex::Regex> = std::sync::OnceLock::new();
+    let from_now = FROM_NOW.get_or_init(|| {
+        regex::Regex::new(r"(?i)\bfrom (?:now|here) on\b").expect("the pattern is valid")
+    });
+    let text = &*from_now.replace_all(text, "");
     let reading = read_sentences(text, names_object);
     // "run it at half speed", "twice as fast", "3x slower": the factor says which way, unless
     // the words describe what the robot does ("you're going at half speed").
@@ -1592,10 +1642,69 @@ fn is_exclamation(sentence: &str) -> bool {
 }
 
 fn read_sentence(text: &str, names_object: bool) -> Option<LexicalReading> {
+    // "seems to me you're a bit close to the cup", "if you ask me, …": a hedge before what is
+    // said changes nothing in it.
+    static HEDGED: std::sync::OnceLock<regex::Regex> = std::sync::OnceLock::new();
+    let hedged = HEDGED.get_or_init(|| {
+        regex::Regex::new(
+            r"(?i)^\s*(?:(?:ok|okay|well|so|hmm|honestly)[,\s]+)?(?:it seems to me|seems to me|if you ask me|i feel like|it feels like|feels like|it looks like|looks like|it seems like|seems like|it strikes me|i have a feeling|i get the feeling|in my opinion|to be honest|i'?d say|i would say|maybe|perhaps)(?:\s+that)?[,\s]+",
+        )
+        .expect("the hedge pattern is valid")
+    });
+    let text = match hedged.find(text) {
+        Some(m) if m.end() < text.len() => &text[m.end()..],
+        _ => text,
+    };
+    // "bit slow, isn't it", "kind of high, no", "isn't that a bit quick": a tag question
+    // says that what it is asked of is what the robot does.
+    static TAGGED: std::sync::OnceLock<regex::Regex> = std::sync::OnceLock::new();
+    let tagged = TAGGED.get_or_init(|| {
+        regex::Regex::new(
+            r"(?i)(?:^\s*(?:isn'?t that|isn'?t it|aren'?t you|is that not)\s+|[,\s]+(?:no|isn'?t it|isn'?t that|doesn'?t it|aren'?t you|don'?t you think|eh|huh|innit)\s*[?.!]*\s*$)",
+        )
+        .expect("the tag pattern is valid")
+    });
+    if let Some(m) = tagged.find(text) {
+        let rest = format!("{} {}", &text[..m.start()], &text[m.end()..]);
+        if let Some(r) = read_sentence(&rest, names_object) {
+            let complaint = all_phrases().any(|p| p.text == r.cue && p.form == Form::Complaint);
+            if r.stated || r.negated || complaint {
+                return Some(r);
+            }
+            return Some(LexicalReading {
+                sense: r.sense.opposite(),
+                stated: true,
+                ..r
+            });
+        }
+    }
     // "the speed is fine but stay further from the cup": what follows "but" is the request;
     // "but not near the cup" is an exception to it, not a request of its own.
     // ASCII lowercasing keeps byte offsets, so `at` indexes `text` too.
     let lower = text.to_ascii_lowercase();
+    // "you'll hit the cup if you stay this near", "the cup will topple if you race past it
+    // like that": a mishap, then what the robot does that leads to it; the "if" clause is
+    // what should change ("you won't hit it if you go left" is the remedy, read as it is).
+    if let Some(at) = lower.find(" if you ") {
+        let (outcome, cause) = (words(&text[..at]), &text[at + " if you ".len()..]);
+        let mishap = outcome
+            .iter()
+            .any(|w| MISHAPS.iter().any(|m| w.starts_with(m)))
+            && !outcome
+                .iter()
+                .any(|w| matches!(w.as_str(), "wont" | "not" | "dont" | "doesnt" | "cant"));
+        if let Some(r) = read_clause(cause, names_object).filter(|_| mishap) {
+            let complaint = all_phrases().any(|p| p.text == r.cue && p.form == Form::Complaint);
+            if r.stated || r.negated || complaint {
+                return Some(r);
+            }
+            return Some(LexicalReading {
+                sense: r.sense.opposite(),
+                stated: true,
+                ..r
+            });
+        }
+    }
     if let Some(at) = lower.rfind(" but ") {
         let after = &text[at + " but ".len()..];
         let exception = words(after)
@@ -1673,6 +1782,40 @@ fn brings_it_back(w: &[String], at: usize) -> bool {
         && w[at - 1] == "it"
         && matches!(w[at - 2].as_str(), "bring" | "put" | "get")
 }
+
+/// The start of words for what goes wrong ("hit", "clipping", "topples", "overshoot"): before
+/// "if you …" they make what follows the cause of it.
+const MISHAPS: &[&str] = &[
+    "hit",
+    "clip",
+    "bump",
+    "knock",
+    "toppl",
+    "break",
+    "spill",
+    "crash",
+    "scrape",
+    "smash",
+    "tip",
+    "damag",
+    "hurt",
+    "wreck",
+    "collid",
+    "snag",
+    "graz",
+    "scratch",
+    "overshoot",
+    "undershoot",
+    "short",
+    "fall",
+    "drop",
+    "miss",
+    "bang",
+    "bash",
+    "ram",
+    "whack",
+    "never",
+];
 
 /// Words that open a clause with its subject rather than an order ("…, so you don't hit it").
 const SUBJECT_WORDS: &[&str] = &[
@@ -1938,7 +2081,12 @@ fn scan(text: &str) -> Scan {
                     && is(j + 1, &["the", "your", "that", "this", "a", "an"]);
                 // "a safe speed", "a gentle pace": less of it.
                 let cautious = grows == Faster && j + 1 == q && is(j, CAUTIOUS);
-                let down = (less.contains(&st[j]) && !preposition)
+                // "at a slower pace", "a quicker speed": the adjective right before it.
+                let slower = grows == Faster && j + 1 == q && is(j, &["slower", "slow"]);
+                let faster = grows == Faster && j + 1 == q && is(j, &["faster", "quicker"]);
+                let up = up || faster;
+                let down = slower
+                    || (less.contains(&st[j]) && !preposition)
                     || amount(&["little", "few"])
                     || cautious;
                 (up || down).then_some((j, up))
@@ -2101,11 +2249,12 @@ fn scan(text: &str) -> Scan {
                 && a > 0
                 && is(a - 1, PAST_MOTION)
                 && (a == 1 || is(a - 2, REPORTERS)))
-            // "it keeps bumping into the cup", "the arm clips the cup".
-            || (sense == Toward && contact.contains(&st[a]) && !is(a, CONTACT_VERBS))
+            // "it keeps bumping into the cup", "the arm clips the cup"; "you'll clip the right
+            // side" too (a side, so a direction now).
+            || (p.sense == Toward && contact.contains(&st[a]) && !is(a, CONTACT_VERBS))
             // "you'll hit the cup", "it might clip the cup", "you hit the cup": a warning or a
             // report, not an order.
-            || (sense == Toward
+            || (p.sense == Toward
                 && is(a, CONTACT_VERBS)
                 && a > 0
                 && (is(a - 1, &["youll", "itll", "will", "might", "gonna"])
@@ -2202,7 +2351,10 @@ fn describes(w: &[String], st: &[String], at: usize, copula: bool) -> bool {
     // "you're not even close to the cup" describes too (a negation of it asks for the phrase).
     // "you're right on top of the cup": "right" as "just".
     let skipped = |x: &str| {
-        x.ends_with("ly") || MEASURES.contains(&x) || matches!(x, "not" | "even" | "right")
+        x.ends_with("ly")
+            || MEASURES.contains(&x)
+            || HEDGES.contains(&x)
+            || matches!(x, "not" | "even" | "right")
     };
     while at > 0 && skipped(&w[at - 1]) {
         at -= 1;
@@ -2235,7 +2387,21 @@ fn subject_before(w: &[String], at: usize) -> Option<&'static [&'static str]> {
 fn copular(subject: &[&str]) -> bool {
     matches!(
         subject.last(),
-        Some(&("are" | "is" | "youre" | "its" | "were" | "was" | "thats"))
+        Some(
+            &("are"
+                | "is"
+                | "youre"
+                | "its"
+                | "were"
+                | "was"
+                | "thats"
+                | "seems"
+                | "seem"
+                | "looks"
+                | "look"
+                | "feels"
+                | "feel")
+        )
     )
 }
 
@@ -2309,8 +2475,13 @@ fn describes_place(w: &[String], st: &[String], at: usize, reports: bool) -> boo
     while at > 0
         && (w[at - 1].ends_with("ly")
             || MEASURES.contains(&w[at - 1].as_str())
-            || matches!(w[at - 1].as_str(), "off" | "over" | "a" | "bit" | "little"))
+            || HEDGES.contains(&w[at - 1].as_str())
+            || matches!(w[at - 1].as_str(), "off" | "over"))
     {
+        at -= 1;
+    }
+    // "you're hugging the right side": a verb of lying with the side as its object.
+    if at > 1 && w[at - 1] == "the" && lean.contains(&st[at - 2]) {
         at -= 1;
     }
     // A verb of lying ("leans"), or a report of a move ("it got pushed right", "it has slipped

@@ -769,3 +769,42 @@ fn short_of_a_change_asks_for_more_of_it() {
     ];
     assert_reads(cases);
 }
+
+#[test]
+fn hedges_warnings_and_sailors_words_read_as_meant() {
+    let cases: &[(&str, bool, Sense)] = &[
+        // Hedged complaints: the subject, a hedge, then what is wrong.
+        ("that seems rather far from the cup, no?", true, Toward),
+        ("i reckon you're a touch close to the cup", true, Away),
+        ("i reckon you're a touch slow", false, Faster),
+        ("you're hugging the left side a lot", false, RIGHT),
+        // A mishap, then its cause: the cause is what should change.
+        ("you'll hit the ceiling if you stay that high", false, DOWN),
+        (
+            "the cup will topple if you race past it like that",
+            true,
+            Slower,
+        ),
+        ("you'll clip the right side if you stay there", false, LEFT),
+        // Idioms and a ship's words.
+        ("cosy up to the cup", true, Toward),
+        ("you're smothering the cup", true, Away),
+        ("you're tearing past the cup", true, Slower),
+        ("head aft a bit", false, BACK),
+        ("head skyward", false, UP),
+        // A hedge before, a tag question after: what is said is what the robot does.
+        ("seems to me you're a bit close to the cup", true, Away),
+        (
+            "if you ask me, you're rather slow past the cup",
+            true,
+            Faster,
+        ),
+        ("bit slow, isn't it?", false, Faster),
+        ("kind of high, no?", false, DOWN),
+        ("isn't that a bit quick?", false, Slower),
+        ("i would say that's a bit fast", false, Slower),
+        // Time words are no distance: "from now on".
+        ("try not to move back from now on", false, FRONT),
+    ];
+    assert_reads(cases);
+}
