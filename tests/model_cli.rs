@@ -625,26 +625,15 @@ fn a_command_with_no_word_for_a_change_leaves_the_path_alone() {
     }
 }
 
-/// An engineer's axis notation and machine words move the path as meant with either engine,
-/// and the reading names what was typed.
-#[test]
-fn axis_notation_and_machine_words_edit_as_meant_with_both_engines() {
-    use latte_core::intent::{Effect, Outcome, judge};
+/// Edits each command on the tabletop with both engines; each must move the path as its
+/// effect asks, and the reading must name its cue where one is given.
+fn assert_edits_as_asked(cases: &[(&str, latte_core::intent::Effect, Option<&str>)]) {
+    use latte_core::intent::{Outcome, judge};
     use latte_core::pipeline::{EditRequest, Engine};
     let pipeline = builtin_pipeline();
     let scene = common::scene("tabletop");
-    let cases = [
-        ("translate along +x", Effect::Right, "+x"),
-        (
-            "shift in the negative y direction",
-            Effect::Back,
-            "negative y",
-        ),
-        ("drop the feed rate", Effect::Slower, "drop … rate"),
-        ("shorten the cycle time", Effect::Faster, "shorten … time"),
-    ];
     for engine in [Engine::Model, Engine::Field] {
-        for (command, effect, cue) in cases {
+        for &(command, effect, cue) in cases {
             let edit = pipeline
                 .edit(&EditRequest {
                     engine,
@@ -653,38 +642,62 @@ fn axis_notation_and_machine_words_edit_as_meant_with_both_engines() {
                 .unwrap();
             let outcome = judge(effect, &edit.original, &edit.modified, None);
             assert_eq!(outcome, Outcome::AsAsked, "{engine:?}: {command:?}");
-            let understood = edit.understood().unwrap();
-            assert!(
-                understood.contains(cue),
-                "{engine:?}: {command:?}: {understood}"
-            );
+            if let Some(cue) = cue {
+                let understood = edit.understood().unwrap();
+                assert!(
+                    understood.contains(cue),
+                    "{engine:?}: {command:?}: {understood}"
+                );
+            }
         }
     }
+}
+
+/// An engineer's axis notation and machine words move the path as meant with either engine,
+/// and the reading names what was typed.
+#[test]
+fn axis_notation_and_machine_words_edit_as_meant_with_both_engines() {
+    use latte_core::intent::Effect;
+    assert_edits_as_asked(&[
+        ("translate along +x", Effect::Right, Some("+x")),
+        (
+            "shift in the negative y direction",
+            Effect::Back,
+            Some("negative y"),
+        ),
+        ("drop the feed rate", Effect::Slower, Some("drop … rate")),
+        (
+            "shorten the cycle time",
+            Effect::Faster,
+            Some("shorten … time"),
+        ),
+    ]);
 }
 
 /// "Not … enough" asks for more of what it names, never the opposite: with both engines the
 /// path moves the way the denied words point.
 #[test]
 fn short_of_a_change_edits_as_meant_with_both_engines() {
-    use latte_core::intent::{Effect, Outcome, judge};
-    use latte_core::pipeline::{EditRequest, Engine};
-    let pipeline = builtin_pipeline();
-    let scene = common::scene("tabletop");
-    let cases = [
-        ("the path is not far enough to the left", Effect::Left),
-        ("the speed isn't slow enough", Effect::Slower),
-        ("the pace is not high enough", Effect::Faster),
-    ];
-    for engine in [Engine::Model, Engine::Field] {
-        for (command, effect) in cases {
-            let edit = pipeline
-                .edit(&EditRequest {
-                    engine,
-                    ..EditRequest::new(&scene, command)
-                })
-                .unwrap();
-            let outcome = judge(effect, &edit.original, &edit.modified, None);
-            assert_eq!(outcome, Outcome::AsAsked, "{engine:?}: {command:?}");
-        }
-    }
+    use latte_core::intent::Effect;
+    assert_edits_as_asked(&[
+        ("the path is not far enough to the left", Effect::Left, None),
+        ("the speed isn't slow enough", Effect::Slower, None),
+        ("the pace is not high enough", Effect::Faster, None),
+    ]);
+}
+
+/// Hedged complaints and warnings of a mishap move the path the other way from what they say
+/// the robot does.
+#[test]
+fn hedges_and_warnings_edit_as_meant_with_both_engines() {
+    use latte_core::intent::Effect;
+    assert_edits_as_asked(&[
+        ("i reckon you're a touch slow", Effect::Faster, None),
+        ("bit slow, isn't it?", Effect::Faster, None),
+        (
+            "you'll hit the ceiling if you stay that high",
+            Effect::Down,
+            None,
+        ),
+    ]);
 }

@@ -1170,6 +1170,11 @@ const DENIALS: &[&str] = &[
     "hardly", "barely",
 ];
 
+/// Whether a word of [`DENIALS`] comes before word `at`.
+fn denied(w: &[String], at: usize) -> bool {
+    w[..at].iter().any(|x| DENIALS.contains(&x.as_str()))
+}
+
 /// Adjectives of a quantity's scale that are not in [`MORE_WORDS`]: "the pace isn't brisk
 /// enough" asks for more of it.
 const HIGH_ON_SCALE: &[&str] = &[
@@ -1667,15 +1672,7 @@ fn read_sentence(text: &str, names_object: bool) -> Option<LexicalReading> {
     if let Some(m) = tagged.find(text) {
         let rest = format!("{} {}", &text[..m.start()], &text[m.end()..]);
         if let Some(r) = read_sentence(&rest, names_object) {
-            let complaint = all_phrases().any(|p| p.text == r.cue && p.form == Form::Complaint);
-            if r.stated || r.negated || complaint {
-                return Some(r);
-            }
-            return Some(LexicalReading {
-                sense: r.sense.opposite(),
-                stated: true,
-                ..r
-            });
+            return Some(what_it_does(r));
         }
     }
     // "the speed is fine but stay further from the cup": what follows "but" is the request;
@@ -1694,15 +1691,7 @@ fn read_sentence(text: &str, names_object: bool) -> Option<LexicalReading> {
                 .iter()
                 .any(|w| matches!(w.as_str(), "wont" | "not" | "dont" | "doesnt" | "cant"));
         if let Some(r) = read_clause(cause, names_object).filter(|_| mishap) {
-            let complaint = all_phrases().any(|p| p.text == r.cue && p.form == Form::Complaint);
-            if r.stated || r.negated || complaint {
-                return Some(r);
-            }
-            return Some(LexicalReading {
-                sense: r.sense.opposite(),
-                stated: true,
-                ..r
-            });
+            return Some(what_it_does(r));
         }
     }
     if let Some(at) = lower.rfind(" but ") {
@@ -1760,18 +1749,25 @@ fn read_sentence(text: &str, names_object: bool) -> Option<LexicalReading> {
     }) {
         let before = w[..w.len() - tail.len()].join(" ");
         if let Some(r) = read_clause(&before, names_object) {
-            let complaint = all_phrases().any(|p| p.text == r.cue && p.form == Form::Complaint);
-            if r.stated || r.negated || complaint {
-                return Some(r);
-            }
-            return Some(LexicalReading {
-                sense: r.sense.opposite(),
-                stated: true,
-                ..r
-            });
+            return Some(what_it_does(r));
         }
     }
     read_clause(text, names_object)
+}
+
+/// A reading of words that say what the robot does (before "stop that", after "if you" in a
+/// warning, in a tag question): the other way is wanted, unless the words already state a
+/// problem ("too fast") or deny it.
+fn what_it_does(r: LexicalReading) -> LexicalReading {
+    let complaint = all_phrases().any(|p| p.text == r.cue && p.form == Form::Complaint);
+    if r.stated || r.negated || complaint {
+        return r;
+    }
+    LexicalReading {
+        sense: r.sense.opposite(),
+        stated: true,
+        ..r
+    }
 }
 
 /// Whether word `at` of `w` is the "back" of "bring it back" ("put", "get"): it returns the
@@ -2107,7 +2103,6 @@ fn scan(text: &str) -> Scan {
                 .map(|j| (j, true))
         });
         let Some((j, up)) = change else { continue };
-        let denied = |k: usize| w[..k].iter().any(|x| DENIALS.contains(&x.as_str()));
         // "the pace isn't gentle enough", "the gap is not small enough": the adjective before
         // "enough" says which way, and a denial before it asks for more of that.
         let scale = |k: usize| {
@@ -2123,7 +2118,7 @@ fn scan(text: &str) -> Scan {
             true => scale(j - 1).map_or((j, up), |u| (j - 1, u)),
             false => (j, up),
         };
-        let short_of = is(j + 1, &["enough"]) && denied(j) && j != q;
+        let short_of = is(j + 1, &["enough"]) && denied(&w, j) && j != q;
         // "bump up the standoff", "crank up the speed": the verb of the particle is part of
         // the change, not a phrase of its own ("bump" as contact).
         if j > 0 && j < q && is(j, &["up", "down"]) && is(j - 1, PARTICLE_VERBS) {
@@ -2285,8 +2280,7 @@ fn scan(text: &str) -> Scan {
         let enough_before = a > 0
             && (is(a - 1, &["enough"])
                 || (a > 1 && is(a - 2, &["enough"]) && is(a - 1, &["over", "out", "away"])));
-        let short_of = (enough_before || p.text.contains("enough") || enough)
-            && w[..a].iter().any(|x| DENIALS.contains(&x.as_str()));
+        let short_of = (enough_before || p.text.contains("enough") || enough) && denied(&w, a);
         let described = described && !short_of;
         let complaint = !plain || (too && plain) || described || excess || enough || short_of;
         let flip_here = ((too && plain) || described || excess) && !short_of;
