@@ -311,6 +311,58 @@ impl Admissible {
         adjusted
     }
 
+    /// Caps the steps by the slope between neighbours, then shrinks both ends of every segment
+    /// that crosses an inflated obstacle toward the original until it is clear (the original
+    /// segment is clear when its ends are admissible, so this ends); repeated while the caps
+    /// change anything.
+    fn settle_segments(
+        &self,
+        alphas: &mut [f64],
+        original_bad: &[bool],
+        warnings: &mut Vec<String>,
+        at: impl Fn(usize, f64) -> [f64; 3],
+    ) {
+        let n = alphas.len();
+        for _round in 0..4 {
+            lipschitz_envelope(&mut alphas[1..], ALPHA_SLOPE);
+            let mut any_change = false;
+            for _pass in 0..64 {
+                let mut changed = false;
+                for j in 0..n - 1 {
+                    if self.segment_clear(at(j, alphas[j]), at(j + 1, alphas[j + 1])) {
+                        continue;
+                    }
+                    if alphas[j] == 0.0 && alphas[j + 1] == 0.0 {
+                        if !original_bad[j] && !original_bad[j + 1] {
+                            warnings.push(format!(
+                                "original segment {j}–{} crosses an obstacle; kept as it is",
+                                j + 1
+                            ));
+                        }
+                        continue;
+                    }
+                    for k in [j, j + 1] {
+                        if k > 0 {
+                            alphas[k] = if alphas[k] < 1e-3 {
+                                0.0
+                            } else {
+                                alphas[k] * 0.5
+                            };
+                        }
+                    }
+                    changed = true;
+                }
+                any_change |= changed;
+                if !changed {
+                    break;
+                }
+            }
+            if !any_change {
+                break;
+            }
+        }
+    }
+
     /// The paper's post-processing over a whole trajectory. `original` and `predicted` have the
     /// same length; waypoint 0 is always the original's.
     pub fn satisfy(&self, original: &Trajectory, predicted: &Trajectory) -> Adjusted {
@@ -369,50 +421,53 @@ impl Admissible {
         };
         // Steps change gradually along the path (a waypoint held back much more than its
         // neighbour would kink the path): every α is capped by its neighbours' plus a slope.
-        // Lowering an α is always safe for the waypoint itself, since its whole path of travel
-        // up to the limit was checked; the segments are checked after.
-        for _round in 0..4 {
-            lipschitz_envelope(&mut alphas[1..], ALPHA_SLOPE);
-            let mut any_change = false;
-            // Segments: shrink both ends toward the original until the segment is clear. The
-            // original segment is clear when its ends are admissible, so this terminates.
-            for _pass in 0..64 {
-                let mut changed = false;
-                for j in 0..n - 1 {
-                    let (a, b) = (at(j, alphas[j], &target), at(j + 1, alphas[j + 1], &target));
-                    if self.segment_clear(a, b) {
-                        continue;
-                    }
-                    if alphas[j] == 0.0 && alphas[j + 1] == 0.0 {
-                        if !original_bad[j] && !original_bad[j + 1] {
-                            warnings.push(format!(
-                                "original segment {j}–{} crosses an obstacle; kept as it is",
-                                j + 1
-                            ));
-                        }
-                        continue;
-                    }
-                    for k in [j, j + 1] {
-                        if k > 0 {
-                            alphas[k] = if alphas[k] < 1e-3 {
-                                0.0
-                            } else {
-                                alphas[k] * 0.5
-                            };
-                        }
-                    }
-                    changed = true;
+        // Lowering an α is safe for the waypoint itself when its whole path of travel up to the
+        // limit is admissible, but a travel that grazes an inflated shape can pass the segment
+        // test and still hold points the exact point test puts inside: so every waypoint is
+        // checked once the segments are settled, one that fails steps back toward the original,
+        // and the segments are settled again.
+        let mut settled = false;
+        for _check in 0..=n {
+            self.settle_segments(&mut alphas, &original_bad, &mut warnings, |i, a| {
+                at(i, a, &target)
+            });
+            let mut all_ok = true;
+            for i in 1..n {
+                if alphas[i] == 0.0
+                    || self
+                        .position_violations(at(i, alphas[i], &target))
+                        .is_empty()
+                {
+                    continue;
                 }
-                any_change |= changed;
-                if !changed {
-                    break;
+                all_ok = false;
+                while alphas[i] > 0.0
+                    && !self
+                        .position_violations(at(i, alphas[i], &target))
+                        .is_empty()
+                {
+                    alphas[i] = if alphas[i] < 1e-3 {
+                        0.0
+                    } else {
+                        alphas[i] * 0.5
+                    };
                 }
             }
-            if !any_change {
+            if all_ok {
+                settled = true;
                 break;
             }
         }
-        warnings.dedup();
+        if !settled {
+            // Unreachable in practice (each check lowers a step); the original is the safe answer.
+            alphas.iter_mut().for_each(|a| *a = 0.0);
+            warnings.push(
+                "post-processing could not settle the prediction; the original is kept".into(),
+            );
+        }
+        // The settling can meet the same original segment more than once.
+        let mut seen = std::collections::HashSet::new();
+        warnings.retain(|w| seen.insert(w.clone()));
         let mut out = Vec::with_capacity(n);
         let mut adjusted = Vec::new();
         for i in 0..n {

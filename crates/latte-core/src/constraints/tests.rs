@@ -111,6 +111,83 @@ fn speed_is_clamped_to_the_limits() {
     assert_eq!(out.adjusted, vec![2]);
 }
 
+/// A travel that grazes the rounded rim of an inflated cylinder passes the segment test while
+/// points on it are inside by the exact point test: every output waypoint is checked, not
+/// assumed admissible because its travel was (found by `outputs_are_always_admissible`).
+#[test]
+fn a_travel_grazing_a_rounded_rim_still_ends_admissible() {
+    let s = scene(
+        vec![object(
+            "o0",
+            [0.2679343070957166, -0.3917087696328816, 0.6491918499714281],
+            Shape::Cylinder {
+                radius: 0.14469303599168062,
+                half_height: 0.08460488767233341,
+            },
+        )],
+        Platform::Manipulator {
+            base: [0.0, 0.0, 0.0],
+            reach: 1.35,
+        },
+    );
+    let k = Admissible::from_scene(&s);
+    let original = line(
+        [-0.2512404585383421, -0.654103272874881, 0.35],
+        [
+            0.09583843121589858,
+            -0.30111108375639034,
+            0.5297651265068819,
+        ],
+        20,
+        0.5,
+    );
+    let mut predicted = original.clone();
+    for w in &mut predicted.waypoints {
+        w.speed = 0.0;
+    }
+    for (i, p) in [
+        (
+            16,
+            [0.4126850343392301, -0.3568466925645731, 0.8255364567408696],
+        ),
+        (
+            17,
+            [0.05930381124176798, -0.3382681562951788, 0.873696718900884],
+        ),
+        (
+            18,
+            [
+                0.37360583014407034,
+                -0.3196896200257846,
+                0.31757386337260185,
+            ],
+        ),
+        (
+            19,
+            [
+                0.27593667560331236,
+                -0.02789781548917203,
+                0.7644520896277622,
+            ],
+        ),
+    ] {
+        predicted.waypoints[i].position = p;
+    }
+    let out = k.satisfy(&original, &predicted);
+    for (i, w) in out.trajectory.waypoints.iter().enumerate() {
+        assert!(
+            k.waypoint_ok(w),
+            "waypoint {i} {w:?}: {:?}",
+            k.position_violations(w.position)
+        );
+    }
+    for w in out.trajectory.waypoints.windows(2) {
+        assert!(k.segment_clear(w[0].position, w[1].position));
+    }
+    // Held back, not thrown away: the last waypoint still moves toward the prediction.
+    assert!(out.alphas[19] > 0.0, "{:?}", out.alphas);
+}
+
 fn arb_shape() -> impl Strategy<Value = Shape> {
     prop_oneof![
         (0.02..0.15f64).prop_map(|radius| Shape::Sphere { radius }),
