@@ -701,3 +701,15 @@ fn hedges_and_warnings_edit_as_meant_with_both_engines() {
         ),
     ]);
 }
+
+/// A negative question asks for what follows it; a question about what the robot does asks for
+/// the other way (both engines).
+#[test]
+fn questions_edit_as_meant_with_both_engines() {
+    use latte_core::intent::Effect;
+    assert_edits_as_asked(&[
+        ("can't you go a bit faster?", Effect::Faster, None),
+        ("why the hurry?", Effect::Slower, None),
+        ("do you have to stay so far back?", Effect::Front, None),
+    ]);
+}

@@ -205,6 +205,10 @@ pub const DISTANCE: &[Phrase] = &[
     pred("shave past", Toward),
     pred("close in on", Toward),
     pred("move in on", Toward),
+    // "…, move in": toward the object the command names.
+    pred("move in", Toward),
+    // "you're way out from the cup": said of the robot, too far.
+    rel("out from", Away, false),
     complaint("too far from", Toward),
     complaint("too far away from", Toward),
     complaint("too distant from", Toward),
@@ -363,6 +367,14 @@ pub const SPEED: &[Phrase] = &[
     complaint("too slow", Faster),
     complaint("too slowly", Faster),
     complaint("too sluggish", Faster),
+    // "what's taking you so long?", "it takes forever".
+    complaint("taking so long", Faster),
+    complaint("taking you so long", Faster),
+    complaint("takes so long", Faster),
+    complaint("taking forever", Faster),
+    complaint("takes forever", Faster),
+    complaint("taking ages", Faster),
+    complaint("takes ages", Faster),
     rel("speedy", Faster, false),
     rel("sluggish", Slower, false),
     rel("sluggishly", Slower, false),
@@ -437,6 +449,14 @@ pub const DIRECTION: &[Phrase] = &[
     rel("high", UP, false),
     rel("to the top", UP, false),
     rel("at the top", UP, false),
+    // "you're nearly on the floor" (a place, so said of the robot it asks for up).
+    rel("on the floor", DOWN, false),
+    rel("along the bottom", DOWN, false),
+    rel("along the floor", DOWN, false),
+    // "it's dragging along the bottom": low, not slow.
+    complaint("drag along the bottom", UP),
+    complaint("drag along the floor", UP),
+    complaint("drag along the ground", UP),
     rel("up high", UP, false),
     // "above where it is now": above the path itself, not an object.
     rel("above where", UP, false),
@@ -501,6 +521,7 @@ pub const READ_ONLY: &[Phrase] = &[
     rel("alongside", Toward, false),
     rel("on top of", Toward, false),
     rel("snug against", Toward, false),
+    rel("up against", Toward, false),
     rel("snug to", Toward, false),
     rel("snug up to", Toward, false),
     // "you're all over the cup": on it, so too close (see `scan`).
@@ -1660,6 +1681,40 @@ fn read_sentence(text: &str, names_object: bool) -> Option<LexicalReading> {
         Some(m) if m.end() < text.len() => &text[m.end()..],
         _ => text,
     };
+    // "can't you go a bit higher?", "why don't you slow down", "could you not get nearer the
+    // cup": a question that asks for what follows it, read as an order.
+    static ASKING: std::sync::OnceLock<regex::Regex> = std::sync::OnceLock::new();
+    let asking = ASKING.get_or_init(|| {
+        regex::Regex::new(&format!(
+            r"(?i)^{QUESTION_OPENERS}(?:why\s+(?:won['’]?t|don['’]?t|doesn['’]?t|didn['’]?t|wouldn['’]?t|aren['’]?t|isn['’]?t|can['’]?t|couldn['’]?t|not)|can['’]?t|cannot|couldn['’]?t|won['’]?t|wouldn['’]?t|(?:could|would)\s+(?:you|it|we)\s+not|is(?:n['’]?t)?\s+there\s+(?:a|any)\s+way(?:\s+(?:to|for\s+(?:you|it)\s+to|you\s+could|it\s+could))?)\b[,\s]*{QUESTION_SUBJECT}"
+        ))
+        .expect("the asking pattern is valid")
+    });
+    if let Some(m) = asking.find(text).filter(|m| m.end() < text.len()) {
+        if let Some(r) = read_sentence(&text[m.end()..], names_object) {
+            return Some(r);
+        }
+    }
+    // "why are you rushing past the cup?", "how come you stay so far out", "do you have to go
+    // so slowly?", "what's the rush?", "what's it doing so far right?": a question about what
+    // the robot does; the other way is wanted ("why do you never go near the cup" too: what it
+    // does is keep away).
+    static QUESTIONED: std::sync::OnceLock<regex::Regex> = std::sync::OnceLock::new();
+    let questioned = QUESTIONED.get_or_init(|| {
+        regex::Regex::new(&format!(
+            r"(?i)^{QUESTION_OPENERS}(?:why|how\s+come|what['’]?s\s+with|what\s+is\s+with|what['’]?s|what\s+is|what\s+are\s+you\s+doing|what\s+is\s+it\s+doing|what['’]?s\s+it\s+doing|(?:do|does|did)\s+(?:you|it|we|the\s+\w+)\s+(?:really\s+)?(?:have|need)\s+to|must\s+(?:you|it|we|the\s+\w+)|is\s+it\s+(?:really\s+)?necessary\s+to|is\s+there\s+(?:a|any)\s+(?:good\s+)?reason(?:\s+why)?)\b[,\s]*(?:(?:do|does|did|are|is|were|was|has|have|must|should)\s+)?{QUESTION_SUBJECT}"
+        ))
+        .expect("the question pattern is valid")
+    });
+    // "what's the best way to get closer to the cup" asks how, not why.
+    if let Some(m) = questioned
+        .find(text)
+        .filter(|m| m.end() < text.len() && !text[m.end()..].contains("way to"))
+    {
+        if let Some(r) = read_sentence(&text[m.end()..], names_object) {
+            return Some(asked_about(r));
+        }
+    }
     // "bit slow, isn't it", "kind of high, no", "isn't that a bit quick": a tag question
     // says that what it is asked of is what the robot does.
     static TAGGED: std::sync::OnceLock<regex::Regex> = std::sync::OnceLock::new();
@@ -1755,6 +1810,29 @@ fn read_sentence(text: &str, names_object: bool) -> Option<LexicalReading> {
     read_clause(text, names_object)
 }
 
+/// What may open a question before its question words: "hey, why …", "ok so can't you …".
+const QUESTION_OPENERS: &str =
+    r"\s*(?:(?:ok|okay|well|so|hmm|honestly|hey|ugh|seriously|come\s+on|and|but|i\s+mean)[,\s]+)*";
+/// The subject after a question's verb ("can't *you* …", "why is *the arm* …").
+const QUESTION_SUBJECT: &str =
+    r"(?:(?:you|it|we|they|the\s+(?:robot|arm|path|route|drone|gripper|trajectory))(?:\s+|$))?";
+
+/// A reading of the words of a question about what the robot does ("why are you so slow", "do
+/// you have to go left"): the other way is wanted unless they state a problem ("too fast").
+/// Unlike [`what_it_does`], a denial is what it does too ("why do you never go near the cup").
+fn asked_about(r: LexicalReading) -> LexicalReading {
+    let complaint = all_phrases().any(|p| p.text == r.cue && p.form == Form::Complaint);
+    if r.stated || complaint {
+        return r;
+    }
+    LexicalReading {
+        sense: r.sense.opposite(),
+        stated: true,
+        negated: false,
+        ..r
+    }
+}
+
 /// A reading of words that say what the robot does (before "stop that", after "if you" in a
 /// warning, in a tag question): the other way is wanted, unless the words already state a
 /// problem ("too fast") or deny it.
@@ -1845,6 +1923,16 @@ const REJECTIONS: &[&[&str]] = &[
     &["i", "dont", "like", "that"],
     &["i", "dont", "like", "it"],
     &["fix", "it"],
+    &["drives", "me", "mad"],
+    &["drives", "me", "crazy"],
+    &["drives", "me", "nuts"],
+    &["drives", "me", "up", "the", "wall"],
+    &["is", "driving", "me", "mad"],
+    &["is", "driving", "me", "crazy"],
+    &["annoys", "me"],
+    &["bugs", "me"],
+    &["is", "annoying"],
+    &["gets", "on", "my", "nerves"],
     &["fix", "that"],
     &["undo", "that"],
 ];
@@ -2470,7 +2558,7 @@ fn describes_place(w: &[String], st: &[String], at: usize, reports: bool) -> boo
         && (w[at - 1].ends_with("ly")
             || MEASURES.contains(&w[at - 1].as_str())
             || HEDGES.contains(&w[at - 1].as_str())
-            || matches!(w[at - 1].as_str(), "off" | "over"))
+            || matches!(w[at - 1].as_str(), "off" | "over" | "out" | "up" | "down"))
     {
         at -= 1;
     }

@@ -808,3 +808,49 @@ fn hedges_warnings_and_sailors_words_read_as_meant() {
     ];
     assert_reads(cases);
 }
+
+#[test]
+fn questions_read_as_meant() {
+    let cases: &[(&str, bool, Sense)] = &[
+        // A negative question asks for what follows.
+        ("can't you go a bit higher?", false, UP),
+        ("can't you give the cup a bit more room?", true, Away),
+        ("could you not get a little nearer the cup?", true, Toward),
+        ("why won't you go near the cup?", true, Toward),
+        ("why aren't you closer to the cup", true, Toward),
+        ("why not go a bit left", false, LEFT),
+        ("isn't there a way to get closer to the cup?", true, Toward),
+        // A question about what the robot does wants the other way.
+        ("why do you speed past the cup?", true, Slower),
+        ("why are you over on the right?", false, LEFT),
+        ("why are you hanging back?", false, FRONT),
+        ("why the hurry?", false, Slower),
+        ("what's the rush near the cup?", true, Slower),
+        ("what's with the slow crawl near the cup?", true, Faster),
+        ("what's taking you so long?", false, Faster),
+        ("how come the path floats up near the ceiling?", false, DOWN),
+        ("do you have to go so slowly?", false, Faster),
+        ("does it need to brush the cup like that?", true, Away),
+        ("is it necessary to keep so much to the left?", false, RIGHT),
+        ("must you keep this low?", false, UP),
+        ("is there a reason you avoid the cup so much", true, Toward),
+        ("what are you doing so near the cup", true, Away),
+        // A denial in it is what the robot does too.
+        ("why do you never go near the cup", true, Toward),
+        ("why is it not faster", false, Faster),
+        // Asking how is no complaint.
+        ("what's the best way to get closer to the cup", true, Toward),
+        // Annoyance after what the robot does; places said of it.
+        (
+            "honestly, the dawdling next to the cup drives me mad",
+            true,
+            Faster,
+        ),
+        ("hey, you're nearly on the floor", false, UP),
+        ("ugh, it's way up at the top", false, DOWN),
+        ("ugh, it's dragging along the bottom", false, UP),
+        ("ugh, it's right up against the cup", true, Away),
+        ("hey, you're way out from the cup, move in", true, Toward),
+    ];
+    assert_reads(cases);
+}
