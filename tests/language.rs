@@ -459,6 +459,49 @@ fn objects_are_found_by_colour_shape_and_size_words() {
     }
 }
 
+/// A place among the objects a noun fits picks one of them: left / right by x, front / back by
+/// y (front is +y), nearest / farthest from the path, first / last along it; the edit is then
+/// read as asked, not as a move to that side.
+#[test]
+fn objects_are_found_by_where_they_are() {
+    // Tabletop: boxes laptop (x −0.32) and phone (0.02, the frontmost, y 0.38); cylinders
+    // glass (−0.18, y 0.22), cup (0.05, nearest the path) and bottle (0.28, last along it).
+    let cases = [
+        ("keep away from the box on the left", "laptop", "further"),
+        ("slow down near the right box", "phone", "slower near"),
+        ("go closer to the cylinder at the front", "glass", "closer"),
+        ("avoid the leftmost cylinder", "glass", "further"),
+        ("stay clear of the one at the back", "laptop", "further"),
+        ("get nearer to the last object", "bottle", "closer"),
+        ("go faster past the nearest object", "cup", "faster near"),
+        (
+            "keep away from the box furthest to the right",
+            "phone",
+            "further",
+        ),
+    ];
+    for (command, want, reading) in cases {
+        let out = run_ok(&mut apply_field(
+            command,
+            &root().join("scenes/tabletop.ron"),
+        ));
+        let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        assert_eq!(report["referred"].as_str(), Some(want), "{command}");
+        let understood = report["understood"].as_str().unwrap_or_default();
+        assert!(
+            understood.starts_with(&format!("{reading} ")),
+            "{command}: {understood}"
+        );
+    }
+    // A side with no object noun is a direction, and moves no object's way.
+    let out = run_ok(&mut apply_field(
+        "move to the left",
+        &root().join("scenes/tabletop.ron"),
+    ));
+    let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(report["referred"].is_null(), "{report}");
+}
+
 #[test]
 fn objects_no_table_lists_are_found_through_the_dictionary() {
     // WordNet (Debian's wordnet-base, in the README's apt line): a digger is an excavator (one

@@ -633,6 +633,8 @@ pub const READ_ONLY: &[Phrase] = &[
     rel("dither", Slower, false),
     // "it drags", "the part by the cup is dragging": a complaint about slowness.
     complaint("drag", Faster),
+    // "it lags behind": at the back, so forward.
+    complaint("lag behind", FRONT),
     // Directions.
     rel("frontward", FRONT, false),
     // "it is too much at the right": the side as a place.
@@ -1105,7 +1107,7 @@ const AMPLE: &[&str] = &[
 const LEAN_VERBS: &[&str] = &[
     "lean", "veer", "pull", "tilt", "skew", "list", "sit", "hang", "sag", "stray", "wander",
     "bias", "edge", "drift", "bend", "curve", "swing", "swerve", "bulge", "bow", "arc", "swoop",
-    "dip", "dive", "hug", "favour", "favor",
+    "dip", "dive", "hug", "favour", "favor", "poke", "jut", "protrude",
 ];
 
 /// Nouns a description of where the path lies may be about ("the whole route leans right").
@@ -1166,9 +1168,47 @@ const HAVING_VERBS: &[&str] = &[
 /// Words before a subject that make what follows a request or a condition, not a description
 /// ("could you …", "make sure you are …", "when you are …").
 const REQUESTS: &[&str] = &[
-    "could", "can", "would", "will", "please", "want", "need", "like", "make", "sure", "should",
-    "must", "try", "let", "lets", "if", "when", "while", "whenever", "once", "until", "wish",
-    "hope", "prefer", "rather",
+    "could",
+    "can",
+    "would",
+    "will",
+    "please",
+    "want",
+    "need",
+    "like",
+    "make",
+    "sure",
+    "should",
+    "must",
+    "try",
+    "let",
+    "lets",
+    "if",
+    "when",
+    "while",
+    "whenever",
+    "once",
+    "until",
+    "wish",
+    "hope",
+    "prefer",
+    "rather",
+    "certain",
+    "ensure",
+    "guarantee",
+];
+
+/// Words before a quantity that make its state wished for ("make sure the pace is low").
+const WISHES: &[&str] = &[
+    "sure",
+    "certain",
+    "ensure",
+    "guarantee",
+    "want",
+    "wish",
+    "prefer",
+    "like",
+    "need",
 ];
 
 /// Adjectives right before a speed quantity that ask for less of it ("a safe speed").
@@ -2226,8 +2266,12 @@ fn scan(text: &str) -> Scan {
         let not_enough = (w[j] == "enough" && negated_from.is_some_and(|n| n < j)) || short_of;
         // "we're leaving a huge gap by the cup", "the speed near the cup is high": how much
         // there is, so the other way is wanted.
-        let state =
-            is(j, STATE_WORDS) && (copula.is_some_and(|c| c < j) || states(&w, &st, q.min(j)));
+        // "make sure the pace is low", "i want the gap big": the state asked for, not one
+        // complained of.
+        let wished = w[..q.min(j)].iter().any(|x| WISHES.contains(&x.as_str()));
+        let state = is(j, STATE_WORDS)
+            && !wished
+            && (copula.is_some_and(|c| c < j) || states(&w, &st, q.min(j)));
         // "the pace is not high enough": a denied amount asks for more of it.
         let (too, state) = (too && !short_of, state && !short_of);
         let complaint = too || not_enough || state;
@@ -2355,7 +2399,9 @@ fn scan(text: &str) -> Scan {
                     describes_place(&w, &st, a, true)
                         || (w[a].ends_with("ed") && describes_place(&w, &st, a + 1, true))
                 }
-                _ if sense.is_speed() => describes(&w, &st, a, false),
+                _ if sense.is_speed() => {
+                    describes(&w, &st, a, false) || (p.text.starts_with("like ") && likened(&w, a))
+                }
                 // "the route bends away from the cup" (a verb of lying, not a report: "you
                 // stayed away from the cup" may be praise).
                 _ => {
@@ -2452,6 +2498,20 @@ fn describes(w: &[String], st: &[String], at: usize, copula: bool) -> bool {
         && matches!(w[at - 1].as_str(), "is" | "gets" | "got" | "was" | "are")
         && is_determiner(&w[0]);
     noun_subject || subject_before(w, at).is_some_and(|s| !copula || copular(s))
+}
+
+/// Whether the simile at `a` ("like a rocket") says how the robot moves: "you fly by the cup
+/// like a rocket", "it races around like a rocket" (a subject and its verb earlier in the
+/// clause), not "go like a rocket" or "it should go like a rocket".
+fn likened(w: &[String], a: usize) -> bool {
+    (1..a).any(|k| {
+        subject_before(w, k).is_some()
+            && !REQUESTS.contains(&w[k].as_str())
+            && !matches!(
+                w[k].as_str(),
+                "needs" | "has" | "have" | "ought" | "to" | "shall"
+            )
+    })
 }
 
 /// The subject of [`SUBJECTS`] that ends right before `at`, with nothing before it that asks

@@ -425,6 +425,210 @@ pub fn size_referent(scene: &Scene, phrase: &str) -> Option<usize> {
         .max_by(|a, b| key(a).total_cmp(&key(b)))
 }
 
+/// Where an object is among those a phrase's other words fit: the leftmost (−x), rightmost,
+/// frontmost (+y), backmost; the nearest to the path or the farthest from it; the first or the
+/// last the path passes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Place {
+    Left,
+    Right,
+    Front,
+    Back,
+    Nearest,
+    Farthest,
+    First,
+    Last,
+}
+
+/// Place words before the noun ("the left plant", "the rightmost one", "the first parcel"),
+/// longest first.
+const PLACE_BEFORE: &[(&[&str], Place)] = &[
+    (&["far", "left"], Place::Left),
+    (&["far", "right"], Place::Right),
+    (&["left", "hand"], Place::Left),
+    (&["right", "hand"], Place::Right),
+    (&["left", "most"], Place::Left),
+    (&["right", "most"], Place::Right),
+    (&["leftmost"], Place::Left),
+    (&["left"], Place::Left),
+    (&["lefthand"], Place::Left),
+    (&["rightmost"], Place::Right),
+    (&["right"], Place::Right),
+    (&["righthand"], Place::Right),
+    (&["frontmost"], Place::Front),
+    (&["foremost"], Place::Front),
+    (&["front"], Place::Front),
+    (&["rearmost"], Place::Back),
+    (&["backmost"], Place::Back),
+    (&["hindmost"], Place::Back),
+    (&["back"], Place::Back),
+    (&["rear"], Place::Back),
+    (&["nearest"], Place::Nearest),
+    (&["closest"], Place::Nearest),
+    (&["nearer"], Place::Nearest),
+    (&["closer"], Place::Nearest),
+    (&["farthest"], Place::Farthest),
+    (&["furthest"], Place::Farthest),
+    (&["farther"], Place::Farthest),
+    (&["further"], Place::Farthest),
+    (&["far"], Place::Farthest),
+    (&["first"], Place::First),
+    (&["last"], Place::Last),
+];
+
+/// Place phrases after the noun ("the parcel on the left", "the one at the back", "the box
+/// furthest to the right"), longest first: a superlative before a side is that side, not a
+/// distance from the path.
+const PLACE_AFTER: &[(&[&str], Place)] = &[
+    (&["on", "the", "left", "hand", "side"], Place::Left),
+    (&["on", "the", "right", "hand", "side"], Place::Right),
+    (&["furthest", "to", "the", "left"], Place::Left),
+    (&["farthest", "to", "the", "left"], Place::Left),
+    (&["furthest", "to", "the", "right"], Place::Right),
+    (&["farthest", "to", "the", "right"], Place::Right),
+    (&["furthest", "to", "the", "front"], Place::Front),
+    (&["furthest", "to", "the", "back"], Place::Back),
+    (&["on", "the", "left", "side"], Place::Left),
+    (&["on", "the", "right", "side"], Place::Right),
+    (&["on", "the", "far", "left"], Place::Left),
+    (&["on", "the", "far", "right"], Place::Right),
+    (&["nearest", "to", "the", "path"], Place::Nearest),
+    (&["closest", "to", "the", "path"], Place::Nearest),
+    (&["farthest", "from", "the", "path"], Place::Farthest),
+    (&["furthest", "from", "the", "path"], Place::Farthest),
+    (&["at", "the", "start"], Place::First),
+    (&["at", "the", "beginning"], Place::First),
+    (&["at", "the", "end"], Place::Last),
+    (&["on", "the", "left"], Place::Left),
+    (&["to", "the", "left"], Place::Left),
+    (&["at", "the", "left"], Place::Left),
+    (&["on", "the", "right"], Place::Right),
+    (&["to", "the", "right"], Place::Right),
+    (&["at", "the", "right"], Place::Right),
+    (&["at", "the", "front"], Place::Front),
+    (&["in", "the", "front"], Place::Front),
+    (&["at", "the", "back"], Place::Back),
+    (&["in", "the", "back"], Place::Back),
+    (&["at", "the", "rear"], Place::Back),
+    (&["nearest", "the", "path"], Place::Nearest),
+    (&["closest", "the", "path"], Place::Nearest),
+    (&["furthest", "left"], Place::Left),
+    (&["farthest", "left"], Place::Left),
+    (&["furthest", "right"], Place::Right),
+    (&["farthest", "right"], Place::Right),
+    (&["furthest", "back"], Place::Back),
+    (&["furthest", "forward"], Place::Front),
+    (&["furthest", "away"], Place::Farthest),
+    (&["farthest", "away"], Place::Farthest),
+    (&["in", "front"], Place::Front),
+    (&["up", "front"], Place::Front),
+];
+
+/// Whether `word` can stand for objects without saying which ("the one on the left").
+fn is_generic(word: &str) -> bool {
+    matches!(word, "one" | "thing" | "object" | "item")
+}
+
+/// Whether a noun word fits object `o`: a word of its name, one of its shape or colour words,
+/// or a word of its kind ("plant", "box", "red", "tool").
+fn fits(o: &SceneObject, word: &str) -> bool {
+    is_generic(word)
+        || (!matches!(
+            word,
+            "to" | "too" | "for" | "of" | "and" | "on" | "in" | "at" | "a"
+        ) && crate::lexicon::words(&o.name).iter().any(|w| w == word))
+        || shape_words(&o.shape)
+            .iter()
+            .any(|s| s.split(' ').any(|x| x == word))
+        || o.color.is_some_and(|c| colour_names(c).contains(&word))
+        || category_words(&o.name).any(|k| k == word)
+}
+
+/// The object a place phrase of `command` picks ("keep away from the parcel on the left", "the
+/// rightmost one", "the nearest plant", "the last object along the path"), if any, and the
+/// others its noun fits. The phrase needs a noun that fits at least two objects ("the left"
+/// alone is a side, "the front of the path" no object); among them the place word decides.
+pub fn place_referent(scene: &Scene, command: &str) -> Option<(usize, Vec<usize>)> {
+    let lower = command.to_lowercase();
+    lower.split([',', '.', '!', '?', ';']).find_map(|clause| {
+        let w = crate::lexicon::words(clause);
+        (0..w.len())
+            .filter(|&i| matches!(w[i].as_str(), "the" | "that" | "this"))
+            .find_map(|i| place_after_determiner(scene, &w[i + 1..]))
+    })
+}
+
+/// The object a place phrase that starts right after a determiner picks, and its rivals.
+fn place_after_determiner(scene: &Scene, w: &[String]) -> Option<(usize, Vec<usize>)> {
+    let starts = |at: usize, pattern: &[&str]| {
+        w.len() >= at + pattern.len() && pattern.iter().zip(&w[at..]).all(|(p, x)| p == x)
+    };
+    let before = PLACE_BEFORE.iter().find(|(p, _)| starts(0, p));
+    let noun_from = before.map_or(0, |(p, _)| p.len());
+    // Up to three noun words that fit some object ("red box", "tomato plant", "one").
+    let fits_any = |word: &str| scene.objects.iter().any(|o| fits(o, word));
+    let mut noun_to = noun_from;
+    while noun_to < w.len() && noun_to < noun_from + 3 && fits_any(&w[noun_to]) {
+        noun_to += 1;
+    }
+    if noun_to == noun_from {
+        return None;
+    }
+    let place = match before {
+        Some((_, place)) => *place,
+        None => PLACE_AFTER
+            .iter()
+            .find(|(p, _)| starts(noun_to, p))
+            .map(|(_, place)| *place)?,
+    };
+    let noun = &w[noun_from..noun_to];
+    let candidates: Vec<usize> = (0..scene.objects.len())
+        .filter(|&i| noun.iter().all(|x| fits(&scene.objects[i], x)))
+        .collect();
+    if candidates.len() < 2 {
+        // One object of that kind needs no place word: its name decides.
+        return None;
+    }
+    let key = place_key(scene, place);
+    let picked = *candidates
+        .iter()
+        .max_by(|a, b| key(**a).total_cmp(&key(**b)))?;
+    let rivals = candidates.into_iter().filter(|&i| i != picked).collect();
+    Some((picked, rivals))
+}
+
+/// How much object `i` is at `place` (the largest is the one meant).
+fn place_key(scene: &Scene, place: Place) -> Box<dyn Fn(usize) -> f64 + '_> {
+    let at = |i: usize| scene.objects[i].position;
+    match place {
+        Place::Left => Box::new(move |i| -at(i)[0]),
+        Place::Right => Box::new(move |i| at(i)[0]),
+        Place::Front => Box::new(move |i| at(i)[1]),
+        Place::Back => Box::new(move |i| -at(i)[1]),
+        Place::Nearest | Place::Farthest | Place::First | Place::Last => {
+            let path = scene.trajectory();
+            let k = crate::constraints::Admissible::from_scene(scene);
+            // Each object's nearest waypoint and its distance from the object's surface.
+            let nearest: Vec<(usize, f64)> = (0..scene.objects.len())
+                .map(|i| {
+                    path.waypoints
+                        .iter()
+                        .enumerate()
+                        .map(|(j, w)| (j, k.surface_distance(i, w.position)))
+                        .min_by(|a, b| a.1.total_cmp(&b.1))
+                        .unwrap_or((0, f64::INFINITY))
+                })
+                .collect();
+            match place {
+                Place::Nearest => Box::new(move |i| -nearest[i].1),
+                Place::Farthest => Box::new(move |i| nearest[i].1),
+                Place::First => Box::new(move |i| -(nearest[i].0 as f64)),
+                _ => Box::new(move |i| nearest[i].0 as f64),
+            }
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -450,6 +654,47 @@ mod tests {
         let flat = size_referent(&scene, "flattest box").unwrap();
         assert_eq!(scene.objects[flat].name, "phone");
         assert_eq!(size_referent(&scene, "red box"), None);
+    }
+
+    #[test]
+    fn place_words_pick_among_the_objects_their_noun_fits() {
+        let scene = Scene::load_default().unwrap().scene;
+        let name = |c: &str| place_referent(&scene, c).map(|(i, _)| scene.objects[i].name.clone());
+        assert_eq!(
+            name("keep away from the box on the left").as_deref(),
+            Some("laptop")
+        );
+        assert_eq!(name("the right box").as_deref(), Some("phone"));
+        assert_eq!(
+            name("avoid the rightmost cylinder").as_deref(),
+            Some("bottle")
+        );
+        assert_eq!(name("the one in front").as_deref(), Some("phone"));
+        assert_eq!(name("the nearest object").as_deref(), Some("cup"));
+        assert_eq!(
+            name("the first one along the path").as_deref(),
+            Some("laptop")
+        );
+        assert_eq!(name("the last object").as_deref(), Some("bottle"));
+        assert_eq!(
+            name("the cylinder furthest to the right").as_deref(),
+            Some("bottle")
+        );
+        // The others the noun fits are its rivals.
+        let (_, rivals) = place_referent(&scene, "the box on the left").unwrap();
+        assert_eq!(rivals.len(), 1);
+        // A side without an object noun, one object of the kind, or no place word: nothing.
+        for c in [
+            "move to the left",
+            "keep to the front",
+            "the left side of the path",
+            "the front of the path",
+            "move the path to the right",
+            "the laptop on the left",
+            "the box",
+        ] {
+            assert_eq!(name(c), None, "{c}");
+        }
     }
 
     #[test]

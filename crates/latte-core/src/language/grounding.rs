@@ -73,6 +73,10 @@ pub fn softmax(scores: &[f32], temperature: f32) -> Vec<f32> {
 
 /// The score of the object a size phrase picks: above any similarity short of the name.
 const SIZE_WORD_SCORE: f32 = 0.9;
+/// The score of the object a place phrase picks ("the box on the left"), as a name said word
+/// for word; the other objects its noun fits get at most [`PLACE_RIVAL_SCORE`].
+const PLACE_WORD_SCORE: f32 = 1.0;
+const PLACE_RIVAL_SCORE: f32 = 0.8;
 
 /// Words that end a noun phrase after its determiner.
 const PHRASE_ENDS: &[&str] = &[
@@ -168,6 +172,15 @@ impl Grounder {
         for phrase in &phrases {
             if let Some(i) = super::describe::size_referent(scene, phrase) {
                 scores[i] = scores[i].max(SIZE_WORD_SCORE);
+            }
+        }
+        // "the box on the left", "the nearest plant": a place among the objects of a kind picks
+        // one of them; its noun alone ("box", a shape word of every box) says no more of the
+        // picked one than of the others, which are held under it.
+        if let Some((picked, rivals)) = super::describe::place_referent(scene, command) {
+            scores[picked] = scores[picked].max(PLACE_WORD_SCORE);
+            for r in rivals {
+                scores[r] = scores[r].min(PLACE_RIVAL_SCORE);
             }
         }
         Ok(self.finish(GroundingMode::Text, scores, self.min_score))

@@ -854,3 +854,23 @@ fn questions_read_as_meant() {
     ];
     assert_reads(cases);
 }
+
+#[test]
+fn similes_wishes_and_protrusions_read_as_meant() {
+    let cases: &[(&str, bool, Sense)] = &[
+        // A simile said of how the robot moves is a complaint; asked for, an order.
+        ("you fly by the cup like a rocket", true, Slower),
+        ("it races around like a rocket", false, Slower),
+        ("go like a rocket", false, Faster),
+        ("it should go like a rocket", false, Faster),
+        // A state to make sure of is wished for, not complained of.
+        ("make certain the pace is low", false, Slower),
+        ("make certain the pace is high", false, Faster),
+        ("the pace is high", false, Slower),
+        ("ensure the gap to the cup is big", true, Away),
+        // Where the robot sticks out or lags.
+        ("it pokes out in front like a nose", false, BACK),
+        ("it lags behind like a tired dog", false, FRONT),
+    ];
+    assert_reads(cases);
+}
