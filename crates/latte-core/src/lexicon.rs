@@ -608,6 +608,7 @@ pub const READ_ONLY: &[Phrase] = &[
     rel("like a snail", Slower, false),
     rel("like a turtle", Slower, false),
     pred("sped up", Faster),
+    pred("sped it up", Faster),
     pred("knock it up", Faster),
     pred("kick it up", Faster),
     pred("crank it up", Faster),
@@ -1722,11 +1723,13 @@ fn read_sentence(text: &str, names_object: bool) -> Option<LexicalReading> {
         _ => text,
     };
     // "can't you go a bit higher?", "why don't you slow down", "could you not get nearer the
-    // cup": a question that asks for what follows it, read as an order.
+    // cup": a question that asks for what follows it; "don't hesitate to slow down", "no
+    // reason not to go higher": leave to do it. Either way what follows is read as an order,
+    // untouched by their negations.
     static ASKING: std::sync::OnceLock<regex::Regex> = std::sync::OnceLock::new();
     let asking = ASKING.get_or_init(|| {
         regex::Regex::new(&format!(
-            r"(?i)^{QUESTION_OPENERS}(?:why\s+(?:won['’]?t|don['’]?t|doesn['’]?t|didn['’]?t|wouldn['’]?t|aren['’]?t|isn['’]?t|can['’]?t|couldn['’]?t|not)|can['’]?t|cannot|couldn['’]?t|won['’]?t|wouldn['’]?t|(?:could|would)\s+(?:you|it|we)\s+not|is(?:n['’]?t)?\s+there\s+(?:a|any)\s+way(?:\s+(?:to|for\s+(?:you|it)\s+to|you\s+could|it\s+could))?)\b[,\s]*{QUESTION_SUBJECT}"
+            r"(?i)^{QUESTION_OPENERS}(?:why\s+(?:won['’]?t|don['’]?t|doesn['’]?t|didn['’]?t|wouldn['’]?t|aren['’]?t|isn['’]?t|can['’]?t|couldn['’]?t|not)|can['’]?t|cannot|couldn['’]?t|won['’]?t|wouldn['’]?t|(?:could|would)\s+(?:you|it|we)\s+not|is(?:n['’]?t)?\s+there\s+(?:a|any)\s+way(?:\s+(?:to|for\s+(?:you|it)\s+to|you\s+could|it\s+could))?|(?:don['’]?t|do\s+not|never)\s+hesitate\s+to|(?:(?:there['’]?s|there\s+is)\s+)?no\s+reason\s+not\s+to)\b[,\s]*{QUESTION_SUBJECT}"
         ))
         .expect("the asking pattern is valid")
     });

@@ -874,3 +874,19 @@ fn similes_wishes_and_protrusions_read_as_meant() {
     ];
     assert_reads(cases);
 }
+
+#[test]
+fn leave_to_act_reads_as_the_act() {
+    let cases: &[(&str, bool, Sense)] = &[
+        // The negations of "don't hesitate to", "no reason not to" do not touch what follows.
+        ("don't hesitate to slow down", false, Slower),
+        ("don't hesitate to keep well away from the cup", true, Away),
+        ("no reason not to go higher", false, UP),
+        ("there's no reason not to move back a bit", false, BACK),
+        ("no reason not to give the cup more space", true, Away),
+        // But a negation of its own still counts.
+        ("don't hesitate to not rush", false, Slower),
+        ("it would help if you sped it up", false, Faster),
+    ];
+    assert_reads(cases);
+}
