@@ -401,11 +401,17 @@ fn grounding_temperature_is_calibrated() {
     );
 }
 
+/// `latte apply`'s JSON report of a command on a scene file (field engine).
+fn report_on(scene: &str, command: &str) -> serde_json::Value {
+    let out = run_ok(&mut apply_field(command, &root().join(scene)));
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
 /// Grounding as `latte apply` does it on a scene file: the referred object's name.
 fn referred_on(scene: &str, command: &str) -> Option<String> {
-    let out = run_ok(&mut apply_field(command, &root().join(scene)));
-    let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    report["referred"].as_str().map(String::from)
+    report_on(scene, command)["referred"]
+        .as_str()
+        .map(String::from)
 }
 
 #[test]
@@ -481,11 +487,7 @@ fn objects_are_found_by_where_they_are() {
         ),
     ];
     for (command, want, reading) in cases {
-        let out = run_ok(&mut apply_field(
-            command,
-            &root().join("scenes/tabletop.ron"),
-        ));
-        let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        let report = report_on("scenes/tabletop.ron", command);
         assert_eq!(report["referred"].as_str(), Some(want), "{command}");
         let understood = report["understood"].as_str().unwrap_or_default();
         assert!(
@@ -494,11 +496,7 @@ fn objects_are_found_by_where_they_are() {
         );
     }
     // A side with no object noun is a direction, and moves no object's way.
-    let out = run_ok(&mut apply_field(
-        "move to the left",
-        &root().join("scenes/tabletop.ron"),
-    ));
-    let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let report = report_on("scenes/tabletop.ron", "move to the left");
     assert!(report["referred"].is_null(), "{report}");
 }
 

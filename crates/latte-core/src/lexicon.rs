@@ -1880,15 +1880,7 @@ fn asked_about(r: LexicalReading) -> LexicalReading {
 /// warning, in a tag question): the other way is wanted, unless the words already state a
 /// problem ("too fast") or deny it.
 fn what_it_does(r: LexicalReading) -> LexicalReading {
-    let complaint = all_phrases().any(|p| p.text == r.cue && p.form == Form::Complaint);
-    if r.stated || r.negated || complaint {
-        return r;
-    }
-    LexicalReading {
-        sense: r.sense.opposite(),
-        stated: true,
-        ..r
-    }
+    if r.negated { r } else { asked_about(r) }
 }
 
 /// Whether word `at` of `w` is the "back" of "bring it back" ("put", "get"): it returns the

@@ -393,16 +393,7 @@ pub fn size_referent(scene: &Scene, phrase: &str) -> Option<usize> {
         .iter()
         .filter(|w| !SIZE_WORDS.iter().any(|(s, _)| s == w))
         .collect();
-    let fits = |o: &SceneObject| {
-        rest.iter().all(|w| {
-            matches!(w.as_str(), "one" | "thing" | "object" | "item")
-                || shape_words(&o.shape)
-                    .iter()
-                    .any(|s| s.split(' ').any(|x| x == w.as_str()))
-                || o.color
-                    .is_some_and(|c| colour_names(c).contains(&w.as_str()))
-        })
-    };
+    let fits = |o: &SceneObject| rest.iter().all(|w| described_by(o, w));
     let candidates: Vec<usize> = (0..scene.objects.len())
         .filter(|&i| fits(&scene.objects[i]))
         .collect();
@@ -529,18 +520,24 @@ fn is_generic(word: &str) -> bool {
     matches!(word, "one" | "thing" | "object" | "item")
 }
 
-/// Whether a noun word fits object `o`: a word of its name, one of its shape or colour words,
-/// or a word of its kind ("plant", "box", "red", "tool").
-fn fits(o: &SceneObject, word: &str) -> bool {
+/// Whether `word` says something of object `o` without its name: a generic noun, one of its
+/// shape words or one of its colour names ("one", "box", "red").
+fn described_by(o: &SceneObject, word: &str) -> bool {
     is_generic(word)
-        || (!matches!(
-            word,
-            "to" | "too" | "for" | "of" | "and" | "on" | "in" | "at" | "a"
-        ) && crate::lexicon::words(&o.name).iter().any(|w| w == word))
         || shape_words(&o.shape)
             .iter()
             .any(|s| s.split(' ').any(|x| x == word))
         || o.color.is_some_and(|c| colour_names(c).contains(&word))
+}
+
+/// Whether a noun word fits object `o`: [`described_by`], a word of its name, or a word of its
+/// kind ("plant", "tool").
+fn fits(o: &SceneObject, word: &str) -> bool {
+    described_by(o, word)
+        || (!matches!(
+            word,
+            "to" | "too" | "for" | "of" | "and" | "on" | "in" | "at" | "a"
+        ) && crate::lexicon::words(&o.name).iter().any(|w| w == word))
         || category_words(&o.name).any(|k| k == word)
 }
 
