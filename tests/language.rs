@@ -659,3 +659,45 @@ fn eval_grounding_scores_a_reference_file_and_names_a_bad_line() {
         "{err}"
     );
 }
+
+#[test]
+fn colours_said_after_the_noun_or_by_other_names_find_their_object() {
+    // Supermarket aisle (development scene): five boxes, one of them the blue display shelf
+    // and the grey shopping trolley first along the path; building site: the yellow excavator
+    // among six objects; the living room's chair is the tan box (light brown).
+    let cases = [
+        (
+            "assets/eval/scenes/dev-supermarket.ron",
+            "slow down near the box in blue",
+            "display shelf",
+        ),
+        (
+            "assets/eval/scenes/dev-supermarket.ron",
+            "keep away from the box that is painted blue",
+            "display shelf",
+        ),
+        (
+            "assets/eval/scenes/dev-building-site.ron",
+            "keep away from the thing in yellow",
+            "excavator",
+        ),
+        ("scenes/room.ron", "slow down near the tan box", "chair"),
+        (
+            "assets/eval/scenes/dev-supermarket.ron",
+            "go around the box nearest the start",
+            "shopping trolley",
+        ),
+        (
+            "assets/eval/scenes/dev-building-site.ron",
+            "keep away from the box furthest along",
+            "portable toilet",
+        ),
+    ];
+    for (scene, command, want) in cases {
+        assert_eq!(
+            referred_on(scene, command).as_deref(),
+            Some(want),
+            "{scene}: {command}"
+        );
+    }
+}

@@ -609,6 +609,7 @@ pub const READ_ONLY: &[Phrase] = &[
     rel("like a turtle", Slower, false),
     pred("sped up", Faster),
     pred("sped it up", Faster),
+    pred("loiter", Slower),
     pred("knock it up", Faster),
     pred("kick it up", Faster),
     pred("crank it up", Faster),
@@ -1427,6 +1428,8 @@ struct Stemmed {
     contact_verbs: Vec<String>,
     having_verbs: Vec<String>,
     lean_verbs: Vec<String>,
+    disliked: Vec<String>,
+    passing_negation: Vec<String>,
 }
 
 fn stemmed() -> &'static Stemmed {
@@ -1438,6 +1441,8 @@ fn stemmed() -> &'static Stemmed {
         contact_verbs: stem_list(CONTACT_VERBS),
         having_verbs: stem_list(HAVING_VERBS),
         lean_verbs: stem_list(LEAN_VERBS),
+        disliked: stem_list(DISLIKED),
+        passing_negation: stem_list(PASSING_NEGATION),
     })
 }
 
@@ -2043,7 +2048,8 @@ struct Cue {
 /// The senses found in a command, left to right.
 struct Scan {
     found: Vec<Cue>,
-    negated_from: Option<usize>,
+    /// Whether the last negation reaches the end of the command ("don't forget to …" does not).
+    negation_open: bool,
     strength: f64,
 }
 
@@ -2053,7 +2059,7 @@ fn scan(text: &str) -> Scan {
     let is = |i: usize, list: &[&str]| i < w.len() && list.contains(&w[i].as_str());
     // Table phrases, longest first; `covered[i]` is the phrase over word i.
     let mut phrases: Vec<(usize, usize, &'static Phrase)> = Vec::new();
-    let mut negated_from: Option<usize> = None;
+    let mut negators: Vec<usize> = Vec::new();
     let mut close_negated: Vec<usize> = Vec::new();
     let mut not_next = false;
     let mut too_ends: Vec<usize> = Vec::new();
@@ -2127,7 +2133,7 @@ fn scan(text: &str) -> Scan {
                         }
                         phrases.push((i, i + ws.len(), p))
                     }
-                    Token::Negator => negated_from = negated_from.or(Some(i)),
+                    Token::Negator => negators.push(i),
                     // "too much room" is an amount, not "much closer".
                     Token::Intensity(_) if w[i] == "much" && i > 0 && is(i - 1, TOO) => {}
                     Token::Intensity(s) => {
@@ -2149,6 +2155,28 @@ fn scan(text: &str) -> Scan {
         ..
     } = stemmed();
     let covered = |j: usize| phrases.iter().find(|(a, b, _)| (*a..*b).contains(&j));
+    // "don't forget to slow down", "you won't regret going left", "it's not a bad idea to go
+    // higher": a negation that falls on a predicate of dislike or failure, which introduces
+    // the action, leaves the action as it is; "don't try to rush", "never let it climb" pass
+    // it on. The latest negation before word `a` reaches it unless such a predicate stands
+    // between them ("don't forget not to rush" is slower).
+    let introduces_action = |k: usize| {
+        covered(k).is_none()
+            && dislikes(&w[k], &st[k])
+            && (introduces(&w, k + 1, true)
+                || (k + 1 < w.len()
+                    && covered(k + 1).is_none()
+                    && !w[k + 1].ends_with("ing")
+                    && introduces(&w, k + 2, false)))
+    };
+    let reaches = |a: usize| {
+        negators
+            .iter()
+            .filter(|&&n| n < a)
+            .max()
+            .is_some_and(|&n| !(n + 1..a).any(introduces_action))
+    };
+    let negation_open = reaches(w.len());
     let mut found: Vec<Cue> = Vec::new();
     let mut consumed: Vec<usize> = Vec::new();
     // Quantities a copula describes: a phrase over them says nothing more.
@@ -2258,7 +2286,7 @@ fn scan(text: &str) -> Scan {
         let too = (j > 0 && (is(j - 1, TOO) || is(j - 1, &["so"])))
             || w[j] == "such"
             || (j > 1 && is(j - 2, &["such"]) && is(j - 1, &["a", "an"]));
-        let not_enough = (w[j] == "enough" && negated_from.is_some_and(|n| n < j)) || short_of;
+        let not_enough = (w[j] == "enough" && reaches(j)) || short_of;
         // "we're leaving a huge gap by the cup", "the speed near the cup is high": how much
         // there is, so the other way is wanted.
         // "make sure the pace is low", "i want the gap big": the state asked for, not one
@@ -2282,7 +2310,7 @@ fn scan(text: &str) -> Scan {
             text: format!("{} … {}", w[q.min(j)], w[q.max(j)]),
             complaint,
             described: false,
-            negated: negated_from.is_some_and(|n| n < q.min(j)) && !not_enough,
+            negated: reaches(q.min(j)) && !not_enough,
             stated: too || state,
         });
     }
@@ -2419,7 +2447,7 @@ fn scan(text: &str) -> Scan {
             text: p.text.to_string(),
             complaint,
             described,
-            negated: negated_from.is_some_and(|n| n < a) || close_negated.contains(&a),
+            negated: reaches(a) || close_negated.contains(&a),
             stated: flip_here,
         });
     }
@@ -2446,8 +2474,59 @@ fn scan(text: &str) -> Scan {
     found.sort_by_key(|c| c.at);
     Scan {
         found,
-        negated_from,
+        negation_open,
         strength,
+    }
+}
+
+/// Predicates of dislike or failure that VADER's lexicon does not score ("i don't object to
+/// you moving left", "i don't mind if you hurry").
+const DISLIKED: &[&str] = &["object", "mind"];
+
+/// Words VADER scores as negative whose negation still reaches the action they introduce:
+/// "don't bother slowing down", "never risk getting close", "don't make the mistake of rushing".
+const PASSING_NEGATION: &[&str] = &["bother", "risk", "mistake", "danger", "dare"];
+
+/// Whether a word is a predicate of dislike or failure: negative in VADER's sentiment lexicon
+/// (Hutto & Gilbert, 2014; at least as negative as "forget", so not "hard" or "sorry") or in
+/// [`DISLIKED`], and not a word that negates by itself.
+fn dislikes(word: &str, stem: &str) -> bool {
+    static NEGATIVE: std::sync::OnceLock<std::collections::HashSet<String>> =
+        std::sync::OnceLock::new();
+    let negative = NEGATIVE.get_or_init(|| {
+        vader_sentiment::LEXICON
+            .iter()
+            .filter(|(_, valence)| **valence <= -0.8)
+            .map(|(entry, _)| entry.to_lowercase())
+            .collect()
+    });
+    let lists = stemmed();
+    (negative.contains(word) || lists.disliked.iter().any(|s| s == stem))
+        && !lists.passing_negation.iter().any(|s| s == stem)
+        && !NEGATORS.contains(&word)
+        && !DENIALS.contains(&word)
+        && !CLOSE_NEGATORS.contains(&word)
+}
+
+/// Whether word `at` introduces an action after a predicate: "to" before a verb ("forget to
+/// slow down", not "fall to the left"), "if" / "when" ("complain if you …"), a preposition
+/// before an -ing form or a subject ("worry about going", "object to you moving"), or, right
+/// after the predicate, an -ing form itself ("regret moving").
+fn introduces(w: &[String], at: usize, right_after: bool) -> bool {
+    let next = w.get(at + 1).map(String::as_str);
+    match w.get(at).map(String::as_str) {
+        // "not opposed to a faster pace", but not "crash to the left".
+        Some("to") => next.is_some_and(|x| {
+            !(is_determiner(x) || matches!(x, "a" | "an"))
+                || w.get(at + 2)
+                    .is_some_and(|y| !SIDES.iter().any(|(side, _)| side == y))
+        }),
+        Some("if" | "when") => true,
+        Some("about" | "of" | "in" | "with" | "from" | "for") => next.is_some_and(|x| {
+            x.ends_with("ing") || matches!(x, "you" | "it" | "me" | "us" | "the" | "a" | "an")
+        }),
+        Some(x) => right_after && x.ends_with("ing"),
+        None => false,
     }
 }
 
@@ -2705,9 +2784,10 @@ pub fn strength(text: &str) -> f64 {
     scan(text).strength
 }
 
-/// Whether the command has a negation.
+/// Whether the command has a negation that reaches what it asks ("don't rush", not "don't
+/// forget to rush").
 pub fn negated(text: &str) -> bool {
-    scan(text).negated_from.is_some()
+    scan(text).negation_open
 }
 
 fn pick<'a>(rng: &mut impl Rng, list: &'a [&'a str]) -> &'a str {

@@ -72,6 +72,30 @@ pub fn is_colour_word(word: &str) -> bool {
     PALETTE.iter().any(|names| names.contains(&word))
 }
 
+/// The palette's name for a colour word it lacks: a CSS named colour ("navy" is blue, "crimson"
+/// red, "tan" a light brown), `None` for a palette word or a word that names no colour.
+pub fn palette_name(word: &str) -> Option<&'static str> {
+    static NAMED: std::sync::OnceLock<std::collections::HashMap<String, [u8; 3]>> =
+        std::sync::OnceLock::new();
+    // The names only: `csscolorparser::parse` also reads hex, where "bad" and "face" are colours.
+    let named = NAMED.get_or_init(|| {
+        csscolorparser::NAMED_COLORS
+            .entries()
+            .map(|(name, rgb)| (name.as_str().to_ascii_lowercase(), *rgb))
+            .collect()
+    });
+    if is_colour_word(word) {
+        return None;
+    }
+    let rgb = named.get(word)?.map(|c| f32::from(c) / 255.0);
+    colour_names(rgb).first().copied()
+}
+
+/// Whether `word` names a colour, in the palette or as a CSS colour name.
+pub fn names_a_colour(word: &str) -> bool {
+    is_colour_word(word) || palette_name(word).is_some()
+}
+
 /// Shape nouns of a collision shape.
 pub fn shape_words(shape: &Shape) -> &'static [&'static str] {
     match *shape {
@@ -509,6 +533,17 @@ const PLACE_AFTER: &[(&[&str], Place)] = &[
     (&["farthest", "right"], Place::Right),
     (&["furthest", "back"], Place::Back),
     (&["furthest", "forward"], Place::Front),
+    (&["nearest", "to", "the", "start"], Place::First),
+    (&["closest", "to", "the", "start"], Place::First),
+    (&["nearest", "the", "start"], Place::First),
+    (&["closest", "the", "start"], Place::First),
+    (&["nearest", "the", "beginning"], Place::First),
+    (&["nearest", "to", "the", "end"], Place::Last),
+    (&["closest", "to", "the", "end"], Place::Last),
+    (&["nearest", "the", "end"], Place::Last),
+    (&["closest", "the", "end"], Place::Last),
+    (&["furthest", "along"], Place::Last),
+    (&["farthest", "along"], Place::Last),
     (&["furthest", "away"], Place::Farthest),
     (&["farthest", "away"], Place::Farthest),
     (&["in", "front"], Place::Front),
@@ -641,6 +676,23 @@ mod tests {
         assert_eq!(colour_names([0.75, 0.75, 0.8])[0], "grey");
         assert_eq!(colour_names([1.0, 1.0, 1.0])[0], "white");
         assert_eq!(colour_names([0.9, 0.8, 0.1])[0], "yellow");
+    }
+
+    #[test]
+    fn colour_words_the_palette_lacks_are_named_by_what_they_look_like() {
+        assert_eq!(palette_name("navy"), Some("blue"));
+        // Tan is named as the palette names a light brown (a tan chair, 0.7 0.5 0.3).
+        assert_eq!(
+            palette_name("tan"),
+            colour_names([0.7, 0.5, 0.3]).first().copied()
+        );
+        assert_eq!(palette_name("crimson"), Some("red"));
+        assert_eq!(palette_name("gold"), Some("yellow"));
+        // Palette words and words that name no colour have none.
+        assert_eq!(palette_name("red"), None);
+        assert_eq!(palette_name("box"), None);
+        assert_eq!(palette_name("bad"), None);
+        assert!(names_a_colour("navy") && names_a_colour("red") && !names_a_colour("box"));
     }
 
     #[test]

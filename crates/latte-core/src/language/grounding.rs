@@ -86,6 +86,13 @@ const PHRASE_ENDS: &[&str] = &[
     "lots", "extra", "no",
 ];
 
+/// Words between a noun and a colour said after it ("the box in red", "the man wearing
+/// orange", "the one that's painted blue").
+const COLOUR_LINKS: &[&str] = &[
+    "in", "wearing", "dressed", "painted", "coloured", "colored", "that", "thats", "which", "is",
+    "all", "a", "an", "mostly",
+];
+
 /// The noun phrases of a command: up to three words after each "the", "that", "this",
 /// "those", "these", "my" or "our", ending at punctuation or a word of `PHRASE_ENDS` ("keep away from the red box
 /// please" → "red box").
@@ -114,8 +121,46 @@ pub fn reference_phrases(command: &str) -> Vec<String> {
             ];
             // "the speed", "the gap", "the front": what the command changes, not an object.
             let quantity = phrase.len() == 1 && crate::lexicon::is_quantity_or_side(phrase[0]);
-            if !quantity && !phrase.iter().all(|w| generic.contains(w)) {
-                out.push(phrase.join(" "));
+            if quantity || phrase.is_empty() {
+                continue;
+            }
+            // "the thing in yellow", "the man wearing orange", "the box that's painted red":
+            // a colour said after the noun is the same as before it (and says more than the
+            // noun alone, which fits every box).
+            let after = &w[i + 1 + phrase.len()..];
+            let said_after = after
+                .iter()
+                .take(4)
+                .position(|x| super::describe::names_a_colour(x))
+                .filter(|&k| {
+                    k > 0
+                        && after[..k]
+                            .iter()
+                            .all(|x| COLOUR_LINKS.contains(&x.as_str()))
+                });
+            let mut described = phrase.clone();
+            if let Some(k) = said_after {
+                described.insert(0, after[k].as_str());
+            }
+            // "the tan box", "the navy one": a colour the palette lacks, also by the palette's
+            // name for it (before a noun only: "the tomato" is no colour).
+            let last = described.len() - 1;
+            let renamed: Vec<&str> = described
+                .iter()
+                .enumerate()
+                .map(|(k, x)| match super::describe::palette_name(x) {
+                    Some(name) if k < last => name,
+                    _ => x,
+                })
+                .collect();
+            for variant in [described, renamed] {
+                if variant.iter().all(|w| generic.contains(w)) {
+                    continue;
+                }
+                let variant = variant.join(" ");
+                if !out.contains(&variant) {
+                    out.push(variant);
+                }
             }
         }
     }

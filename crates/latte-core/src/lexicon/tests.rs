@@ -890,3 +890,31 @@ fn leave_to_act_reads_as_the_act() {
     ];
     assert_reads(cases);
 }
+
+#[test]
+fn a_negation_on_a_predicate_of_dislike_leaves_the_action_as_it_is() {
+    let cases: &[(&str, bool, Sense)] = &[
+        // The negation falls on "fail", "regret", "object", "mind", "feel bad", "shy":
+        // what they introduce is asked for.
+        ("never fail to keep clear of the cup", true, Away),
+        ("you won't regret going faster", false, Faster),
+        ("i don't object to you moving left", false, LEFT),
+        ("i don't object to a slower pace", false, Slower),
+        ("i don't mind if you hurry up", false, Faster),
+        ("don't feel bad about drifting right", false, RIGHT),
+        ("don't be shy about getting near the cup", true, Toward),
+        ("you shouldn't be lazy about going fast", false, Faster),
+        // A negation of the action itself, after the predicate, still counts.
+        ("you won't regret not rushing", false, Slower),
+        // Verbs of trying, needing, letting, bothering and risking pass the negation on.
+        ("do not attempt to go higher", false, DOWN),
+        ("you don't need to go so slowly", false, Faster),
+        ("never let it get close to the cup", true, Away),
+        ("don't bother slowing down", false, Faster),
+        ("never risk getting close to the cup", true, Away),
+        // A negative word that is no predicate of the action changes nothing.
+        ("don't go dangerously close to the cup", true, Away),
+        ("don't crash to the left", false, RIGHT),
+    ];
+    assert_reads(cases);
+}
