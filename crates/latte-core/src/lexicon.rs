@@ -2160,21 +2160,28 @@ fn scan(text: &str) -> Scan {
     // the action, leaves the action as it is; "don't try to rush", "never let it climb" pass
     // it on. The latest negation before word `a` reaches it unless such a predicate stands
     // between them ("don't forget not to rush" is slower).
-    let introduces_action = |k: usize| {
+    // The word that introduces the action is no phrase's ("never veer to port"), and a verb of
+    // motion is the action itself.
+    let stops_negation = |k: usize| {
         covered(k).is_none()
-            && dislikes(&w[k], &st[k])
-            && (introduces(&w, k + 1, true)
+            && ![MOTION_VERBS, SPEED_VERBS, DIRECTION_VERBS]
+                .iter()
+                .any(|verbs| verbs.contains(&st[k].as_str()))
+            && ((introduces(&w, k + 1, true)
+                && (covered(k + 1).is_none() || w[k + 1].ends_with("ing")))
                 || (k + 1 < w.len()
                     && covered(k + 1).is_none()
+                    && covered(k + 2).is_none()
                     && !w[k + 1].ends_with("ing")
                     && introduces(&w, k + 2, false)))
+            && dislikes(&w[k], &st[k], verb_position(&w, k))
     };
     let reaches = |a: usize| {
         negators
             .iter()
             .filter(|&&n| n < a)
             .max()
-            .is_some_and(|&n| !(n + 1..a).any(introduces_action))
+            .is_some_and(|&n| !(n + 1..a).any(stops_negation))
     };
     let negation_open = reaches(w.len());
     let mut found: Vec<Cue> = Vec::new();
@@ -2489,23 +2496,80 @@ const PASSING_NEGATION: &[&str] = &["bother", "risk", "mistake", "danger", "dare
 
 /// Whether a word is a predicate of dislike or failure: negative in VADER's sentiment lexicon
 /// (Hutto & Gilbert, 2014; at least as negative as "forget", so not "hard" or "sorry") or in
-/// [`DISLIKED`], and not a word that negates by itself.
-fn dislikes(word: &str, stem: &str) -> bool {
-    static NEGATIVE: std::sync::OnceLock<std::collections::HashSet<String>> =
+/// [`DISLIKED`]; a word VADER does not score, by the words of its commonest sense in WordNet
+/// ("averse": disinclined, reluctant, …); and not a word that negates by itself.
+fn dislikes(word: &str, stem: &str, verb_first: bool) -> bool {
+    static VALENCE: std::sync::OnceLock<std::collections::HashMap<String, f64>> =
         std::sync::OnceLock::new();
-    let negative = NEGATIVE.get_or_init(|| {
+    let valence = VALENCE.get_or_init(|| {
         vader_sentiment::LEXICON
             .iter()
-            .filter(|(_, valence)| **valence <= -0.8)
-            .map(|(entry, _)| entry.to_lowercase())
+            .map(|(entry, v)| (entry.to_lowercase(), *v))
             .collect()
     });
+    let negative = |w: &str| valence.get(w).is_some_and(|v| *v <= NEGATIVE_VALENCE);
     let lists = stemmed();
-    (negative.contains(word) || lists.disliked.iter().any(|s| s == stem))
+    let by_wordnet = || {
+        let related = predicate_words(word, verb_first);
+        let said = |sign: f64| {
+            related
+                .iter()
+                .filter(|w| {
+                    valence
+                        .get(w.as_str())
+                        .is_some_and(|v| v * sign >= -NEGATIVE_VALENCE)
+                })
+                .count()
+        };
+        said(-1.0) > said(1.0)
+    };
+    let disliked = negative(word)
+        || lists.disliked.iter().any(|s| s == stem)
+        || (!valence.contains_key(word) && by_wordnet());
+    disliked
         && !lists.passing_negation.iter().any(|s| s == stem)
         && !NEGATORS.contains(&word)
         && !DENIALS.contains(&word)
         && !CLOSE_NEGATORS.contains(&word)
+}
+
+/// Whether word `k` stands where a verb does: in -ing ("stop trying to"), or right after a
+/// negated auxiliary ("don't resist", "you won't regret", "do not attempt"); after a negated
+/// copula it is an adjective ("i'm not opposed", "don't be wary").
+fn verb_position(w: &[String], k: usize) -> bool {
+    const NEGATED_AUXILIARIES: &[&str] = &[
+        "dont", "doesnt", "didnt", "never", "wont", "cant", "cannot", "shouldnt", "mustnt",
+        "wouldnt", "couldnt", "stop", "quit",
+    ];
+    const AUXILIARIES: &[&str] = &[
+        "do", "does", "did", "will", "would", "should", "could", "can", "must",
+    ];
+    let at = |back: usize| (k >= back).then(|| w[k - back].as_str()).unwrap_or("");
+    w[k].ends_with("ing")
+        || NEGATED_AUXILIARIES.contains(&at(1))
+        || (at(1) == "not" && AUXILIARIES.contains(&at(2)))
+}
+
+/// How negative a VADER valence is to count as dislike ("forget" is −0.9, "hard" −0.4).
+const NEGATIVE_VALENCE: f64 = -0.8;
+
+/// WordNet's words for a predicate (see `Thesaurus::predicate_words`), looked up once.
+fn predicate_words(word: &str, verb_first: bool) -> Vec<String> {
+    static SEEN: std::sync::OnceLock<
+        std::sync::Mutex<std::collections::HashMap<String, Vec<String>>>,
+    > = std::sync::OnceLock::new();
+    let seen = SEEN.get_or_init(Default::default);
+    let key = format!("{word} {verb_first}");
+    if let Some(words) = seen.lock().ok().and_then(|s| s.get(&key).cloned()) {
+        return words;
+    }
+    let words = crate::language::thesaurus::Thesaurus::shared()
+        .map(|t| t.predicate_words(word, verb_first))
+        .unwrap_or_default();
+    if let Ok(mut s) = seen.lock() {
+        s.insert(key, words.clone());
+    }
+    words
 }
 
 /// Whether word `at` introduces an action after a predicate: "to" before a verb ("forget to

@@ -81,19 +81,21 @@ struct Node {
     physical: bool,
 }
 
-/// WordNet's noun files: the index (lemma → synset offsets) in memory, the data file as bytes,
-/// parsed synset by synset (a synset's offset is its byte offset in `data.noun`).
-struct Nouns {
+/// WordNet's files for one part of speech: the index (lemma → synset offsets, commonest sense
+/// first) in memory, the data file as bytes, parsed synset by synset (a synset's offset is its
+/// byte offset in `data.noun`, `data.adj`, `data.verb`).
+struct WordFiles {
     index: HashMap<String, Vec<u32>>,
     data: Vec<u8>,
 }
 
-impl Nouns {
-    fn open(dir: &Path) -> Result<Self> {
-        let index_path = dir.join("index.noun");
+impl WordFiles {
+    /// Opens WordNet's files for one part of speech: `noun`, `adj` or `verb`.
+    fn open(dir: &Path, part: &str) -> Result<Self> {
+        let index_path = dir.join(format!("index.{part}"));
         let index_text = std::fs::read_to_string(&index_path)
             .with_context(|| format!("cannot read {}", index_path.display()))?;
-        let data_path = dir.join("data.noun");
+        let data_path = dir.join(format!("data.{part}"));
         let data = std::fs::read(&data_path)
             .with_context(|| format!("cannot read {}", data_path.display()))?;
         let mut index = HashMap::new();
@@ -117,11 +119,52 @@ impl Nouns {
         }
         if index.is_empty() {
             bail!(
-                "{} lists no nouns: not a WordNet index",
+                "{} lists no words: not a WordNet index",
                 index_path.display()
             );
         }
         Ok(Self { index, data })
+    }
+
+    /// The lemmas of the synset at `offset` and of the synsets its similar-to pointers (`&`,
+    /// adjectives) lead to.
+    fn lemmas_and_similar(&self, offset: u32) -> Vec<String> {
+        let Some((mut lemmas, _, _)) = self.synset(offset) else {
+            return Vec::new();
+        };
+        for similar in self.pointers(offset, "&") {
+            if let Some((more, _, _)) = self.synset(similar) {
+                lemmas.extend(more);
+            }
+        }
+        lemmas
+    }
+
+    /// The targets of the synset's pointers with `symbol`.
+    fn pointers(&self, offset: u32, symbol: &str) -> Vec<u32> {
+        let Some(rest) = self.data.get(offset as usize..) else {
+            return Vec::new();
+        };
+        let line = &rest[..rest.iter().position(|&b| b == b'\n').unwrap_or(rest.len())];
+        let Ok(line) = std::str::from_utf8(line) else {
+            return Vec::new();
+        };
+        let f: Vec<&str> = line
+            .split_once(" | ")
+            .map_or(line, |(fields, _)| fields)
+            .split_ascii_whitespace()
+            .collect();
+        let Some(words) = f.get(3).and_then(|w| usize::from_str_radix(w, 16).ok()) else {
+            return Vec::new();
+        };
+        let at = 4 + 2 * words;
+        let count: usize = f.get(at).and_then(|c| c.parse().ok()).unwrap_or(0);
+        (0..count)
+            .filter_map(|i| {
+                let p = f.get(at + 1 + 4 * i..at + 5 + 4 * i)?;
+                (p[0] == symbol).then(|| p[1].parse().ok())?
+            })
+            .collect()
     }
 
     /// The synset at `offset`: its lemmas, noun hypernyms (`@`, `@i`) and gloss; `None` when
@@ -175,16 +218,18 @@ struct Graph {
 pub struct Thesaurus {
     /// The directory the files were read from.
     dir: PathBuf,
-    nouns: Nouns,
+    nouns: WordFiles,
     /// Irregular plurals ("mice" → "mouse"), from `noun.exc`.
     exceptions: HashMap<String, String>,
     graph: Mutex<Graph>,
+    /// Adjectives and verbs, read when first asked for (see [`Thesaurus::predicate_words`]).
+    predicates: OnceLock<Vec<(WordFiles, HashMap<String, String>)>>,
 }
 
 impl Thesaurus {
     /// Opens the WordNet database in `dir` (the directory of `index.noun` and `data.noun`).
     pub fn open(dir: &Path) -> Result<Self> {
-        let nouns = Nouns::open(dir)?;
+        let nouns = WordFiles::open(dir, "noun")?;
         let exceptions = std::fs::read_to_string(dir.join("noun.exc"))
             .unwrap_or_default()
             .lines()
@@ -198,7 +243,68 @@ impl Thesaurus {
             nouns,
             exceptions,
             graph: Mutex::new(Graph::default()),
+            predicates: OnceLock::new(),
         })
+    }
+
+    /// The words of a predicate's commonest sense, with the adjectives WordNet calls similar
+    /// ("averse": disinclined, loath, reluctant, …), from its base forms ("resisting" is also
+    /// "resist", "shrank" "shrink"): as a verb when `verb_first` and WordNet has the verb ("stop
+    /// trying to": try, not the adjective "trying", hard to endure), else as an adjective;
+    /// empty when the word is not in WordNet or the adjective and verb files are missing.
+    pub fn predicate_words(&self, word: &str, verb_first: bool) -> Vec<String> {
+        let parts = self.predicates.get_or_init(|| {
+            ["adj", "verb"]
+                .iter()
+                .filter_map(|part| {
+                    let files = WordFiles::open(&self.dir, part).ok()?;
+                    let exceptions = std::fs::read_to_string(self.dir.join(format!("{part}.exc")))
+                        .unwrap_or_default()
+                        .lines()
+                        .filter_map(|l| {
+                            let mut w = l.split_whitespace();
+                            Some((w.next()?.to_string(), w.next()?.to_string()))
+                        })
+                        .collect();
+                    Some((files, exceptions))
+                })
+                .collect()
+        });
+        let mut out: Vec<String> = Vec::new();
+        let order: Vec<&(WordFiles, HashMap<String, String>)> = if verb_first {
+            parts.iter().rev().collect()
+        } else {
+            parts.iter().collect()
+        };
+        for (files, exceptions) in order {
+            let mut forms = vec![word.to_string()];
+            forms.extend(exceptions.get(word).cloned());
+            for (suffix, base) in [
+                ("ing", ""),
+                ("ing", "e"),
+                ("ed", ""),
+                ("ed", "e"),
+                ("d", ""),
+                ("s", ""),
+            ] {
+                if let Some(stem) = word.strip_suffix(suffix).filter(|s| s.len() >= 3) {
+                    forms.push(format!("{stem}{base}"));
+                }
+            }
+            if let Some(&first) = forms
+                .iter()
+                .find_map(|f| files.index.get(f))
+                .and_then(|o| o.first())
+            {
+                for lemma in files.lemmas_and_similar(first) {
+                    if lemma != word && !out.contains(&lemma) {
+                        out.push(lemma);
+                    }
+                }
+                break;
+            }
+        }
+        out
     }
 
     /// The directory the dictionary was read from.
@@ -478,6 +584,24 @@ mod tests {
         Thesaurus::shared().expect(
             "WordNet not found: install Debian's wordnet-base (see README) or set LATTE_WORDNET",
         )
+    }
+
+    #[test]
+    fn a_predicate_is_said_with_the_words_of_its_commonest_sense() {
+        let t = thesaurus();
+        assert!(
+            t.predicate_words("loath", false)
+                .contains(&"reluctant".to_string())
+        );
+        // An adjective where no verb is; a verb from its -ing form.
+        assert!(t.predicate_words("wary", true).contains(&"shy".to_string()));
+        let resisting = t.predicate_words("resisting", true);
+        assert!(resisting.contains(&"refuse".to_string()), "{resisting:?}");
+        // "trying" as a verb is "try" (attempt), not the adjective (hard to endure).
+        let trying = t.predicate_words("trying", true);
+        assert!(trying.contains(&"attempt".to_string()), "{trying:?}");
+        assert!(!trying.contains(&"trying".to_string()));
+        assert!(t.predicate_words("xqzzy", false).is_empty());
     }
 
     #[test]

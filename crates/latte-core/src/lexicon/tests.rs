@@ -918,3 +918,22 @@ fn a_negation_on_a_predicate_of_dislike_leaves_the_action_as_it_is() {
     ];
     assert_reads(cases);
 }
+
+#[test]
+fn a_predicate_the_sentiment_lexicon_lacks_is_read_through_wordnet() {
+    // VADER scores none of "loath", "wary", "resist"; WordNet's words for them ("reluctant",
+    // "shy", "refuse") it scores as negative. WordNet is a test dependency (see the README).
+    assert!(
+        crate::language::thesaurus::Thesaurus::shared().is_some(),
+        "WordNet not found"
+    );
+    let cases: &[(&str, bool, Sense)] = &[
+        ("i'm not loath to move left", false, LEFT),
+        ("don't be wary of getting close to the cup", true, Toward),
+        ("don't resist speeding up", false, Faster),
+        // Verbs that pass a negation on are still read as before.
+        ("don't plan on going fast", false, Slower),
+        ("do not attempt to go higher", false, DOWN),
+    ];
+    assert_reads(cases);
+}
