@@ -389,19 +389,25 @@ impl Admissible {
             }
         }
         alphas[0] = 0.0;
+        // An original waypoint outside the admissible region stays where it is (no step from
+        // it is known to be safe); its speed still follows the edit, within the limits, unless
+        // the original speed is what is outside them ("slow down near the shed" where the path
+        // already grazes the shed's clearance still slows down there).
         let mut original_bad = vec![false; n];
+        let mut speed_bad = vec![false; n];
         for i in 0..n {
             let o = original.waypoints[i];
             let v = self.position_violations(o.position);
-            if !v.is_empty() || !self.speed_ok(o.speed) {
+            speed_bad[i] = !self.speed_ok(o.speed);
+            if !v.is_empty() || speed_bad[i] {
                 original_bad[i] = true;
-                let why = if v.is_empty() {
-                    "speed outside the limits".to_string()
+                let (why, kept) = if v.is_empty() {
+                    ("speed outside the limits".to_string(), "kept as it is")
                 } else {
-                    v.join(", ")
+                    (v.join(", "), "kept where it is")
                 };
                 warnings.push(format!(
-                    "original waypoint {i} is not admissible ({why}); kept as it is"
+                    "original waypoint {i} is not admissible ({why}); {kept}"
                 ));
             }
         }
@@ -477,7 +483,7 @@ impl Admissible {
                 continue;
             }
             let p = at(i, alphas[i], &target);
-            let v = if original_bad[i] {
+            let v = if speed_bad[i] {
                 o.speed
             } else {
                 target[i].speed.clamp(

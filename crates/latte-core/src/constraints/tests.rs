@@ -100,6 +100,33 @@ fn original_violations_are_kept_and_warned() {
 }
 
 #[test]
+fn a_waypoint_inside_a_clearance_stays_in_place_but_takes_the_new_speed() {
+    // The path runs through the ball's clearance; slowing down there (and moving the waypoint)
+    // keeps the waypoint where it is and slows it, within the limits.
+    let s = scene(
+        vec![object(
+            "ball",
+            [0.0, 0.0, 0.5],
+            Shape::Sphere { radius: 0.1 },
+        )],
+        Platform::Drone { min_altitude: 0.0 },
+    );
+    let k = Admissible::from_scene(&s);
+    let original = line([-0.5, 0.0, 0.5], [0.5, 0.0, 0.5], 11, 0.5);
+    let mut predicted = original.clone();
+    predicted.waypoints[5].position[2] += 0.05;
+    predicted.waypoints[5].speed = 0.2;
+    predicted.waypoints[6].speed = -1.0;
+    let out = k.satisfy(&original, &predicted);
+    let w = out.trajectory.waypoints[5];
+    assert_eq!(w.position, original.waypoints[5].position);
+    assert_eq!(w.speed, 0.2);
+    assert!(out.adjusted.contains(&5));
+    // A speed past the limits is clamped there too (the minimum is 0).
+    assert_eq!(out.trajectory.waypoints[6].speed, 0.0);
+}
+
+#[test]
 fn speed_is_clamped_to_the_limits() {
     let s = scene(vec![], Platform::Drone { min_altitude: 0.0 });
     let k = Admissible::from_scene(&s);
