@@ -2509,19 +2509,15 @@ fn dislikes(word: &str, stem: &str, verb_first: bool) -> bool {
     });
     let negative = |w: &str| valence.get(w).is_some_and(|v| *v <= NEGATIVE_VALENCE);
     let lists = stemmed();
+    // More of its WordNet words negative than positive.
     let by_wordnet = || {
-        let related = predicate_words(word, verb_first);
-        let said = |sign: f64| {
-            related
-                .iter()
-                .filter(|w| {
-                    valence
-                        .get(w.as_str())
-                        .is_some_and(|v| v * sign >= -NEGATIVE_VALENCE)
-                })
-                .count()
-        };
-        said(-1.0) > said(1.0)
+        let scores: Vec<f64> = predicate_words(word, verb_first)
+            .iter()
+            .filter_map(|w| valence.get(w.as_str()).copied())
+            .collect();
+        let negatives = scores.iter().filter(|&&v| v <= NEGATIVE_VALENCE).count();
+        let positives = scores.iter().filter(|&&v| v >= -NEGATIVE_VALENCE).count();
+        negatives > positives
     };
     let disliked = negative(word)
         || lists.disliked.iter().any(|s| s == stem)

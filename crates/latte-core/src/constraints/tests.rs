@@ -37,6 +37,14 @@ fn object(name: &str, p: [f64; 3], shape: Shape) -> SceneObject {
     }
 }
 
+/// A drone's scene with one ball of radius 0.1 at `centre`.
+fn ball_at(centre: [f64; 3]) -> Scene {
+    scene(
+        vec![object("ball", centre, Shape::Sphere { radius: 0.1 })],
+        Platform::Drone { min_altitude: 0.0 },
+    )
+}
+
 fn line(a: [f64; 3], b: [f64; 3], n: usize, v: f64) -> Trajectory {
     Trajectory::from_rows((0..n).map(|i| {
         let t = i as f64 / (n - 1) as f64;
@@ -80,14 +88,7 @@ fn prediction_through_an_obstacle_stops_at_its_clearance() {
 
 #[test]
 fn original_violations_are_kept_and_warned() {
-    let s = scene(
-        vec![object(
-            "ball",
-            [0.0, 0.0, 0.5],
-            Shape::Sphere { radius: 0.1 },
-        )],
-        Platform::Drone { min_altitude: 0.0 },
-    );
+    let s = ball_at([0.0, 0.0, 0.5]);
     let k = Admissible::from_scene(&s);
     let original = line([-0.5, 0.0, 0.5], [0.5, 0.0, 0.5], 11, 0.5);
     let out = k.satisfy(&original, &original);
@@ -103,14 +104,7 @@ fn original_violations_are_kept_and_warned() {
 fn a_waypoint_inside_a_clearance_stays_in_place_but_takes_the_new_speed() {
     // The path runs through the ball's clearance; slowing down there (and moving the waypoint)
     // keeps the waypoint where it is and slows it, within the limits.
-    let s = scene(
-        vec![object(
-            "ball",
-            [0.0, 0.0, 0.5],
-            Shape::Sphere { radius: 0.1 },
-        )],
-        Platform::Drone { min_altitude: 0.0 },
-    );
+    let s = ball_at([0.0, 0.0, 0.5]);
     let k = Admissible::from_scene(&s);
     let original = line([-0.5, 0.0, 0.5], [0.5, 0.0, 0.5], 11, 0.5);
     let mut predicted = original.clone();
@@ -311,14 +305,7 @@ proptest! {
 
 #[test]
 fn fully_admissible_prediction_is_returned_unchanged() {
-    let s = scene(
-        vec![object(
-            "ball",
-            [0.0, 0.6, 0.5],
-            Shape::Sphere { radius: 0.1 },
-        )],
-        Platform::Drone { min_altitude: 0.0 },
-    );
+    let s = ball_at([0.0, 0.6, 0.5]);
     let k = Admissible::from_scene(&s);
     let original = line([-0.5, 0.0, 0.5], [0.5, 0.0, 0.5], 11, 0.5);
     let mut predicted = original.clone();
