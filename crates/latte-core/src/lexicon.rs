@@ -2159,9 +2159,8 @@ fn scan(text: &str) -> Scan {
     // higher": a negation that falls on a predicate of dislike or failure, which introduces
     // the action, leaves the action as it is; "don't try to rush", "never let it climb" pass
     // it on. The latest negation before word `a` reaches it unless such a predicate stands
-    // between them ("don't forget not to rush" is slower).
-    // The word that introduces the action is no phrase's ("never veer to port"), and a verb of
-    // motion is the action itself.
+    // between them ("don't forget not to rush" is slower). The word that introduces the action
+    // is no phrase's ("never veer to port"), and a verb of motion is the action itself.
     let stops_negation = |k: usize| {
         covered(k).is_none()
             && ![MOTION_VERBS, SPEED_VERBS, DIRECTION_VERBS]
@@ -2551,11 +2550,10 @@ const NEGATIVE_VALENCE: f64 = -0.8;
 
 /// WordNet's words for a predicate (see `Thesaurus::predicate_words`), looked up once.
 fn predicate_words(word: &str, verb_first: bool) -> Vec<String> {
-    static SEEN: std::sync::OnceLock<
-        std::sync::Mutex<std::collections::HashMap<String, Vec<String>>>,
-    > = std::sync::OnceLock::new();
+    type Seen = std::collections::HashMap<(String, bool), Vec<String>>;
+    static SEEN: std::sync::OnceLock<std::sync::Mutex<Seen>> = std::sync::OnceLock::new();
     let seen = SEEN.get_or_init(Default::default);
-    let key = format!("{word} {verb_first}");
+    let key = (word.to_string(), verb_first);
     if let Some(words) = seen.lock().ok().and_then(|s| s.get(&key).cloned()) {
         return words;
     }

@@ -132,7 +132,11 @@ impl WordFiles {
         let Some((mut lemmas, _, _)) = self.synset(offset) else {
             return Vec::new();
         };
-        for similar in self.pointers(offset, "&") {
+        let similar = self
+            .line(offset)
+            .and_then(|(f, _)| Self::pointers(&f, |p| p[0] == "&"))
+            .map_or(Vec::new(), |(_, targets)| targets);
+        for similar in similar {
             if let Some((more, _, _)) = self.synset(similar) {
                 lemmas.extend(more);
             }
@@ -140,58 +144,73 @@ impl WordFiles {
         lemmas
     }
 
-    /// The targets of the synset's pointers with `symbol`.
-    fn pointers(&self, offset: u32, symbol: &str) -> Vec<u32> {
-        let Some(rest) = self.data.get(offset as usize..) else {
-            return Vec::new();
-        };
-        let line = &rest[..rest.iter().position(|&b| b == b'\n').unwrap_or(rest.len())];
-        let Ok(line) = std::str::from_utf8(line) else {
-            return Vec::new();
-        };
-        let f: Vec<&str> = line
-            .split_once(" | ")
-            .map_or(line, |(fields, _)| fields)
-            .split_ascii_whitespace()
-            .collect();
-        let Some(words) = f.get(3).and_then(|w| usize::from_str_radix(w, 16).ok()) else {
-            return Vec::new();
-        };
-        let at = 4 + 2 * words;
-        let count: usize = f.get(at).and_then(|c| c.parse().ok()).unwrap_or(0);
-        (0..count)
-            .filter_map(|i| {
-                let p = f.get(at + 1 + 4 * i..at + 5 + 4 * i)?;
-                (p[0] == symbol).then(|| p[1].parse().ok())?
-            })
-            .collect()
-    }
-
-    /// The synset at `offset`: its lemmas, noun hypernyms (`@`, `@i`) and gloss; `None` when
-    /// the line is not a synset.
-    fn synset(&self, offset: u32) -> Option<(Vec<String>, Vec<u32>, &str)> {
+    /// The fields of the synset line at `offset` (up to the gloss) and its gloss; `None` when
+    /// the line there is not that synset's.
+    fn line(&self, offset: u32) -> Option<(Vec<&str>, &str)> {
         let rest = self.data.get(offset as usize..)?;
         let line = &rest[..rest.iter().position(|&b| b == b'\n').unwrap_or(rest.len())];
         let line = std::str::from_utf8(line).ok()?;
         let (fields, gloss) = line.split_once(" | ").unwrap_or((line, ""));
         let f: Vec<&str> = fields.split_ascii_whitespace().collect();
-        if f.first()?.parse::<u32>().ok()? != offset {
-            return None;
-        }
+        (f.first()?.parse::<u32>().ok()? == offset).then_some((f, gloss))
+    }
+
+    /// The synset's lemma count and the targets of its pointers that `keep` accepts (each
+    /// pointer as `[symbol, offset, pos, source/target]`).
+    fn pointers(f: &[&str], keep: impl Fn(&[&str]) -> bool) -> Option<(usize, Vec<u32>)> {
         let words = usize::from_str_radix(f.get(3)?, 16).ok()?;
+        let at = 4 + 2 * words;
+        let count: usize = f.get(at)?.parse().ok()?;
+        let targets = (0..count)
+            .filter_map(|i| {
+                let p = f.get(at + 1 + 4 * i..at + 5 + 4 * i)?;
+                keep(p).then(|| p[1].parse().ok())?
+            })
+            .collect();
+        Some((words, targets))
+    }
+
+    /// The synset at `offset`: its lemmas, noun hypernyms (`@`, `@i`) and gloss; `None` when
+    /// the line is not a synset.
+    fn synset(&self, offset: u32) -> Option<(Vec<String>, Vec<u32>, &str)> {
+        let (f, gloss) = self.line(offset)?;
+        let (words, hypernyms) = Self::pointers(&f, |p| matches!(p[0], "@" | "@i") && p[2] == "n")?;
         let lemmas = (0..words)
             .map(|i| f.get(4 + 2 * i).map(|w| clean_lemma(w)))
             .collect::<Option<Vec<_>>>()?;
-        let at = 4 + 2 * words;
-        let pointers: usize = f.get(at)?.parse().ok()?;
-        let hypernyms = (0..pointers)
-            .filter_map(|i| {
-                let p = f.get(at + 1 + 4 * i..at + 5 + 4 * i)?;
-                (matches!(p[0], "@" | "@i") && p[2] == "n").then(|| p[1].parse().ok())?
-            })
-            .collect();
         Some((lemmas, hypernyms, gloss.trim()))
     }
+}
+
+/// A part of speech's irregular forms ("mice" → "mouse", "shrank" → "shrink") from
+/// `{part}.exc`, underscores as spaces; empty when the file is missing.
+fn exceptions(dir: &Path, part: &str) -> HashMap<String, String> {
+    std::fs::read_to_string(dir.join(format!("{part}.exc")))
+        .unwrap_or_default()
+        .lines()
+        .filter_map(|l| {
+            let mut w = l.split_whitespace();
+            Some((w.next()?.replace('_', " "), w.next()?.replace('_', " ")))
+        })
+        .collect()
+}
+
+/// `word` itself, its irregular base form, and the bases of suffix `rules` (suffix, ending)
+/// that leave a stem of at least `min_stem` letters, in that order.
+fn base_forms(
+    word: &str,
+    exceptions: &HashMap<String, String>,
+    rules: &[(&str, &str)],
+    min_stem: usize,
+) -> Vec<String> {
+    let mut out = vec![word.to_string()];
+    out.extend(exceptions.get(word).cloned());
+    for (suffix, ending) in rules {
+        if let Some(stem) = word.strip_suffix(suffix).filter(|s| s.len() >= min_stem) {
+            out.push(format!("{stem}{ending}"));
+        }
+    }
+    out
 }
 
 /// A data-file lemma as said: underscores are spaces, adjective markers ("(a)") dropped.
@@ -230,14 +249,7 @@ impl Thesaurus {
     /// Opens the WordNet database in `dir` (the directory of `index.noun` and `data.noun`).
     pub fn open(dir: &Path) -> Result<Self> {
         let nouns = WordFiles::open(dir, "noun")?;
-        let exceptions = std::fs::read_to_string(dir.join("noun.exc"))
-            .unwrap_or_default()
-            .lines()
-            .filter_map(|l| {
-                let mut w = l.split_whitespace();
-                Some((w.next()?.replace('_', " "), w.next()?.replace('_', " ")))
-            })
-            .collect();
+        let exceptions = exceptions(dir, "noun");
         Ok(Self {
             dir: dir.to_path_buf(),
             nouns,
@@ -258,15 +270,7 @@ impl Thesaurus {
                 .iter()
                 .filter_map(|part| {
                     let files = WordFiles::open(&self.dir, part).ok()?;
-                    let exceptions = std::fs::read_to_string(self.dir.join(format!("{part}.exc")))
-                        .unwrap_or_default()
-                        .lines()
-                        .filter_map(|l| {
-                            let mut w = l.split_whitespace();
-                            Some((w.next()?.to_string(), w.next()?.to_string()))
-                        })
-                        .collect();
-                    Some((files, exceptions))
+                    Some((files, exceptions(&self.dir, part)))
                 })
                 .collect()
         });
@@ -276,21 +280,17 @@ impl Thesaurus {
         } else {
             parts.iter().collect()
         };
+        // Verb and adjective endings, on stems of three letters or more.
+        const RULES: &[(&str, &str)] = &[
+            ("ing", ""),
+            ("ing", "e"),
+            ("ed", ""),
+            ("ed", "e"),
+            ("d", ""),
+            ("s", ""),
+        ];
         for (files, exceptions) in order {
-            let mut forms = vec![word.to_string()];
-            forms.extend(exceptions.get(word).cloned());
-            for (suffix, base) in [
-                ("ing", ""),
-                ("ing", "e"),
-                ("ed", ""),
-                ("ed", "e"),
-                ("d", ""),
-                ("s", ""),
-            ] {
-                if let Some(stem) = word.strip_suffix(suffix).filter(|s| s.len() >= 3) {
-                    forms.push(format!("{stem}{base}"));
-                }
-            }
+            let forms = base_forms(word, exceptions, RULES, 3);
             if let Some(&first) = forms
                 .iter()
                 .find_map(|f| files.index.get(f))
@@ -478,16 +478,7 @@ impl Thesaurus {
             ("men", "man"),
             ("ies", "y"),
         ];
-        let mut out = vec![word.to_string()];
-        if let Some(base) = self.exceptions.get(word) {
-            out.push(base.clone());
-        }
-        for (suffix, ending) in RULES {
-            if let Some(stem) = word.strip_suffix(suffix).filter(|s| !s.is_empty()) {
-                out.push(format!("{stem}{ending}"));
-            }
-        }
-        out
+        base_forms(word, &self.exceptions, RULES, 1)
     }
 
     /// Parses the synset at `offset` and its hypernyms (first, so depths are known) into the
