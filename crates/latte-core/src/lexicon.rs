@@ -1233,6 +1233,11 @@ const DENIALS: &[&str] = &[
     "hardly", "barely",
 ];
 
+/// Negated modal verbs, which deny the predicate after them ("it wouldn't hurt to …").
+const NEGATED_MODALS: &[&str] = &[
+    "wouldnt", "couldnt", "wont", "cant", "cannot", "shouldnt", "mustnt",
+];
+
 /// Whether a word of [`DENIALS`] comes before word `at`.
 fn denied(w: &[String], at: usize) -> bool {
     w[..at].iter().any(|x| DENIALS.contains(&x.as_str()))
@@ -2154,35 +2159,10 @@ fn scan(text: &str) -> Scan {
         contact_verbs: contact,
         ..
     } = stemmed();
+    let negations = negations(text, &w, &st, &mut phrases, &negators, &close_negated);
+    let negated_at = |a: usize| negations.negates(a);
     let covered = |j: usize| phrases.iter().find(|(a, b, _)| (*a..*b).contains(&j));
-    // "don't forget to slow down", "you won't regret going left", "it's not a bad idea to go
-    // higher": a negation that falls on a predicate of dislike or failure, which introduces
-    // the action, leaves the action as it is; "don't try to rush", "never let it climb" pass
-    // it on. The latest negation before word `a` reaches it unless such a predicate stands
-    // between them ("don't forget not to rush" is slower). The word that introduces the action
-    // is no phrase's ("never veer to port"), and a verb of motion is the action itself.
-    let stops_negation = |k: usize| {
-        covered(k).is_none()
-            && ![MOTION_VERBS, SPEED_VERBS, DIRECTION_VERBS]
-                .iter()
-                .any(|verbs| verbs.contains(&st[k].as_str()))
-            && ((introduces(&w, k + 1, true)
-                && (covered(k + 1).is_none() || w[k + 1].ends_with("ing")))
-                || (k + 1 < w.len()
-                    && covered(k + 1).is_none()
-                    && covered(k + 2).is_none()
-                    && !w[k + 1].ends_with("ing")
-                    && introduces(&w, k + 2, false)))
-            && dislikes(&w[k], &st[k], verb_position(&w, k))
-    };
-    let reaches = |a: usize| {
-        negators
-            .iter()
-            .filter(|&&n| n < a)
-            .max()
-            .is_some_and(|&n| !(n + 1..a).any(stops_negation))
-    };
-    let negation_open = reaches(w.len());
+    let negation_open = negated_at(w.len());
     let mut found: Vec<Cue> = Vec::new();
     let mut consumed: Vec<usize> = Vec::new();
     // Quantities a copula describes: a phrase over them says nothing more.
@@ -2292,7 +2272,7 @@ fn scan(text: &str) -> Scan {
         let too = (j > 0 && (is(j - 1, TOO) || is(j - 1, &["so"])))
             || w[j] == "such"
             || (j > 1 && is(j - 2, &["such"]) && is(j - 1, &["a", "an"]));
-        let not_enough = (w[j] == "enough" && reaches(j)) || short_of;
+        let not_enough = (w[j] == "enough" && negated_at(j)) || short_of;
         // "we're leaving a huge gap by the cup", "the speed near the cup is high": how much
         // there is, so the other way is wanted.
         // "make sure the pace is low", "i want the gap big": the state asked for, not one
@@ -2316,7 +2296,7 @@ fn scan(text: &str) -> Scan {
             text: format!("{} … {}", w[q.min(j)], w[q.max(j)]),
             complaint,
             described: false,
-            negated: reaches(q.min(j)) && !not_enough,
+            negated: negated_at(q.min(j)) && !not_enough,
             stated: too || state,
         });
     }
@@ -2453,7 +2433,7 @@ fn scan(text: &str) -> Scan {
             text: p.text.to_string(),
             complaint,
             described,
-            negated: reaches(a) || close_negated.contains(&a),
+            negated: negated_at(a) || close_negated.contains(&a),
             stated: flip_here,
         });
     }
@@ -2498,14 +2478,7 @@ const PASSING_NEGATION: &[&str] = &["bother", "risk", "mistake", "danger", "dare
 /// [`DISLIKED`]; a word VADER does not score, by the words of its commonest sense in WordNet
 /// ("averse": disinclined, reluctant, …); and not a word that negates by itself.
 fn dislikes(word: &str, stem: &str, verb_first: bool) -> bool {
-    static VALENCE: std::sync::OnceLock<std::collections::HashMap<String, f64>> =
-        std::sync::OnceLock::new();
-    let valence = VALENCE.get_or_init(|| {
-        vader_sentiment::LEXICON
-            .iter()
-            .map(|(entry, v)| (entry.to_lowercase(), *v))
-            .collect()
-    });
+    let valence = valences();
     let negative = |w: &str| valence.get(w).is_some_and(|v| *v <= NEGATIVE_VALENCE);
     let lists = stemmed();
     // More of its WordNet words negative than positive.
@@ -2526,6 +2499,308 @@ fn dislikes(word: &str, stem: &str, verb_first: bool) -> bool {
         && !NEGATORS.contains(&word)
         && !DENIALS.contains(&word)
         && !CLOSE_NEGATORS.contains(&word)
+}
+
+/// The negations of a command (`w`, its stems `st`), left to right, with how far each reaches;
+/// `negators` and `close_negated` are where the table's negators and the words after "no",
+/// "without" are. A phrase of distance that says a verb of keeping from ("avoid going fast",
+/// "hold back from rushing") is taken out of `phrases`: it is a negation there.
+fn negations(
+    text: &str,
+    w: &[String],
+    st: &[String],
+    phrases: &mut Vec<(usize, usize, &'static Phrase)>,
+    negators: &[usize],
+    close_negated: &[usize],
+) -> Negations {
+    let is = |i: usize, list: &[&str]| i < w.len() && list.contains(&w[i].as_str());
+    // An action is said from word `k` on: a phrase of the table or a quantity starts within
+    // five words ("going fast", "cutting the speed").
+    let action_from = |phrases: &[(usize, usize, &Phrase)], k: usize| {
+        (k..(k + 5).min(w.len())).any(|j| {
+            phrases.iter().any(|&(a, _, _)| a == j) || quantities().any(|(q, _)| *q == w[j])
+        })
+    };
+    let verb_ing = |k: usize| is_ing_verb(w.get(k).map_or("", |x| x.as_str()));
+    // "avoid going fast", "steer clear of speeding up", "hold back from rushing", "please
+    // refrain from climbing": a verb before an -ing form that it keeps from happening, said
+    // with a phrase of distance ("avoid", "keep away from") or with "from" after any verb,
+    // negates the action as a predicate of dislike does; the phrase is no distance then
+    // ("hold back", "back off from" are no move back). Not "benefit from …ing" (a positive
+    // word), and not "stop it from …ing", which "stop" already negates.
+    let mut keeping_from: Vec<usize> = Vec::new();
+    for f in 0..w.len() {
+        if !(w[f] == "from" && f > 0 && verb_ing(f + 1) && action_from(phrases, f + 1)) {
+            continue;
+        }
+        let before = &w[f.saturating_sub(3)..f];
+        let verb = w[..f]
+            .iter()
+            .rev()
+            .find(|x| !KEEPING_PARTICLES.contains(&x.as_str()))
+            .map_or("", |x| x.as_str());
+        if before.iter().any(|x| matches!(x.as_str(), "stop" | "quit"))
+            || positive_word(verb)
+            || matches!(verb, "apart" | "aside" | "far")
+        {
+            continue;
+        }
+        phrases.retain(|&(a, b, _)| !((a..=b).contains(&f)));
+        keeping_from.push(f);
+    }
+    let avoiding: Vec<(usize, usize)> = phrases
+        .iter()
+        .filter(|&&(_, b, p)| {
+            // "steer clear of …ing": the phrase may end before its preposition.
+            let next = if is(b, &["of", "from"]) { b + 1 } else { b };
+            p.sense == Away && verb_ing(next) && action_from(phrases, next)
+        })
+        .map(|&(a, b, _)| (a, b))
+        .collect();
+    phrases.retain(|&(a, b, _)| !avoiding.contains(&(a, b)));
+    keeping_from.extend(avoiding.iter().map(|&(_, b)| b - 1));
+    let covered = |j: usize| phrases.iter().find(|(a, b, _)| (*a..*b).contains(&j));
+    // "too lazy to slow down", "never too late to go left": "too" before a predicate that
+    // introduces the action negates it ("it's too risky to go fast"); words of a phrase ("too
+    // close to the cup", "too fast") or of an amount ("too much to") are no predicate.
+    let too_to: Vec<(usize, usize)> = (0..w.len())
+        .filter(|&t| is(t, TOO))
+        .filter_map(|t| {
+            let to = (t + 2..(t + 4).min(w.len())).find(|&k| w[k] == "to")?;
+            let predicate = (t + 1..to).all(|k| {
+                covered(k).is_none()
+                    && !entries()
+                        .iter()
+                        .any(|(ws, _)| ws.len() == 1 && ws[0] == w[k])
+            });
+            let verb = w
+                .get(to + 1)
+                .is_some_and(|x| !(is_determiner(x) || matches!(x.as_str(), "a" | "an")));
+            (predicate && verb && action_from(phrases, to + 1)).then_some((t, to))
+        })
+        .collect();
+    // "don't forget to slow down", "you won't regret going left", "i'd hate to rush": a
+    // predicate of dislike or failure that introduces the action negates it, and a negation
+    // on the predicate leaves the action as it is; "don't try to rush", "never let it climb"
+    // pass the negation on. The word that introduces the action is no phrase's ("never veer
+    // to port"), and a verb of motion is the action itself.
+    // "would you mind going faster?" is a request, not a dislike.
+    let asked =
+        |k: usize| k >= 2 && w[k - 1] == "you" && is(k - 2, &["would", "do", "will", "could"]);
+    let dislikes_action = |k: usize| {
+        covered(k).is_none()
+            && !asked(k)
+            && !too_to.iter().any(|&(t, to)| (t + 1..to).contains(&k))
+            && ![MOTION_VERBS, SPEED_VERBS, DIRECTION_VERBS]
+                .iter()
+                .any(|verbs| verbs.contains(&st[k].as_str()))
+            && ((introduces(w, k + 1, true)
+                && (covered(k + 1).is_none() || w[k + 1].ends_with("ing")))
+                || (k + 1 < w.len()
+                    && covered(k + 1).is_none()
+                    && covered(k + 2).is_none()
+                    && !w[k + 1].ends_with("ing")
+                    && introduces(w, k + 2, false)))
+            && dislikes(&w[k], &st[k], verb_position(w, k))
+    };
+    // The words that negate what follows: negators, which reach to the end of the command;
+    // "nothing", "nobody", which reach to the end of their clause ("i have nothing against
+    // …ing"); and predicates (of dislike, "too … to", keeping from), which reach to the end of
+    // their clause and are themselves negated by what negates them ("don't be too lazy to
+    // …", "don't hold back from …ing" mean the action).
+    let clauses = clause_starts(text);
+    let mut negations: Vec<(usize, Reach)> =
+        negators.iter().map(|&n| (n, Reach::Command)).collect();
+    negations.extend(
+        (0..w.len())
+            .filter(|&k| is(k, CLAUSE_NEGATORS))
+            .map(|k| (k, Reach::Clause)),
+    );
+    negations.extend(too_to.iter().map(|&(t, _)| (t, Reach::Predicate)));
+    // "i'd advise against going fast", "nobody is against a slower pace": a preposition of
+    // opposition before an action negates it as a predicate of dislike does.
+    negations.extend(
+        (0..w.len())
+            .filter(|&k| {
+                is(k, &["against"])
+                    && covered(k).is_none()
+                    && (verb_ing(k + 1) || is(k + 1, &["a", "an", "the", "this", "that"]))
+                    && action_from(phrases, k + 1)
+            })
+            .map(|k| (k, Reach::Predicate)),
+    );
+    negations.extend(keeping_from.iter().map(|&k| (k, Reach::Predicate)));
+    negations.extend(
+        (0..w.len())
+            .filter(|&k| dislikes_action(k))
+            .map(|k| (k, Reach::Predicate)),
+    );
+    negations.sort_by_key(|&(k, reach)| (k, reach as u8));
+    negations.dedup_by_key(|(k, _)| *k);
+    let denied_before = |k: usize| {
+        (k.saturating_sub(3)..k).any(|j| is(j, DENIALS) || is(j, NEGATED_MODALS))
+            && !clauses.iter().any(|&c| k.saturating_sub(3) < c && c <= k)
+    };
+    // "there's no harm in going fast", "it wouldn't hurt to go fast": a predicate denied by
+    // "no" or by a negated auxiliary just before it is negated.
+    let denied = negations
+        .iter()
+        .filter(|&&(k, reach)| {
+            reach == Reach::Predicate && (close_negated.contains(&k) || denied_before(k))
+        })
+        .map(|&(k, _)| k)
+        .collect();
+    Negations {
+        list: negations,
+        clauses,
+        denied,
+    }
+}
+
+/// The negations of a command (see [`negations`]).
+struct Negations {
+    /// Each negation's word position and reach, left to right.
+    list: Vec<(usize, Reach)>,
+    /// Where clauses start (see [`clause_starts`]).
+    clauses: Vec<usize>,
+    /// The predicates that are themselves denied right before them ("no harm in").
+    denied: Vec<usize>,
+}
+
+impl Negations {
+    /// Whether what is said at word `a` is negated: by the latest negator before it, or by a
+    /// predicate of its clause, which a negation of the predicate undoes ("don't forget to").
+    fn negates(&self, a: usize) -> bool {
+        let mut flips = 0;
+        for &(k, reach) in self.list.iter().rev().filter(|(k, _)| *k < a) {
+            let same_clause = !self.clauses.iter().any(|&c| k < c && c <= a);
+            match reach {
+                Reach::Command => return flips % 2 == 0,
+                Reach::Clause if same_clause => return flips % 2 == 0,
+                Reach::Predicate if same_clause && self.denied.contains(&k) => {
+                    return flips % 2 == 1;
+                }
+                Reach::Predicate if same_clause => flips += 1,
+                _ => {}
+            }
+        }
+        flips % 2 == 1
+    }
+}
+
+/// How far a negation reaches (see `scan`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Reach {
+    /// A negator ("don't", "never"): to the end of the command.
+    Command,
+    /// A negative pronoun ("nothing", "nobody"): to the end of its clause.
+    Clause,
+    /// A predicate that negates the action it introduces ("forget to", "too lazy to",
+    /// "refrain from"): to the end of its clause, unless it is negated itself.
+    Predicate,
+}
+
+/// Negative pronouns: "i have nothing against …ing", "nobody wants you rushing".
+const CLAUSE_NEGATORS: &[&str] = &["nothing", "nobody", "noone", "none"];
+
+/// VADER's sentiment lexicon (Hutto & Gilbert, 2014), by lower-case entry.
+fn valences() -> &'static std::collections::HashMap<String, f64> {
+    static VALENCE: std::sync::OnceLock<std::collections::HashMap<String, f64>> =
+        std::sync::OnceLock::new();
+    VALENCE.get_or_init(|| {
+        vader_sentiment::LEXICON
+            .iter()
+            .map(|(entry, v)| (entry.to_lowercase(), *v))
+            .collect()
+    })
+}
+
+/// Whether VADER scores a word as positive, as far above zero as dislike is below it
+/// ("benefit", "gain").
+fn positive_word(word: &str) -> bool {
+    valences()
+        .get(word)
+        .is_some_and(|v| *v >= -NEGATIVE_VALENCE)
+}
+
+/// Words between a verb of keeping and its "from" ("hold back from", "stop yourself from").
+const KEEPING_PARTICLES: &[&str] = &[
+    "away",
+    "back",
+    "off",
+    "out",
+    "clear",
+    "yourself",
+    "itself",
+    "it",
+    "yourselves",
+];
+
+/// Words in -ing that are no verb's -ing form.
+const NOT_ING_FORMS: &[&str] = &[
+    "thing",
+    "nothing",
+    "something",
+    "anything",
+    "everything",
+    "ceiling",
+    "building",
+    "railing",
+    "morning",
+    "evening",
+    "during",
+    "string",
+    "spring",
+    "bring",
+    "swing",
+    "sling",
+    "fling",
+    "sting",
+    "wing",
+    "ring",
+    "king",
+    "clothing",
+];
+
+/// Whether a word is the -ing form of a verb ("going", "rushing"), as far as its spelling says.
+fn is_ing_verb(word: &str) -> bool {
+    word.len() >= 5 && word.ends_with("ing") && !NOT_ING_FORMS.contains(&word)
+}
+
+/// The word positions where a clause of `text` starts after the first: after a comma, a
+/// semicolon, a colon, an exclamation or question mark or a full stop, and at "but" (as
+/// `words` counts them).
+fn clause_starts(text: &str) -> Vec<usize> {
+    let chars: Vec<char> = text.chars().collect();
+    let mut pieces: Vec<String> = vec![String::new()];
+    for (i, &c) in chars.iter().enumerate() {
+        let stop = match c {
+            ',' | ';' | ':' | '!' | '?' => true,
+            '.' => chars.get(i + 1).is_none_or(|n| n.is_whitespace()),
+            _ => false,
+        };
+        if stop {
+            pieces.push(String::new());
+        } else if let Some(last) = pieces.last_mut() {
+            last.push(c);
+        }
+    }
+    let mut starts = Vec::new();
+    let mut count = 0;
+    for (i, piece) in pieces.iter().enumerate() {
+        let ws = words(piece);
+        if i > 0 {
+            starts.push(count);
+        }
+        starts.extend(
+            ws.iter()
+                .enumerate()
+                .filter(|(j, x)| *j > 0 && x.as_str() == "but")
+                .map(|(j, _)| count + j),
+        );
+        count += ws.len();
+    }
+    starts
 }
 
 /// Whether word `k` stands where a verb does: in -ing ("stop trying to"), or right after a

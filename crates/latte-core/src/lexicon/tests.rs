@@ -937,3 +937,78 @@ fn a_predicate_the_sentiment_lexicon_lacks_is_read_through_wordnet() {
     ];
     assert_reads(cases);
 }
+
+#[test]
+fn a_predicate_of_dislike_negates_the_action_it_introduces() {
+    let cases: &[(&str, bool, Sense)] = &[
+        // Said without a negation, a predicate of dislike is one: the action is not wanted.
+        ("avoid going fast", false, Slower),
+        ("avoid rushing near the cup", true, Slower),
+        ("avoid drifting left", false, RIGHT),
+        ("avoid getting close to the cup", true, Away),
+        ("i object to going fast", false, Slower),
+        ("i'd hate to see you go higher", false, DOWN),
+        ("it's difficult to go fast here", false, Slower),
+        // Negated, it means the action ("don't avoid going fast" is a request to go fast).
+        ("don't avoid going fast", false, Faster),
+        ("don't forget to go left", false, LEFT),
+        // It reaches to the end of its clause only.
+        ("i hate to say it but slow down", false, Slower),
+        ("sorry, i hate to ask. go left", false, LEFT),
+        // A complaint stays one: "hitting" the cup is what is feared.
+        ("avoid hitting the cup", true, Away),
+    ];
+    assert_reads(cases);
+}
+
+#[test]
+fn too_before_a_predicate_negates_the_action_it_introduces() {
+    let cases: &[(&str, bool, Sense)] = &[
+        ("it's too cramped to go fast", false, Slower),
+        ("it's too cramped here to go left", false, RIGHT),
+        // A negation of the "too": the action is meant.
+        ("don't be too nervous to go fast", false, Faster),
+        ("it's never too soon to slow down", false, Slower),
+        ("you're not too busy to climb", false, UP),
+        // Not the "too" of a complaint or an amount.
+        ("you're too close to the cup", true, Away),
+        ("that's too far to the left", false, RIGHT),
+        ("you're going too fast to stop", false, Slower),
+    ];
+    assert_reads(cases);
+}
+
+#[test]
+fn a_verb_that_keeps_an_action_from_happening_negates_it() {
+    let cases: &[(&str, bool, Sense)] = &[
+        ("try to keep from rushing", false, Slower),
+        ("steer clear of speeding up", false, Slower),
+        ("keep away from going fast", false, Slower),
+        // "back" and "back off" are no move back or away there.
+        ("hold back from drifting left", false, RIGHT),
+        ("don't back off from slowing down", false, Slower),
+        // "stop" negates already; "benefit" is a positive word.
+        ("stop yourself from rushing", false, Slower),
+        ("you'd benefit from going faster", false, Faster),
+        // A distance phrase before a thing, not an action, is still one.
+        ("keep away from the cup", true, Away),
+        ("stay away from moving parts near the cup", true, Away),
+    ];
+    assert_reads(cases);
+}
+
+#[test]
+fn against_and_negative_pronouns_negate_the_action() {
+    let cases: &[(&str, bool, Sense)] = &[
+        ("i'd advise against rushing", false, Slower),
+        ("i'm against a faster speed", false, Slower),
+        ("i'm not against going left", false, LEFT),
+        ("nobody is against a slower speed", false, Slower),
+        ("nobody wants you rushing past the cup", true, Slower),
+        // "against" before an object is a place, not an opposition.
+        ("stop brushing up against the cup", true, Away),
+        // A negative pronoun reaches to the end of its clause only.
+        ("there's nothing on the right, so go right", false, RIGHT),
+    ];
+    assert_reads(cases);
+}
