@@ -56,18 +56,19 @@ impl Reading {
     }
 }
 
-/// A sentence for each lexicon phrase, with "the object" for the object; the encoder matches
-/// commands the table does not read to the nearest of them.
+/// A sentence for each lexicon phrase but the words of attention, with "the object" for the
+/// object; the encoder matches commands the table does not read to the nearest of them.
 fn templates() -> Vec<(String, Sense)> {
     let mut out = Vec::new();
-    for p in lexicon::all_phrases().filter(|p| p.sense.is_distance()) {
+    let phrases = || lexicon::all_phrases().filter(|p| !lexicon::is_attention(p));
+    for p in phrases().filter(|p| p.sense.is_distance()) {
         match p.form {
             Form::Relation { .. } => out.push((format!("stay {} the object", p.text), p.sense)),
             Form::Predicate => out.push((format!("{} the object", p.text), p.sense)),
             Form::Complaint => out.push((format!("you are {} the object", p.text), p.sense)),
         }
     }
-    for p in lexicon::all_phrases().filter(|p| !p.sense.is_distance()) {
+    for p in phrases().filter(|p| !p.sense.is_distance()) {
         match p.form {
             Form::Relation { .. } => out.push((format!("go {}", p.text), p.sense)),
             Form::Predicate => out.push((p.text.to_string(), p.sense)),

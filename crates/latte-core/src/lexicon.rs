@@ -550,6 +550,32 @@ pub const READ_ONLY: &[Phrase] = &[
     rel("cozy with", Toward, false),
     rel("cosy with", Toward, false),
     // Further.
+    // Words of attention before an object ("watch out for the cup", "mind the cup", "be wary
+    // of the cup"): keep clear of it; before the speed ("watch your speed") they ask for
+    // slower (see `attention`).
+    pred("watch out for", Away),
+    pred("watch out near", Away),
+    pred("watch out around", Away),
+    pred("watch out", Away),
+    pred("look out for", Away),
+    pred("look out", Away),
+    pred("mind out for", Away),
+    pred("keep an eye on", Away),
+    pred("keep an eye out for", Away),
+    pred("keep a lookout for", Away),
+    pred("keep watch for", Away),
+    pred("pay attention to", Away),
+    pred("beware of", Away),
+    pred("beware", Away),
+    pred("heed", Away),
+    pred("watch", Away),
+    pred("mind", Away),
+    rel("careful of", Away, false),
+    rel("wary of", Away, false),
+    rel("mindful of", Away, false),
+    rel("cautious of", Away, false),
+    rel("alert to", Away, false),
+    rel("vigilant about", Away, false),
     // "keep away", "move away": with no "from" ("away from" is longer and wins where it is).
     rel("away", Away, false),
     rel("far enough from", Away, false),
@@ -1495,7 +1521,9 @@ pub fn has_change_word(text: &str) -> bool {
     static VOCABULARY: std::sync::OnceLock<std::collections::HashSet<String>> =
         std::sync::OnceLock::new();
     let vocabulary = VOCABULARY.get_or_init(|| {
+        // Not the words of attention alone ("mind", "watch"): read where they are phrases.
         all_phrases()
+            .filter(|p| !is_attention(p))
             .flat_map(|p| p.text.split(' '))
             .chain(quantities().map(|(q, _)| *q))
             .chain(MORE_WORDS.iter().copied())
@@ -1632,6 +1660,15 @@ fn read_words(text: &str, names_object: bool) -> Option<LexicalReading> {
 }
 
 fn read_sentences(text: &str, names_object: bool) -> Option<LexicalReading> {
+    if names_object && let Some(call) = warning_of_object(text) {
+        return Some(LexicalReading {
+            sense: Away,
+            strength: 1.0,
+            cue: call,
+            negated: false,
+            stated: false,
+        });
+    }
     // "Good speed. More distance from the cup though.": when only one sentence asks for a
     // change, that one is read on its own (words of the others do not reach into it).
     let sentences = sentences(text);
@@ -1664,6 +1701,58 @@ fn read_sentences(text: &str, names_object: bool) -> Option<LexicalReading> {
         }
     }
     read_sentence(text, names_object)
+}
+
+/// Calls for attention ("whoa", "heads up", "look out").
+const WARNING_CALLS: &[&str] = &[
+    "whoa",
+    "woah",
+    "careful",
+    "caution",
+    "attention",
+    "oi",
+    "hey",
+    "steady",
+    "look",
+    "out",
+    "watch",
+    "heads",
+    "up",
+    "mind",
+    "eyes",
+    "wait",
+    "oops",
+    "uh",
+    "oh",
+];
+
+/// "whoa, the cup!", "heads up, the cup is right there", "caution: cup ahead": a call for
+/// attention and an object named with no word of a change warn of the object (keep clear of
+/// it); the call's words, if so.
+fn warning_of_object(text: &str) -> Option<String> {
+    let pieces: Vec<Vec<String>> = text
+        .split([',', '!', '?', ';', ':', '.'])
+        .map(words)
+        .filter(|w| !w.is_empty())
+        .collect();
+    let (calls, named): (Vec<&Vec<String>>, Vec<&Vec<String>>) = pieces
+        .iter()
+        .partition(|w| w.iter().all(|x| WARNING_CALLS.contains(&x.as_str())));
+    // Where the object is ("the cup is right there", "cup ahead") is no change.
+    let placed = |w: &Vec<String>| {
+        let mut w = w.clone();
+        while w
+            .last()
+            .is_some_and(|x| matches!(x.as_str(), "ahead" | "there" | "here" | "right" | "just"))
+        {
+            w.pop();
+        }
+        w.join(" ")
+    };
+    let says_nothing = named
+        .iter()
+        .all(|w| scan(&placed(w)).found.is_empty() && !has_change_word(&placed(w)));
+    (!calls.is_empty() && !named.is_empty() && says_nothing).then(|| calls[0].join(" "))
 }
 
 /// The sentences of a command: split at ! ? ; and at a full stop that is not a decimal point
@@ -2138,6 +2227,8 @@ fn scan(text: &str) -> Scan {
                         }
                         phrases.push((i, i + ws.len(), p))
                     }
+                    // "never mind, go left": no negation of what follows.
+                    Token::Negator if w[i] == "never" && is(i + 1, &["mind"]) => {}
                     Token::Negator => negators.push(i),
                     // "too much room" is an amount, not "much closer".
                     Token::Intensity(_) if w[i] == "much" && i > 0 && is(i - 1, TOO) => {}
@@ -2159,6 +2250,7 @@ fn scan(text: &str) -> Scan {
         contact_verbs: contact,
         ..
     } = stemmed();
+    let watched_speed = attention(text, &w, &mut phrases);
     let negations = negations(text, &w, &st, &mut phrases, &negators, &close_negated);
     let negated_at = |a: usize| negations.negates(a);
     let covered = |j: usize| phrases.iter().find(|(a, b, _)| (*a..*b).contains(&j));
@@ -2354,6 +2446,19 @@ fn scan(text: &str) -> Scan {
         }) && (w[a].ends_with("ed") || subject_before(&w, a).is_some());
         let excess = excess || by_a_mile;
         let enough = !p.text.contains("enough") && tail.clone().any(|k| is(k, &["enough"]));
+        // "watch your speed", "mind how fast you go": slower, whatever the speed word says.
+        if watched_speed.contains(&a) {
+            found.push(Cue {
+                at: a,
+                sense: Slower,
+                text: p.text.to_string(),
+                complaint: true,
+                described: false,
+                negated: false,
+                stated: false,
+            });
+            continue;
+        }
         let mut sense = p.sense;
         // "toward the front" is a side, not an object.
         if p.sense.is_distance() {
@@ -2499,6 +2604,131 @@ fn dislikes(word: &str, stem: &str, verb_first: bool) -> bool {
         && !NEGATORS.contains(&word)
         && !DENIALS.contains(&word)
         && !CLOSE_NEGATORS.contains(&word)
+}
+
+/// The table's words of attention (see `READ_ONLY`).
+const ATTENTION: &[&str] = &[
+    "watch out for",
+    "watch out near",
+    "watch out around",
+    "watch out",
+    "look out for",
+    "look out",
+    "mind out for",
+    "keep an eye on",
+    "keep an eye out for",
+    "keep a lookout for",
+    "keep watch for",
+    "pay attention to",
+    "beware of",
+    "beware",
+    "heed",
+    "watch",
+    "mind",
+    "careful of",
+    "wary of",
+    "mindful of",
+    "cautious of",
+    "alert to",
+    "vigilant about",
+];
+
+/// Whether a phrase is a word of attention ("mind", "watch out for"): read only where it
+/// stands before an object or the speed, so no template for the field engine's similarity
+/// (short and common, "mind the object" would be the nearest sentence to many a misspelt one).
+pub fn is_attention(phrase: &Phrase) -> bool {
+    ATTENTION.contains(&phrase.text)
+}
+
+/// Words of care that, like the words of attention, make "how fast" a warning ("careful how
+/// fast you go").
+const CARE: &[&str] = &["careful", "mindful", "wary", "cautious"];
+
+/// Reads words of attention among `phrases`: said of the speed ("watch your speed", "keep an
+/// eye on the pace near the cup") or of how fast ("mind how fast you go") they ask for slower,
+/// and the phrase positions that then read as slower are returned; "mind" and "watch" before
+/// no object, speed or "how" ("i don't mind if you …", "never mind") are no words of attention
+/// and are taken out.
+fn attention(
+    text: &str,
+    w: &[String],
+    phrases: &mut Vec<(usize, usize, &'static Phrase)>,
+) -> Vec<usize> {
+    let is = |i: usize, list: &[&str]| i < w.len() && list.contains(&w[i].as_str());
+    // "mind the cup", "could you please watch the cup": an order or a request, at the start
+    // of its clause, not "i wouldn't mind it faster" or "never mind the cup".
+    let clauses = clause_starts(text);
+    let ordered = |a: usize| {
+        let start = clauses
+            .iter()
+            .copied()
+            .filter(|&c| c <= a)
+            .max()
+            .unwrap_or(0);
+        (start..a).all(|k| {
+            is(k, REQUESTS)
+                || is(
+                    k,
+                    &[
+                        "you", "to", "oi", "hey", "just", "and", "now", "so", "but", "ok", "okay",
+                        "whoa", "careful", "really",
+                    ],
+                )
+        })
+    };
+    let attentive = |k: usize| {
+        phrases
+            .iter()
+            .any(|&(a, b, p)| ATTENTION.contains(&p.text) && (a..b).contains(&k))
+            || is(k, CARE)
+    };
+    let mut slower = Vec::new();
+    // "how fast", "how quickly" after a word of attention.
+    for &(a, _, p) in phrases.iter() {
+        if p.sense.is_speed()
+            && a > 0
+            && is(a - 1, &["how"])
+            && (a.saturating_sub(7)..a - 1).any(attentive)
+        {
+            slower.push(a);
+        }
+    }
+    // Not "this time round".
+    let speed_word =
+        |k: usize| w[k] != "time" && quantities().any(|(q, s)| *q == w[k] && s.is_speed());
+    let mut dropped = Vec::new();
+    for (i, &(a, b, p)) in phrases.iter().enumerate() {
+        if !ATTENTION.contains(&p.text) {
+            continue;
+        }
+        // "never mind the cup", "i don't mind it": no attention.
+        if b - a == 1 && !ordered(a) {
+            dropped.push(i);
+            continue;
+        }
+        let ahead = b..(b + 4).min(w.len());
+        if ahead.clone().any(|k| is(k, &["how"])) && slower.iter().any(|&s| ahead.contains(&s)) {
+            dropped.push(i);
+        } else if ahead.clone().any(speed_word) {
+            slower.push(a);
+        } else if b - a == 1
+            && !is(
+                b,
+                &[
+                    "the", "that", "this", "those", "these", "your", "my", "our", "it", "out",
+                    "where",
+                ],
+            )
+        {
+            dropped.push(i);
+        }
+    }
+    let mut i = 0;
+    phrases.retain(|_| {
+        i += 1;
+        !dropped.contains(&(i - 1))
+    });
+    slower
 }
 
 /// The negations of a command (`w`, its stems `st`), left to right, with how far each reaches;
@@ -3575,7 +3805,10 @@ pub struct Spelling {
 fn spelling_targets() -> &'static [String] {
     static TARGETS: std::sync::OnceLock<Vec<String>> = std::sync::OnceLock::new();
     TARGETS.get_or_init(|| {
+        // Not the words of attention ("mind", "heed", "alert"): common words that would
+        // make other corrections ambiguous.
         let mut out: Vec<String> = all_phrases()
+            .filter(|p| !is_attention(p))
             .flat_map(|p| p.text.split(' '))
             .chain(quantities().map(|(q, _)| *q))
             .chain(MORE_WORDS.iter().copied())

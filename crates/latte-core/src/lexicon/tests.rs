@@ -1012,3 +1012,28 @@ fn against_and_negative_pronouns_negate_the_action() {
     ];
     assert_reads(cases);
 }
+
+#[test]
+fn words_of_attention_keep_clear_of_the_object_or_slow_down() {
+    let cases: &[(&str, bool, Sense)] = &[
+        ("watch out for the cup", true, Away),
+        ("mind the cup on your way past", true, Away),
+        ("keep an eye on the cup", true, Away),
+        ("be wary of the cup", true, Away),
+        // Said of the speed, or of how fast: slower.
+        ("watch your speed", false, Slower),
+        ("mind the pace near the cup", true, Slower),
+        ("keep an eye on how fast you go", false, Slower),
+        ("careful how fast you pass the cup", true, Slower),
+        // A call and the object alone: a warning.
+        ("whoa, the cup!", true, Away),
+        ("heads up, the cup is right there", true, Away),
+        // "mind" and "never mind" that are no attention.
+        ("i don't mind if you hurry up", false, Faster),
+        ("never mind, go left", false, LEFT),
+        ("could you please mind the cup this time round", true, Away),
+        // "careful around" stays slower near the object.
+        ("careful around the cup", true, Slower),
+    ];
+    assert_reads(cases);
+}
