@@ -414,6 +414,17 @@ fn referred_on(scene: &str, command: &str) -> Option<String> {
         .map(String::from)
 }
 
+/// Each (scene, command, object) refers to that object.
+fn assert_referred(cases: &[(&str, &str, &str)]) {
+    for &(scene, command, want) in cases {
+        assert_eq!(
+            referred_on(scene, command).as_deref(),
+            Some(want),
+            "{scene}: {command}"
+        );
+    }
+}
+
 #[test]
 fn objects_are_found_by_colour_shape_and_size_words() {
     // The workshop floor has a brown crate and a red toolbox (both boxes), a blue bucket and
@@ -456,13 +467,7 @@ fn objects_are_found_by_colour_shape_and_size_words() {
             "excavator",
         ),
     ];
-    for (scene, command, want) in cases {
-        assert_eq!(
-            referred_on(scene, command).as_deref(),
-            Some(want),
-            "{command}"
-        );
-    }
+    assert_referred(&cases);
 }
 
 /// A place among the objects a noun fits picks one of them: left / right by x, front / back by
@@ -693,11 +698,25 @@ fn colours_said_after_the_noun_or_by_other_names_find_their_object() {
             "portable toilet",
         ),
     ];
-    for (scene, command, want) in cases {
-        assert_eq!(
-            referred_on(scene, command).as_deref(),
-            Some(want),
-            "{scene}: {command}"
-        );
-    }
+    assert_referred(&cases);
+}
+
+#[test]
+fn a_relative_in_wordnet_yields_to_a_clearly_better_name_match() {
+    // WordNet files a cash register under boxes (a cashbox with an adding machine), so it and
+    // the supermarket's fruit crate are relatives; the checkout counter's name is the much
+    // better match. A synonym or a kind still counts on its own ("the loo", a toilet).
+    let cases = [
+        (
+            "assets/eval/scenes/dev-supermarket.ron",
+            "stay away from the cash register",
+            "checkout counter",
+        ),
+        (
+            "assets/eval/scenes/dev-building-site.ron",
+            "slow down near the loo",
+            "portable toilet",
+        ),
+    ];
+    assert_referred(&cases);
 }

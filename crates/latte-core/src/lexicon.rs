@@ -2250,8 +2250,9 @@ fn scan(text: &str) -> Scan {
         contact_verbs: contact,
         ..
     } = stemmed();
-    let watched_speed = attention(text, &w, &mut phrases);
-    let negations = negations(text, &w, &st, &mut phrases, &negators, &close_negated);
+    let clauses = clause_starts(text);
+    let watched_speed = attention(&clauses, &w, &mut phrases);
+    let negations = negations(&clauses, &w, &st, &mut phrases, &negators, &close_negated);
     let negated_at = |a: usize| negations.negates(a);
     let covered = |j: usize| phrases.iter().find(|(a, b, _)| (*a..*b).contains(&j));
     let negation_open = negated_at(w.len());
@@ -2644,20 +2645,19 @@ pub fn is_attention(phrase: &Phrase) -> bool {
 /// fast you go").
 const CARE: &[&str] = &["careful", "mindful", "wary", "cautious"];
 
-/// Reads words of attention among `phrases`: said of the speed ("watch your speed", "keep an
-/// eye on the pace near the cup") or of how fast ("mind how fast you go") they ask for slower,
-/// and the phrase positions that then read as slower are returned; "mind" and "watch" before
-/// no object, speed or "how" ("i don't mind if you …", "never mind") are no words of attention
-/// and are taken out.
+/// Reads words of attention among `phrases` (of a command `w` with its `clauses`): said of the
+/// speed ("watch your speed", "keep an eye on the pace near the cup") or of how fast ("mind how
+/// fast you go") they ask for slower, and the phrase positions that then read as slower are
+/// returned; "mind" and "watch" alone that are no order before an object, the speed or "how"
+/// ("i don't mind if you …", "never mind the cup") are no words of attention and are taken out.
 fn attention(
-    text: &str,
+    clauses: &[usize],
     w: &[String],
     phrases: &mut Vec<(usize, usize, &'static Phrase)>,
 ) -> Vec<usize> {
     let is = |i: usize, list: &[&str]| i < w.len() && list.contains(&w[i].as_str());
     // "mind the cup", "could you please watch the cup": an order or a request, at the start
     // of its clause, not "i wouldn't mind it faster" or "never mind the cup".
-    let clauses = clause_starts(text);
     let ordered = |a: usize| {
         let start = clauses
             .iter()
@@ -2731,12 +2731,13 @@ fn attention(
     slower
 }
 
-/// The negations of a command (`w`, its stems `st`), left to right, with how far each reaches;
-/// `negators` and `close_negated` are where the table's negators and the words after "no",
-/// "without" are. A phrase of distance that says a verb of keeping from ("avoid going fast",
-/// "hold back from rushing") is taken out of `phrases`: it is a negation there.
+/// The negations of a command (`w`, its stems `st`, its `clauses` as [`clause_starts`] finds
+/// them), left to right, with how far each reaches; `negators` and `close_negated` are where
+/// the table's negators and the words after "no", "without" are. A phrase of distance that
+/// says a verb of keeping from ("avoid going fast", "hold back from rushing") is taken out of
+/// `phrases`: it is a negation there.
 fn negations(
-    text: &str,
+    clauses: &[usize],
     w: &[String],
     st: &[String],
     phrases: &mut Vec<(usize, usize, &'static Phrase)>,
@@ -2838,7 +2839,6 @@ fn negations(
     // …ing"); and predicates (of dislike, "too … to", keeping from), which reach to the end of
     // their clause and are themselves negated by what negates them ("don't be too lazy to
     // …", "don't hold back from …ing" mean the action).
-    let clauses = clause_starts(text);
     let mut negations: Vec<(usize, Reach)> =
         negators.iter().map(|&n| (n, Reach::Command)).collect();
     negations.extend(
@@ -2882,7 +2882,7 @@ fn negations(
         .collect();
     Negations {
         list: negations,
-        clauses,
+        clauses: clauses.to_vec(),
         denied,
     }
 }

@@ -29,6 +29,10 @@ pub const KIND_SCORE: f32 = 0.9;
 pub const NEAREST_KIND_MARGIN: f32 = 0.1;
 /// Two objects whose scores are closer than this are too close to call: the user is asked.
 pub const AMBIGUITY_MARGIN: f32 = 0.05;
+/// WordNet evidence through a common ancestor only ("cash register" and "fruit crate" are both
+/// boxes) counts for nothing when another object's embedding match is this much better (and
+/// over the floor): "the cash register" is the checkout counter's, not the crate's.
+pub const ANCESTOR_OUTWEIGHED_BY: f32 = 0.1;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "lowercase")]
@@ -169,6 +173,14 @@ pub fn reference_phrases(command: &str) -> Vec<String> {
     out
 }
 
+/// What WordNet says of each object (0 without evidence; see `Grounder::thesaurus_scores`).
+struct WordNetScores {
+    /// Evidence through a common ancestor only: relatives of a kind, the nearest kind.
+    by_ancestor: Vec<f32>,
+    /// Synonyms, kinds, definitions, the one object of a kind.
+    rest: Vec<f32>,
+}
+
 pub struct Grounder {
     pub encoder: Arc<SentenceEncoder>,
     pub clip: Option<Arc<Clip>>,
@@ -259,14 +271,14 @@ impl Grounder {
             rest.split_at(descriptions.iter().map(Vec::len).sum());
         let said = crate::lexicon::padded_words(command);
         let related = self.thesaurus_scores(phrases, names, colours);
-        let mut scores = Vec::with_capacity(names.len());
+        let mut embedded = Vec::with_capacity(names.len());
         for (i, name) in names.iter().enumerate() {
             let (own, next) = description_e.split_at(descriptions.get(i).map_or(0, Vec::len));
             description_e = next;
             let (own_kinds, next) = kind_e.split_at(kinds.get(i).map_or(0, Vec::len));
             kind_e = next;
             if crate::lexicon::mentions(&said, name) {
-                scores.push(1.0);
+                embedded.push(1.0);
                 continue;
             }
             let mut best = cosine(command_e, &name_e[i]);
@@ -281,9 +293,23 @@ impl Grounder {
                     }
                 }
             }
-            best = best.max(related[i]);
-            scores.push(best);
+            embedded.push(best);
         }
+        let scores = (0..names.len())
+            .map(|i| {
+                let outweighed = (0..names.len()).any(|j| {
+                    j != i
+                        && embedded[j] >= self.min_score
+                        && embedded[j] >= embedded[i] + ANCESTOR_OUTWEIGHED_BY
+                });
+                let by_ancestor = if outweighed {
+                    0.0
+                } else {
+                    related.by_ancestor[i]
+                };
+                embedded[i].max(related.rest[i]).max(by_ancestor)
+            })
+            .collect();
         Ok(scores)
     }
 
@@ -298,8 +324,11 @@ impl Grounder {
         phrases: &[String],
         names: &[String],
         colours: &[&[&str]],
-    ) -> Vec<f32> {
-        let mut out = vec![0.0f32; names.len()];
+    ) -> WordNetScores {
+        let mut out = WordNetScores {
+            by_ancestor: vec![0.0; names.len()],
+            rest: vec![0.0; names.len()],
+        };
         let Some(thesaurus) = &self.thesaurus else {
             return out;
         };
@@ -325,9 +354,11 @@ impl Grounder {
                 })
                 .collect();
             for (i, r) in relations.iter().enumerate() {
-                if let Some(score) = r.and_then(|r| r.score()) {
-                    out[i] = out[i].max(score);
-                }
+                let Some((by_ancestor, rest)) = r.map(|r| r.scores()) else {
+                    continue;
+                };
+                out.by_ancestor[i] = out.by_ancestor[i].max(by_ancestor.unwrap_or(0.0));
+                out.rest[i] = out.rest[i].max(rest.unwrap_or(0.0));
             }
             // "the appliance" for the one appliance of the scene: a general word names an object
             // when that object alone is of its kind (two appliances leave it to other evidence).
@@ -335,7 +366,7 @@ impl Grounder {
                 .filter(|&i| relations[i].is_some_and(|r| r.names_its_kind))
                 .collect();
             if let [only] = of_kind.as_slice() {
-                out[*only] = out[*only].max(KIND_SCORE);
+                out.rest[*only] = out.rest[*only].max(KIND_SCORE);
             }
             // The nearest kind through the phrase's commonest sense only.
             let commonest = |r: &Option<Relation>| r.and_then(|r| r.commonest);
@@ -349,7 +380,7 @@ impl Grounder {
                     .first()
                     .is_none_or(|s| best - similarity(&relations[*s]) >= NEAREST_KIND_MARGIN)
             {
-                out[*first] = out[*first].max(NEAREST_KIND_SCORE);
+                out.by_ancestor[*first] = out.by_ancestor[*first].max(NEAREST_KIND_SCORE);
             }
         }
         out

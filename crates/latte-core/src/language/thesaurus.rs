@@ -53,6 +53,10 @@ pub struct Relation {
     /// The similarity and common depth through the phrase's commonest sense alone ("kid": a
     /// child; "con": an argument against, so none), when that sense is a physical thing.
     pub commonest: Option<(f32, u32)>,
+    /// The closest pair of senses is one concept or one a kind of the other ("seat" and
+    /// "chair"), not relatives under a common ancestor only ("cash register" and "crate", both
+    /// boxes).
+    pub lineage: bool,
     /// One's definition uses the other's noun ("beehive: … a place for colonies of bees").
     pub in_definition: bool,
     /// A sense of the phrase is a kind the object is, specific enough to name it ("the
@@ -65,9 +69,21 @@ impl Relation {
     /// similarity scaled by it from [`RELATED_MIN`] up, at least [`GLOSS_SCORE`] for a
     /// definition; `None` for anything weaker.
     pub fn score(&self) -> Option<f32> {
+        let (by_ancestor, rest) = self.scores();
+        by_ancestor.into_iter().chain(rest).reduce(f32::max)
+    }
+
+    /// The part of [`Relation::score`] that rests on a common ancestor only (relatives that are
+    /// neither one concept nor one a kind of the other), and the rest: (by ancestor, by
+    /// lineage or definition).
+    pub fn scores(&self) -> (Option<f32>, Option<f32>) {
         let kind = (self.similarity >= RELATED_MIN).then_some(SYNONYM_SCORE * self.similarity);
         let gloss = self.in_definition.then_some(GLOSS_SCORE);
-        kind.into_iter().chain(gloss).reduce(f32::max)
+        if self.lineage {
+            (None, kind.into_iter().chain(gloss).reduce(f32::max))
+        } else {
+            (kind, gloss)
+        }
     }
 }
 
@@ -366,6 +382,7 @@ impl Thesaurus {
             similarity: 0.0,
             common_depth: 0,
             commonest: None,
+            lineage: false,
             in_definition: false,
             names_its_kind: false,
         };
@@ -380,9 +397,13 @@ impl Thesaurus {
                 // Through a rarer sense only the concept itself and its kinds count: "the till"
                 // is a cashbox there (so a cash register), not any box (a fruit crate).
                 let lineage = kind_of_it || up_a.contains(&b);
-                if (rank == 0 || lineage) && similarity > best.similarity {
+                if (rank == 0 || lineage)
+                    && (similarity > best.similarity
+                        || (similarity == best.similarity && lineage && !best.lineage))
+                {
                     best.similarity = similarity;
                     best.common_depth = common_depth;
+                    best.lineage = lineage;
                 }
                 if rank == 0
                     && p.commonest_is_physical
@@ -623,6 +644,15 @@ mod tests {
             score("potting shed", "garden shed"),
             Some(SYNONYM_SCORE),
             "head nouns"
+        );
+        // A kind is in the name's lineage; a cash register and a crate are only relatives
+        // (both boxes), evidence that a better name match outweighs (see `grounding`).
+        let seat = t.relation("seat", "chair").unwrap();
+        assert!(seat.lineage && seat.scores().0.is_none(), "{seat:?}");
+        let register = t.relation("cash register", "fruit crate").unwrap();
+        assert!(
+            !register.lineage && register.scores().0.is_some() && register.scores().1.is_none(),
+            "{register:?}"
         );
         // People of different walks are related through "person", too far for evidence alone.
         let kid = t.relation("kid", "shopper").unwrap();
