@@ -720,3 +720,16 @@ fn a_relative_in_wordnet_yields_to_a_clearly_better_name_match() {
     ];
     assert_referred(&cases);
 }
+
+#[test]
+fn a_command_as_near_two_opposite_templates_is_left_unchanged() {
+    // The table reads none of these; the nearest templates ask opposite changes ("reduce the
+    // distance to the object" and "keep your distance from the object"; the left side and the
+    // right side), so the field engine says so rather than guess.
+    for command in ["distance from the cup", "the side"] {
+        let report = report_on("scenes/tabletop.ron", command);
+        let warning = report["warnings"][0].as_str().unwrap_or_default();
+        assert!(warning.contains("reads two ways"), "{command}: {warning}");
+        assert_eq!(report["modified"], report["original"], "{command}");
+    }
+}

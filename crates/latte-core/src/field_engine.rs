@@ -16,6 +16,10 @@ use crate::vocab::{ChangeType, Field};
 
 /// Best template similarity below which the engine says it did not understand.
 pub const MIN_TEMPLATE_SIMILARITY: f32 = 0.35;
+/// A template match no nearer than this to the best template of the opposite sense is no
+/// reading: sentence embeddings put "increase the speed" and "reduce the speed" close
+/// together, and a guess between them may move the path the wrong way.
+pub const TEMPLATE_MARGIN: f32 = 0.05;
 
 /// What the engine read from a command.
 #[derive(Clone, Debug, Serialize)]
@@ -76,6 +80,15 @@ fn templates() -> Vec<(String, Sense)> {
         }
     }
     out
+}
+
+/// The command as the templates say it: lower case, the object's name as "object".
+fn normalized(command: &str, names: &[String], object: Option<usize>) -> String {
+    let lower = command.to_lowercase();
+    match object {
+        Some(i) => lower.replace(&names[i].to_lowercase(), "object"),
+        None => lower,
+    }
 }
 
 /// The vector field of a sense, with the object (distance and local speed) and strength.
@@ -158,7 +171,8 @@ impl FieldEngine {
     }
 
     /// The template nearest the command (the object's name replaced by the templates'
-    /// placeholder, so the match is about the request), flipped by a negation.
+    /// placeholder, so the match is about the request), flipped by a negation; none when it is
+    /// no nearer than [`TEMPLATE_MARGIN`] to a template of the opposite sense.
     fn nearest(
         &self,
         encoder: &SentenceEncoder,
@@ -166,22 +180,15 @@ impl FieldEngine {
         names: &[String],
         object: Option<usize>,
     ) -> Result<Option<(Sense, String, f32)>> {
-        let mut normalized = command.to_lowercase();
-        if let Some(i) = object {
-            normalized = normalized.replace(&names[i].to_lowercase(), "object");
-        }
-        let e = encoder.encode(&normalized)?;
-        let best = self
-            .templates
-            .iter()
-            .zip(&self.embeddings)
-            .filter(|((_, sense), _)| object.is_some() || !sense.is_distance())
-            .map(|(t, te)| (t, cosine(&e, te)))
-            .max_by(|a, b| a.1.total_cmp(&b.1));
-        let Some(((text, sense), similarity)) = best else {
+        let normalized = normalized(command, names, object);
+        let (Some(((text, sense), similarity)), rival) =
+            self.nearest_two_ways(encoder, &normalized, object)?
+        else {
             return Ok(None);
         };
-        if similarity < MIN_TEMPLATE_SIMILARITY {
+        if similarity < MIN_TEMPLATE_SIMILARITY
+            || rival.is_some_and(|(_, r)| similarity - r < TEMPLATE_MARGIN)
+        {
             return Ok(None);
         }
         let sense = if lexicon::negated(command) {
@@ -190,6 +197,63 @@ impl FieldEngine {
             *sense
         };
         Ok(Some((sense, text.clone(), similarity)))
+    }
+
+    /// The template nearest the (normalized) command and the nearest of the opposite sense,
+    /// with their similarities.
+    #[allow(clippy::type_complexity)]
+    fn nearest_two_ways(
+        &self,
+        encoder: &SentenceEncoder,
+        normalized: &str,
+        object: Option<usize>,
+    ) -> Result<(
+        Option<(&(String, Sense), f32)>,
+        Option<(&(String, Sense), f32)>,
+    )> {
+        let e = encoder.encode(normalized)?;
+        let scored: Vec<(&(String, Sense), f32)> = self
+            .templates
+            .iter()
+            .zip(&self.embeddings)
+            .filter(|((_, sense), _)| object.is_some() || !sense.is_distance())
+            .map(|(t, te)| (t, cosine(&e, te)))
+            .collect();
+        let best_of = |keep: &dyn Fn(Sense) -> bool| {
+            scored
+                .iter()
+                .copied()
+                .filter(|((_, s), _)| keep(*s))
+                .max_by(|a, b| a.1.total_cmp(&b.1))
+        };
+        let best = best_of(&|_| true);
+        let rival = best.and_then(|((_, sense), _)| best_of(&|s| s == sense.opposite()));
+        Ok((best, rival))
+    }
+
+    /// Why a command the table does not read is no reading although it is near a template:
+    /// the nearest template and the nearest of the opposite sense, when they are too close to
+    /// call ("mind the speed": "increase your speed" 0.71, "reduce your speed" 0.69).
+    pub fn two_ways(
+        &self,
+        encoder: &SentenceEncoder,
+        command: &str,
+        names: &[String],
+        object: Option<usize>,
+    ) -> Result<Option<((String, f32), (String, f32))>> {
+        if lexicon::read(command, object.is_some()).is_some() {
+            return Ok(None);
+        }
+        let normalized = normalized(command, names, object);
+        let (best, rival) = self.nearest_two_ways(encoder, &normalized, object)?;
+        Ok(match (best, rival) {
+            (Some(((a, _), x)), Some(((b, _), y)))
+                if x >= MIN_TEMPLATE_SIMILARITY && x - y < TEMPLATE_MARGIN =>
+            {
+                Some(((a.clone(), x), (b.clone(), y)))
+            }
+            _ => None,
+        })
     }
 
     /// Applies a reading in the model frame.

@@ -550,32 +550,6 @@ pub const READ_ONLY: &[Phrase] = &[
     rel("cozy with", Toward, false),
     rel("cosy with", Toward, false),
     // Further.
-    // Words of attention before an object ("watch out for the cup", "mind the cup", "be wary
-    // of the cup"): keep clear of it; before the speed ("watch your speed") they ask for
-    // slower (see `attention`).
-    pred("watch out for", Away),
-    pred("watch out near", Away),
-    pred("watch out around", Away),
-    pred("watch out", Away),
-    pred("look out for", Away),
-    pred("look out", Away),
-    pred("mind out for", Away),
-    pred("keep an eye on", Away),
-    pred("keep an eye out for", Away),
-    pred("keep a lookout for", Away),
-    pred("keep watch for", Away),
-    pred("pay attention to", Away),
-    pred("beware of", Away),
-    pred("beware", Away),
-    pred("heed", Away),
-    pred("watch", Away),
-    pred("mind", Away),
-    rel("careful of", Away, false),
-    rel("wary of", Away, false),
-    rel("mindful of", Away, false),
-    rel("cautious of", Away, false),
-    rel("alert to", Away, false),
-    rel("vigilant about", Away, false),
     // "keep away", "move away": with no "from" ("away from" is longer and wins where it is).
     rel("away", Away, false),
     rel("far enough from", Away, false),
@@ -682,13 +656,43 @@ pub const READ_ONLY: &[Phrase] = &[
     complaint("droop", UP),
 ];
 
-/// Every phrase the reader knows: the generator's table and [`READ_ONLY`].
+/// Words of attention before an object ("watch out for the cup", "mind the cup", "be wary of
+/// the cup"): keep clear of it; before the speed ("watch your speed") they ask for slower (see
+/// `attention`). Read only, like [`READ_ONLY`].
+pub const ATTENTION: &[Phrase] = &[
+    pred("watch out for", Away),
+    pred("watch out near", Away),
+    pred("watch out around", Away),
+    pred("watch out", Away),
+    pred("look out for", Away),
+    pred("look out", Away),
+    pred("mind out for", Away),
+    pred("keep an eye on", Away),
+    pred("keep an eye out for", Away),
+    pred("keep a lookout for", Away),
+    pred("keep watch for", Away),
+    pred("pay attention to", Away),
+    pred("beware of", Away),
+    pred("beware", Away),
+    pred("heed", Away),
+    pred("watch", Away),
+    pred("mind", Away),
+    rel("careful of", Away, false),
+    rel("wary of", Away, false),
+    rel("mindful of", Away, false),
+    rel("cautious of", Away, false),
+    rel("alert to", Away, false),
+    rel("vigilant about", Away, false),
+];
+
+/// Every phrase the reader knows: the generator's table, [`READ_ONLY`] and [`ATTENTION`].
 pub fn all_phrases() -> impl Iterator<Item = &'static Phrase> {
     DISTANCE
         .iter()
         .chain(SPEED)
         .chain(DIRECTION)
         .chain(READ_ONLY)
+        .chain(ATTENTION)
 }
 
 /// Words that turn a plain phrase after them into its opposite.
@@ -1703,27 +1707,9 @@ fn read_sentences(text: &str, names_object: bool) -> Option<LexicalReading> {
     read_sentence(text, names_object)
 }
 
-/// Calls for attention ("whoa", "heads up", "look out").
-const WARNING_CALLS: &[&str] = &[
-    "whoa",
-    "woah",
-    "careful",
-    "caution",
-    "attention",
-    "oi",
-    "hey",
-    "steady",
-    "look",
-    "out",
-    "watch",
-    "heads",
-    "up",
-    "mind",
-    "eyes",
-    "wait",
-    "oops",
-    "uh",
-    "oh",
+/// Words of a call for attention besides the [`EXCLAMATIONS`] ("heads up", "mind out").
+const MORE_CALLS: &[&str] = &[
+    "heads", "up", "mind", "eyes", "wait", "oops", "uh", "oh", "steady",
 ];
 
 /// "whoa, the cup!", "heads up, the cup is right there", "caution: cup ahead": a call for
@@ -1735,9 +1721,10 @@ fn warning_of_object(text: &str) -> Option<String> {
         .map(words)
         .filter(|w| !w.is_empty())
         .collect();
-    let (calls, named): (Vec<&Vec<String>>, Vec<&Vec<String>>) = pieces
-        .iter()
-        .partition(|w| w.iter().all(|x| WARNING_CALLS.contains(&x.as_str())));
+    let (calls, named): (Vec<&Vec<String>>, Vec<&Vec<String>>) = pieces.iter().partition(|w| {
+        w.iter()
+            .all(|x| EXCLAMATIONS.contains(&x.as_str()) || MORE_CALLS.contains(&x.as_str()))
+    });
     // Where the object is ("the cup is right there", "cup ahead") is no change.
     let placed = |w: &Vec<String>| {
         let mut w = w.clone();
@@ -1788,24 +1775,23 @@ fn correction(sentence: &str) -> Option<&str> {
 /// "Careful", "easy", "whoa", "watch out": a call for attention of one or two words.
 fn is_exclamation(sentence: &str) -> bool {
     let w = words(sentence);
-    w.len() <= 2
-        && w.iter().all(|x| {
-            matches!(
-                x.as_str(),
-                "careful"
-                    | "easy"
-                    | "whoa"
-                    | "woah"
-                    | "hey"
-                    | "watch"
-                    | "out"
-                    | "look"
-                    | "oi"
-                    | "attention"
-                    | "caution"
-            )
-        })
+    w.len() <= 2 && w.iter().all(|x| EXCLAMATIONS.contains(&x.as_str()))
 }
+
+/// The words of a call for attention of one or two words.
+const EXCLAMATIONS: &[&str] = &[
+    "careful",
+    "easy",
+    "whoa",
+    "woah",
+    "hey",
+    "watch",
+    "out",
+    "look",
+    "oi",
+    "attention",
+    "caution",
+];
 
 fn read_sentence(text: &str, names_object: bool) -> Option<LexicalReading> {
     // "seems to me you're a bit close to the cup", "if you ask me, …": a hedge before what is
@@ -2607,38 +2593,11 @@ fn dislikes(word: &str, stem: &str, verb_first: bool) -> bool {
         && !CLOSE_NEGATORS.contains(&word)
 }
 
-/// The table's words of attention (see `READ_ONLY`).
-const ATTENTION: &[&str] = &[
-    "watch out for",
-    "watch out near",
-    "watch out around",
-    "watch out",
-    "look out for",
-    "look out",
-    "mind out for",
-    "keep an eye on",
-    "keep an eye out for",
-    "keep a lookout for",
-    "keep watch for",
-    "pay attention to",
-    "beware of",
-    "beware",
-    "heed",
-    "watch",
-    "mind",
-    "careful of",
-    "wary of",
-    "mindful of",
-    "cautious of",
-    "alert to",
-    "vigilant about",
-];
-
 /// Whether a phrase is a word of attention ("mind", "watch out for"): read only where it
 /// stands before an object or the speed, so no template for the field engine's similarity
 /// (short and common, "mind the object" would be the nearest sentence to many a misspelt one).
 pub fn is_attention(phrase: &Phrase) -> bool {
-    ATTENTION.contains(&phrase.text)
+    ATTENTION.iter().any(|a| a.text == phrase.text)
 }
 
 /// Words of care that, like the words of attention, make "how fast" a warning ("careful how
@@ -2679,7 +2638,7 @@ fn attention(
     let attentive = |k: usize| {
         phrases
             .iter()
-            .any(|&(a, b, p)| ATTENTION.contains(&p.text) && (a..b).contains(&k))
+            .any(|&(a, b, p)| is_attention(p) && (a..b).contains(&k))
             || is(k, CARE)
     };
     let mut slower = Vec::new();
@@ -2698,7 +2657,7 @@ fn attention(
         |k: usize| w[k] != "time" && quantities().any(|(q, s)| *q == w[k] && s.is_speed());
     let mut dropped = Vec::new();
     for (i, &(a, b, p)) in phrases.iter().enumerate() {
-        if !ATTENTION.contains(&p.text) {
+        if !is_attention(p) {
             continue;
         }
         // "never mind the cup", "i don't mind it": no attention.

@@ -846,9 +846,19 @@ impl Pipeline {
                     None => {
                         let wants_object = crate::lexicon::read(command, true)
                             .filter(|r| r.sense.is_distance() && grounding.referred.is_none());
-                        warnings.push(match wants_object {
-                            Some(r) => no_object_warning(command, r.sense.effect(true), names, grounding),
-                            None => format!(
+                        let two_ways = self.field.two_ways(
+                            &self.grounder.encoder,
+                            command,
+                            names,
+                            grounding.referred,
+                        )?;
+                        warnings.push(match (wants_object, two_ways) {
+                            (Some(r), _) => no_object_warning(command, r.sense.effect(true), names, grounding),
+                            (None, Some(_)) if !crate::lexicon::has_change_word(command) => unknown_words_warning(command),
+                            (None, Some(((a, x), (b, y)))) => format!(
+                                "\"{command}\" reads two ways: it is as near \"{a}\" ({x:.2}) as \"{b}\" ({y:.2}), which ask the opposite change; the trajectory is unchanged: rephrase it"
+                            ),
+                            (None, None) => format!(
                                 "the field engine did not understand \"{command}\"; the trajectory is unchanged"
                             ),
                         });

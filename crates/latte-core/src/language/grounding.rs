@@ -248,7 +248,9 @@ impl Grounder {
     /// `phrases` ("the red box", "the worker") with its name or one of its `descriptions`
     /// (colour, shape and size words, see `describe`; objects beyond the slice have none), or
     /// what WordNet says of a phrase and the name (`thesaurus`), for an object of the phrase's
-    /// colour if it names one (`colours`: each object's colour names).
+    /// colour if it names one (`colours`: each object's colour names); WordNet evidence through
+    /// a common ancestor only counts unless another object's embedding match is clearly better
+    /// ([`ANCESTOR_OUTWEIGHED_BY`]).
     fn text_scores(
         &self,
         command: &str,
@@ -314,11 +316,12 @@ impl Grounder {
     }
 
     /// What WordNet says each object's score is from the noun `phrases` (0 without evidence):
-    /// a synonym, a near kind or a definition counts on its own (`Relation::score`); failing
+    /// a synonym, a near kind or a definition counts on its own (`Relation::scores`); failing
     /// that, the one object clearly the nearest kind of thing to a phrase in its commonest
     /// sense ("the kid" in a scene with one person; not "the con", a convict only in a rarer
-    /// sense) gets [`NEAREST_KIND_SCORE`]. A phrase's colour words must be the
-    /// object's (`colours`): "the green bin" is no evidence for a grey one.
+    /// sense) gets [`NEAREST_KIND_SCORE`]. Relatives and the nearest kind are kept apart, as
+    /// evidence through a common ancestor only. A phrase's colour words must be the object's
+    /// (`colours`): "the green bin" is no evidence for a grey one.
     fn thesaurus_scores(
         &self,
         phrases: &[String],
