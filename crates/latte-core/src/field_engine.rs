@@ -110,6 +110,18 @@ fn field_of(sense: Sense, object: Option<usize>, strength: f64) -> Option<Field>
     })
 }
 
+/// A command as near a template as one of the opposite change (see [`FieldEngine::two_ways`]).
+#[derive(Clone, Debug)]
+pub struct TwoWays {
+    pub nearest: String,
+    pub nearest_similarity: f32,
+    pub opposite: String,
+    pub opposite_similarity: f32,
+}
+
+/// A template (its sentence and sense) and its similarity to a command.
+type Match<'a> = (&'a (String, Sense), f32);
+
 pub struct FieldEngine {
     templates: Vec<(String, Sense)>,
     embeddings: Vec<crate::language::Embedding>,
@@ -201,18 +213,14 @@ impl FieldEngine {
 
     /// The template nearest the (normalized) command and the nearest of the opposite sense,
     /// with their similarities.
-    #[allow(clippy::type_complexity)]
     fn nearest_two_ways(
         &self,
         encoder: &SentenceEncoder,
         normalized: &str,
         object: Option<usize>,
-    ) -> Result<(
-        Option<(&(String, Sense), f32)>,
-        Option<(&(String, Sense), f32)>,
-    )> {
+    ) -> Result<(Option<Match<'_>>, Option<Match<'_>>)> {
         let e = encoder.encode(normalized)?;
-        let scored: Vec<(&(String, Sense), f32)> = self
+        let scored: Vec<Match> = self
             .templates
             .iter()
             .zip(&self.embeddings)
@@ -233,24 +241,30 @@ impl FieldEngine {
 
     /// Why a command the table does not read is no reading although it is near a template:
     /// the nearest template and the nearest of the opposite sense, when they are too close to
-    /// call ("mind the speed": "increase your speed" 0.71, "reduce your speed" 0.69).
+    /// call ("distance from the cup": "reduce the distance to the object" and "keep your
+    /// distance from the object", 0.74 both).
     pub fn two_ways(
         &self,
         encoder: &SentenceEncoder,
         command: &str,
         names: &[String],
         object: Option<usize>,
-    ) -> Result<Option<((String, f32), (String, f32))>> {
+    ) -> Result<Option<TwoWays>> {
         if lexicon::read(command, object.is_some()).is_some() {
             return Ok(None);
         }
         let normalized = normalized(command, names, object);
         let (best, rival) = self.nearest_two_ways(encoder, &normalized, object)?;
         Ok(match (best, rival) {
-            (Some(((a, _), x)), Some(((b, _), y)))
+            (Some(((nearest, _), x)), Some(((opposite, _), y)))
                 if x >= MIN_TEMPLATE_SIMILARITY && x - y < TEMPLATE_MARGIN =>
             {
-                Some(((a.clone(), x), (b.clone(), y)))
+                Some(TwoWays {
+                    nearest: nearest.clone(),
+                    nearest_similarity: x,
+                    opposite: opposite.clone(),
+                    opposite_similarity: y,
+                })
             }
             _ => None,
         })

@@ -855,8 +855,9 @@ impl Pipeline {
                         warnings.push(match (wants_object, two_ways) {
                             (Some(r), _) => no_object_warning(command, r.sense.effect(true), names, grounding),
                             (None, Some(_)) if !crate::lexicon::has_change_word(command) => unknown_words_warning(command),
-                            (None, Some(((a, x), (b, y)))) => format!(
-                                "\"{command}\" reads two ways: it is as near \"{a}\" ({x:.2}) as \"{b}\" ({y:.2}), which ask the opposite change; the trajectory is unchanged: rephrase it"
+                            (None, Some(t)) => format!(
+                                "\"{command}\" reads two ways: it is as near \"{}\" ({:.2}) as \"{}\" ({:.2}), which ask the opposite change; the trajectory is unchanged: rephrase it",
+                                t.nearest, t.nearest_similarity, t.opposite, t.opposite_similarity
                             ),
                             (None, None) => format!(
                                 "the field engine did not understand \"{command}\"; the trajectory is unchanged"
