@@ -2375,7 +2375,8 @@ fn scan(text: &str) -> Scan {
             text: format!("{} … {}", w[q.min(j)], w[q.max(j)]),
             complaint,
             described: false,
-            negated: negated_at(q.min(j)) && !not_enough,
+            // "no more speed": "no" before the amount's word negates it too.
+            negated: (negated_at(q.min(j)) || close_negated.contains(&q.min(j))) && !not_enough,
             stated: too || state,
         });
     }
@@ -2790,7 +2791,15 @@ fn negations(
                     && covered(k + 1).is_none()
                     && covered(k + 2).is_none()
                     && !w[k + 1].ends_with("ing")
-                    && introduces(w, k + 2, false)))
+                    && introduces(w, k + 2, false))
+                // "resist the urge to speed up", "fight the temptation to rush": across the
+                // predicate's object.
+                || (is(k + 1, &["the", "a", "an", "this", "that", "any"])
+                    && k + 2 < w.len()
+                    && covered(k + 2).is_none()
+                    && covered(k + 3).is_none()
+                    && !w[k + 2].ends_with("ing")
+                    && introduces(w, k + 3, false)))
             && dislikes(&w[k], &st[k], verb_position(w, k))
     };
     // The words that negate what follows: negators, which reach to the end of the command;
@@ -2819,6 +2828,33 @@ fn negations(
             .map(|k| (k, Reach::Predicate)),
     );
     negations.extend(keeping_from.iter().map(|&k| (k, Reach::Predicate)));
+    // "no more rushing", "less of the drifting left", "that's enough speeding", "i've had
+    // enough of you climbing", "cut out the speeding": a call to stop an action negates it.
+    let stopping = |k: usize| {
+        let skipped = |j: usize| {
+            is(
+                j,
+                &[
+                    "more", "of", "with", "the", "that", "this", "your", "all", "you", "it",
+                ],
+            )
+        };
+        let mut j = k + 1;
+        while j < w.len() && skipped(j) {
+            j += 1;
+        }
+        let said = (is(k, &["less"]) && covered(k).is_none())
+            || (is(k, &["more"]) && k > 0 && is(k - 1, &["no"]))
+            || is(k, &["enough"])
+            || (is(k, &["out"]) && k > 0 && is(k - 1, &["cut"]));
+        said && verb_ing(j) && action_from(phrases, j)
+    };
+    // ("no more" is one word here: its "no" denies no predicate.)
+    negations.extend(
+        (0..w.len())
+            .filter(|&k| stopping(k))
+            .map(|k| (if is(k, &["more"]) { k - 1 } else { k }, Reach::Predicate)),
+    );
     negations.extend(
         (0..w.len())
             .filter(|&k| dislikes_action(k))

@@ -1037,3 +1037,21 @@ fn words_of_attention_keep_clear_of_the_object_or_slow_down() {
     ];
     assert_reads(cases);
 }
+
+#[test]
+fn a_call_to_stop_an_action_negates_it() {
+    let cases: &[(&str, bool, Sense)] = &[
+        ("no more rushing", false, Slower),
+        ("no more of the drifting left", false, RIGHT),
+        ("less leaning to the left, please", false, RIGHT),
+        ("that's enough speeding for today", false, Slower),
+        ("we've had enough of you crowding the cup", true, Away),
+        ("cut out the dawdling", false, Faster),
+        ("fight the urge to go faster", false, Slower),
+        // Amounts are as before: "no more speed", "less speed", "not close enough".
+        ("no more speed please", false, Slower),
+        ("less speed near the cup", true, Slower),
+        ("you're not close enough to the cup", true, Toward),
+    ];
+    assert_reads(cases);
+}
