@@ -2804,9 +2804,9 @@ fn negations(
     };
     // The words that negate what follows: negators, which reach to the end of the command;
     // "nothing", "nobody", which reach to the end of their clause ("i have nothing against
-    // …ing"); and predicates (of dislike, "too … to", keeping from), which reach to the end of
-    // their clause and are themselves negated by what negates them ("don't be too lazy to
-    // …", "don't hold back from …ing" mean the action).
+    // …ing"); and predicates (of dislike, "too … to", keeping from, "against", calls to stop),
+    // which reach to the end of their clause and are themselves negated by what negates them
+    // ("don't be too lazy to …", "don't hold back from …ing" mean the action).
     let mut negations: Vec<(usize, Reach)> =
         negators.iter().map(|&n| (n, Reach::Command)).collect();
     negations.extend(
