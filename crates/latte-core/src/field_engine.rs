@@ -82,15 +82,6 @@ fn templates() -> Vec<(String, Sense)> {
     out
 }
 
-/// The command as the templates say it: lower case, the object's name as "object".
-fn normalized(command: &str, names: &[String], object: Option<usize>) -> String {
-    let lower = command.to_lowercase();
-    match object {
-        Some(i) => lower.replace(&names[i].to_lowercase(), "object"),
-        None => lower,
-    }
-}
-
 /// The vector field of a sense, with the object (distance and local speed) and strength.
 fn field_of(sense: Sense, object: Option<usize>, strength: f64) -> Option<Field> {
     Some(match sense {
@@ -110,7 +101,26 @@ fn field_of(sense: Sense, object: Option<usize>, strength: f64) -> Option<Field>
     })
 }
 
-/// A command as near a template as one of the opposite change (see [`FieldEngine::two_ways`]).
+/// What the field engine made of a command.
+#[derive(Clone, Debug)]
+pub enum FieldRead {
+    Read(Reading),
+    /// The lexicon reads nothing and the nearest template is no nearer than
+    /// [`TEMPLATE_MARGIN`] to one of the opposite change: no reading.
+    TwoWays(TwoWays),
+    /// Nothing matches well, or a distance change names no object.
+    Unread,
+}
+
+/// The nearest template to a command the lexicon does not read.
+enum Nearest {
+    Template(Sense, String, f32),
+    TwoWays(TwoWays),
+    Nothing,
+}
+
+/// A command as near a template as one of the opposite change ("distance from the cup":
+/// "reduce the distance to the object" and "keep your distance from the object", 0.74 both).
 #[derive(Clone, Debug)]
 pub struct TwoWays {
     pub nearest: String,
@@ -118,9 +128,6 @@ pub struct TwoWays {
     pub opposite: String,
     pub opposite_similarity: f32,
 }
-
-/// A template (its sentence and sense) and its similarity to a command.
-type Match<'a> = (&'a (String, Sense), f32);
 
 pub struct FieldEngine {
     templates: Vec<(String, Sense)>,
@@ -139,33 +146,31 @@ impl FieldEngine {
     }
 
     /// Reads a command against the scene's objects: with the lexicon when one of its phrases
-    /// occurs, else by the nearest lexicon template (a negation before it flips it). `None`
-    /// when nothing matches well, or a distance change names no object.
+    /// occurs, else by the nearest lexicon template (a negation before it flips it).
     pub fn read(
         &self,
         encoder: &SentenceEncoder,
         command: &str,
         names: &[String],
         grounding: &Grounding,
-    ) -> Result<Option<Reading>> {
+    ) -> Result<FieldRead> {
         let object = grounding.referred;
         let (sense, strength, cue, similarity, stated) =
             match lexicon::read(command, object.is_some()) {
                 Some(r) => (r.sense, r.strength, r.cue.to_string(), 1.0, r.stated),
-                None => {
-                    let Some((sense, cue, similarity)) =
-                        self.nearest(encoder, command, names, object)?
-                    else {
-                        return Ok(None);
-                    };
-                    (sense, lexicon::strength(command), cue, similarity, false)
-                }
+                None => match self.nearest(encoder, command, names, object)? {
+                    Nearest::Template(sense, cue, similarity) => {
+                        (sense, lexicon::strength(command), cue, similarity, false)
+                    }
+                    Nearest::TwoWays(t) => return Ok(FieldRead::TwoWays(t)),
+                    Nearest::Nothing => return Ok(FieldRead::Unread),
+                },
             };
         let near = object.filter(|_| !matches!(sense, Sense::Direction(_)));
         let Some(field) = field_of(sense, near, strength) else {
-            return Ok(None);
+            return Ok(FieldRead::Unread);
         };
-        Ok(Some(Reading {
+        Ok(FieldRead::Read(Reading {
             effect: sense.effect(field.object().is_some()),
             change_type: field.change_type(),
             object: field.object(),
@@ -183,44 +188,21 @@ impl FieldEngine {
     }
 
     /// The template nearest the command (the object's name replaced by the templates'
-    /// placeholder, so the match is about the request), flipped by a negation; none when it is
-    /// no nearer than [`TEMPLATE_MARGIN`] to a template of the opposite sense.
+    /// placeholder, so the match is about the request), flipped by a negation; two ways when
+    /// it is no nearer than [`TEMPLATE_MARGIN`] to a template of the opposite sense.
     fn nearest(
         &self,
         encoder: &SentenceEncoder,
         command: &str,
         names: &[String],
         object: Option<usize>,
-    ) -> Result<Option<(Sense, String, f32)>> {
-        let normalized = normalized(command, names, object);
-        let (Some(((text, sense), similarity)), rival) =
-            self.nearest_two_ways(encoder, &normalized, object)?
-        else {
-            return Ok(None);
-        };
-        if similarity < MIN_TEMPLATE_SIMILARITY
-            || rival.is_some_and(|(_, r)| similarity - r < TEMPLATE_MARGIN)
-        {
-            return Ok(None);
+    ) -> Result<Nearest> {
+        let mut normalized = command.to_lowercase();
+        if let Some(i) = object {
+            normalized = normalized.replace(&names[i].to_lowercase(), "object");
         }
-        let sense = if lexicon::negated(command) {
-            sense.opposite()
-        } else {
-            *sense
-        };
-        Ok(Some((sense, text.clone(), similarity)))
-    }
-
-    /// The template nearest the (normalized) command and the nearest of the opposite sense,
-    /// with their similarities.
-    fn nearest_two_ways(
-        &self,
-        encoder: &SentenceEncoder,
-        normalized: &str,
-        object: Option<usize>,
-    ) -> Result<(Option<Match<'_>>, Option<Match<'_>>)> {
-        let e = encoder.encode(normalized)?;
-        let scored: Vec<Match> = self
+        let e = encoder.encode(&normalized)?;
+        let scored: Vec<(&(String, Sense), f32)> = self
             .templates
             .iter()
             .zip(&self.embeddings)
@@ -234,40 +216,28 @@ impl FieldEngine {
                 .filter(|((_, s), _)| keep(*s))
                 .max_by(|a, b| a.1.total_cmp(&b.1))
         };
-        let best = best_of(&|_| true);
-        let rival = best.and_then(|((_, sense), _)| best_of(&|s| s == sense.opposite()));
-        Ok((best, rival))
-    }
-
-    /// Why a command the table does not read is no reading although it is near a template:
-    /// the nearest template and the nearest of the opposite sense, when they are too close to
-    /// call ("distance from the cup": "reduce the distance to the object" and "keep your
-    /// distance from the object", 0.74 both).
-    pub fn two_ways(
-        &self,
-        encoder: &SentenceEncoder,
-        command: &str,
-        names: &[String],
-        object: Option<usize>,
-    ) -> Result<Option<TwoWays>> {
-        if lexicon::read(command, object.is_some()).is_some() {
-            return Ok(None);
+        let Some(((text, sense), similarity)) = best_of(&|_| true) else {
+            return Ok(Nearest::Nothing);
+        };
+        if similarity < MIN_TEMPLATE_SIMILARITY {
+            return Ok(Nearest::Nothing);
         }
-        let normalized = normalized(command, names, object);
-        let (best, rival) = self.nearest_two_ways(encoder, &normalized, object)?;
-        Ok(match (best, rival) {
-            (Some(((nearest, _), x)), Some(((opposite, _), y)))
-                if x >= MIN_TEMPLATE_SIMILARITY && x - y < TEMPLATE_MARGIN =>
-            {
-                Some(TwoWays {
-                    nearest: nearest.clone(),
-                    nearest_similarity: x,
-                    opposite: opposite.clone(),
-                    opposite_similarity: y,
-                })
-            }
-            _ => None,
-        })
+        if let Some(((opposite, _), y)) = best_of(&|s| s == sense.opposite())
+            && similarity - y < TEMPLATE_MARGIN
+        {
+            return Ok(Nearest::TwoWays(TwoWays {
+                nearest: text.clone(),
+                nearest_similarity: similarity,
+                opposite: opposite.clone(),
+                opposite_similarity: y,
+            }));
+        }
+        let sense = if lexicon::negated(command) {
+            sense.opposite()
+        } else {
+            *sense
+        };
+        Ok(Nearest::Template(sense, text.clone(), similarity))
     }
 
     /// Applies a reading in the model frame.

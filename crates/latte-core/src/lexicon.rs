@@ -2240,6 +2240,9 @@ fn scan(text: &str) -> Scan {
     let watched_speed = attention(&clauses, &w, &mut phrases);
     let negations = negations(&clauses, &w, &st, &mut phrases, &negators, &close_negated);
     let negated_at = |a: usize| negations.negates(a);
+    // A cue's own negation: also "no" or "without" right before it ("no rushing", "no more
+    // speed").
+    let negated_here = |a: usize| negated_at(a) || close_negated.contains(&a);
     let covered = |j: usize| phrases.iter().find(|(a, b, _)| (*a..*b).contains(&j));
     let negation_open = negated_at(w.len());
     let mut found: Vec<Cue> = Vec::new();
@@ -2375,8 +2378,7 @@ fn scan(text: &str) -> Scan {
             text: format!("{} … {}", w[q.min(j)], w[q.max(j)]),
             complaint,
             described: false,
-            // "no more speed": "no" before the amount's word negates it too.
-            negated: (negated_at(q.min(j)) || close_negated.contains(&q.min(j))) && !not_enough,
+            negated: negated_here(q.min(j)) && !not_enough,
             stated: too || state,
         });
     }
@@ -2526,7 +2528,7 @@ fn scan(text: &str) -> Scan {
             text: p.text.to_string(),
             complaint,
             described,
-            negated: negated_at(a) || close_negated.contains(&a),
+            negated: negated_here(a),
             stated: flip_here,
         });
     }
@@ -2619,13 +2621,7 @@ fn attention(
     // "mind the cup", "could you please watch the cup": an order or a request, at the start
     // of its clause, not "i wouldn't mind it faster" or "never mind the cup".
     let ordered = |a: usize| {
-        let start = clauses
-            .iter()
-            .copied()
-            .filter(|&c| c <= a)
-            .max()
-            .unwrap_or(0);
-        (start..a).all(|k| {
+        (0..a).filter(|&k| same_clause(clauses, k, a)).all(|k| {
             is(k, REQUESTS)
                 || is(
                     k,
@@ -2696,14 +2692,14 @@ fn attention(
 /// the table's negators and the words after "no", "without" are. A phrase of distance that
 /// says a verb of keeping from ("avoid going fast", "hold back from rushing") is taken out of
 /// `phrases`: it is a negation there.
-fn negations(
-    clauses: &[usize],
+fn negations<'a>(
+    clauses: &'a [usize],
     w: &[String],
     st: &[String],
     phrases: &mut Vec<(usize, usize, &'static Phrase)>,
     negators: &[usize],
     close_negated: &[usize],
-) -> Negations {
+) -> Negations<'a> {
     let is = |i: usize, list: &[&str]| i < w.len() && list.contains(&w[i].as_str());
     // An action is said from word `k` on: a phrase of the table or a quantity starts within
     // five words ("going fast", "cutting the speed").
@@ -2778,6 +2774,15 @@ fn negations(
     // "would you mind going faster?" is a request, not a dislike.
     let asked =
         |k: usize| k >= 2 && w[k - 1] == "you" && is(k - 2, &["would", "do", "will", "could"]);
+    // One word, no phrase's and no -ing form, then what introduces the action ("a bad idea
+    // to", "the urge to").
+    let object_then_action = |j: usize| {
+        j < w.len()
+            && covered(j).is_none()
+            && covered(j + 1).is_none()
+            && !w[j].ends_with("ing")
+            && introduces(w, j + 1, false)
+    };
     let dislikes_action = |k: usize| {
         covered(k).is_none()
             && !asked(k)
@@ -2787,19 +2792,10 @@ fn negations(
                 .any(|verbs| verbs.contains(&st[k].as_str()))
             && ((introduces(w, k + 1, true)
                 && (covered(k + 1).is_none() || w[k + 1].ends_with("ing")))
-                || (k + 1 < w.len()
-                    && covered(k + 1).is_none()
-                    && covered(k + 2).is_none()
-                    && !w[k + 1].ends_with("ing")
-                    && introduces(w, k + 2, false))
+                || object_then_action(k + 1)
                 // "resist the urge to speed up", "fight the temptation to rush": across the
                 // predicate's object.
-                || (is(k + 1, &["the", "a", "an", "this", "that", "any"])
-                    && k + 2 < w.len()
-                    && covered(k + 2).is_none()
-                    && covered(k + 3).is_none()
-                    && !w[k + 2].ends_with("ing")
-                    && introduces(w, k + 3, false)))
+                || (is(k + 1, &["the", "a", "an", "this", "that", "any"]) && object_then_action(k + 2)))
             && dislikes(&w[k], &st[k], verb_position(w, k))
     };
     // The words that negate what follows: negators, which reach to the end of the command;
@@ -2864,7 +2860,7 @@ fn negations(
     negations.dedup_by_key(|(k, _)| *k);
     let denied_before = |k: usize| {
         (k.saturating_sub(3)..k).any(|j| is(j, DENIALS) || is(j, NEGATED_MODALS))
-            && !clauses.iter().any(|&c| k.saturating_sub(3) < c && c <= k)
+            && same_clause(clauses, k.saturating_sub(3), k)
     };
     // "there's no harm in going fast", "it wouldn't hurt to go fast": a predicate denied by
     // "no" or by a negated auxiliary just before it is negated.
@@ -2877,28 +2873,28 @@ fn negations(
         .collect();
     Negations {
         list: negations,
-        clauses: clauses.to_vec(),
+        clauses,
         denied,
     }
 }
 
 /// The negations of a command (see [`negations`]).
-struct Negations {
+struct Negations<'a> {
     /// Each negation's word position and reach, left to right.
     list: Vec<(usize, Reach)>,
     /// Where clauses start (see [`clause_starts`]).
-    clauses: Vec<usize>,
+    clauses: &'a [usize],
     /// The predicates that are themselves denied right before them ("no harm in").
     denied: Vec<usize>,
 }
 
-impl Negations {
+impl Negations<'_> {
     /// Whether what is said at word `a` is negated: by the latest negator before it, or by a
     /// predicate of its clause, which a negation of the predicate undoes ("don't forget to").
     fn negates(&self, a: usize) -> bool {
         let mut flips = 0;
         for &(k, reach) in self.list.iter().rev().filter(|(k, _)| *k < a) {
-            let same_clause = !self.clauses.iter().any(|&c| k < c && c <= a);
+            let same_clause = same_clause(self.clauses, k, a);
             match reach {
                 Reach::Command => return flips % 2 == 0,
                 Reach::Clause if same_clause => return flips % 2 == 0,
@@ -2992,6 +2988,12 @@ fn is_ing_verb(word: &str) -> bool {
     word.len() >= 5 && word.ends_with("ing") && !NOT_ING_FORMS.contains(&word)
 }
 
+/// Whether words `k` and `a` (`k` ≤ `a`) are in one clause: no clause of `clauses` (see
+/// [`clause_starts`]) starts after `k` and at or before `a`.
+fn same_clause(clauses: &[usize], k: usize, a: usize) -> bool {
+    !clauses.iter().any(|&c| k < c && c <= a)
+}
+
 /// The word positions where a clause of `text` starts after the first: after a comma, a
 /// semicolon, a colon, an exclamation or question mark or a full stop, and at "but" (as
 /// `words` counts them).
@@ -3032,16 +3034,16 @@ fn clause_starts(text: &str) -> Vec<usize> {
 /// negated auxiliary ("don't resist", "you won't regret", "do not attempt"); after a negated
 /// copula it is an adjective ("i'm not opposed", "don't be wary").
 fn verb_position(w: &[String], k: usize) -> bool {
-    const NEGATED_AUXILIARIES: &[&str] = &[
-        "dont", "doesnt", "didnt", "never", "wont", "cant", "cannot", "shouldnt", "mustnt",
-        "wouldnt", "couldnt", "stop", "quit",
-    ];
     const AUXILIARIES: &[&str] = &[
         "do", "does", "did", "will", "would", "should", "could", "can", "must",
     ];
-    let at = |back: usize| (k >= back).then(|| w[k - back].as_str()).unwrap_or("");
+    let at = |back: usize| if k >= back { w[k - back].as_str() } else { "" };
     w[k].ends_with("ing")
-        || NEGATED_AUXILIARIES.contains(&at(1))
+        || NEGATED_MODALS.contains(&at(1))
+        || matches!(
+            at(1),
+            "dont" | "doesnt" | "didnt" | "never" | "stop" | "quit"
+        )
         || (at(1) == "not" && AUXILIARIES.contains(&at(2)))
 }
 

@@ -12,7 +12,7 @@ use crate::Choice;
 use crate::amount::{Amount, Place, Target};
 use crate::constraints::Admissible;
 use crate::execution::{self, Limits, WaypointFeasibility};
-use crate::field_engine::{FieldEngine, Reading};
+use crate::field_engine::{FieldEngine, FieldRead, Reading};
 use crate::intent::Effect;
 use crate::language::{Grounder, Grounding, SentenceEncoder};
 use crate::model::{LoadedModel, ModelInput, ModelSource};
@@ -815,11 +815,13 @@ impl Pipeline {
                     .field
                     .read(&self.grounder.encoder, command, names, grounding)?
                 {
-                    Some(r) if r.similarity < 1.0 && !crate::lexicon::has_change_word(command) => {
+                    FieldRead::Read(r)
+                        if r.similarity < 1.0 && !crate::lexicon::has_change_word(command) =>
+                    {
                         warnings.push(unknown_words_warning(command));
                         Ok((unchanged, None, false))
                     }
-                    Some(r) => {
+                    FieldRead::Read(r) => {
                         // A reading by similarity to a template is a guess: the model's intent
                         // head, when there is one, reads the command too, and a confident
                         // opposite reading means neither is to be trusted. A phrase of the
@@ -843,23 +845,17 @@ impl Pipeline {
                                 .apply(&r, &framed.input, &framed.objects, req.locality);
                         Ok((out, Some(Understanding::Field(r)), true))
                     }
-                    None => {
+                    unread => {
                         let wants_object = crate::lexicon::read(command, true)
                             .filter(|r| r.sense.is_distance() && grounding.referred.is_none());
-                        let two_ways = self.field.two_ways(
-                            &self.grounder.encoder,
-                            command,
-                            names,
-                            grounding.referred,
-                        )?;
-                        warnings.push(match (wants_object, two_ways) {
+                        warnings.push(match (wants_object, unread) {
                             (Some(r), _) => no_object_warning(command, r.sense.effect(true), names, grounding),
-                            (None, Some(_)) if !crate::lexicon::has_change_word(command) => unknown_words_warning(command),
-                            (None, Some(t)) => format!(
+                            (None, FieldRead::TwoWays(_)) if !crate::lexicon::has_change_word(command) => unknown_words_warning(command),
+                            (None, FieldRead::TwoWays(t)) => format!(
                                 "\"{command}\" reads two ways: it is as near \"{}\" ({:.2}) as \"{}\" ({:.2}), which ask the opposite change; the trajectory is unchanged: rephrase it",
                                 t.nearest, t.nearest_similarity, t.opposite, t.opposite_similarity
                             ),
-                            (None, None) => format!(
+                            _ => format!(
                                 "the field engine did not understand \"{command}\"; the trajectory is unchanged"
                             ),
                         });
