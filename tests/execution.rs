@@ -78,6 +78,77 @@ fn every_edit_is_smooth_evenly_spaced_and_within_the_limits() {
     );
 }
 
+/// A taught path often brushes an object closer than the clearance: edits still reshape it
+/// (its waypoints there go nowhere deeper into the clearance, the rest are not held back), and
+/// "closer" to that object says why it cannot be done.
+#[test]
+fn a_path_taught_inside_a_clearance_still_follows_edits_and_goes_no_deeper() {
+    let model = std::sync::Arc::new(LoadedModel::builtin().unwrap());
+    let pipeline = Pipeline::new(encoder(), Some(model)).unwrap();
+    let mut scene = scene("tabletop");
+    // A small ball just under the middle of the path, inside its clearance.
+    let original = scene.trajectory();
+    let mid = original.waypoints[original.len() / 2].position;
+    let radius = 0.02;
+    scene.objects[0].shape = latte_core::scene::Shape::Sphere { radius };
+    scene.objects[0].position = [mid[0], mid[1], mid[2] - radius - 0.5 * scene.clearance];
+    let name = scene.objects[0].name.clone();
+    let ball = scene.objects[0].position;
+    let region = Admissible::from_scene(&scene);
+    assert!(!region.waypoint_ok(&original.waypoints[original.len() / 2]));
+    let gap = |t: &latte_core::trajectory::Trajectory| {
+        t.waypoints
+            .iter()
+            .map(|w| latte_core::trajectory::distance3(w.position, ball))
+            .fold(f64::INFINITY, f64::min)
+    };
+    for engine in [Engine::Model, Engine::Field] {
+        for (command, up) in [("go higher", true), ("go lower", false)] {
+            let edit = pipeline
+                .edit(&EditRequest {
+                    engine,
+                    ..EditRequest::new(&scene, command)
+                })
+                .unwrap();
+            let (o, m) = (&edit.original, &edit.modified);
+            let rise = m.waypoints.iter().map(|w| w.position[2]).sum::<f64>()
+                - o.waypoints.iter().map(|w| w.position[2]).sum::<f64>();
+            let what = format!("{command:?} ({engine:?}): {:?}", edit.warnings);
+            assert!(if up { rise > 0.0 } else { rise < 0.0 }, "{what}");
+            // Up, away from the ball, the stretch over it moves too and holds nothing back;
+            // down, it stays and its neighbours blend into it.
+            assert!(
+                !up || edit.adjusted.len() < o.len() / 4,
+                "{what}: {} of {} held back",
+                edit.adjusted.len(),
+                o.len()
+            );
+            assert!(gap(m) >= gap(o) - 1e-4, "{what}: {} -> {}", gap(o), gap(m));
+            assert!(
+                edit.warnings
+                    .iter()
+                    .any(|w| w.contains(&format!("within the clearance of the {name}"))),
+                "{what}"
+            );
+        }
+        let closer = pipeline
+            .edit(&EditRequest {
+                engine,
+                ..EditRequest::new(&scene, &format!("stay closer to the {name}"))
+            })
+            .unwrap();
+        assert!(gap(&closer.modified) >= gap(&closer.original) - 1e-4);
+        assert!(
+            closer
+                .warnings
+                .iter()
+                .any(|w| w.contains("so it cannot come closer")),
+            "{engine:?}: {:?}",
+            closer.warnings
+        );
+    }
+}
+
 /// `latte apply --export` writes what real controllers read, and the report says what each
 /// waypoint asks of the robot.
 #[test]

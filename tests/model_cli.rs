@@ -296,6 +296,88 @@ fn the_model_is_given_the_template_of_what_the_lexicon_read() {
     }
 }
 
+/// An object whose name the network never met can turn its change around; it is then asked
+/// again under a name it was trained on, and says so: under its own name the network moved the
+/// café's path toward the espresso machine for "further".
+#[test]
+fn an_unseen_name_that_turns_the_network_around_is_given_a_trained_one() {
+    use latte_core::intent::{Effect, Outcome, judge};
+    use latte_core::pipeline::{EditRequest, STAND_IN_NAME, trained_name};
+    assert!(trained_name("Cup") && trained_name(STAND_IN_NAME));
+    assert!(!trained_name("espresso machine"));
+    let scene = latte_core::scene::Scene::load(&root().join("assets/eval/scenes/cafe.ron"))
+        .unwrap()
+        .scene;
+    let machine = position_of(&scene, "espresso machine");
+    let pipeline = builtin_pipeline();
+    for (command, effect) in [
+        ("keep off the espresso machine", Effect::Further),
+        ("get further from the espresso machine", Effect::Further),
+    ] {
+        let edit = pipeline.edit(&EditRequest::new(&scene, command)).unwrap();
+        let understood = edit.understood().unwrap();
+        assert!(
+            understood.contains(&format!(
+                "the model was given \"stay further away from the {STAND_IN_NAME}\", a name from its training for the espresso machine"
+            )),
+            "{command}: {understood}"
+        );
+        assert_eq!(
+            judge(effect, &edit.original, &edit.modified, Some(machine)),
+            Outcome::AsAsked,
+            "{command}: {:?}",
+            edit.warnings
+        );
+    }
+}
+
+/// "Slow down near the pharmacist": she stands beside the counter, her centre 0.9 m from the
+/// arm's path, and the change near her fades out before it reaches the path. Neither engine
+/// changes anything noticeable; the edit says so and what to do, and doing it works.
+#[test]
+fn a_change_that_fades_out_before_the_path_says_to_raise_the_locality() {
+    use latte_core::intent::{Effect, Outcome, judge};
+    use latte_core::pipeline::{EditRequest, Engine};
+    let scene = latte_core::scene::Scene::load(&root().join("assets/eval/scenes/pharmacy.ron"))
+        .unwrap()
+        .scene;
+    let pharmacist = position_of(&scene, "pharmacist");
+    let pipeline = builtin_pipeline();
+    for engine in [Engine::Model, Engine::Field] {
+        let request = EditRequest {
+            engine,
+            ..EditRequest::new(&scene, "go slower near the pharmacist")
+        };
+        let edit = pipeline.edit(&request).unwrap();
+        let moved = judge(
+            Effect::SlowerNear,
+            &edit.original,
+            &edit.modified,
+            Some(pharmacist),
+        );
+        assert_eq!(moved, Outcome::Unmoved, "{engine:?}");
+        assert!(
+            warns(&edit, "too small to notice") && warns(&edit, "raise the locality"),
+            "{engine:?}: {:?}",
+            edit.warnings
+        );
+        let wider = pipeline
+            .edit(&EditRequest {
+                locality: 0.9,
+                ..request
+            })
+            .unwrap();
+        let moved = judge(
+            Effect::SlowerNear,
+            &wider.original,
+            &wider.modified,
+            Some(pharmacist),
+        );
+        assert_eq!(moved, Outcome::AsAsked, "{engine:?}: {:?}", wider.warnings);
+        assert!(!warns(&wider, "too small to notice"), "{engine:?}");
+    }
+}
+
 #[test]
 fn intent_misses_are_listed_only_when_asked_for() {
     let dir = out_dir("intent-misses");

@@ -5,6 +5,11 @@
 //!
 //! K = workspace box ∩ platform limits (reach sphere, minimum altitude or the ground plane)
 //! ∩ outside every object's shape grown by the scene's clearance, with speed in the limits.
+//!
+//! A path taught by hand often starts outside K (it brushes an object closer than the
+//! clearance). Its waypoints there move only where the edit takes them no deeper into what they
+//! break and into nothing they keep, and its segments likewise: the edit never makes the path
+//! less safe, and the rest of the path is not held back on their account.
 
 use parry3d::math::{Pose, Vector};
 use parry3d::query::{Ray, intersection_test};
@@ -24,9 +29,31 @@ struct Obstacle {
     center: [f64; 3],
     reach: f64,
     pose: Pose,
+    /// The object's own shape: how deep inside its clearance a point lies.
+    shape: SharedShape,
     /// The object's shape grown by the clearance (a rounded shape: exact Minkowski sum).
     inflated: SharedShape,
 }
+
+/// One part of K.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Part {
+    Workspace,
+    /// The platform's limit: the arm's reach, the drone's minimum altitude, the ground plane.
+    Platform,
+    /// Outside object `i`'s shape grown by the clearance.
+    Clearance(usize),
+}
+
+/// The parts of K an original waypoint breaks, each with how deep it lies in it: where it may
+/// move.
+type Breach = Vec<(Part, f64)>;
+
+/// How much deeper than its original a point may lie (metres): f32 shape queries.
+const DEPTH_TOLERANCE: f64 = 1e-5;
+
+/// Points sampled along a travel or a segment that starts outside K.
+const DEPTH_SAMPLES: usize = 32;
 
 /// The admissible region of one scene.
 pub struct Admissible {
@@ -82,6 +109,20 @@ fn lipschitz_envelope(values: &mut [f64], slope: f64) {
     }
 }
 
+/// Stretches of consecutive indices in 0..n with the same `Some` label, as (first, last,
+/// label): one warning for a stretch of the path, not one per waypoint.
+fn runs(n: usize, label: impl Fn(usize) -> Option<String>) -> Vec<(usize, usize, String)> {
+    let mut out: Vec<(usize, usize, String)> = Vec::new();
+    for i in 0..n {
+        let Some(l) = label(i) else { continue };
+        match out.last_mut() {
+            Some((_, end, last)) if *end + 1 == i && *last == l => *end = i,
+            _ => out.push((i, i, l)),
+        }
+    }
+    out
+}
+
 /// Result of post-processing.
 #[derive(Clone, Debug, Serialize)]
 pub struct Adjusted {
@@ -101,11 +142,14 @@ impl Admissible {
             .objects
             .iter()
             .map(|o| {
-                let (inflated, rotation) = match o.shape {
-                    Shape::Sphere { radius } => {
-                        (SharedShape::ball(radius as f32 + c), Vector::ZERO)
-                    }
+                let (shape, inflated, rotation) = match o.shape {
+                    Shape::Sphere { radius } => (
+                        SharedShape::ball(radius as f32),
+                        SharedShape::ball(radius as f32 + c),
+                        Vector::ZERO,
+                    ),
                     Shape::Box { half_extents: h } => (
+                        SharedShape::cuboid(h[0] as f32, h[1] as f32, h[2] as f32),
                         SharedShape::round_cuboid(h[0] as f32, h[1] as f32, h[2] as f32, c),
                         Vector::ZERO,
                     ),
@@ -114,6 +158,7 @@ impl Admissible {
                         radius,
                         half_height,
                     } => (
+                        SharedShape::cylinder(half_height as f32, radius as f32),
                         SharedShape::round_cylinder(half_height as f32, radius as f32, c),
                         Vector::new(std::f32::consts::FRAC_PI_2, 0.0, 0.0),
                     ),
@@ -123,6 +168,7 @@ impl Admissible {
                     center: o.position,
                     reach: o.shape.bounding_radius() + scene.clearance.max(0.0) + 1e-3,
                     pose: Pose::new(local(origin, o.position), rotation),
+                    shape,
                     inflated,
                 }
             })
@@ -155,37 +201,145 @@ impl Admissible {
         })
     }
 
+    /// Whether `p` lies within the clearance of the scene's object `object`.
+    pub fn within_clearance(&self, object: usize, p: [f64; 3]) -> bool {
+        self.broken(p).contains(&Part::Clearance(object))
+    }
+
     /// Why a position is outside K (empty when admissible).
     pub fn position_violations(&self, p: [f64; 3]) -> Vec<String> {
+        self.broken(p)
+            .into_iter()
+            .map(|part| self.why(part))
+            .collect()
+    }
+
+    /// The parts of K that `p` lies outside.
+    fn broken(&self, p: [f64; 3]) -> Vec<Part> {
         let mut out = Vec::new();
         if !self.workspace.contains(p) {
-            out.push("outside the workspace".to_string());
+            out.push(Part::Workspace);
         }
-        match self.platform {
+        let platform_ok = match self.platform {
             Platform::Manipulator { base, reach } => {
-                if crate::trajectory::distance3(p, base) > reach + 1e-9 {
-                    out.push(format!("beyond the arm's reach of {reach} m"));
-                }
+                crate::trajectory::distance3(p, base) <= reach + 1e-9
             }
-            Platform::Drone { min_altitude } => {
-                if p[2] < min_altitude - 1e-9 {
-                    out.push(format!("below the minimum altitude of {min_altitude} m"));
-                }
-            }
-            Platform::Ground { height } => {
-                if (p[2] - height).abs() > 1e-6 {
-                    out.push(format!("off the ground plane z = {height}"));
-                }
-            }
+            Platform::Drone { min_altitude } => p[2] >= min_altitude - 1e-9,
+            Platform::Ground { height } => (p[2] - height).abs() <= 1e-6,
+        };
+        if !platform_ok {
+            out.push(Part::Platform);
         }
-        for o in &self.obstacles {
+        for (i, o) in self.obstacles.iter().enumerate() {
             if crate::trajectory::distance3(p, o.center) <= o.reach
                 && o.inflated.contains_point(&o.pose, local(self.origin, p))
             {
-                out.push(format!("within the clearance of the {}", o.name));
+                out.push(Part::Clearance(i));
             }
         }
         out
+    }
+
+    fn why(&self, part: Part) -> String {
+        match (part, self.platform) {
+            (Part::Workspace, _) => "outside the workspace".to_string(),
+            (Part::Platform, Platform::Manipulator { reach, .. }) => {
+                format!("beyond the arm's reach of {reach} m")
+            }
+            (Part::Platform, Platform::Drone { min_altitude }) => {
+                format!("below the minimum altitude of {min_altitude} m")
+            }
+            (Part::Platform, Platform::Ground { height }) => {
+                format!("off the ground plane z = {height}")
+            }
+            (Part::Clearance(i), _) => {
+                format!("within the clearance of the {}", self.obstacles[i].name)
+            }
+        }
+    }
+
+    /// How far inside `part`'s complement `p` lies (metres; 0 where `part` holds).
+    fn depth(&self, part: Part, p: [f64; 3]) -> f64 {
+        match part {
+            Part::Workspace => {
+                let w = &self.workspace;
+                (0..3)
+                    .map(|c| (w.min[c] - p[c]).max(p[c] - w.max[c]).max(0.0).powi(2))
+                    .sum::<f64>()
+                    .sqrt()
+            }
+            Part::Platform => match self.platform {
+                Platform::Manipulator { base, reach } => {
+                    (crate::trajectory::distance3(p, base) - reach).max(0.0)
+                }
+                Platform::Drone { min_altitude } => (min_altitude - p[2]).max(0.0),
+                Platform::Ground { height } => (p[2] - height).abs(),
+            },
+            Part::Clearance(i) => {
+                // Signed: negative inside the shape itself.
+                let o = &self.obstacles[i];
+                let signed = o
+                    .shape
+                    .distance_to_point(&o.pose, local(self.origin, p), false)
+                    as f64;
+                (self.clearance - signed).max(0.0)
+            }
+        }
+    }
+
+    /// What `p` breaks, with how deep it lies in each.
+    fn breach(&self, p: [f64; 3]) -> Breach {
+        self.broken(p)
+            .into_iter()
+            .map(|part| (part, self.depth(part, p)))
+            .collect()
+    }
+
+    /// Whether `p` breaks nothing outside `breach` and lies no deeper in what it breaks: where
+    /// an original waypoint outside K may go.
+    fn no_deeper(&self, p: [f64; 3], breach: &Breach) -> bool {
+        self.broken(p).into_iter().all(|part| {
+            breach
+                .iter()
+                .any(|&(b, d)| b == part && self.depth(part, p) <= d + DEPTH_TOLERANCE)
+        })
+    }
+
+    /// The deepest that the segment a–b goes into object `i`'s clearance (sampled).
+    fn segment_depth(&self, i: usize, a: [f64; 3], b: [f64; 3]) -> f64 {
+        (0..=DEPTH_SAMPLES)
+            .map(|k| {
+                let t = k as f64 / DEPTH_SAMPLES as f64;
+                self.depth(
+                    Part::Clearance(i),
+                    std::array::from_fn(|c| a[c] + t * (b[c] - a[c])),
+                )
+            })
+            .fold(0.0, f64::max)
+    }
+
+    /// The objects whose clearance the segment a–b crosses.
+    fn crossed(&self, a: [f64; 3], b: [f64; 3]) -> Vec<usize> {
+        let seg = SharedShape::segment(local(self.origin, a), local(self.origin, b));
+        (0..self.obstacles.len())
+            .filter(|&i| {
+                let o = &self.obstacles[i];
+                segment_distance(o.center, a, b) <= o.reach
+                    && intersection_test(&Pose::IDENTITY, &*seg, &o.pose, &*o.inflated)
+                        .map(|i| i.intersecting)
+                        .unwrap_or(true)
+            })
+            .collect()
+    }
+
+    /// Whether a–b, which replaces an original segment that crosses the clearances in
+    /// `original` (object, deepest point), crosses no other and goes no deeper into those.
+    fn segment_no_deeper(&self, a: [f64; 3], b: [f64; 3], original: &[(usize, f64)]) -> bool {
+        self.crossed(a, b).into_iter().all(|i| {
+            original
+                .iter()
+                .any(|&(j, d)| j == i && self.segment_depth(i, a, b) <= d + DEPTH_TOLERANCE)
+        })
     }
 
     pub fn speed_ok(&self, v: f64) -> bool {
@@ -311,15 +465,28 @@ impl Admissible {
         adjusted
     }
 
+    /// Largest t ∈ [0, 1] with o + s(m − o) no deeper than `breach` for every sampled
+    /// s ≤ t: how far an original waypoint outside K may travel toward the prediction.
+    fn travel_limit_from(&self, o: [f64; 3], m: [f64; 3], breach: &Breach) -> f64 {
+        let at = |t: f64| -> [f64; 3] { std::array::from_fn(|c| o[c] + t * (m[c] - o[c])) };
+        let mut t = 0.0;
+        for k in 1..=DEPTH_SAMPLES {
+            let s = k as f64 / DEPTH_SAMPLES as f64;
+            if !self.no_deeper(at(s), breach) {
+                break;
+            }
+            t = s;
+        }
+        t
+    }
+
     /// Caps the steps by the slope between neighbours, then shrinks both ends of every segment
-    /// that crosses an inflated obstacle toward the original until it is clear (the original
-    /// segment is clear when its ends are admissible, so this ends); repeated while the caps
-    /// change anything.
+    /// that `segment_ok` refuses toward the original until it passes (the original segment
+    /// passes, so this ends); repeated while the caps change anything.
     fn settle_segments(
         &self,
         alphas: &mut [f64],
-        original_bad: &[bool],
-        warnings: &mut Vec<String>,
+        segment_ok: impl Fn(usize, [f64; 3], [f64; 3]) -> bool,
         at: impl Fn(usize, f64) -> [f64; 3],
     ) {
         let n = alphas.len();
@@ -329,16 +496,9 @@ impl Admissible {
             for _pass in 0..64 {
                 let mut changed = false;
                 for j in 0..n - 1 {
-                    if self.segment_clear(at(j, alphas[j]), at(j + 1, alphas[j + 1])) {
-                        continue;
-                    }
-                    if alphas[j] == 0.0 && alphas[j + 1] == 0.0 {
-                        if !original_bad[j] && !original_bad[j + 1] {
-                            warnings.push(format!(
-                                "original segment {j}–{} crosses an obstacle; kept as it is",
-                                j + 1
-                            ));
-                        }
+                    if (alphas[j] == 0.0 && alphas[j + 1] == 0.0)
+                        || segment_ok(j, at(j, alphas[j]), at(j + 1, alphas[j + 1]))
+                    {
                         continue;
                     }
                     for k in [j, j + 1] {
@@ -389,41 +549,107 @@ impl Admissible {
             }
         }
         alphas[0] = 0.0;
-        // An original waypoint outside the admissible region stays where it is (no step from
-        // it is known to be safe); its speed still follows the edit, within the limits, unless
-        // the original speed is what is outside them ("slow down near the shed" where the path
-        // already grazes the shed's clearance still slows down there).
-        let mut original_bad = vec![false; n];
-        let mut speed_bad = vec![false; n];
-        for i in 0..n {
-            let o = original.waypoints[i];
-            let v = self.position_violations(o.position);
-            speed_bad[i] = !self.speed_ok(o.speed);
-            if !v.is_empty() || speed_bad[i] {
-                original_bad[i] = true;
-                let (why, kept) = if v.is_empty() {
-                    ("speed outside the limits".to_string(), "kept as it is")
+        // An original waypoint outside the admissible region moves only where the edit takes
+        // it no deeper into what it breaks (away from the shed it grazes, along it, above it)
+        // and into nothing it keeps. One whose speed is outside the limits is kept as it is;
+        // otherwise its speed follows the edit, within the limits ("slow down near the shed"
+        // where the path already grazes the shed's clearance still slows down there).
+        let breaches: Vec<Breach> = original
+            .waypoints
+            .iter()
+            .map(|w| self.breach(w.position))
+            .collect();
+        let speed_bad: Vec<bool> = original
+            .waypoints
+            .iter()
+            .map(|w| !self.speed_ok(w.speed))
+            .collect();
+        warnings.extend(
+            runs(n, |i| {
+                (speed_bad[i] || !breaches[i].is_empty()).then(|| {
+                    if speed_bad[i] {
+                        "speed outside the limits; kept unchanged".to_string()
+                    } else {
+                        let why: Vec<String> = breaches[i]
+                            .iter()
+                            .map(|&(part, _)| self.why(part))
+                            .collect();
+                        format!(
+                            "{}; moved only where the edit goes no deeper",
+                            why.join(", ")
+                        )
+                    }
+                })
+            })
+            .into_iter()
+            .map(|(first, last, why)| {
+                if first == last {
+                    format!("original waypoint {first} is not admissible ({why})")
                 } else {
-                    (v.join(", "), "kept where it is")
-                };
-                warnings.push(format!(
-                    "original waypoint {i} is not admissible ({why}); {kept}"
-                ));
-            }
-        }
+                    format!("original waypoints {first}–{last} are not admissible ({why})")
+                }
+            }),
+        );
+        // Original segments that cross a clearance, with how deep they go: their replacements
+        // may go no deeper.
+        let crossings: Vec<Vec<(usize, f64)>> = original
+            .waypoints
+            .windows(2)
+            .map(|w| {
+                let (a, b) = (w[0].position, w[1].position);
+                self.crossed(a, b)
+                    .into_iter()
+                    .map(|i| (i, self.segment_depth(i, a, b)))
+                    .collect()
+            })
+            .collect();
+        warnings.extend(
+            runs(n - 1, |j| {
+                let ends_ok = breaches[j].is_empty() && breaches[j + 1].is_empty();
+                (ends_ok && !crossings[j].is_empty()).then(|| {
+                    let names: Vec<&str> = crossings[j]
+                        .iter()
+                        .map(|&(i, _)| self.obstacles[i].name.as_str())
+                        .collect();
+                    names.join(", the ")
+                })
+            })
+            .into_iter()
+            .map(|(first, last, names)| {
+                format!(
+                    "the original path between waypoints {first} and {} crosses the clearance of the {names}; moved only where the edit goes no deeper",
+                    last + 1
+                )
+            }),
+        );
         for i in 1..n {
-            if original_bad[i] {
-                alphas[i] = 0.0;
-                continue;
-            }
-            alphas[i] = self
-                .travel_limit(original.waypoints[i].position, target[i].position)
-                .unwrap_or(0.0);
+            let (o, m) = (original.waypoints[i].position, target[i].position);
+            alphas[i] = if speed_bad[i] {
+                0.0
+            } else if breaches[i].is_empty() {
+                self.travel_limit(o, m).unwrap_or(0.0)
+            } else {
+                self.travel_limit_from(o, m, &breaches[i])
+            };
         }
         let at = |i: usize, alpha: f64, target: &[Waypoint]| -> [f64; 3] {
             let o = original.waypoints[i].position;
             let m = target[i].position;
             std::array::from_fn(|c| o[c] + alpha * (m[c] - o[c]))
+        };
+        let point_ok = |i: usize, p: [f64; 3]| {
+            if breaches[i].is_empty() {
+                self.position_violations(p).is_empty()
+            } else {
+                self.no_deeper(p, &breaches[i])
+            }
+        };
+        let segment_ok = |j: usize, a: [f64; 3], b: [f64; 3]| {
+            if crossings[j].is_empty() {
+                self.segment_clear(a, b)
+            } else {
+                self.segment_no_deeper(a, b, &crossings[j])
+            }
         };
         // Steps change gradually along the path (a waypoint held back much more than its
         // neighbour would kink the path): every α is capped by its neighbours' plus a slope.
@@ -434,24 +660,14 @@ impl Admissible {
         // and the segments are settled again.
         let mut settled = false;
         for _check in 0..=n {
-            self.settle_segments(&mut alphas, &original_bad, &mut warnings, |i, a| {
-                at(i, a, &target)
-            });
+            self.settle_segments(&mut alphas, segment_ok, |i, a| at(i, a, &target));
             let mut all_ok = true;
             for i in 1..n {
-                if alphas[i] == 0.0
-                    || self
-                        .position_violations(at(i, alphas[i], &target))
-                        .is_empty()
-                {
+                if alphas[i] == 0.0 || point_ok(i, at(i, alphas[i], &target)) {
                     continue;
                 }
                 all_ok = false;
-                while alphas[i] > 0.0
-                    && !self
-                        .position_violations(at(i, alphas[i], &target))
-                        .is_empty()
-                {
+                while alphas[i] > 0.0 && !point_ok(i, at(i, alphas[i], &target)) {
                     alphas[i] = if alphas[i] < 1e-3 {
                         0.0
                     } else {
@@ -471,9 +687,6 @@ impl Admissible {
                 "post-processing could not settle the prediction; the original is kept".into(),
             );
         }
-        // The settling can meet the same original segment more than once.
-        let mut seen = std::collections::HashSet::new();
-        warnings.retain(|w| seen.insert(w.clone()));
         let mut out = Vec::with_capacity(n);
         let mut adjusted = Vec::new();
         for i in 0..n {

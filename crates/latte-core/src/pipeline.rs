@@ -179,6 +179,17 @@ impl Edit {
     }
 }
 
+/// A name from the network's training that stands in for a referred object whose name it never
+/// met, when the scene's own name turns the network's change around (see `run_engine`).
+pub const STAND_IN_NAME: &str = "cup";
+
+/// Whether the network met `name` in training (`assets/names/train.txt`).
+pub fn trained_name(name: &str) -> bool {
+    crate::dataset::train_names()
+        .iter()
+        .any(|t| t.eq_ignore_ascii_case(name.trim()))
+}
+
 /// What an engine understood a command to ask.
 #[derive(Clone, Debug)]
 pub enum Understanding {
@@ -194,8 +205,14 @@ pub enum Understanding {
         /// The words state a problem and the effect is its fix.
         stated: bool,
         template: String,
+        /// The template names `STAND_IN_NAME` in place of the referred object.
+        stand_in: bool,
     },
 }
+
+/// An object's centre this far into the locality (as a share of it) leaves a change near it
+/// that may fade to nothing; an unmoved path is then explained.
+const FADING_GAP: f64 = 0.5;
 
 /// Below this probability of its best reading the model says it did not understand.
 pub const MIN_INTENT_CONFIDENCE: f32 = 0.5;
@@ -236,10 +253,15 @@ impl Understanding {
                 cue,
                 stated,
                 template,
+                stand_in,
             } => format!(
-                "{} ({}; the model was given \"{template}\")",
+                "{} ({}; the model was given \"{template}\"{})",
                 effect.describe_with(object),
-                crate::lexicon::how_read(cue, *stated)
+                crate::lexicon::how_read(cue, *stated),
+                match (stand_in, object) {
+                    (true, Some(o)) => format!(", a name from its training for the {o}"),
+                    _ => String::new(),
+                }
             ),
         }
     }
@@ -471,22 +493,24 @@ impl Pipeline {
         }
         // A change near an object reaches only `locality` from it (the generator's fields and
         // the model's kept change alike): an object beyond that from every waypoint gets none.
-        if let (Some(effect), Some(i)) = (effect, grounding.referred)
-            && acted
-            && effect.needs_object()
-        {
-            let gap = framed
+        // (Both in the model frame, where the locality is measured.)
+        let gap = grounding.referred.map(|i| {
+            framed
                 .input
                 .waypoints
                 .iter()
                 .map(|w| crate::trajectory::distance3(w.position, framed.objects[i]))
-                .fold(f64::INFINITY, f64::min);
-            if gap >= req.locality {
-                warnings.push(format!(
-                    "the {} is {gap:.2} from the path, farther than the locality {:.2} reaches (both in the model frame), so little or nothing near it changes: raise the locality above {gap:.2}",
-                    names[i], req.locality
-                ));
-            }
+                .fold(f64::INFINITY, f64::min)
+        });
+        if let (Some(effect), Some(i), Some(gap)) = (effect, grounding.referred, gap)
+            && acted
+            && effect.needs_object()
+            && gap >= req.locality
+        {
+            warnings.push(format!(
+                "the {} is {gap:.2} from the path, farther than the locality {:.2} reaches (both in the model frame), so little or nothing near it changes: raise the locality above {gap:.2}",
+                names[i], req.locality
+            ));
         }
         // Unchanged means unchanged: no round trip through the model frame.
         let from_model = acted.then(|| framed.frame.from_model(&predicted_model));
@@ -656,6 +680,36 @@ impl Pipeline {
                 ),
             });
         }
+        // "slow down near the pharmacist", who stands beside the path: the engines take an
+        // object at its centre, and a change near it fades out at the locality, so a large
+        // object's centre far inside the locality can still leave too little to notice.
+        if let (Some(read), Some(i), Some(gap)) = (read, grounding.referred, gap)
+            && read.needs_object()
+            && gap < req.locality
+            && gap >= FADING_GAP * req.locality
+            && crate::intent::judge(read, &framed.original, &modified, object)
+                == crate::intent::Outcome::Unmoved
+        {
+            warnings.push(format!(
+                "the change near the {} is too small to notice: its centre is {gap:.2} from the path and the change fades out at the locality {:.2} (both in the model frame): raise the locality",
+                names[i], req.locality
+            ));
+        }
+        // "closer to the shed" where the taught path already runs inside the shed's clearance:
+        // post-processing lets it go no deeper, so say why nothing comes closer.
+        if let (Some(Effect::Closer), Some(i)) = (read, grounding.referred)
+            && framed
+                .original
+                .waypoints
+                .iter()
+                .any(|w| region.within_clearance(i, w.position))
+        {
+            warnings.push(format!(
+                "the path already comes within the clearance of the {} ({:.1} cm), so it cannot come closer: lower clearance in the scene file",
+                names[i],
+                100.0 * req.scene.clearance
+            ));
+        }
         warnings.extend(adjusted.warnings.iter().cloned());
         if !adjusted.adjusted.is_empty() {
             warnings.push(format!(
@@ -767,15 +821,39 @@ impl Pipeline {
                         warnings.push(no_object_warning(command, effect, names, grounding));
                         return Ok((unchanged, None, false));
                     }
-                    let template = crate::lexicon::paper_template(r.sense, referred, r.strength);
-                    let input = self.model_input(req, &template, framed, grounding)?;
-                    let out = Trajectory::new(model.predict(&[&input])?.remove(0));
-                    let out = confine_to(effect, &out, framed, grounding, req.locality);
+                    let predict = |name: Option<&str>| -> Result<(String, Trajectory)> {
+                        let template = crate::lexicon::paper_template(r.sense, name, r.strength);
+                        let input = self.model_input(req, &template, framed, grounding)?;
+                        let out = Trajectory::new(model.predict(&[&input])?.remove(0));
+                        Ok((
+                            template,
+                            confine_to(effect, &out, framed, grounding, req.locality),
+                        ))
+                    };
+                    let (mut template, mut out) = predict(referred)?;
+                    // The referent reaches the network through grounding; its name only shapes
+                    // the sentence embedding, and a name it never met can turn the change
+                    // around ("further away from the espresso machine" moved toward it). Such a path
+                    // is not acted on (`edit`), so the network is asked once more under a
+                    // name it was trained on.
+                    let object = grounding.referred.map(|i| framed.objects[i]);
+                    let against = |out: &Trajectory| {
+                        crate::intent::judge(effect, &framed.input, out, object)
+                            == crate::intent::Outcome::Opposite
+                    };
+                    let mut stand_in = false;
+                    if referred.is_some_and(|n| !trained_name(n)) && against(&out) {
+                        let (t, o) = predict(Some(STAND_IN_NAME))?;
+                        if !against(&o) {
+                            (template, out, stand_in) = (t, o, true);
+                        }
+                    }
                     let understanding = Understanding::Words {
                         effect,
                         cue: r.cue,
                         stated: r.stated,
                         template,
+                        stand_in,
                     };
                     return Ok((out, Some(understanding), true));
                 }

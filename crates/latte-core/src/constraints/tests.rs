@@ -87,37 +87,73 @@ fn prediction_through_an_obstacle_stops_at_its_clearance() {
 }
 
 #[test]
-fn original_violations_are_kept_and_warned() {
+fn original_violations_are_kept_and_warned_once_per_stretch() {
     let s = ball_at([0.0, 0.0, 0.5]);
     let k = Admissible::from_scene(&s);
     let original = line([-0.5, 0.0, 0.5], [0.5, 0.0, 0.5], 11, 0.5);
     let out = k.satisfy(&original, &original);
     assert_eq!(out.trajectory.waypoints[5], original.waypoints[5]);
-    assert!(
-        out.warnings.iter().any(|w| w.contains("waypoint 5")),
-        "{:?}",
-        out.warnings
-    );
+    let about: Vec<&String> = out
+        .warnings
+        .iter()
+        .filter(|w| w.contains("within the clearance of the ball"))
+        .collect();
+    assert_eq!(about.len(), 1, "{:?}", out.warnings);
+    assert!(about[0].contains("waypoints 4–6"), "{about:?}");
 }
 
 #[test]
-fn a_waypoint_inside_a_clearance_stays_in_place_but_takes_the_new_speed() {
-    // The path runs through the ball's clearance; slowing down there (and moving the waypoint)
-    // keeps the waypoint where it is and slows it, within the limits.
+fn a_waypoint_inside_a_clearance_moves_only_where_no_deeper_and_takes_the_new_speed() {
+    // The path runs through the ball; waypoint 5 is at its centre. Lifting it (out of the
+    // ball) is taken in full; pushing waypoint 4 toward the centre is refused; speeds follow
+    // the edit, within the limits.
     let s = ball_at([0.0, 0.0, 0.5]);
     let k = Admissible::from_scene(&s);
     let original = line([-0.5, 0.0, 0.5], [0.5, 0.0, 0.5], 11, 0.5);
     let mut predicted = original.clone();
-    predicted.waypoints[5].position[2] += 0.05;
+    for (i, dz) in [(4, 0.04), (5, 0.05), (6, 0.04)] {
+        predicted.waypoints[i].position[2] += dz;
+    }
     predicted.waypoints[5].speed = 0.2;
     predicted.waypoints[6].speed = -1.0;
     let out = k.satisfy(&original, &predicted);
     let w = out.trajectory.waypoints[5];
-    assert_eq!(w.position, original.waypoints[5].position);
+    assert_eq!(w.position, predicted.waypoints[5].position);
     assert_eq!(w.speed, 0.2);
-    assert!(out.adjusted.contains(&5));
     // A speed past the limits is clamped there too (the minimum is 0).
     assert_eq!(out.trajectory.waypoints[6].speed, 0.0);
+
+    let mut deeper = original.clone();
+    deeper.waypoints[4].position[0] += 0.08;
+    let out = k.satisfy(&original, &deeper);
+    assert_eq!(out.trajectory.waypoints[4], original.waypoints[4]);
+    assert!(out.adjusted.contains(&4));
+}
+
+#[test]
+fn a_path_that_starts_inside_a_clearance_still_shifts_elsewhere() {
+    // One waypoint of a long path grazes the ball's clearance: a shift sideways (along the
+    // ball's surface, no deeper) still moves the whole path, that waypoint included.
+    let s = ball_at([0.0, 0.14, 0.5]);
+    let k = Admissible::from_scene(&s);
+    let original = line([-0.9, 0.0, 0.5], [0.9, 0.0, 0.5], 19, 0.5);
+    assert!(
+        !k.position_violations(original.waypoints[9].position)
+            .is_empty()
+    );
+    let mut predicted = original.clone();
+    for w in &mut predicted.waypoints[1..] {
+        w.position[1] -= 0.05;
+    }
+    let out = k.satisfy(&original, &predicted);
+    for i in 1..original.len() {
+        let moved = original.waypoints[i].position[1] - out.trajectory.waypoints[i].position[1];
+        assert!(
+            moved > 0.049,
+            "waypoint {i} moved {moved}: {:?}",
+            out.warnings
+        );
+    }
 }
 
 #[test]
@@ -234,7 +270,9 @@ fn arb_platform() -> impl Strategy<Value = Platform> {
 }
 
 prop_compose! {
-    fn arb_case()(
+    /// A scene, an original path through it and a noisy prediction; with `clear_start` only
+    /// the objects the original path keeps clear of.
+    fn arb_case_with(clear_start: bool)(
         platform in arb_platform(),
         objs in prop::collection::vec(((-0.9..0.9f64, -0.9..0.9f64, 0.1..0.9f64), arb_shape()), 0..12),
         a in (-0.8..0.8f64, -0.8..0.8f64, 0.35..0.65f64),
@@ -247,10 +285,14 @@ prop_compose! {
         }
         let objects: Vec<SceneObject> = objs.iter().enumerate().map(|(i, (p, s))| object(&format!("o{i}"), [p.0, p.1, p.2], *s)).collect();
         let mut s = scene(objects, platform);
-        // Keep only objects the original path is clear of: post-processing assumes an admissible start.
+        // Keep only objects the original path is clear of, where asked.
         let all = s.objects.clone();
         s.objects.clear();
         for o in all {
+            if !clear_start {
+                s.objects.push(o);
+                continue;
+            }
             s.objects.push(o);
             let k = Admissible::from_scene(&s);
             let ok = original.waypoints.iter().all(|w| k.waypoint_ok(w))
@@ -262,8 +304,31 @@ prop_compose! {
     }
 }
 
+fn arb_case() -> impl Strategy<Value = (Scene, Trajectory, Trajectory)> {
+    arb_case_with(true)
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(200))]
+    #[test]
+    fn outputs_never_go_deeper_than_an_inadmissible_original((s, original, predicted) in arb_case_with(false)) {
+        let k = Admissible::from_scene(&s);
+        let out = k.satisfy(&original, &predicted);
+        for (o, w) in original.waypoints.iter().zip(&out.trajectory.waypoints) {
+            let breach = k.breach(o.position);
+            if breach.is_empty() {
+                prop_assert!(k.position_violations(w.position).is_empty(), "{:?} -> {:?}: {:?}", o, w, k.position_violations(w.position));
+            } else {
+                prop_assert!(k.no_deeper(w.position, &breach), "{:?} -> {:?}: {:?} was {:?}", o, w, k.breach(w.position), breach);
+            }
+        }
+        for (o, w) in original.waypoints.windows(2).zip(out.trajectory.waypoints.windows(2)) {
+            let (a, b) = (o[0].position, o[1].position);
+            let crossed: Vec<(usize, f64)> = k.crossed(a, b).into_iter().map(|i| (i, k.segment_depth(i, a, b))).collect();
+            prop_assert!(k.segment_no_deeper(w[0].position, w[1].position, &crossed), "segment {:?} -> {:?}", o, w);
+        }
+    }
+
     #[test]
     fn outputs_are_always_admissible((s, original, predicted) in arb_case()) {
         let k = Admissible::from_scene(&s);
