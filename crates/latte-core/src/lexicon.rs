@@ -1558,6 +1558,79 @@ fn word_forms(word: &str) -> Vec<String> {
 /// distance phrases when the command names an object, then directions), flipped by a negation
 /// before a plain phrase, and the intensity. `None` when no phrase of the table occurs.
 pub fn read(text: &str, names_object: bool) -> Option<LexicalReading> {
+    // "So you don't knock the cup over, leave it more room": the clause that gives the reason
+    // is not read for the change when the order has one.
+    without_reason(text)
+        .into_iter()
+        .find_map(|order| read_order(order, names_object))
+        .or_else(|| read_order(text, names_object))
+}
+
+/// The words that open a clause giving the reason for an order.
+const REASON_OPENERS: &str = r"so\s+that|so|to|in\s+order\s+to|because|since|for|in\s+case|as";
+
+/// Words that, after ", so", make it the start of a reason ("raise it, so it clears the box")
+/// rather than of the order that follows a cause ("the front is blocked, so go back").
+const CLAUSE_SUBJECTS: &[&str] = &[
+    "it",
+    "the",
+    "that",
+    "this",
+    "we",
+    "you",
+    "i",
+    "they",
+    "he",
+    "she",
+    "there",
+    "nothing",
+    "no",
+    "everything",
+    "things",
+    "our",
+    "your",
+    "its",
+    "my",
+    "people",
+    "nobody",
+];
+
+/// The order of a command with a reason clause set off by a comma or a semicolon, in the
+/// order to try: the rest after an opening reason ("to be safe, slow down"), the part after
+/// ", so" that follows a cause ("the floor is wet, so slow down"), and the part before a
+/// closing reason ("slow down, so nothing spills").
+fn without_reason(text: &str) -> Vec<&str> {
+    static PATTERNS: std::sync::OnceLock<[regex::Regex; 3]> = std::sync::OnceLock::new();
+    let [leading, after_so, trailing] = PATTERNS.get_or_init(|| {
+        let re = |p: String| regex::Regex::new(&p).expect("the reason patterns are valid");
+        [
+            re(format!(
+                r"(?i)^\s*(?:{REASON_OPENERS})\b[^,;]*[,;]\s*(?P<order>.+)$"
+            )),
+            re(r"(?i)^[^,;]+[,;]\s*so\s+(?P<order>(?P<first>[\w']+).*)$".to_string()),
+            re(format!(
+                r"(?i)^(?P<order>.+?)[,;]\s*(?:{REASON_OPENERS})\b.*$"
+            )),
+        ]
+    });
+    let mut out = Vec::new();
+    if let Some(c) = leading.captures(text) {
+        out.extend(c.name("order").map(|m| m.as_str()));
+    }
+    if let Some(c) = after_so.captures(text) {
+        let first = c.name("first").map_or("", |m| m.as_str()).to_lowercase();
+        if first != "that" && !CLAUSE_SUBJECTS.contains(&first.as_str()) {
+            out.extend(c.name("order").map(|m| m.as_str()));
+        }
+    }
+    if let Some(c) = trailing.captures(text) {
+        out.extend(c.name("order").map(|m| m.as_str()));
+    }
+    out
+}
+
+/// `read` of a command with no reason clause to set aside.
+fn read_order(text: &str, names_object: bool) -> Option<LexicalReading> {
     let (said, axes) = axis_phrases(text);
     let mut reading = read_words(&said, names_object)?;
     // The cue is shown as typed ("+x"), not as the words it was read as.

@@ -833,9 +833,9 @@ impl Pipeline {
                     let (mut template, mut out) = predict(referred)?;
                     // The referent reaches the network through grounding; its name only shapes
                     // the sentence embedding, and a name it never met can turn the change
-                    // around ("further away from the espresso machine" moved toward it). Such a path
-                    // is not acted on (`edit`), so the network is asked once more under a
-                    // name it was trained on.
+                    // around ("further away from the espresso machine" moved toward it). Such
+                    // a path is not acted on (`edit`), so the network is asked once more under
+                    // a name it was trained on.
                     let object = grounding.referred.map(|i| framed.objects[i]);
                     let against = |out: &Trajectory| {
                         crate::intent::judge(effect, &framed.input, out, object)

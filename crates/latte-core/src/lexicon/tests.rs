@@ -1055,3 +1055,25 @@ fn a_call_to_stop_an_action_negates_it() {
     ];
     assert_reads(cases);
 }
+
+#[test]
+fn a_clause_that_gives_the_reason_does_not_decide_the_reading() {
+    let cases: &[(&str, bool, Sense)] = &[
+        // The reason first, the order after the comma.
+        ("because the right lane is blocked, go left", false, LEFT),
+        ("to be careful, move away from the cup", true, Away),
+        ("so the box doesn't slide, go slower", false, Slower),
+        ("since the back is clear, go back", false, Sense::Direction(Dir::Back)),
+        // A cause, then ", so" and the order.
+        ("the front is blocked, so go to the back", false, Sense::Direction(Dir::Back)),
+        ("we're late, so speed up", false, Faster),
+        // The order, then the reason.
+        ("raise the path, so it clears the box on the left", false, Sense::Direction(Dir::Up)),
+        ("shift it right, to face the door in front", false, RIGHT),
+        ("slow down near the cup, in case it tips", true, Slower),
+        // Where the part outside the "reason" has no change, the whole is read.
+        ("to the left, please", false, LEFT),
+        ("so much faster, please", false, Faster),
+    ];
+    assert_reads(cases);
+}
