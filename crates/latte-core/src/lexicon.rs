@@ -1605,7 +1605,7 @@ fn without_reason(text: &str) -> Vec<&str> {
         let re = |p: String| regex::Regex::new(&p).expect("the reason patterns are valid");
         [
             re(format!(
-                r"(?i)^\s*(?:{REASON_OPENERS})\b[^,;]*[,;]\s*(?P<order>.+)$"
+                r"(?i)^\s*(?P<reason>(?:{REASON_OPENERS})\b[^,;]*)[,;]\s*(?P<order>.+)$"
             )),
             re(r"(?i)^[^,;]+[,;]\s*so\s+(?P<order>(?P<first>[\w']+).*)$".to_string()),
             re(format!(
@@ -1614,7 +1614,9 @@ fn without_reason(text: &str) -> Vec<&str> {
         ]
     });
     let mut out = Vec::new();
-    if let Some(c) = leading.captures(text) {
+    if let Some(c) = leading.captures(text)
+        && c.name("reason").is_some_and(|m| opens_reason(m.as_str()))
+    {
         out.extend(c.name("order").map(|m| m.as_str()));
     }
     if let Some(c) = after_so.captures(text) {
@@ -1627,6 +1629,23 @@ fn without_reason(text: &str) -> Vec<&str> {
         out.extend(c.name("order").map(|m| m.as_str()));
     }
     out
+}
+
+/// Whether a clause opened by one of `REASON_OPENERS` gives a reason: not "to the left" (a
+/// place) nor "as slow as you can" (a comparison).
+fn opens_reason(clause: &str) -> bool {
+    let words: Vec<String> = clause
+        .split_whitespace()
+        .map(|w| w.to_lowercase())
+        .collect();
+    let word = |i: usize| words.get(i).map_or("", String::as_str);
+    let place = word(0) == "to"
+        && matches!(
+            word(1),
+            "the" | "a" | "an" | "your" | "my" | "its" | "this" | "that" | "where" | "there"
+        );
+    let comparison = word(0) == "as" && word(2) == "as";
+    !place && !comparison
 }
 
 /// `read` of a command with no reason clause to set aside.

@@ -1063,17 +1063,32 @@ fn a_clause_that_gives_the_reason_does_not_decide_the_reading() {
         ("because the right lane is blocked, go left", false, LEFT),
         ("to be careful, move away from the cup", true, Away),
         ("so the box doesn't slide, go slower", false, Slower),
-        ("since the back is clear, go back", false, Sense::Direction(Dir::Back)),
+        (
+            "since the back is clear, go back",
+            false,
+            Sense::Direction(Dir::Back),
+        ),
         // A cause, then ", so" and the order.
-        ("the front is blocked, so go to the back", false, Sense::Direction(Dir::Back)),
+        (
+            "the front is blocked, so go to the back",
+            false,
+            Sense::Direction(Dir::Back),
+        ),
         ("we're late, so speed up", false, Faster),
         // The order, then the reason.
-        ("raise the path, so it clears the box on the left", false, Sense::Direction(Dir::Up)),
+        (
+            "raise the path, so it clears the box on the left",
+            false,
+            Sense::Direction(Dir::Up),
+        ),
         ("shift it right, to face the door in front", false, RIGHT),
         ("slow down near the cup, in case it tips", true, Slower),
         // Where the part outside the "reason" has no change, the whole is read.
         ("to the left, please", false, LEFT),
         ("so much faster, please", false, Faster),
+        // A place or a comparison is no reason.
+        ("to the left, then up", false, LEFT),
+        ("as slow as you can, near the cup", true, Slower),
     ];
     assert_reads(cases);
 }
