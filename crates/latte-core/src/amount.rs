@@ -414,6 +414,11 @@ fn tokens(text: &str) -> Vec<String> {
     let lower = text.to_lowercase();
     for raw in lower.split(|c: char| c.is_whitespace() || ",;!?()\"'’".contains(c)) {
         let raw = raw.trim_end_matches(['.', ':']);
+        // "-3cm", "+40%": the sign says which way (the reader's part); the size is the amount.
+        let raw = raw
+            .strip_prefix(['+', '-', '−'])
+            .filter(|rest| rest.starts_with(|c: char| c.is_ascii_digit() || c == '.'))
+            .unwrap_or(raw);
         if raw.is_empty() {
             continue;
         }
@@ -467,6 +472,10 @@ pub fn parse(text: &str) -> Option<Amount> {
     let is = |i: usize, list: &[&str]| t.get(i).is_some_and(|w| list.contains(&w.as_str()));
     for i in 0..t.len() {
         // "a centimetre", "half a metre", "an inch".
+        // "speed factor 0.8", "override to 150%", "v x0.5": a factor on the speed.
+        if let Some(factor) = named_speed_factor(&t, i) {
+            return Some(Amount::SpeedFactor { factor });
+        }
         let (value, at) = match number(&t, i) {
             Some(v) => (v, i + 1),
             None if is(i, &["a", "an"]) && unit(LENGTH_UNITS, &t, i + 1).is_some() => {
@@ -507,9 +516,10 @@ pub fn parse(text: &str) -> Option<Amount> {
         // of room": a change.
         let before = &t[..i];
         let keeping = before.iter().any(|w| KEEP_WORDS.contains(&w.as_str()));
+        // "min clearance from the cup = 25 cm" too.
         let at_least = before
             .iter()
-            .any(|w| matches!(w.as_str(), "least" | "minimum"))
+            .any(|w| matches!(w.as_str(), "least" | "minimum" | "min"))
             || is(at + 1, &["minimum"]);
         let compared =
             is(i.wrapping_sub(1), &["by"]) || t.iter().any(|w| COMPARATIVES.contains(&w.as_str()));
@@ -521,6 +531,42 @@ pub fn parse(text: &str) -> Option<Amount> {
         return Some(Amount::Length { metres });
     }
     None
+}
+
+/// Words for speed that a factor may follow ("speed factor 0.8", "v x0.5").
+const SPEED_NAMES: &[&str] = &["speed", "velocity", "pace", "feed", "rate", "v", "vel"];
+
+/// A factor on the speed as a console states it, from word `i`: "speed factor 0.8", "speed
+/// multiplier 1.4", "override to 150%" (an override is a percentage), "v x0.5" after a word
+/// for speed.
+fn named_speed_factor(t: &[String], i: usize) -> Option<f64> {
+    let is = |k: usize, list: &[&str]| t.get(k).is_some_and(|w| list.contains(&w.as_str()));
+    let word = t.get(i)?.as_str();
+    let after_speed = |back: usize| (1..=back).any(|k| i >= k && is(i - k, SPEED_NAMES));
+    let factor = if let Some(n) = word
+        .strip_prefix(['x', '×', '*'])
+        .and_then(|n| n.parse::<f64>().ok())
+    {
+        // "v near the cup x1.5": the speed named before it in the command.
+        (0..i).any(|k| is(k, SPEED_NAMES)).then_some(n)?
+    } else {
+        let overridden = word == "override";
+        let named = matches!(word, "factor" | "multiplier" | "scale" | "scaling") && after_speed(2);
+        if !(overridden || named) {
+            return None;
+        }
+        let mut k = i + 1;
+        if is(k, &["down", "up", "back"]) {
+            k += 1;
+        }
+        if is(k, &["of", "to", "=", "at", "by"]) {
+            k += 1;
+        }
+        let n = number(t, k)?;
+        let percent = is(k + 1, &["%", "percent"]) || (overridden && n > 5.0);
+        if percent { n / 100.0 } else { n }
+    };
+    (factor.is_finite() && factor > 0.0).then_some(factor)
 }
 
 /// The speed factor a command states ("half speed": 0.5, "3x faster": 3) with its words.
@@ -671,6 +717,27 @@ mod tests {
                 metres_per_second: 0.1
             })
         );
+        // Console shorthand: signed amounts, factors and overrides, a least distance.
+        assert!(close(length("gap to the cup -3cm"), 0.03));
+        assert!(close(length("x -= 10 cm"), 0.1));
+        assert_eq!(
+            parse("v -40% around the cup"),
+            Some(Amount::Percent { percent: 40.0 })
+        );
+        assert_eq!(
+            parse("speed factor 0.8"),
+            Some(Amount::SpeedFactor { factor: 0.8 })
+        );
+        assert_eq!(
+            parse("set the speed override to 150%"),
+            Some(Amount::SpeedFactor { factor: 1.5 })
+        );
+        assert_eq!(
+            parse("v near the cup x0.5"),
+            Some(Amount::SpeedFactor { factor: 0.5 })
+        );
+        let (m, least) = distance("min clearance from the cup = 25 cm");
+        assert!(close(m, 0.25) && least);
         // No number, no unit, or a number that is no amount.
         assert_eq!(parse("stay further from the cup"), None);
         assert_eq!(parse("go a bit slower"), None);

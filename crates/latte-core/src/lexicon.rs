@@ -19,6 +19,8 @@ use rand::seq::IndexedRandom;
 use crate::intent::Effect;
 use crate::vocab::{Field, Label};
 
+mod notation;
+
 /// A cartesian direction of the model frame (x right, y front, z up).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Dir {
@@ -1059,6 +1061,11 @@ const READ_ONLY_QUANTITIES: &[(&str, Sense)] = &[
     ("time", Slower),
     ("duration", Slower),
     ("runtime", Slower),
+    // Console shorthand ("v", "vel" and "feed" are read as speed by [`notation`]): "dial the
+    // override down", "tighten the envelope", "shrink the keep-out radius".
+    ("override", Faster),
+    ("envelope", Away),
+    ("radius", Away),
 ];
 
 /// Words before "time" that make it how long the motion takes ("cycle time", "run time").
@@ -1092,7 +1099,7 @@ pub const MORE_WORDS: &[&str] = &[
     "more", "up", "raise", "increase", "boost", "bump", "higher", "add", "extra", "widen",
     "bigger", "larger", "greater", "plenty", "lots", "maximum", "max", "full", "gain", "grow",
     "expand", "double", "high", "enlarge", "ramp", "large", "big", "wide", "huge", "longer",
-    "great", "maximise", "maximize", "open", "lengthen", "extend",
+    "great", "maximise", "maximize", "open", "lengthen", "extend", "inflate",
 ];
 
 /// Words that ask for less of a quantity ("bring the speed down", "less room").
@@ -1100,7 +1107,7 @@ pub const LESS_WORDS: &[&str] = &[
     "less", "down", "lower", "reduce", "cut", "decrease", "drop", "smaller", "narrow", "tighten",
     "shrink", "minimum", "min", "lessen", "limit", "off", "back", "fewer", "trim", "lose", "low",
     "tone", "dial", "relax", "ease", "slacken", "close", "shave", "half", "halve", "small", "tiny",
-    "gentler", "calmer", "shorter", "minimise", "minimize", "shorten",
+    "gentler", "calmer", "shorter", "minimise", "minimize", "shorten", "derate", "deflate",
 ];
 
 /// Words before a plain phrase that make it a complaint ("too far to the front" means back).
@@ -1537,7 +1544,7 @@ pub fn has_change_word(text: &str) -> bool {
             .flat_map(word_forms)
             .collect()
     });
-    words(&axis_phrases(text).0)
+    words(&notation::plain_words(text).0)
         .iter()
         .any(|w| word_forms(w).iter().any(|f| vocabulary.contains(f)))
 }
@@ -1650,71 +1657,28 @@ fn opens_reason(clause: &str) -> bool {
 
 /// `read` of a command with no reason clause to set aside.
 fn read_order(text: &str, names_object: bool) -> Option<LexicalReading> {
-    let (said, axes) = axis_phrases(text);
+    let (said, notation) = notation::plain_words(text);
     let mut reading = read_words(&said, names_object)?;
-    // The cue is shown as typed ("+x"), not as the words it was read as.
-    if let Some((typed, _)) = axes.iter().find(|(_, phrase)| *phrase == reading.cue) {
-        reading.cue = typed.clone();
+    // The cue is shown as typed ("+x", "delta z -3 cm", "speed factor 0.8"), not as the words
+    // it was read as; the last rewrite is the nearest to what was read.
+    let padded = |s: &str| format!(" {s} ");
+    let cue = padded(&reading.cue);
+    let shown = notation.iter().rev().find_map(|(typed, words)| {
+        let words_padded = padded(words);
+        if words_padded.contains(&cue) || reading.cue.split(" … ").any(|part| part == words) {
+            Some(typed.clone())
+        } else {
+            cue.contains(&words_padded).then(|| {
+                cue.replacen(&words_padded, &padded(typed), 1)
+                    .trim()
+                    .to_string()
+            })
+        }
+    });
+    if let Some(shown) = shown {
+        reading.cue = shown;
     }
     Some(reading)
-}
-
-/// Axis notation as engineers type it ("translate along +x", "shift in the negative z
-/// direction", "move y-"), rewritten as the table's words for that side (left = −x, right = +x,
-/// front = +y, back = −y, up = +z), and the (typed, phrase) pairs it rewrote.
-fn axis_phrases(text: &str) -> (std::borrow::Cow<'_, str>, Vec<(String, &'static str)>) {
-    static AXIS: std::sync::OnceLock<regex::Regex> = std::sync::OnceLock::new();
-    let axis = AXIS.get_or_init(|| {
-        regex::Regex::new(
-            r"(?i)(?:\bthe\s+)?(?:(?P<sign>[+\-−]|\b(?:plus|positive|pos|minus|negative|neg)\s+)(?P<axis>[xyz])\b|\b(?P<axis2>[xyz]) ?(?P<sign2>[+\-−]))(?:[\s-]*(?:axis|direction)\b)?",
-        )
-        .expect("the axis pattern is valid")
-    });
-    let mut out = String::new();
-    let mut rewritten = Vec::new();
-    let mut last = 0;
-    for caps in axis.captures_iter(text) {
-        let whole = caps.get(0).expect("a match has its text");
-        // "x-ray", "z-axis": a sign after the letter counts only where it ends the word.
-        if caps.name("sign2").is_some()
-            && text[whole.end()..]
-                .chars()
-                .next()
-                .is_some_and(char::is_alphanumeric)
-        {
-            continue;
-        }
-        let sign = caps
-            .name("sign")
-            .or(caps.name("sign2"))
-            .map_or("", |m| m.as_str().trim());
-        let positive = matches!(
-            sign.to_ascii_lowercase().as_str(),
-            "+" | "plus" | "positive" | "pos"
-        );
-        let letter = caps
-            .name("axis")
-            .or(caps.name("axis2"))
-            .map_or("", |m| m.as_str())
-            .to_ascii_lowercase();
-        let phrase = match (letter.as_str(), positive) {
-            ("x", true) => "to the right",
-            ("x", false) => "to the left",
-            ("y", true) => "forward",
-            ("y", false) => "backward",
-            ("z", true) => "up",
-            _ => "down",
-        };
-        out.push_str(&text[last..whole.start()]);
-        out.push_str(phrase);
-        rewritten.push((whole.as_str().trim().to_string(), phrase));
-        last = whole.end();
-    }
-    if rewritten.is_empty() {
-        return (std::borrow::Cow::Borrowed(text), rewritten);
-    }
-    out.push_str(&text[last..]);
-    (std::borrow::Cow::Owned(out), rewritten)
 }
 
 fn read_words(text: &str, names_object: bool) -> Option<LexicalReading> {

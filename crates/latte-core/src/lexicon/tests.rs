@@ -1092,3 +1092,72 @@ fn a_clause_that_gives_the_reason_does_not_decide_the_reading() {
     ];
     assert_reads(cases);
 }
+
+#[test]
+fn console_shorthand_reads_as_engineers_mean_it() {
+    let cases: &[(&str, bool, Sense)] = &[
+        // A signed amount after a quantity or an axis gives the direction.
+        ("gap to the cup -3cm", true, Toward),
+        ("buffer around the cup +5cm", true, Away),
+        ("v -40% around the cup", true, Slower),
+        ("v +40% around the cup", true, Faster),
+        ("v -= 20%", false, Slower),
+        ("v += 20%", false, Faster),
+        ("-25% speed near the cup", true, Slower),
+        ("delta x -3 cm", false, LEFT),
+        ("delta x +3 cm", false, RIGHT),
+        ("dy = 0.03", false, FRONT),
+        ("y -= 3 cm", false, BACK),
+        ("z +3 cm", false, UP),
+        ("dz = -0.03", false, DOWN),
+        // Vectors by their largest component.
+        ("move by (-0.05, 0, 0)", false, LEFT),
+        ("apply an offset of (0.05, 0, 0)", false, RIGHT),
+        ("move by (0, 0.05, 0)", false, FRONT),
+        ("apply an offset of (0, -0.05, 0)", false, BACK),
+        ("move by (0.01, 0, 0.05)", false, UP),
+        ("apply an offset of (0, 0, -0.05)", false, DOWN),
+        // An axis letter as what a verb of more or less changes.
+        ("elevate z", false, UP),
+        ("sink the z", false, DOWN),
+        ("decrease the x coordinates", false, LEFT),
+        ("add to y", false, FRONT),
+        ("head toward lower y", false, BACK),
+        ("move the path in the -x sense", false, LEFT),
+        ("toward +y please", false, FRONT),
+        // Factors and overrides: above one more, below one less.
+        ("speed multiplier 0.6 close to the cup", true, Slower),
+        ("speed multiplier 1.4 close to the cup", true, Faster),
+        ("speed factor 0.8", false, Slower),
+        ("speed factor 1.2", false, Faster),
+        ("dial the override down to 40%", false, Slower),
+        ("override to 150%", false, Faster),
+        ("gap to the cup x2", true, Away),
+        // Jargon.
+        ("throttle down by the cup", true, Slower),
+        ("throttle up by the cup", true, Faster),
+        ("derate the speed near the cup", true, Slower),
+        ("feed down near the cup", true, Slower),
+        ("pad the cup by 10 cm", true, Away),
+        ("tighten the envelope around the cup", true, Toward),
+        ("grow the keep-out zone around the cup", true, Away),
+        ("stretch the cycle time", false, Slower),
+        // A texter's "v" is "very"; a landing pad is a thing; "x-ray" no axis.
+        ("go v slowly near the cup", true, Slower),
+        ("get closer to the landing pad", true, Toward),
+        ("slow down near the x-ray machine", true, Slower),
+    ];
+    assert_reads(cases);
+    // A coordinate set to a value is a place, not a move; a least distance is a floor for the
+    // amount to keep, not less clearance.
+    assert_eq!(read("x = 0.3", false), None);
+    assert_eq!(read("min clearance from the cup = 25 cm", true), None);
+    // The cue is what was typed.
+    assert_eq!(read("delta x -3 cm", false).unwrap().cue, "delta x -3 cm");
+    assert_eq!(
+        read("speed factor 0.8", false).unwrap().cue,
+        "speed factor 0.8"
+    );
+    let cue = read("move by (0, 0, 0.05)", false).unwrap().cue;
+    assert!(cue.contains("(0, 0, 0.05)"), "{cue}");
+}
