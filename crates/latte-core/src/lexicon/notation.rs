@@ -17,6 +17,9 @@ const NUMBER: &str = r"(?:\d+(?:\.\d*)?|\.\d+)";
 /// Units that may follow an amount and go with it when the amount is rewritten.
 const UNIT: &str = r"(?:%|(?:percent|cm|mm|m|inch(?:es)?|ft|metres?|meters?|centimet(?:re|er)s?|millimet(?:re|er)s?)\b)";
 
+/// The (typed, words) pairs a rewrite made, for showing the reading as typed.
+type Rewrites = Vec<(String, String)>;
+
 /// The table's words for a side along an axis: left = −x, right = +x, front = +y, back = −y,
 /// up = +z.
 fn side(axis: &str, positive: bool) -> &'static str {
@@ -47,7 +50,7 @@ fn is_plus(sign: &str) -> bool {
 fn rewrite(
     text: &str,
     re: &Regex,
-    typed: &mut Vec<(String, String)>,
+    typed: &mut Rewrites,
     replace: impl Fn(&Captures, &str) -> Option<String>,
 ) -> String {
     let mut out = String::new();
@@ -67,9 +70,9 @@ fn rewrite(
 }
 
 /// `text` in the table's words, and the (typed, words) pairs it rewrote.
-pub(super) fn plain_words(text: &str) -> (Cow<'_, str>, Vec<(String, String)>) {
+pub(super) fn plain_words(text: &str) -> (Cow<'_, str>, Rewrites) {
     let mut typed = Vec::new();
-    let steps: [fn(&str, &mut Vec<(String, String)>) -> String; 9] = [
+    let steps: [fn(&str, &mut Rewrites) -> String; 9] = [
         speed_letters,
         vectors,
         axis_amounts,
@@ -94,7 +97,7 @@ pub(super) fn plain_words(text: &str) -> (Cow<'_, str>, Vec<(String, String)>) {
 /// "v", "vel", "feed": speed ("v -40% near the cup", "lower v near the cup", "feed down near
 /// the cup"; a "feed rate" is read as a rate); but "v" after a verb of being or going and
 /// before a word of degree is a texter's "very" ("u r v close to the cup", "go v slowly").
-fn speed_letters(text: &str, typed: &mut Vec<(String, String)>) -> String {
+fn speed_letters(text: &str, typed: &mut Rewrites) -> String {
     static RE: OnceLock<Regex> = OnceLock::new();
     let re = pattern(&RE, || {
         r"(?i)(?:\b(?P<prev>[\w']+)\s+)?\b(?P<letter>v|vel|feed)\b(?:\s+(?P<next>\w+))?".to_string()
@@ -151,7 +154,7 @@ fn speed_letters(text: &str, typed: &mut Vec<(String, String)>) -> String {
 
 /// "move by (-0.05, 0, 0)", "apply an offset of (0, 0, 0.05)": the side of the largest
 /// component (x, y, and z if given).
-fn vectors(text: &str, typed: &mut Vec<(String, String)>) -> String {
+fn vectors(text: &str, typed: &mut Rewrites) -> String {
     static RE: OnceLock<Regex> = OnceLock::new();
     let re = pattern(&RE, || {
         let n = format!(r"[+\-−]?{NUMBER}");
@@ -179,7 +182,7 @@ fn vectors(text: &str, typed: &mut Vec<(String, String)>) -> String {
 
 /// "x -= 10 cm", "dz = +0.05", "delta y -3 cm", "z +5 cm", "shift x by -2 cm": a signed change
 /// of a coordinate. A bare "x = 0.5" sets a position rather than moving by it, and is left.
-fn axis_amounts(text: &str, typed: &mut Vec<(String, String)>) -> String {
+fn axis_amounts(text: &str, typed: &mut Rewrites) -> String {
     static RE: OnceLock<Regex> = OnceLock::new();
     let re = pattern(&RE, || {
         format!(
@@ -202,7 +205,7 @@ const AXIS_NOUNS: &str = r"(?:[\s-]*(?:coordinates?|coords?|values?|positions?|a
 
 /// "increase x", "lower the z coordinates", "add to y", "toward higher x": an axis letter as
 /// what a verb of more or less changes.
-fn axis_objects(text: &str, typed: &mut Vec<(String, String)>) -> String {
+fn axis_objects(text: &str, typed: &mut Rewrites) -> String {
     static VERB: OnceLock<Regex> = OnceLock::new();
     static COMPARED: OnceLock<Regex> = OnceLock::new();
     let verb = pattern(&VERB, || {
@@ -252,7 +255,7 @@ fn axis_objects(text: &str, typed: &mut Vec<(String, String)>) -> String {
 /// Shop-floor and safety-zone words: "derate" (less speed, in [`super::LESS_WORDS`]), a
 /// keep-out zone as a clearance ("shrink the keep-out radius around the cup"), "pad the cup"
 /// as more room around it, and a cycle time stretched (longer) or compressed (shorter).
-fn jargon(text: &str, typed: &mut Vec<(String, String)>) -> String {
+fn jargon(text: &str, typed: &mut Rewrites) -> String {
     static KEEP_OUT: OnceLock<Regex> = OnceLock::new();
     static PAD: OnceLock<Regex> = OnceLock::new();
     static STRETCH: OnceLock<Regex> = OnceLock::new();
@@ -292,7 +295,7 @@ const DISTANCES: &str = "clearance|distance|gap|separation|standoff|margin|buffe
 
 /// "min clearance from the cup = 25 cm": the least distance to keep, not less clearance. The
 /// word goes; the amount says it (a floor, see [`crate::amount::parse`]).
-fn floors(text: &str, typed: &mut Vec<(String, String)>) -> String {
+fn floors(text: &str, typed: &mut Rewrites) -> String {
     static RE: OnceLock<Regex> = OnceLock::new();
     let re = pattern(&RE, || {
         format!(r"(?i)\b(?:min|minimum)\s+(?P<q>{DISTANCES})\b(?P<rest>[^,;]*?\d)")
@@ -374,7 +377,7 @@ fn quantity_near(
 fn change_quantities(
     text: &str,
     re: &Regex,
-    typed: &mut Vec<(String, String)>,
+    typed: &mut Rewrites,
     change: impl Fn(&Captures) -> Option<(bool, usize, usize)>,
 ) -> String {
     // (start, end, words): each amount goes, its word goes before the quantity it changes.
@@ -429,7 +432,7 @@ fn change_quantities(
 
 /// "speed factor 0.8", "speed multiplier 1.4 near the cup", "override to 150%", "separation
 /// x2", "set the speed to 50%": a factor on a quantity is more of it above one, less below.
-fn factors(text: &str, typed: &mut Vec<(String, String)>) -> String {
+fn factors(text: &str, typed: &mut Rewrites) -> String {
     static NAMED: OnceLock<Regex> = OnceLock::new();
     static TIMES: OnceLock<Regex> = OnceLock::new();
     static SHARE: OnceLock<Regex> = OnceLock::new();
@@ -462,7 +465,7 @@ fn factors(text: &str, typed: &mut Vec<(String, String)>) -> String {
 
 /// "v -40% near the cup", "gap to the cup -3 cm", "clearance +10 cm", "v -= 20%", "-30% speed":
 /// a signed amount of a quantity is more of it or less.
-fn signed_amounts(text: &str, typed: &mut Vec<(String, String)>) -> String {
+fn signed_amounts(text: &str, typed: &mut Rewrites) -> String {
     static RE: OnceLock<Regex> = OnceLock::new();
     let re = pattern(&RE, || {
         format!(
@@ -477,7 +480,7 @@ fn signed_amounts(text: &str, typed: &mut Vec<(String, String)>) -> String {
 }
 
 /// Axis notation ("translate along +x", "shift in the negative z direction", "move y-").
-fn axis_signs(text: &str, typed: &mut Vec<(String, String)>) -> String {
+fn axis_signs(text: &str, typed: &mut Rewrites) -> String {
     static RE: OnceLock<Regex> = OnceLock::new();
     let re = pattern(&RE, || {
         r"(?i)(?:\bthe\s+)?(?:(?P<sign>[+\-−]|\b(?:plus|positive|pos|minus|negative|neg)\s+)(?P<axis>[xyz])\b|\b(?P<axis2>[xyz]) ?(?P<sign2>[+\-−]))(?:[\s-]*(?:axis|direction)\b)?".to_string()
