@@ -1565,12 +1565,72 @@ fn word_forms(word: &str) -> Vec<String> {
 /// distance phrases when the command names an object, then directions), flipped by a negation
 /// before a plain phrase, and the intensity. `None` when no phrase of the table occurs.
 pub fn read(text: &str, names_object: bool) -> Option<LexicalReading> {
-    // "So you don't knock the cup over, leave it more room": the clause that gives the reason
-    // is not read for the change when the order has one.
-    without_reason(text)
+    // "Keep the speed, just get closer to the cup": a clause that says what stays as it is, and
+    // "so you don't knock the cup over, leave it more room": the clause that gives the reason,
+    // are not read for the change when the rest has one.
+    without_kept(text)
         .into_iter()
+        .chain(without_reason(text))
         .find_map(|order| read_order(order, names_object))
         .or_else(|| read_order(text, names_object))
+}
+
+/// Words for a part or a measure of the path that a command may say to keep as it is ("keep
+/// the speed", "same height", "the route is fine").
+const KEPT_THINGS: &str = r"speeds?|pace|pacing|timing|tempo|velocity|velocities|height|altitude|elevation|level|route|path|line|shape|geometry|course|distance|gap|clearance|spacing|positions?|waypoints?|everything|rest|orientation|heading|lane|track|profile|trajectory|trajectory's|run|plan|footprint|layout|z|x|y|speed\s+profile|cycle\s+time";
+
+/// A clause that says what stays as it is: "keep the speed (as it is)", "hold the altitude
+/// where it is", "leave the timing alone", "same shape", "don't touch the speed", "without
+/// raising or lowering it", "no sideways change", "the route is fine", "speed stays", "don't go
+/// any faster".
+fn is_kept(clause: &str) -> bool {
+    static KEPT: std::sync::OnceLock<regex::Regex> = std::sync::OnceLock::new();
+    let kept = KEPT.get_or_init(|| {
+        let thing = format!(r"(?:{KEPT_THINGS})");
+        // "the speed", "the path height", "every waypoint", "everything else", "all the waypoints".
+        let things = format!(
+            r"(?:(?:the|its|your|our|this|that|every|all(?:\s+the)?|current)\s+)?(?:\w+\s+)?{thing}(?:\s+else)?"
+        );
+        let list = format!(r"{things}(?:\s*(?:,|and|&)\s*{things})*");
+        let as_it_is = r"(?:\s+(?:exactly\s+|just\s+)?(?:as\s+(?:it\s+|they\s+)?(?:is|are)|the\s+same|where\s+(?:it\s+is|they\s+are)|alone|unchanged|in\s+place|constant|steady|fixed|intact|untouched))?";
+        let fine = r"(?:fine|good|ok|okay|right|correct|perfect|great|spot\s+on|ideal|alright|all\s+right)";
+        regex::Regex::new(&format!(
+            r"(?ix)^\s*(?:(?:please|just|but|and|so)\s+)*(?:
+                (?:keep|hold|leave|maintain|preserve|retain|lock)\s+{list}{as_it_is}
+              | (?:the\s+)?same\s+{list}(?:\s+(?:to|from|as|in|of|around|near)\b.*)?
+              | (?:don'?t|do\s+not|never)\s+(?:change|touch|alter|modify|adjust|move|shift|mess\s+with)\s+(?:the|a|any|anything|everything|it|its|your|them)\b.*
+              | without\s+(?:changing|touching|altering|modifying|adjusting|moving|shifting|raising|lowering|slowing|speeding|going|affecting)\b.*
+              | (?:with\s+)?no\s+(?:\w+\s+)?(?:change|changes|shift)\b.*
+              | {list}\s*(?:'s|\s+is|\s+are|\s+looks?|\s+seems?|\s+feels?)\s+(?:\w+\s+)?{fine}
+              | {list}\s+(?:stays?|unchanged|remains?(?:\s+the\s+same)?|as\s+is|constant|untouched)
+              | (?:don'?t|do\s+not|never)\s+(?:go|get|run|move|drive|come)\s+any\s+\w+er
+            )\s*$"
+        ))
+        .expect("the pattern of kept clauses is valid")
+    });
+    kept.is_match(clause)
+}
+
+/// The rest of a command with a clause that says what stays as it is, set off by a comma, a
+/// semicolon, "but", "and" or "then": the part after an opening one ("keep the speed, just get
+/// closer to the cup") and the part before a closing one ("move it left, but keep the height").
+fn without_kept(text: &str) -> Vec<&str> {
+    static BOUNDARY: std::sync::OnceLock<regex::Regex> = std::sync::OnceLock::new();
+    let boundary = BOUNDARY.get_or_init(|| {
+        regex::Regex::new(r"(?i)\s*[,;]\s*|\s+(?:but|and|then)\s+")
+            .expect("the clause boundary pattern is valid")
+    });
+    let mut out = Vec::new();
+    for m in boundary.find_iter(text) {
+        let (before, after) = (&text[..m.start()], &text[m.end()..]);
+        if !after.trim().is_empty() && is_kept(before) {
+            out.push(after);
+        }
+        if !before.trim().is_empty() && is_kept(after) {
+            out.push(before);
+        }
+    }
+    out
 }
 
 /// The words that open a clause giving the reason for an order.

@@ -1161,3 +1161,54 @@ fn console_shorthand_reads_as_engineers_mean_it() {
     let cue = read("move by (0, 0, 0.05)", false).unwrap().cue;
     assert!(cue.contains("(0, 0, 0.05)"), "{cue}");
 }
+
+#[test]
+fn a_clause_that_says_what_stays_does_not_decide_the_reading() {
+    let cases: &[(&str, bool, Sense)] = &[
+        // The kept part names a quantity or a side; the rest is the change.
+        ("speeds unchanged; climb a bit", false, UP),
+        ("speeds unchanged; descend a bit", false, DOWN),
+        (
+            "the timing looks right; just keep farther from the cup",
+            true,
+            Away,
+        ),
+        ("retain the altitude; move over leftwards", false, LEFT),
+        (
+            "the pacing is spot on, the path just needs to be higher",
+            false,
+            UP,
+        ),
+        ("maintain the timing but lower the route", false, DOWN),
+        (
+            "leave the velocity as is and squeeze in toward the cup",
+            true,
+            Toward,
+        ),
+        (
+            "without touching the geometry, go more gently throughout",
+            false,
+            Slower,
+        ),
+        (
+            "with no change to the speed, shift ahead a little",
+            false,
+            FRONT,
+        ),
+        (
+            "keep all the waypoints, but speed it up beside the cup",
+            true,
+            Faster,
+        ),
+        ("move it to the left, but keep the height", false, LEFT),
+        // A keep order that is itself the change, or with no other clause, is read as before.
+        ("keep the speed low near the cup", true, Slower),
+        (
+            "keep further away from the cup, and keep the speed",
+            true,
+            Away,
+        ),
+        ("don't move closer to the cup", true, Away),
+    ];
+    assert_reads(cases);
+}
