@@ -471,11 +471,11 @@ pub fn parse(text: &str) -> Option<Amount> {
     let t = tokens(text);
     let is = |i: usize, list: &[&str]| t.get(i).is_some_and(|w| list.contains(&w.as_str()));
     for i in 0..t.len() {
-        // "a centimetre", "half a metre", "an inch".
         // "speed factor 0.8", "override to 150%", "v x0.5": a factor on the speed.
         if let Some(factor) = named_speed_factor(&t, i) {
             return Some(Amount::SpeedFactor { factor });
         }
+        // "a centimetre", "half a metre", "an inch".
         let (value, at) = match number(&t, i) {
             Some(v) => (v, i + 1),
             None if is(i, &["a", "an"]) && unit(LENGTH_UNITS, &t, i + 1).is_some() => {
