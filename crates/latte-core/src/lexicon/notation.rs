@@ -210,12 +210,12 @@ fn axis_objects(text: &str, typed: &mut Rewrites) -> String {
     static COMPARED: OnceLock<Regex> = OnceLock::new();
     let verb = pattern(&VERB, || {
         format!(
-            r"(?i)\b(?P<verb>increase|increment|raise|elevate|lift|bump(?:\s+up)?|boost|grow|add\s+to|decrease|decrement|lower|reduce|drop|sink|subtract\s+from|take\s+away\s+from|diminish)\s+(?:the\s+)?(?:(?:path|trajectory|route|robot|tool|arm|waypoints?)(?:'?s)?\s+)?(?P<axis>[xyz])\b{AXIS_NOUNS}"
+            r"(?i)\b(?:(?P<more>increase|increment|raise|elevate|lift|bump(?:\s+up)?|boost|grow|add\s+to)|decrease|decrement|lower|reduce|drop|sink|subtract\s+from|take\s+away\s+from|diminish)\s+(?:the\s+)?(?:(?:path|trajectory|route|robot|tool|arm|waypoints?)(?:'?s)?\s+)?(?P<axis>[xyz])\b{AXIS_NOUNS}"
         )
     });
     let compared = pattern(&COMPARED, || {
         format!(
-            r"(?i)(?:\b(?:towards?|to|at|for|in\s+the\s+direction\s+of)\s+(?:an?\s+)?)?\b(?P<verb>higher|larger|greater|bigger|increasing|lower|smaller|decreasing|reduced)\s+(?P<axis>[xyz])\b{AXIS_NOUNS}"
+            r"(?i)(?:\b(?:towards?|to|at|for|in\s+the\s+direction\s+of)\s+(?:an?\s+)?)?\b(?:(?P<more>higher|larger|greater|bigger|increasing)|lower|smaller|decreasing|reduced)\s+(?P<axis>[xyz])\b{AXIS_NOUNS}"
         )
     });
     // "x-ray": a letter that goes on as a word is no axis.
@@ -223,32 +223,13 @@ fn axis_objects(text: &str, typed: &mut Rewrites) -> String {
         let mut chars = rest.chars();
         !(chars.next() == Some('-') && chars.next().is_some_and(char::is_alphanumeric))
     };
-    let more = |verb: &str| {
-        let verb = verb.to_ascii_lowercase();
-        [
-            "increase",
-            "increment",
-            "raise",
-            "elevate",
-            "lift",
-            "bump",
-            "boost",
-            "grow",
-            "add",
-            "higher",
-            "larger",
-            "greater",
-            "bigger",
-            "increasing",
-        ]
-        .iter()
-        .any(|v| verb.starts_with(v))
-    };
+    // The verbs of more name the positive side.
+    let more = |caps: &Captures| caps.name("more").is_some();
     let said = rewrite(text, verb, typed, |caps, rest| {
-        is_axis(rest).then(|| format!("move {}", side(&caps["axis"], more(&caps["verb"]))))
+        is_axis(rest).then(|| format!("move {}", side(&caps["axis"], more(caps))))
     });
     rewrite(&said, compared, typed, |caps, rest| {
-        is_axis(rest).then(|| side(&caps["axis"], more(&caps["verb"])).to_string())
+        is_axis(rest).then(|| side(&caps["axis"], more(caps)).to_string())
     })
 }
 
@@ -350,8 +331,7 @@ fn quantity_near(
             end: w[k].1,
         }
     };
-    let before: Vec<usize> = (0..w.len()).filter(|&k| w[k].1 <= start).collect();
-    for &k in before.iter().rev().take(left) {
+    for k in (0..w.len()).rev().filter(|&k| w[k].1 <= start).take(left) {
         if stop(&w[k].2) {
             break;
         }
@@ -399,10 +379,12 @@ fn change_quantities(
         // What is shown as read: the quantity with its amount ("speed factor 0.8").
         let mut shown = whole.as_str();
         match own {
-            Some((a, _, _)) => {
-                let keep = &text[start + a..end];
-                let quantity = spans(keep).first().map_or(0, |s| s.1);
-                edits.push((start, end, format!(" {word} {} ", &keep[..quantity])));
+            Some((a, b, _)) => {
+                edits.push((
+                    start,
+                    end,
+                    format!(" {word} {} ", &text[start + a..start + b]),
+                ));
             }
             None => {
                 let Some(q) = quantity_near(text, start, end, left, right) else {
