@@ -19,6 +19,7 @@ use rand::seq::IndexedRandom;
 use crate::intent::Effect;
 use crate::vocab::{Field, Label};
 
+mod learners;
 mod notation;
 
 /// A cartesian direction of the model frame (x right, y front, z up).

@@ -18,7 +18,7 @@ const NUMBER: &str = r"(?:\d+(?:\.\d*)?|\.\d+)";
 const UNIT: &str = r"(?:%|(?:percent|cm|mm|m|inch(?:es)?|ft|metres?|meters?|centimet(?:re|er)s?|millimet(?:re|er)s?)\b)";
 
 /// The (typed, words) pairs a rewrite made, for showing the reading as typed.
-type Rewrites = Vec<(String, String)>;
+pub(super) type Rewrites = Vec<(String, String)>;
 
 /// The table's words for a side along an axis: left = −x, right = +x, front = +y, back = −y,
 /// up = +z.
@@ -33,7 +33,7 @@ fn side(axis: &str, positive: bool) -> &'static str {
     }
 }
 
-fn pattern(cell: &'static OnceLock<Regex>, text: impl FnOnce() -> String) -> &'static Regex {
+pub(super) fn pattern(cell: &'static OnceLock<Regex>, text: impl FnOnce() -> String) -> &'static Regex {
     cell.get_or_init(|| Regex::new(&text()).expect("the notation patterns are valid"))
 }
 
@@ -47,7 +47,7 @@ fn is_plus(sign: &str) -> bool {
 
 /// `text` with every match of `re` that `replace` gives words for replaced by them; each
 /// (typed, words) pair is recorded in `typed`.
-fn rewrite(
+pub(super) fn rewrite(
     text: &str,
     re: &Regex,
     typed: &mut Rewrites,
@@ -69,10 +69,12 @@ fn rewrite(
     out
 }
 
-/// `text` in the table's words, and the (typed, words) pairs it rewrote.
+/// `text` in the table's words, and the (typed, words) pairs it rewrote: learners' grammar in
+/// the native order first (see `learners`), then engineers' notation.
 pub(super) fn plain_words(text: &str) -> (Cow<'_, str>, Rewrites) {
     let mut typed = Vec::new();
-    let steps: [fn(&str, &mut Rewrites) -> String; 9] = [
+    let steps: [fn(&str, &mut Rewrites) -> String; 10] = [
+        super::learners::native_order,
         speed_letters,
         vectors,
         axis_amounts,

@@ -1212,3 +1212,42 @@ fn a_clause_that_says_what_stays_does_not_decide_the_reading() {
     ];
     assert_reads(cases);
 }
+
+#[test]
+fn learners_grammar_reads_as_the_native_order() {
+    let cases: &[(&str, bool, Sense)] = &[
+        // "more" before a plain adjective is its comparative; "of", "at" after near and far.
+        ("come more near of the cup", true, Toward),
+        ("go more far of the cup", true, Away),
+        ("the robot must to be more close at the cup", true, Toward),
+        ("go away more of the cup please", true, Away),
+        ("near to the cup go more slow", true, Slower),
+        ("near of the cup go more quick", true, Faster),
+        ("the path more high please", false, UP),
+        ("the path more low please", false, DOWN),
+        // Words from the learner's first language, or in its sense.
+        ("is necessary to approximate the cup", true, Toward),
+        ("approximating more to the cup is better", true, Toward),
+        ("augment the distance of the cup", true, Away),
+        ("diminish the velocity near the cup", true, Slower),
+        ("augmented velocity please", false, Faster),
+        ("all more lento please", false, Slower),
+        ("go more rapido", false, Faster),
+        ("retrocede the trajectory a little", false, BACK),
+        ("displace the path at left", false, LEFT),
+        ("it is near the cup, separate it", true, Away),
+        // "is very …" says what is wrong; the order after it is the way to go.
+        ("is very near at the cup, separate it", true, Away),
+        ("is very much lento near the cup", true, Faster),
+        ("is very at right, move at left", false, LEFT),
+        ("is very at front, move at back", false, BACK),
+        ("is very at low, move at high", false, UP),
+        ("go for right side more", false, RIGHT),
+        ("the robot must to go to up", false, UP),
+        // English as natives write it is read as before.
+        ("go more slowly near the cup", true, Slower),
+        ("the speed is very good, just go closer to the cup", true, Toward),
+        ("pass the cup at high speed", true, Faster),
+    ];
+    assert_reads(cases);
+}

@@ -1,0 +1,249 @@
+//! Learners' grammar, rewritten in the native order before a command is read: many who type to
+//! latte learnt English late and write "more near", "far of the cup", "is very at right, move at
+//! left", "augment the velocity" or "more lento". Each step maps one such habit onto the words a
+//! native speaker would use for it, so the rest of the reader need not know it.
+
+use std::sync::OnceLock;
+
+use regex::{Captures, Regex};
+
+use super::notation::{Rewrites, pattern, rewrite};
+
+/// `text` in the native order, each rewrite recorded in `typed`.
+pub(super) fn native_order(text: &str, typed: &mut Rewrites) -> String {
+    let steps: [fn(&str, &mut Rewrites) -> String; 5] = [
+        borrowed_words,
+        comparatives,
+        prepositions,
+        complaints,
+        sides,
+    ];
+    let mut said = text.to_string();
+    for step in steps {
+        said = step(&said, typed);
+    }
+    said
+}
+
+/// The first word of `rest` (the text after a match), lower-cased; empty at the end or before
+/// punctuation.
+fn next_word(rest: &str) -> String {
+    rest.trim_start()
+        .split(|c: char| !c.is_alphanumeric() && c != '\'')
+        .next()
+        .unwrap_or_default()
+        .to_lowercase()
+}
+
+/// Words learners bring from their first language, or English words in that language's sense:
+/// "lento" (slow), "rapido" (fast), "augment" (increase), "diminish" (decrease), "approximate
+/// (to) the cup" (get closer to it), "retrocede" (move back), "displace" (move), "separate"
+/// (move away).
+fn borrowed_words(text: &str, typed: &mut Rewrites) -> String {
+    static RE: OnceLock<Regex> = OnceLock::new();
+    let re = pattern(&RE, || {
+        r"(?i)\b(?P<word>lent[oa]|lentamente|r[aá]pid[oa]|rapidamente|veloce|augment(?:s|ed|ing)?|diminish(?:es|ed|ing)?|retroced(?:e|es|ed|ing)|displac(?:e|es|ed|ing)|separat(?:e|es|ed|ing))\b|\b(?P<approach>approximat(?:e|es|ed|ing))(?:\s+more)?(?:\s+(?:to|at|of|with))?\b".to_string()
+    });
+    rewrite(text, re, typed, |caps: &Captures, _| {
+        if let Some(m) = caps.name("approach") {
+            let ending = ending(m.as_str(), "approximat");
+            let verb = match ending {
+                "es" => "gets",
+                "ed" => "got",
+                "ing" => "getting",
+                _ => "get",
+            };
+            return Some(format!("{verb} closer to"));
+        }
+        let word = caps["word"].to_lowercase();
+        let plain = match word.as_str() {
+            "lentamente" => "slowly".to_string(),
+            w if w.starts_with("lent") => "slow".to_string(),
+            w if w.starts_with("rap") || w.starts_with("ráp") || w == "veloce" => {
+                "fast".to_string()
+            }
+            w if w.starts_with("augment") => inflect("increase", ending(w, "augment")),
+            w if w.starts_with("diminish") => inflect("decrease", ending(w, "diminish")),
+            w if w.starts_with("retroced") => inflect("move back", ending(w, "retroced")),
+            w if w.starts_with("displac") => inflect("move", ending(w, "displac")),
+            w => inflect("move away", ending(w, "separat")),
+        };
+        Some(plain)
+    })
+}
+
+/// What follows `stem` in `word`, as a verb ending: "", "es" (for "s" too), "ed", "ing".
+fn ending<'a>(word: &'a str, stem: &str) -> &'a str {
+    match word.get(stem.len()..).unwrap_or_default() {
+        "e" | "" => "",
+        "s" | "es" => "es",
+        other => other,
+    }
+}
+
+/// `verb` (its first word, for "move back") with a learner's verb ending: "increases",
+/// "moved back", "moving away".
+fn inflect(verb: &str, ending: &str) -> String {
+    let (head, tail) = verb.split_once(' ').unwrap_or((verb, ""));
+    let stem = head.strip_suffix('e').unwrap_or(head);
+    let head = match ending {
+        "es" => format!("{head}s"),
+        "ed" => format!("{stem}ed"),
+        "ing" => format!("{stem}ing"),
+        _ => head.to_string(),
+    };
+    if tail.is_empty() {
+        head
+    } else {
+        format!("{head} {tail}")
+    }
+}
+
+/// "more near", "more slow", "more high", "more big", and the doubled "more closer": the
+/// comparative the learner means ("nearer", "slower", "higher", "bigger", "closer"). "more
+/// slowly", "more quickly" are English already and are left.
+fn comparatives(text: &str, typed: &mut Rewrites) -> String {
+    static RE: OnceLock<Regex> = OnceLock::new();
+    let re = pattern(&RE, || {
+        r"(?i)\bmore\s+(?P<word>near|close|far|slow|quick|fast|high|low|big|small|nearer|closer|farther|further|slower|quicker|faster|higher|lower|bigger|smaller)\b".to_string()
+    });
+    rewrite(text, re, typed, |caps, _| {
+        let word = caps["word"].to_lowercase();
+        let comparative = match word.as_str() {
+            "near" => "nearer",
+            "close" => "closer",
+            "far" => "farther",
+            "slow" => "slower",
+            "quick" => "quicker",
+            "fast" => "faster",
+            "high" => "higher",
+            "low" => "lower",
+            "big" => "bigger",
+            "small" => "smaller",
+            already => return Some(already.to_string()),
+        };
+        Some(comparative.to_string())
+    })
+}
+
+/// "near of the cup", "close at the cup", "far of the cup", "distance with the cup", "away of
+/// it": the preposition a native speaker puts there ("near the cup", "close to", "far from",
+/// "distance from", "away from").
+fn prepositions(text: &str, typed: &mut Rewrites) -> String {
+    static RE: OnceLock<Regex> = OnceLock::new();
+    let re = pattern(&RE, || {
+        r"(?i)\b(?P<word>near|nearer|close|closer|far|farther|further|away|distant|distance)\s+(?:of|at|until)\b".to_string()
+    });
+    rewrite(text, re, typed, |caps, _| {
+        let word = caps["word"].to_lowercase();
+        let preposition = match word.as_str() {
+            "near" | "nearer" => return Some(word),
+            "close" | "closer" => "to",
+            _ => "from",
+        };
+        Some(format!("{word} {preposition}"))
+    })
+}
+
+/// "is very near the cup", "is very much rapid", "is very at right": a learner's "very" after
+/// "is" says what is wrong, as "too" does ("is too near the cup"); a place after it is "too
+/// far" that way ("is very at right" → "is too far to the right"), a height "too high / low".
+fn complaints(text: &str, typed: &mut Rewrites) -> String {
+    static RE: OnceLock<Regex> = OnceLock::new();
+    let re = pattern(&RE, || {
+        r"(?i)\b(?P<verb>is|are|it's|its|you're|youre)\s+very\s+(?:much\s+)?(?:(?:at|in|on|to|for)\s+(?:the\s+)?(?P<side>left|right|front|back|high|low|top|bottom)\b)?".to_string()
+    });
+    rewrite(text, re, typed, |caps, rest| {
+        let verb = caps["verb"].to_lowercase();
+        // "the speed is very good": praise, not a complaint; "there is very much room": an
+        // amount of something, which the reader weighs itself.
+        let next = next_word(rest);
+        if caps.name("side").is_none()
+            && (PRAISE.contains(&next.as_str()) || super::is_quantity_or_side(&next))
+        {
+            return None;
+        }
+        let Some(side) = caps.name("side") else {
+            return Some(format!("{verb} too "));
+        };
+        let side = side.as_str().to_lowercase();
+        Some(match side.as_str() {
+            "high" | "top" => format!("{verb} too high"),
+            "low" | "bottom" => format!("{verb} too low"),
+            _ => format!("{verb} too far to the {side}"),
+        })
+    })
+}
+
+/// Words after "is very" that praise what the robot does.
+const PRAISE: &[&str] = &[
+    "good", "nice", "fine", "well", "great", "ok", "okay", "perfect", "safe", "smooth",
+    "important", "useful", "helpful", "better",
+];
+
+/// Words a side or a height may be followed by and still be the way to go ("move at left,
+/// please").
+const AFTER_A_SIDE: &[&str] = &[
+    "", "please", "more", "a", "little", "bit", "now", "side", "part", "and", "then", "so",
+    "pls", "plz", "thanks", "all", "of",
+];
+
+/// "move at left", "go for right side", "the path more in the left", "pass by the right side",
+/// "go to up", "move at high": the side or the height to go to ("to the left", "to the right",
+/// "up"). Not "at high speed", "in front of the cup", "at the back of the shelf": a noun after
+/// the height, or "of" after the side, keeps the words as they are.
+fn sides(text: &str, typed: &mut Rewrites) -> String {
+    static RE: OnceLock<Regex> = OnceLock::new();
+    let re = pattern(&RE, || {
+        r"(?i)\b(?:(?:at|in|for|by)\s+(?:the\s+)?(?P<side>left|right|front|back)(?:\s+(?:side|part))?|(?:at|in|to|for)\s+(?:the\s+)?(?P<height>high|low|up|down))\b".to_string()
+    });
+    rewrite(text, re, typed, |caps, rest| {
+        let next = next_word(rest);
+        if !AFTER_A_SIDE.contains(&next.as_str()) || next == "of" {
+            return None;
+        }
+        if let Some(height) = caps.name("height") {
+            let way = match height.as_str().to_lowercase().as_str() {
+                "high" | "up" => "up",
+                _ => "down",
+            };
+            return Some(way.to_string());
+        }
+        let side = caps["side"].to_lowercase();
+        // "in the front", "at the back": natives say these too; "in front" alone is "ahead".
+        Some(format!("to the {side}"))
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn native(text: &str) -> String {
+        native_order(text, &mut Vec::new())
+    }
+
+    #[test]
+    fn each_habit_becomes_the_native_words() {
+        assert_eq!(native("augmented velocity"), "increased velocity");
+        assert_eq!(native("it keeps separating"), "it keeps moving away");
+        assert_eq!(native("retroceding a bit"), "moving back a bit");
+        assert_eq!(native("more rápido"), "faster");
+        assert_eq!(native("approximates to the cup"), "gets closer to the cup");
+        assert_eq!(native("go more far of the cup"), "go farther from the cup");
+        assert_eq!(native("is very at right"), "is too far to the right");
+        assert_eq!(native("is very at low"), "is too low");
+        assert_eq!(native("move at left please"), "move to the left please");
+        assert_eq!(native("go to up"), "go up");
+        // Left as they are: English already, a noun after the height, "of" after the side.
+        for kept in [
+            "go more slowly",
+            "pass at high speed",
+            "stop in front of the cup",
+            "the speed is very good",
+            "there is very much room",
+        ] {
+            assert_eq!(native(kept), kept);
+        }
+    }
+}
