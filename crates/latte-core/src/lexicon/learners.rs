@@ -177,15 +177,27 @@ fn complaints(text: &str, typed: &mut Rewrites) -> String {
 
 /// Words after "is very" that praise what the robot does.
 const PRAISE: &[&str] = &[
-    "good", "nice", "fine", "well", "great", "ok", "okay", "perfect", "safe", "smooth",
-    "important", "useful", "helpful", "better",
+    "good",
+    "nice",
+    "fine",
+    "well",
+    "great",
+    "ok",
+    "okay",
+    "perfect",
+    "safe",
+    "smooth",
+    "important",
+    "useful",
+    "helpful",
+    "better",
 ];
 
 /// Words a side or a height may be followed by and still be the way to go ("move at left,
 /// please").
 const AFTER_A_SIDE: &[&str] = &[
-    "", "please", "more", "a", "little", "bit", "now", "side", "part", "and", "then", "so",
-    "pls", "plz", "thanks", "all", "of",
+    "", "please", "more", "a", "little", "bit", "now", "side", "part", "and", "then", "so", "pls",
+    "plz", "thanks", "all", "of",
 ];
 
 /// "move at left", "go for right side", "the path more in the left", "pass by the right side",

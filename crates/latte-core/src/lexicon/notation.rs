@@ -33,7 +33,10 @@ fn side(axis: &str, positive: bool) -> &'static str {
     }
 }
 
-pub(super) fn pattern(cell: &'static OnceLock<Regex>, text: impl FnOnce() -> String) -> &'static Regex {
+pub(super) fn pattern(
+    cell: &'static OnceLock<Regex>,
+    text: impl FnOnce() -> String,
+) -> &'static Regex {
     cell.get_or_init(|| Regex::new(&text()).expect("the notation patterns are valid"))
 }
 

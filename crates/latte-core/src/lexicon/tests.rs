@@ -1246,7 +1246,11 @@ fn learners_grammar_reads_as_the_native_order() {
         ("the robot must to go to up", false, UP),
         // English as natives write it is read as before.
         ("go more slowly near the cup", true, Slower),
-        ("the speed is very good, just go closer to the cup", true, Toward),
+        (
+            "the speed is very good, just go closer to the cup",
+            true,
+            Toward,
+        ),
         ("pass the cup at high speed", true, Faster),
     ];
     assert_reads(cases);
