@@ -1,7 +1,8 @@
-//! Learners' grammar, rewritten in the native order before a command is read: many who type to
-//! latte learnt English late and write "more near", "far of the cup", "is very at right, move at
-//! left", "augment the velocity" or "more lento". Each step maps one such habit onto the words a
-//! native speaker would use for it, so the rest of the reader need not know it.
+//! Learners' grammar, and the habits of Englishes other than the reader's, rewritten in the
+//! native order before a command is read: many who type to latte learnt English late and write
+//! "more near", "far of the cup", "is very at right, move at left", "augment the velocity" or
+//! "more lento", or ask in the English of South Asia, "speed up a bit, no?". Each step maps one
+//! such habit onto the words the reader knows, so the rest of it need not know them.
 
 use std::sync::OnceLock;
 
@@ -11,7 +12,8 @@ use super::notation::{Rewrites, pattern, rewrite};
 
 /// `text` in the native order, each rewrite recorded in `typed`.
 pub(super) fn native_order(text: &str, typed: &mut Rewrites) -> String {
-    let steps: [fn(&str, &mut Rewrites) -> String; 5] = [
+    let steps: [fn(&str, &mut Rewrites) -> String; 6] = [
+        tag_questions,
         borrowed_words,
         comparatives,
         prepositions,
@@ -33,6 +35,52 @@ fn next_word(rest: &str) -> String {
         .next()
         .unwrap_or_default()
         .to_lowercase()
+}
+
+/// "speed up a bit, no?", "better you go lower, na?", "keep clear of the cup, right?": after an
+/// order, a tag that asks for agreement ends the sentence, and its "no" denies nothing (read as
+/// a complaint's tag, "speed up a bit, no?" slowed down). After a description the tag says what
+/// is wrong ("bit slow, isn't it?"), and a "no?" there is that tag too ("it is too fast, no?
+/// slow down" is not "no slowing down"). "right?" and "ok?" are tags only after a comma ("go
+/// right?" is a side).
+fn tag_questions(text: &str, typed: &mut Rewrites) -> String {
+    static RE: OnceLock<Regex> = OnceLock::new();
+    let re = pattern(&RE, || {
+        r"(?i)(?P<before>[^,.;!?]*)(?:(?P<no>(?:,\s*|\s+)\b(?:no|na|nah|naa)\s*\?)|,\s*\b(?:isn't\s+it|isnt\s+it|is\s+it|innit|right|ok|okay|yes|yeah|correct)\s*\?)".to_string()
+    });
+    rewrite(text, re, typed, |caps, _| {
+        let before = &caps["before"];
+        if is_order(before) {
+            Some(format!("{before}."))
+        } else {
+            // "it is too fast, no? slow down": the "no" would deny the order after it.
+            caps.name("no").map(|_| format!("{before}, isn't it?"))
+        }
+    })
+}
+
+/// Words that may come before an order's verb ("please", "kindly", "better you").
+const BEFORE_AN_ORDER: &[&str] = &[
+    "please", "pls", "plz", "kindly", "just", "so", "then", "now", "and", "but", "also", "ok",
+    "okay", "better", "you", "u", "can", "could", "would", "will",
+];
+
+/// Verbs an order starts with.
+const ORDER_VERBS: &[&str] = &[
+    "go", "move", "come", "get", "keep", "stay", "speed", "slow", "hurry", "raise", "lift",
+    "lower", "drop", "bring", "take", "give", "make", "put", "shift", "pass", "pick", "hug",
+    "steer", "back", "head", "climb", "descend", "run", "drive", "push", "pull", "ease",
+    "increase", "decrease", "reduce", "stick", "try", "do", "be", "swing", "veer", "zip",
+];
+
+/// Whether `clause` is an order: its first word, after the words of [`BEFORE_AN_ORDER`], is
+/// one of [`ORDER_VERBS`].
+fn is_order(clause: &str) -> bool {
+    let words = super::words(clause);
+    words
+        .iter()
+        .find(|w| !BEFORE_AN_ORDER.contains(&w.as_str()))
+        .is_some_and(|w| ORDER_VERBS.contains(&w.as_str()))
 }
 
 /// Words learners bring from their first language, or English words in that language's sense:
@@ -247,6 +295,13 @@ mod tests {
         assert_eq!(native("is very at low"), "is too low");
         assert_eq!(native("move at left please"), "move to the left please");
         assert_eq!(native("go to up"), "go up");
+        assert_eq!(
+            native("speed up a bit, no? thanks"),
+            "speed up a bit. thanks"
+        );
+        assert_eq!(native("go right, right?"), "go right.");
+        assert_eq!(native("kindly go lower na?"), "kindly go lower.");
+        assert_eq!(native("kind of high, no?"), "kind of high, isn't it?");
         // Left as they are: English already, a noun after the height, "of" after the side.
         for kept in [
             "go more slowly",
@@ -254,6 +309,9 @@ mod tests {
             "stop in front of the cup",
             "the speed is very good",
             "there is very much room",
+            "go right?",
+            "faster? no, slower",
+            "bit slow, isn't it?",
         ] {
             assert_eq!(native(kept), kept);
         }

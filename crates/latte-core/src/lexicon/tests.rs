@@ -1214,7 +1214,7 @@ fn a_clause_that_says_what_stays_does_not_decide_the_reading() {
 }
 
 #[test]
-fn learners_grammar_reads_as_the_native_order() {
+fn learners_and_other_englishes_read_as_meant() {
     let cases: &[(&str, bool, Sense)] = &[
         // "more" before a plain adjective is its comparative; "of", "at" after near and far.
         ("come more near of the cup", true, Toward),
@@ -1244,6 +1244,13 @@ fn learners_grammar_reads_as_the_native_order() {
         ("is very at low, move at high", false, UP),
         ("go for right side more", false, RIGHT),
         ("the robot must to go to up", false, UP),
+        // A tag after an order asks for agreement; after a description it says what is wrong
+        // (see `hedges_warnings_and_sailors_words_read_as_meant`).
+        ("speed up a bit, no?", false, Faster),
+        ("better you keep lower, na?", false, DOWN),
+        ("kindly get nearer the cup, no?", true, Toward),
+        ("do one thing, stay left, ok?", false, LEFT),
+        ("it is moving too slow, no? hurry up", false, Faster),
         // English as natives write it is read as before.
         ("go more slowly near the cup", true, Slower),
         (
