@@ -19,6 +19,7 @@ use rand::seq::IndexedRandom;
 use crate::intent::Effect;
 use crate::vocab::{Field, Label};
 
+mod comparisons;
 mod learners;
 mod notation;
 

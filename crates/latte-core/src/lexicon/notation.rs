@@ -73,11 +73,13 @@ pub(super) fn rewrite(
 }
 
 /// `text` in the table's words, and the (typed, words) pairs it rewrote: learners' grammar in
-/// the native order first (see `learners`), then engineers' notation.
+/// the native order first (see `learners`), comparisons as plain comparatives (`comparisons`),
+/// then engineers' notation.
 pub(super) fn plain_words(text: &str) -> (Cow<'_, str>, Rewrites) {
     let mut typed = Vec::new();
-    let steps: [fn(&str, &mut Rewrites) -> String; 10] = [
+    let steps: [fn(&str, &mut Rewrites) -> String; 11] = [
         super::learners::native_order,
+        super::comparisons::plain_comparatives,
         speed_letters,
         vectors,
         axis_amounts,

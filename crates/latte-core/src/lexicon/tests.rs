@@ -1262,3 +1262,37 @@ fn learners_and_other_englishes_read_as_meant() {
     ];
     assert_reads(cases);
 }
+
+#[test]
+fn comparisons_read_the_way_they_point() {
+    let cases: &[(&str, bool, Sense)] = &[
+        // What falls short of what is wanted asks for more of it; an order "not as …" for less.
+        (
+            "you're not as close to the cup as you should be",
+            true,
+            Toward,
+        ),
+        (
+            "it isn't nearly as far from the cup as we agreed",
+            true,
+            Away,
+        ),
+        ("not as fast, please", false, Slower),
+        // Factors said as equatives: distances are distances, fractions of a speed are less.
+        ("four times as near the cup, please", true, Toward),
+        ("twice as far from the cup", true, Away),
+        ("a quarter as fast near the cup", true, Slower),
+        ("be less distant from the cup", true, Toward),
+        // A quantity said to be more or less is more or less of it, not a higher path.
+        ("make the gap to the cup a fraction of this", true, Toward),
+        ("the clearance to the cup should be bigger", true, Away),
+        ("the speed should be much higher", false, Faster),
+        ("the speed near the cup ought to be lower", true, Slower),
+        ("the pace should be a multiple of this", false, Faster),
+        ("reduce the speed by the cup a bit more", true, Slower),
+        // A side or a height of where the path is now.
+        ("the path should run left of its current line", false, LEFT),
+        ("keep it beneath its present route", false, DOWN),
+    ];
+    assert_reads(cases);
+}
