@@ -8,24 +8,17 @@ use std::sync::OnceLock;
 
 use regex::Regex;
 
-use super::notation::{Rewrites, pattern, rewrite};
+use super::notation::{Rewrites, Step, pattern, rewrite};
 
-/// `text` with its comparisons as plain comparatives, each rewrite recorded in `typed`.
-pub(super) fn plain_comparatives(text: &str, typed: &mut Rewrites) -> String {
-    let steps: [fn(&str, &mut Rewrites) -> String; 6] = [
-        shortfalls,
-        less_distant,
-        equative_factors,
-        fractions_of_this,
-        quantity_predicates,
-        present_line,
-    ];
-    let mut said = text.to_string();
-    for step in steps {
-        said = step(&said, typed);
-    }
-    said
-}
+/// The steps that make comparisons plain comparatives, in the order they run.
+pub(super) const STEPS: &[Step] = &[
+    shortfalls,
+    less_distant,
+    equative_factors,
+    fractions_of_this,
+    quantity_predicates,
+    present_line,
+];
 
 /// "you're not as close to the cup as you should be", "you aren't quite as near the cup as I'd
 /// like", "not nearly as fast as it ought to be": what falls short of what is wanted asks for
@@ -167,7 +160,9 @@ mod tests {
     use super::*;
 
     fn plain(text: &str) -> String {
-        plain_comparatives(text, &mut Vec::new())
+        STEPS
+            .iter()
+            .fold(text.to_string(), |said, step| step(&said, &mut Vec::new()))
     }
 
     #[test]

@@ -8,24 +8,17 @@ use std::sync::OnceLock;
 
 use regex::{Captures, Regex};
 
-use super::notation::{Rewrites, pattern, rewrite};
+use super::notation::{Rewrites, Step, pattern, rewrite};
 
-/// `text` in the native order, each rewrite recorded in `typed`.
-pub(super) fn native_order(text: &str, typed: &mut Rewrites) -> String {
-    let steps: [fn(&str, &mut Rewrites) -> String; 6] = [
-        tag_questions,
-        borrowed_words,
-        comparatives,
-        prepositions,
-        complaints,
-        sides,
-    ];
-    let mut said = text.to_string();
-    for step in steps {
-        said = step(&said, typed);
-    }
-    said
-}
+/// The steps that put a command in the native order, in the order they run.
+pub(super) const STEPS: &[Step] = &[
+    tag_questions,
+    borrowed_words,
+    comparatives,
+    prepositions,
+    complaints,
+    sides,
+];
 
 /// The first word of `rest` (the text after a match), lower-cased; empty at the end or before
 /// punctuation.
@@ -280,7 +273,9 @@ mod tests {
     use super::*;
 
     fn native(text: &str) -> String {
-        native_order(text, &mut Vec::new())
+        STEPS
+            .iter()
+            .fold(text.to_string(), |said, step| step(&said, &mut Vec::new()))
     }
 
     #[test]

@@ -20,6 +20,22 @@ const UNIT: &str = r"(?:%|(?:percent|cm|mm|m|inch(?:es)?|ft|metres?|meters?|cent
 /// The (typed, words) pairs a rewrite made, for showing the reading as typed.
 pub(super) type Rewrites = Vec<(String, String)>;
 
+/// One rewrite of a command: the text after it, each (typed, words) pair recorded.
+pub(super) type Step = fn(&str, &mut Rewrites) -> String;
+
+/// The steps of engineers' notation, in the order they run.
+const STEPS: &[Step] = &[
+    speed_letters,
+    vectors,
+    axis_amounts,
+    axis_objects,
+    jargon,
+    floors,
+    factors,
+    signed_amounts,
+    axis_signs,
+];
+
 /// The table's words for a side along an axis: left = −x, right = +x, front = +y, back = −y,
 /// up = +z.
 fn side(axis: &str, positive: bool) -> &'static str {
@@ -77,19 +93,10 @@ pub(super) fn rewrite(
 /// then engineers' notation.
 pub(super) fn plain_words(text: &str) -> (Cow<'_, str>, Rewrites) {
     let mut typed = Vec::new();
-    let steps: [fn(&str, &mut Rewrites) -> String; 11] = [
-        super::learners::native_order,
-        super::comparisons::plain_comparatives,
-        speed_letters,
-        vectors,
-        axis_amounts,
-        axis_objects,
-        jargon,
-        floors,
-        factors,
-        signed_amounts,
-        axis_signs,
-    ];
+    let steps = super::learners::STEPS
+        .iter()
+        .chain(super::comparisons::STEPS)
+        .chain(STEPS);
     let mut said = text.to_string();
     for step in steps {
         said = step(&said, &mut typed);
