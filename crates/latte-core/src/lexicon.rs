@@ -22,6 +22,7 @@ use crate::vocab::{Field, Label};
 mod comparisons;
 mod learners;
 mod notation;
+mod timing;
 
 /// A cartesian direction of the model frame (x right, y front, z up).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

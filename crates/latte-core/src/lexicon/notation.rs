@@ -90,12 +90,13 @@ pub(super) fn rewrite(
 
 /// `text` in the table's words, and the (typed, words) pairs it rewrote: learners' grammar in
 /// the native order first (see `learners`), comparisons as plain comparatives (`comparisons`),
-/// then engineers' notation.
+/// speed said as time as speed (`timing`), then engineers' notation.
 pub(super) fn plain_words(text: &str) -> (Cow<'_, str>, Rewrites) {
     let mut typed = Vec::new();
     let steps = super::learners::STEPS
         .iter()
         .chain(super::comparisons::STEPS)
+        .chain(super::timing::STEPS)
         .chain(STEPS);
     let mut said = text.to_string();
     for step in steps {

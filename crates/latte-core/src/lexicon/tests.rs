@@ -1296,3 +1296,27 @@ fn comparisons_read_the_way_they_point() {
     ];
     assert_reads(cases);
 }
+
+#[test]
+fn speed_said_as_time_reads_as_speed() {
+    let cases: &[(&str, bool, Sense)] = &[
+        // How long the motion takes is the inverse of its speed.
+        ("take a little longer beside the cup", true, Slower),
+        ("spend more time near the cup", true, Slower),
+        ("add two seconds by the cup", true, Slower),
+        ("linger by the cup", true, Slower),
+        ("stretch the motion out near the cup", true, Slower),
+        ("take much less time overall", false, Faster),
+        ("knock a second or two off the cup part", true, Faster),
+        ("get it finished sooner", false, Faster),
+        ("do the run in half the time", false, Faster),
+        ("don't linger", false, Faster),
+        // A complaint about the time turns the other way.
+        ("near the cup it's over in no time", true, Slower),
+        ("the whole path takes forever", false, Faster),
+        // "time" that is not how long the motion takes changes nothing of the speed.
+        ("this time, go left", false, LEFT),
+        ("take your time near the cup", true, Slower),
+    ];
+    assert_reads(cases);
+}
