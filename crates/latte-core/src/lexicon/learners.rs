@@ -196,16 +196,12 @@ fn complaints(text: &str, typed: &mut Rewrites) -> String {
     });
     rewrite(text, re, typed, |caps, rest| {
         let verb = caps["verb"].to_lowercase();
-        // "the speed is very good": praise, not a complaint; "there is very much room": an
-        // amount of something, which the reader weighs itself.
-        let next = next_word(rest);
-        if caps.name("side").is_none()
-            && (PRAISE.contains(&next.as_str()) || super::is_quantity_or_side(&next))
-        {
-            return None;
-        }
         let Some(side) = caps.name("side") else {
-            return Some(format!("{verb} too "));
+            // "the speed is very good": praise, not a complaint; "there is very much room": an
+            // amount of something, which the reader weighs itself.
+            let next = next_word(rest);
+            let complaint = !PRAISE.contains(&next.as_str()) && !super::is_quantity_or_side(&next);
+            return complaint.then(|| format!("{verb} too "));
         };
         let side = side.as_str().to_lowercase();
         Some(match side.as_str() {

@@ -72,7 +72,7 @@ fn seconds(text: &str, typed: &mut Rewrites) -> String {
         let count =
             r"(?:a|one|two|a\s+couple\s+of|a\s+few|some|several|\d+)\s+(?:more\s+|extra\s+)?";
         format!(
-            r"(?i)\b(?:(?P<add>(?:add|give|allow)\s+(?:(?:it|the|this|that|\w+)\s+){{0,3}}?{count}seconds?(?:\s+or\s+two)?(?:\s+to)?)|(?P<off>(?:shave|knock|take|cut)\s+(?:{count})?seconds?(?:\s+or\s+two)?\s+off(?:\s+of)?))\b"
+            r"(?i)\b(?:(?P<add>(?:add|give|allow)\s+(?:\w+\s+){{0,3}}?{count}seconds?(?:\s+or\s+two)?(?:\s+to)?)|(?P<off>(?:shave|knock|take|cut)\s+(?:{count})?seconds?(?:\s+or\s+two)?\s+off(?:\s+of)?))\b"
         )
     });
     rewrite(text, re, typed, |caps, rest| {
@@ -99,7 +99,7 @@ fn seconds(text: &str, typed: &mut Rewrites) -> String {
 fn drawn_out(text: &str, typed: &mut Rewrites) -> String {
     static RE: OnceLock<Regex> = OnceLock::new();
     let re = pattern(&RE, || {
-        r"(?i)\b(?:draw|draws|drawing|drawn|stretch|stretches|stretching|stretched)\s+(?:(?:the|it|this|that|whole|entire|\w+)\s+){0,3}?out\b".to_string()
+        r"(?i)\b(?:draw|draws|drawing|drawn|stretch|stretches|stretching|stretched)\s+(?:\w+\s+){0,3}?out\b".to_string()
     });
     rewrite(text, re, typed, |_, _| Some("slow down".to_string()))
 }
