@@ -488,6 +488,7 @@ pub const DIRECTION: &[Phrase] = &[
     pred("lower the path", DOWN),
     pred("drop the path", DOWN),
     pred("drop down", DOWN),
+    pred("climb down", DOWN),
     pred("lose height", DOWN),
     complaint("too far left", RIGHT),
     complaint("too far to the left", RIGHT),
@@ -1818,6 +1819,15 @@ fn read_sentences(text: &str, names_object: bool) -> Option<LexicalReading> {
             .collect();
         if asking.len() == 1 {
             return Some(asking[0].clone());
+        }
+        // "rather high, isn't it? go down": sentences that all ask for one change ask for it
+        // whatever the whole read at once would say (read at once, the tag no longer ends
+        // its sentence, so "high" was read as "go up").
+        if let Some(last) = asking.last()
+            && asking.iter().all(|r| r.sense == last.sense)
+        {
+            let whole = read_sentence(text, names_object).filter(|r| r.sense == last.sense);
+            return whole.or_else(|| Some((*last).clone()));
         }
         if readings.len() == 1 {
             return readings.into_iter().next().map(|(_, r)| r);

@@ -39,11 +39,14 @@ fn next_word(rest: &str) -> String {
 fn tag_questions(text: &str, typed: &mut Rewrites) -> String {
     static RE: OnceLock<Regex> = OnceLock::new();
     let re = pattern(&RE, || {
-        r"(?i)(?P<before>[^,.;!?]*)(?:(?P<no>(?:,\s*|\s+)\b(?:no|na|nah|naa)\s*\?)|,\s*\b(?:isn't\s+it|isnt\s+it|is\s+it|innit|right|ok|okay|yes|yeah|correct)\s*\?)".to_string()
+        r"(?i)(?P<before>[^,.;!?]*)(?:(?P<no>(?:,\s*|\s+)\b(?:no|na|nah|naa)\s*\?)|,\s*\b(?P<description>isn't\s+it|isnt\s+it|is\s+it|innit)\s*\?|,\s*\b(?:right|ok|okay|yes|yeah|correct)\s*\?)".to_string()
     });
     rewrite(text, re, typed, |caps, _| {
         let before = &caps["before"];
-        if is_order(before) {
+        if caps.name("description").is_some() {
+            // "slow, isn't it?" says what the robot does: "slow" is no order here.
+            None
+        } else if is_order(before) {
             Some(format!("{before}."))
         } else {
             // "it is too fast, no? slow down": the "no" would deny the order after it.
@@ -303,6 +306,8 @@ mod tests {
             "go right?",
             "faster? no, slower",
             "bit slow, isn't it?",
+            "slow, isn't it?",
+            "go up, is it?",
         ] {
             assert_eq!(native(kept), kept);
         }

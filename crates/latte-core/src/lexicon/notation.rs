@@ -81,7 +81,16 @@ pub(super) fn rewrite(
         };
         out.push_str(&text[last..whole.start()]);
         out.push_str(&words);
-        typed.push((whole.as_str().trim().to_string(), words.trim().to_string()));
+        // "more rápido": what was typed is shown, not the middle form "more fast" that an
+        // earlier step made of it.
+        let mut shown = format!(" {} ", whole.as_str().trim());
+        for (earlier_typed, earlier_words) in typed.iter().rev() {
+            let earlier = format!(" {earlier_words} ");
+            if earlier.trim() != "" && shown.contains(&earlier) {
+                shown = shown.replacen(&earlier, &format!(" {earlier_typed} "), 1);
+            }
+        }
+        typed.push((shown.trim().to_string(), words.trim().to_string()));
         last = whole.end();
     }
     out.push_str(&text[last..]);

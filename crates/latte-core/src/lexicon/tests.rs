@@ -1251,6 +1251,12 @@ fn learners_and_other_englishes_read_as_meant() {
         ("kindly get nearer the cup, no?", true, Toward),
         ("do one thing, stay left, ok?", false, LEFT),
         ("it is moving too slow, no? hurry up", false, Faster),
+        // "isn't it?" follows a description, never an order; sentences that agree are read
+        // as they agree.
+        ("slow, isn't it?", false, Faster),
+        ("bit slow, isn't it? speed up", false, Faster),
+        ("rather high, isn't it? go down", false, DOWN),
+        ("quite close to the cup, isn't it? back off", true, Away),
         // English as natives write it is read as before.
         ("go more slowly near the cup", true, Slower),
         (
@@ -1261,6 +1267,8 @@ fn learners_and_other_englishes_read_as_meant() {
         ("pass the cup at high speed", true, Faster),
     ];
     assert_reads(cases);
+    // A cue rewritten twice ("rápido" is "fast", "more fast" is "faster") is shown as typed.
+    assert_eq!(read("more rápido", false).unwrap().cue, "more rápido");
 }
 
 #[test]
@@ -1319,4 +1327,14 @@ fn speed_said_as_time_reads_as_speed() {
         ("take your time near the cup", true, Slower),
     ];
     assert_reads(cases);
+}
+
+#[test]
+fn climbing_down_is_down() {
+    // "climb" is up; "climb down" (WordNet's word for "alight") is its own phrase.
+    assert_reads(&[
+        ("climb down a bit", false, DOWN),
+        ("climb down a little please", false, DOWN),
+        ("climb a bit", false, UP),
+    ]);
 }
