@@ -160,11 +160,6 @@ impl WordFiles {
         lemmas
     }
 
-    /// The number of the lexicographer file of the synset at `offset` (its semantic class).
-    fn lexicographer_file(&self, offset: u32) -> Option<u8> {
-        self.line(offset)?.0.get(1)?.parse().ok()
-    }
-
     /// The fields of the synset line at `offset` (up to the gloss) and its gloss; `None` when
     /// the line there is not that synset's.
     fn line(&self, offset: u32) -> Option<(Vec<&str>, &str)> {
@@ -286,23 +281,6 @@ impl Thesaurus {
     /// trying to": try, not the adjective "trying", hard to endure), else as an adjective;
     /// empty when the word is not in WordNet or the adjective and verb files are missing.
     pub fn predicate_words(&self, word: &str, verb_first: bool) -> Vec<String> {
-        self.predicate_senses(word, verb_first, 1)
-            .into_iter()
-            .next()
-            .map(|(_, words)| words)
-            .unwrap_or_default()
-    }
-
-    /// As [`Thesaurus::predicate_words`], for each of the word's `senses` commonest senses,
-    /// commonest first (a sense with no other word is an empty list), with the number of the
-    /// sense's lexicographer file (0 to 2 adjectives and adverbs; 30 `verb.change`, 38
-    /// `verb.motion`, …).
-    pub fn predicate_senses(
-        &self,
-        word: &str,
-        verb_first: bool,
-        senses: usize,
-    ) -> Vec<(u8, Vec<String>)> {
         let parts = self.predicates.get_or_init(|| {
             ["adj", "verb"]
                 .iter()
@@ -312,6 +290,7 @@ impl Thesaurus {
                 })
                 .collect()
         });
+        let mut out: Vec<String> = Vec::new();
         let order: Vec<&(WordFiles, HashMap<String, String>)> = if verb_first {
             parts.iter().rev().collect()
         } else {
@@ -328,23 +307,20 @@ impl Thesaurus {
         ];
         for (files, exceptions) in order {
             let forms = base_forms(word, exceptions, RULES, 3);
-            if let Some(offsets) = forms.iter().find_map(|f| files.index.get(f)) {
-                return offsets
-                    .iter()
-                    .take(senses)
-                    .map(|&offset| {
-                        let mut out: Vec<String> = Vec::new();
-                        for lemma in files.lemmas_and_similar(offset) {
-                            if lemma != word && !out.contains(&lemma) {
-                                out.push(lemma);
-                            }
-                        }
-                        (files.lexicographer_file(offset).unwrap_or(u8::MAX), out)
-                    })
-                    .collect();
+            if let Some(&first) = forms
+                .iter()
+                .find_map(|f| files.index.get(f))
+                .and_then(|o| o.first())
+            {
+                for lemma in files.lemmas_and_similar(first) {
+                    if lemma != word && !out.contains(&lemma) {
+                        out.push(lemma);
+                    }
+                }
+                break;
             }
         }
-        Vec::new()
+        out
     }
 
     /// The directory the dictionary was read from.

@@ -1338,34 +1338,3 @@ fn climbing_down_is_down() {
         ("climb a bit", false, UP),
     ]);
 }
-
-#[test]
-fn a_rare_word_is_read_as_the_wordnet_word_for_it_the_table_knows() {
-    // None of these words is in the table; WordNet's words for them are ("plod", "rush",
-    // "climb", "withdraw", "sink", "climb down"). WordNet is a test dependency (see the README).
-    assert!(
-        crate::language::thesaurus::Thesaurus::shared().is_some(),
-        "WordNet not found"
-    );
-    let cases: &[(&str, bool, Sense)] = &[
-        ("slog along the whole route", false, Slower),
-        ("hie along the route", false, Faster),
-        ("mount a little", false, UP),
-        ("heighten it a bit", false, UP),
-        ("retire a bit", false, BACK),
-        ("slump a little", false, DOWN),
-        ("alight a bit", false, DOWN),
-        ("evade the cup", true, Away),
-        ("tarry by the cup", true, Slower),
-    ];
-    assert_reads(cases);
-    // The cue says which word was read as which.
-    let r = read("mount a little", false).unwrap();
-    assert_eq!(r.cue, "mount ≈ climb");
-    // "soar" is also "zoom" (faster) as well as "soar up": words that disagree read nothing,
-    // and a word with no WordNet word the table knows reads nothing.
-    assert!(read("soar a touch", false).is_none());
-    assert!(read("gallop past the cup", true).is_none());
-    // "climb down" (WordNet's word for "alight") is the table's own phrase: down, not "climb".
-    assert_eq!(read("climb down a bit", false).unwrap().sense, DOWN);
-}
