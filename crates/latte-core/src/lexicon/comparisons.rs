@@ -160,9 +160,7 @@ mod tests {
     use super::*;
 
     fn plain(text: &str) -> String {
-        STEPS
-            .iter()
-            .fold(text.to_string(), |said, step| step(&said, &mut Vec::new()))
+        super::super::notation::apply(STEPS, text, &mut Vec::new())
     }
 
     #[test]

@@ -86,7 +86,7 @@ pub(super) fn rewrite(
         let mut shown = format!(" {} ", whole.as_str().trim());
         for (earlier_typed, earlier_words) in typed.iter().rev() {
             let earlier = format!(" {earlier_words} ");
-            if earlier.trim() != "" && shown.contains(&earlier) {
+            if !earlier_words.is_empty() && shown.contains(&earlier) {
                 shown = shown.replacen(&earlier, &format!(" {earlier_typed} "), 1);
             }
         }
@@ -95,6 +95,17 @@ pub(super) fn rewrite(
     }
     out.push_str(&text[last..]);
     out
+}
+
+/// `text` rewritten by each of `steps` in turn, the (typed, words) pairs added to `typed`.
+pub(super) fn apply<'a>(
+    steps: impl IntoIterator<Item = &'a Step>,
+    text: &str,
+    typed: &mut Rewrites,
+) -> String {
+    steps
+        .into_iter()
+        .fold(text.to_string(), |said, step| step(&said, typed))
 }
 
 /// `text` in the table's words, and the (typed, words) pairs it rewrote: learners' grammar in
@@ -107,10 +118,7 @@ pub(super) fn plain_words(text: &str) -> (Cow<'_, str>, Rewrites) {
         .chain(super::comparisons::STEPS)
         .chain(super::timing::STEPS)
         .chain(STEPS);
-    let mut said = text.to_string();
-    for step in steps {
-        said = step(&said, &mut typed);
-    }
+    let said = apply(steps, text, &mut typed);
     if typed.is_empty() {
         (Cow::Borrowed(text), typed)
     } else {
