@@ -17,7 +17,6 @@ use rand::Rng;
 use rand::seq::IndexedRandom;
 
 use crate::intent::Effect;
-use crate::language::thesaurus::PredicateSense;
 use crate::vocab::{Field, Label};
 
 mod comparisons;
@@ -600,12 +599,6 @@ pub const READ_ONLY: &[Phrase] = &[
     pred("back off", Away),
     pred("steer clear", Away),
     // Speed.
-    // "would you idle along past the cup": to idle along is to go slowly, where "idling" alone
-    // is a complaint (see `SPEED`).
-    pred("idle along", Slower),
-    // "temper the pace", "moderate the speed": hold it back.
-    pred("temper", Slower),
-    pred("moderate", Slower),
     pred("step on it", Faster),
     pred("step it up", Faster),
     pred("pick it up", Faster),
@@ -1540,29 +1533,9 @@ const FUNCTION_WORDS: &[&str] = &[
 /// with none ("hello", "asdf", "thanks") is far from everything latte was built to read: a
 /// guess by similarity or by the model's intent head is not made on it.
 pub fn has_change_word(text: &str) -> bool {
-    words(&notation::plain_words(text).0)
-        .iter()
-        .any(|w| is_change_word(w))
-}
-
-/// Whether a word (in any of its [`word_forms`]) is one the table uses to ask for a change
-/// (see [`has_change_word`]).
-fn is_change_word(word: &str) -> bool {
-    word_forms(word).iter().any(|f| vocabulary().contains(f))
-}
-
-/// Whether a word's own stem is in the table's vocabulary: not a word formed from one, so
-/// "heighten" (from "height", not a change itself) is not.
-fn is_table_word(word: &str) -> bool {
-    vocabulary().contains(&stems(&[word.to_string()])[0])
-}
-
-/// The stems of the words the table uses to ask for a change, with the [`word_forms`] they
-/// make (see [`has_change_word`]).
-fn vocabulary() -> &'static std::collections::HashSet<String> {
     static VOCABULARY: std::sync::OnceLock<std::collections::HashSet<String>> =
         std::sync::OnceLock::new();
-    VOCABULARY.get_or_init(|| {
+    let vocabulary = VOCABULARY.get_or_init(|| {
         // Not the words of attention alone ("mind", "watch"): read where they are phrases.
         all_phrases()
             .filter(|p| !is_attention(p))
@@ -1574,7 +1547,10 @@ fn vocabulary() -> &'static std::collections::HashSet<String> {
             .filter(|w| !FUNCTION_WORDS.contains(w))
             .flat_map(word_forms)
             .collect()
-    })
+    });
+    words(&notation::plain_words(text).0)
+        .iter()
+        .any(|w| word_forms(w).iter().any(|f| vocabulary.contains(f)))
 }
 
 /// A word's stem and the stems of what it may be formed from: comparatives and adverbs of a
@@ -1593,14 +1569,6 @@ fn word_forms(word: &str) -> Vec<String> {
 /// distance phrases when the command names an object, then directions), flipped by a negation
 /// before a plain phrase, and the intensity. `None` when no phrase of the table occurs.
 pub fn read(text: &str, names_object: bool) -> Option<LexicalReading> {
-    // WordNet's words only for a command latte would otherwise refuse: one it reads some other
-    // way (by the intent head or the similarity guess) is not read anew.
-    read_table(text, names_object)
-        .or_else(|| (!has_change_word(text)).then(|| read_by_synonyms(text, names_object))?)
-}
-
-/// [`read`] with the table's words alone.
-fn read_table(text: &str, names_object: bool) -> Option<LexicalReading> {
     // "Keep the speed, just get closer to the cup": a clause that says what stays as it is, and
     // "so you don't knock the cup over, leave it more room": the clause that gives the reason,
     // are not read for the change when the rest has one.
@@ -1609,134 +1577,6 @@ fn read_table(text: &str, names_object: bool) -> Option<LexicalReading> {
         .chain(without_reason(text))
         .find_map(|order| read_order(order, names_object))
         .or_else(|| read_order(text, names_object))
-}
-
-/// How many of a word's WordNet senses, commonest first, the synonym backoff tries.
-const SYNONYM_SENSES: usize = 3;
-
-/// WordNet's lexicographer files `verb.motion` and `verb.change`.
-const VERB_MOTION: u8 = 38;
-const VERB_CHANGE: u8 = 30;
-
-/// "evade the cup", "plummet a bit": a command the table cannot read may use a rarer word for
-/// one it knows. Each word the table does not use is swapped for WordNet's words of its
-/// commonest senses in turn (a verb first: "evade" is also "skirt", "dodge", "sidestep"); the
-/// first sense whose swaps are read gives the reading, if they all agree on one sense, and
-/// words that disagree ("surge": billow, heave; soar, zoom) read nothing. The cue shows the
-/// word typed and the word it was read as.
-fn read_by_synonyms(text: &str, names_object: bool) -> Option<LexicalReading> {
-    let typed = words(text);
-    // Not a word after a determiner: the name of a thing ("the bottle"), not what to do.
-    let rare = typed.iter().enumerate().filter(|(i, w)| {
-        w.len() >= 3
-            && !FUNCTION_WORDS.contains(&w.as_str())
-            && !AUXILIARIES.contains(&w.as_str())
-            && !is_table_word(w)
-            && !is_form_of_table_word(w)
-            && !is_dislike_or_care(w)
-            && !(*i > 0 && is_determiner(&typed[i - 1]))
-            && !is_possessed_or_foretold(text, w)
-    });
-    let mut found: Option<LexicalReading> = None;
-    for (_, word) in rare {
-        let Some(reading) = read_as_synonym(text, word, names_object) else {
-            continue;
-        };
-        match &found {
-            // Two rare words read two ways: neither is trusted.
-            Some(f) if f.sense != reading.sense => return None,
-            Some(_) => {}
-            None => found = Some(reading),
-        }
-    }
-    found
-}
-
-/// Whether `word` follows a possessive ("in the crate's face": a thing, not what to do) or
-/// "will" ("stuff will fall off if you drive like this": what would happen, not an order; "will
-/// you mosey" has "you" between them).
-fn is_possessed_or_foretold(text: &str, word: &str) -> bool {
-    regex::Regex::new(&format!(
-        r"(?i)(\w['’]s|\bwill|\w['’]ll|\bgonna)\s+{}\b",
-        regex::escape(word)
-    ))
-    .is_ok_and(|r| r.is_match(text))
-}
-
-/// Modals and auxiliaries frame a request ("can you", "you could", "it has"), they never say
-/// the change, so they are not swapped for WordNet's words ("can" is also "put up", up).
-const AUXILIARIES: &[&str] = &[
-    "can", "could", "will", "would", "shall", "should", "may", "might", "must", "ought", "need",
-    "needs", "dare", "has", "have", "had", "having", "does", "did", "done", "doing", "am", "was",
-    "were", "been", "being", "gets", "got", "getting", "gotten", "lets", "goes", "going", "gone",
-    "went",
-];
-
-/// Whether a word is a form of a table word that its stem does not show ("risen": rise): its
-/// WordNet words would read as the bare verb, an order, and lose what the form says ("it has
-/// risen too far" is a complaint, so down; "rise" is up).
-fn is_form_of_table_word(word: &str) -> bool {
-    crate::language::thesaurus::Thesaurus::shared().is_some_and(|t| {
-        t.predicate_bases(word)
-            .iter()
-            .any(|base| is_table_word(base))
-    })
-}
-
-/// Whether a word says dislike by its own score in VADER's lexicon or [`DISLIKED`] (not by its
-/// WordNet words, as [`dislikes`] also reads it: "tarry" is "lurk", but it is no dislike) or
-/// care ([`CARE`]): it frames what follows ("don't be wary of leaving room"), and a synonym
-/// would read as a phrase of its own ("shy of", closer).
-fn is_dislike_or_care(word: &str) -> bool {
-    CARE.contains(&word)
-        || DISLIKED.contains(&word)
-        || valences().get(word).is_some_and(|v| *v <= NEGATIVE_VALENCE)
-}
-
-/// Whether a WordNet word of several words would be read by its particle alone: "frame" is
-/// "set up", "can" is "put up", and neither is up. It reads when its verb is a table word
-/// ("slump": slide down) or it is a phrase of the table itself ("alight": climb down).
-fn reads_by_its_particle(synonym: &str) -> bool {
-    let Some((verb, _)) = synonym.split_once(' ') else {
-        return false;
-    };
-    !is_table_word(verb) && !all_phrases().any(|p| p.text == synonym)
-}
-
-/// The reading of `text` with `word` swapped for its WordNet synonyms, sense by sense (see
-/// [`read_by_synonyms`]).
-fn read_as_synonym(text: &str, word: &str, names_object: bool) -> Option<LexicalReading> {
-    let pattern = regex::Regex::new(&format!(r"(?i)\b{}\b", regex::escape(word))).ok()?;
-    for sense in predicate_senses(word) {
-        let readings: Vec<(String, LexicalReading)> = sense
-            .words
-            .iter()
-            .filter(|s| {
-                s.chars()
-                    .all(|c| c.is_ascii_alphabetic() || c == ' ' || c == '-')
-            })
-            .filter_map(|s| {
-                let swapped = pattern.replace(text, regex::NoExpand(s));
-                read_table(&swapped, names_object).map(|r| (s.clone(), r))
-            })
-            // A distance needs an object: "shake apart" is not "shake away" from nothing.
-            .filter(|(_, r)| names_object || !matches!(r.sense, Toward | Away))
-            .collect();
-        // A phrase read by its particle alone gives no reading, but one that disagrees still
-        // counts ("soar" is "soar up" as well as "zoom": not faster).
-        let Some((synonym, first)) = readings.iter().find(|(s, _)| !reads_by_its_particle(s))
-        else {
-            continue;
-        };
-        if readings.iter().any(|(_, r)| r.sense != first.sense) {
-            return None;
-        }
-        return Some(LexicalReading {
-            cue: format!("{word} ≈ {synonym}"),
-            ..first.clone()
-        });
-    }
-    None
 }
 
 /// Words for a part or a measure of the path that a command may say to keep as it is ("keep
@@ -3338,33 +3178,6 @@ fn verb_position(w: &[String], k: usize) -> bool {
 
 /// How negative a VADER valence is to count as dislike ("forget" is −0.9, "hard" −0.4).
 const NEGATIVE_VALENCE: f64 = -0.8;
-
-/// WordNet's words for each of a word's [`SYNONYM_SENSES`] commonest senses, as a verb first
-/// (see `Thesaurus::predicate_senses`), looked up once: verb senses of motion first, then of
-/// change, then the rest, commonest first within each ("slog" is plod, trudge before it is
-/// "plug away", to work doggedly).
-fn predicate_senses(word: &str) -> Vec<PredicateSense> {
-    type Seen = std::collections::HashMap<String, Vec<PredicateSense>>;
-    static SEEN: std::sync::OnceLock<std::sync::Mutex<Seen>> = std::sync::OnceLock::new();
-    let seen = SEEN.get_or_init(Default::default);
-    if let Some(senses) = seen.lock().ok().and_then(|s| s.get(word).cloned()) {
-        return senses;
-    }
-    let senses = crate::language::thesaurus::Thesaurus::shared()
-        .map(|t| t.predicate_senses(word, true, SYNONYM_SENSES))
-        .unwrap_or_default();
-    let rank = |file: u8| match file {
-        VERB_MOTION => 0,
-        VERB_CHANGE => 1,
-        _ => 2,
-    };
-    let mut senses = senses;
-    senses.sort_by_key(|sense| rank(sense.file));
-    if let Ok(mut s) = seen.lock() {
-        s.insert(word.to_string(), senses.clone());
-    }
-    senses
-}
 
 /// WordNet's words for a predicate (see `Thesaurus::predicate_words`), looked up once.
 fn predicate_words(word: &str, verb_first: bool) -> Vec<String> {
