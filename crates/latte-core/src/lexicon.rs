@@ -17,6 +17,7 @@ use rand::Rng;
 use rand::seq::IndexedRandom;
 
 use crate::intent::Effect;
+use crate::language::thesaurus::PredicateSense;
 use crate::vocab::{Field, Label};
 
 mod comparisons;
@@ -599,6 +600,12 @@ pub const READ_ONLY: &[Phrase] = &[
     pred("back off", Away),
     pred("steer clear", Away),
     // Speed.
+    // "would you idle along past the cup": to idle along is to go slowly, where "idling" alone
+    // is a complaint (see `SPEED`).
+    pred("idle along", Slower),
+    // "temper the pace", "moderate the speed": hold it back.
+    pred("temper", Slower),
+    pred("moderate", Slower),
     pred("step on it", Faster),
     pred("step it up", Faster),
     pred("pick it up", Faster),
@@ -1361,7 +1368,7 @@ const HEDGES: &[&str] = &[
 /// Words of degree between a subject and what it says ("you're miles away from the cup").
 const MEASURES: &[&str] = &[
     "miles", "way", "far", "so", "really", "very", "quite", "pretty", "rather", "much", "still",
-    "always", "just",
+    "super", "always", "just",
 ];
 
 /// Words after which "right" means "just" ("right next to", "right by"), not a side.
@@ -1533,9 +1540,29 @@ const FUNCTION_WORDS: &[&str] = &[
 /// with none ("hello", "asdf", "thanks") is far from everything latte was built to read: a
 /// guess by similarity or by the model's intent head is not made on it.
 pub fn has_change_word(text: &str) -> bool {
+    words(&notation::plain_words(text).0)
+        .iter()
+        .any(|w| is_change_word(w))
+}
+
+/// Whether a word (in any of its [`word_forms`]) is one the table uses to ask for a change
+/// (see [`has_change_word`]).
+fn is_change_word(word: &str) -> bool {
+    word_forms(word).iter().any(|f| vocabulary().contains(f))
+}
+
+/// Whether a word's own stem is in the table's vocabulary: not a word formed from one, so
+/// "heighten" (from "height", not a change itself) is not.
+fn is_table_word(word: &str) -> bool {
+    vocabulary().contains(&stems(&[word.to_string()])[0])
+}
+
+/// The stems of the words the table uses to ask for a change, with the [`word_forms`] they
+/// make (see [`has_change_word`]).
+fn vocabulary() -> &'static std::collections::HashSet<String> {
     static VOCABULARY: std::sync::OnceLock<std::collections::HashSet<String>> =
         std::sync::OnceLock::new();
-    let vocabulary = VOCABULARY.get_or_init(|| {
+    VOCABULARY.get_or_init(|| {
         // Not the words of attention alone ("mind", "watch"): read where they are phrases.
         all_phrases()
             .filter(|p| !is_attention(p))
@@ -1547,10 +1574,7 @@ pub fn has_change_word(text: &str) -> bool {
             .filter(|w| !FUNCTION_WORDS.contains(w))
             .flat_map(word_forms)
             .collect()
-    });
-    words(&notation::plain_words(text).0)
-        .iter()
-        .any(|w| word_forms(w).iter().any(|f| vocabulary.contains(f)))
+    })
 }
 
 /// A word's stem and the stems of what it may be formed from: comparatives and adverbs of a
@@ -1569,6 +1593,14 @@ fn word_forms(word: &str) -> Vec<String> {
 /// distance phrases when the command names an object, then directions), flipped by a negation
 /// before a plain phrase, and the intensity. `None` when no phrase of the table occurs.
 pub fn read(text: &str, names_object: bool) -> Option<LexicalReading> {
+    // WordNet's words only for a command latte would otherwise refuse: one it reads some other
+    // way (by the intent head or the similarity guess) is not read anew.
+    read_table(text, names_object)
+        .or_else(|| (!has_change_word(text)).then(|| read_by_synonyms(text, names_object))?)
+}
+
+/// [`read`] with the table's words alone.
+fn read_table(text: &str, names_object: bool) -> Option<LexicalReading> {
     // "Keep the speed, just get closer to the cup": a clause that says what stays as it is, and
     // "so you don't knock the cup over, leave it more room": the clause that gives the reason,
     // are not read for the change when the rest has one.
@@ -1577,6 +1609,134 @@ pub fn read(text: &str, names_object: bool) -> Option<LexicalReading> {
         .chain(without_reason(text))
         .find_map(|order| read_order(order, names_object))
         .or_else(|| read_order(text, names_object))
+}
+
+/// How many of a word's WordNet senses, commonest first, the synonym backoff tries.
+const SYNONYM_SENSES: usize = 3;
+
+/// WordNet's lexicographer files `verb.motion` and `verb.change`.
+const VERB_MOTION: u8 = 38;
+const VERB_CHANGE: u8 = 30;
+
+/// "evade the cup", "plummet a bit": a command the table cannot read may use a rarer word for
+/// one it knows. Each word the table does not use is swapped for WordNet's words of its
+/// commonest senses in turn (a verb first: "evade" is also "skirt", "dodge", "sidestep"); the
+/// first sense whose swaps are read gives the reading, if they all agree on one sense, and
+/// words that disagree ("surge": billow, heave; soar, zoom) read nothing. The cue shows the
+/// word typed and the word it was read as.
+fn read_by_synonyms(text: &str, names_object: bool) -> Option<LexicalReading> {
+    let typed = words(text);
+    // Not a word after a determiner: the name of a thing ("the bottle"), not what to do.
+    let rare = typed.iter().enumerate().filter(|(i, w)| {
+        w.len() >= 3
+            && !FUNCTION_WORDS.contains(&w.as_str())
+            && !AUXILIARIES.contains(&w.as_str())
+            && !is_table_word(w)
+            && !is_form_of_table_word(w)
+            && !is_dislike_or_care(w)
+            && !(*i > 0 && is_determiner(&typed[i - 1]))
+            && !is_possessed_or_foretold(text, w)
+    });
+    let mut found: Option<LexicalReading> = None;
+    for (_, word) in rare {
+        let Some(reading) = read_as_synonym(text, word, names_object) else {
+            continue;
+        };
+        match &found {
+            // Two rare words read two ways: neither is trusted.
+            Some(f) if f.sense != reading.sense => return None,
+            Some(_) => {}
+            None => found = Some(reading),
+        }
+    }
+    found
+}
+
+/// Whether `word` follows a possessive ("in the crate's face": a thing, not what to do) or
+/// "will" ("stuff will fall off if you drive like this": what would happen, not an order; "will
+/// you mosey" has "you" between them).
+fn is_possessed_or_foretold(text: &str, word: &str) -> bool {
+    regex::Regex::new(&format!(
+        r"(?i)(\w['’]s|\bwill|\w['’]ll|\bgonna)\s+{}\b",
+        regex::escape(word)
+    ))
+    .is_ok_and(|r| r.is_match(text))
+}
+
+/// Modals and auxiliaries frame a request ("can you", "you could", "it has"), they never say
+/// the change, so they are not swapped for WordNet's words ("can" is also "put up", up).
+const AUXILIARIES: &[&str] = &[
+    "can", "could", "will", "would", "shall", "should", "may", "might", "must", "ought", "need",
+    "needs", "dare", "has", "have", "had", "having", "does", "did", "done", "doing", "am", "was",
+    "were", "been", "being", "gets", "got", "getting", "gotten", "lets", "goes", "going", "gone",
+    "went",
+];
+
+/// Whether a word is a form of a table word that its stem does not show ("risen": rise): its
+/// WordNet words would read as the bare verb, an order, and lose what the form says ("it has
+/// risen too far" is a complaint, so down; "rise" is up).
+fn is_form_of_table_word(word: &str) -> bool {
+    crate::language::thesaurus::Thesaurus::shared().is_some_and(|t| {
+        t.predicate_bases(word)
+            .iter()
+            .any(|base| is_table_word(base))
+    })
+}
+
+/// Whether a word says dislike by its own score in VADER's lexicon or [`DISLIKED`] (not by its
+/// WordNet words, as [`dislikes`] also reads it: "tarry" is "lurk", but it is no dislike) or
+/// care ([`CARE`]): it frames what follows ("don't be wary of leaving room"), and a synonym
+/// would read as a phrase of its own ("shy of", closer).
+fn is_dislike_or_care(word: &str) -> bool {
+    CARE.contains(&word)
+        || DISLIKED.contains(&word)
+        || valences().get(word).is_some_and(|v| *v <= NEGATIVE_VALENCE)
+}
+
+/// Whether a WordNet word of several words would be read by its particle alone: "frame" is
+/// "set up", "can" is "put up", and neither is up. It reads when its verb is a table word
+/// ("slump": slide down) or it is a phrase of the table itself ("alight": climb down).
+fn reads_by_its_particle(synonym: &str) -> bool {
+    let Some((verb, _)) = synonym.split_once(' ') else {
+        return false;
+    };
+    !is_table_word(verb) && !all_phrases().any(|p| p.text == synonym)
+}
+
+/// The reading of `text` with `word` swapped for its WordNet synonyms, sense by sense (see
+/// [`read_by_synonyms`]).
+fn read_as_synonym(text: &str, word: &str, names_object: bool) -> Option<LexicalReading> {
+    let pattern = regex::Regex::new(&format!(r"(?i)\b{}\b", regex::escape(word))).ok()?;
+    for sense in predicate_senses(word) {
+        let readings: Vec<(String, LexicalReading)> = sense
+            .words
+            .iter()
+            .filter(|s| {
+                s.chars()
+                    .all(|c| c.is_ascii_alphabetic() || c == ' ' || c == '-')
+            })
+            .filter_map(|s| {
+                let swapped = pattern.replace(text, regex::NoExpand(s));
+                read_table(&swapped, names_object).map(|r| (s.clone(), r))
+            })
+            // A distance needs an object: "shake apart" is not "shake away" from nothing.
+            .filter(|(_, r)| names_object || !matches!(r.sense, Toward | Away))
+            .collect();
+        // A phrase read by its particle alone gives no reading, but one that disagrees still
+        // counts ("soar" is "soar up" as well as "zoom": not faster).
+        let Some((synonym, first)) = readings.iter().find(|(s, _)| !reads_by_its_particle(s))
+        else {
+            continue;
+        };
+        if readings.iter().any(|(_, r)| r.sense != first.sense) {
+            return None;
+        }
+        return Some(LexicalReading {
+            cue: format!("{word} ≈ {synonym}"),
+            ..first.clone()
+        });
+    }
+    None
 }
 
 /// Words for a part or a measure of the path that a command may say to keep as it is ("keep
@@ -1678,7 +1838,7 @@ fn without_reason(text: &str) -> Vec<&str> {
             re(format!(
                 r"(?i)^\s*(?P<reason>(?:{REASON_OPENERS})\b[^,;]*)[,;]\s*(?P<order>.+)$"
             )),
-            re(r"(?i)^[^,;]+[,;]\s*so\s+(?P<order>(?P<first>[\w']+).*)$".to_string()),
+            re(r"(?i)^(?P<before>[^,;]+)[,;]\s*so\s+(?P<order>(?P<first>[\w']+).*)$".to_string()),
             re(format!(
                 r"(?i)^(?P<order>.+?)[,;]\s*(?:{REASON_OPENERS})\b.*$"
             )),
@@ -1690,7 +1850,11 @@ fn without_reason(text: &str) -> Vec<&str> {
     {
         out.extend(c.name("order").map(|m| m.as_str()));
     }
-    if let Some(c) = after_so.captures(text) {
+    // "ugh, so sluggish": after a call, "so" is how much, not what follows from a reason.
+    if let Some(c) = after_so.captures(text).filter(|c| {
+        !c.name("before")
+            .is_some_and(|m| is_call(&words(m.as_str())))
+    }) {
         let first = c.name("first").map_or("", |m| m.as_str()).to_lowercase();
         if first != "that" && !CLAUSE_SUBJECTS.contains(&first.as_str()) {
             out.extend(c.name("order").map(|m| m.as_str()));
@@ -1793,6 +1957,9 @@ fn read_sentences(text: &str, names_object: bool) -> Option<LexicalReading> {
             stated: false,
         });
     }
+    if let Some(r) = read_after_call(text, names_object) {
+        return Some(r);
+    }
     // "Good speed. More distance from the cup though.": when only one sentence asks for a
     // change, that one is read on its own (words of the others do not reach into it).
     let sentences = sentences(text);
@@ -1838,8 +2005,50 @@ fn read_sentences(text: &str, names_object: bool) -> Option<LexicalReading> {
 
 /// Words of a call for attention besides the [`EXCLAMATIONS`] ("heads up", "mind out").
 const MORE_CALLS: &[&str] = &[
-    "heads", "up", "mind", "eyes", "wait", "oops", "uh", "oh", "steady",
+    "heads", "up", "mind", "eyes", "wait", "oops", "uh", "oh", "steady", "there",
 ];
+
+/// Words of alarm or dismay ("yikes", "oh dear", "warning"): a call that says something is
+/// wrong, never what to change.
+const ALARMS: &[&str] = &[
+    "yikes", "eek", "ugh", "gosh", "crikey", "jeez", "geez", "alert", "warning", "danger", "dear",
+    "no", "whoops", "argh", "ouch", "yo", "psst", "stop",
+];
+
+/// Whether every word of a piece is a word of a call ([`EXCLAMATIONS`], [`MORE_CALLS`],
+/// [`ALARMS`]); "no" alone is a correction ("no, the cup"), not a call.
+fn is_call(piece: &[String]) -> bool {
+    !piece.is_empty()
+        && !matches!(piece, [x] if x == "no")
+        && piece.iter().all(|x| {
+            let x = x.as_str();
+            EXCLAMATIONS.contains(&x) || MORE_CALLS.contains(&x) || ALARMS.contains(&x)
+        })
+}
+
+/// "yikes, that's fast", "heads up, you're drifting right", "careful, the cup is very near":
+/// a call before a comma, colon or "!" is read apart from what follows it, which is read on
+/// its own when it states what the robot does or the call is one of alarm ("the cup is very
+/// near" is a danger; in "careful, near the cup" the call itself says "carefully", slower).
+fn read_after_call(text: &str, names_object: bool) -> Option<LexicalReading> {
+    let at = text.find([',', ':', '!', ';'])?;
+    let call = words(&text[..at]);
+    let rest = text[at + 1..].trim_start_matches([',', ':', '!', ';', ' ']);
+    if !is_call(&call) || words(rest).is_empty() {
+        return None;
+    }
+    let r = read_sentences(rest, names_object)?;
+    let alarm = call.iter().any(|x| ALARMS.contains(&x.as_str()))
+        || call.iter().any(|x| x == "heads" || x == "eyes");
+    let statement = words(rest).iter().take(4).any(|x| {
+        is_copula(x)
+            || matches!(
+                x.as_str(),
+                "youre" | "its" | "thats" | "theres" | "were" | "im" | "this"
+            )
+    });
+    (alarm || statement || r.stated).then_some(r)
+}
 
 /// "whoa, the cup!", "heads up, the cup is right there", "caution: cup ahead": a call for
 /// attention and an object named with no word of a change warn of the object (keep clear of
@@ -1850,18 +2059,26 @@ fn warning_of_object(text: &str) -> Option<String> {
         .map(words)
         .filter(|w| !w.is_empty())
         .collect();
-    let (calls, named): (Vec<&Vec<String>>, Vec<&Vec<String>>) = pieces.iter().partition(|w| {
-        w.iter()
-            .all(|x| EXCLAMATIONS.contains(&x.as_str()) || MORE_CALLS.contains(&x.as_str()))
-    });
-    // Where the object is ("the cup is right there", "cup ahead") is no change.
+    let (calls, named): (Vec<&Vec<String>>, Vec<&Vec<String>>) =
+        pieces.iter().partition(|w| is_call(w));
+    // Where the object is ("the cup is right there", "cup ahead", "cup close by", "cup in the
+    // way") is no change.
     let placed = |w: &Vec<String>| {
         let mut w = w.clone();
-        while w
-            .last()
-            .is_some_and(|x| matches!(x.as_str(), "ahead" | "there" | "here" | "right" | "just"))
-        {
-            w.pop();
+        loop {
+            if let Some(n) = PLACES
+                .iter()
+                .map(|p| words(p))
+                .find_map(|p| (w.len() > p.len() && w.ends_with(&p)).then_some(p.len()))
+            {
+                w.truncate(w.len() - n);
+            } else if w.last().is_some_and(|x| {
+                matches!(x.as_str(), "ahead" | "there" | "here" | "right" | "just")
+            }) {
+                w.pop();
+            } else {
+                break;
+            }
         }
         w.join(" ")
     };
@@ -1870,6 +2087,24 @@ fn warning_of_object(text: &str) -> Option<String> {
         .all(|w| scan(&placed(w)).found.is_empty() && !has_change_word(&placed(w)));
     (!calls.is_empty() && !named.is_empty() && says_nothing).then(|| calls[0].join(" "))
 }
+
+/// Where an object is, said in a warning ("warning, cup close by"): no change of its own.
+const PLACES: &[&str] = &[
+    "nearby",
+    "close by",
+    "near by",
+    "within reach",
+    "in the way",
+    "in your way",
+    "on your path",
+    "in your path",
+    "on the path",
+    "in the path",
+    "dead ahead",
+    "straight ahead",
+    "right next to you",
+    "next to you",
+];
 
 /// The sentences of a command: split at ! ? ; and at a full stop that is not a decimal point
 /// ("raise it by 0.5 m").
@@ -2284,6 +2519,10 @@ fn scan(text: &str) -> Scan {
         if is(i, &["so"]) {
             so_ends.push(i + 1);
         }
+        // "such a crawl around the cup", "what a crawl": an exclamation of too much of it.
+        if is(i, &["such", "what"]) && is(i + 1, &["a", "an"]) {
+            so_ends.push(i + 2);
+        }
         if is(i, CLOSE_NEGATORS) {
             close_negated.push(i + 1);
         }
@@ -2519,6 +2758,10 @@ fn scan(text: &str) -> Scan {
             continue;
         }
         if (a..b).any(|j| described_quantities.contains(&j)) {
+            continue;
+        }
+        // "heads up", "eyes up": a call for attention, not up.
+        if p.text == "up" && a > 0 && is(a - 1, &["heads", "eyes"]) {
             continue;
         }
         // "a few inches away": a measure, not the verb "inch".
@@ -3179,6 +3422,33 @@ fn verb_position(w: &[String], k: usize) -> bool {
 /// How negative a VADER valence is to count as dislike ("forget" is −0.9, "hard" −0.4).
 const NEGATIVE_VALENCE: f64 = -0.8;
 
+/// WordNet's words for each of a word's [`SYNONYM_SENSES`] commonest senses, as a verb first
+/// (see `Thesaurus::predicate_senses`), looked up once: verb senses of motion first, then of
+/// change, then the rest, commonest first within each ("slog" is plod, trudge before it is
+/// "plug away", to work doggedly).
+fn predicate_senses(word: &str) -> Vec<PredicateSense> {
+    type Seen = std::collections::HashMap<String, Vec<PredicateSense>>;
+    static SEEN: std::sync::OnceLock<std::sync::Mutex<Seen>> = std::sync::OnceLock::new();
+    let seen = SEEN.get_or_init(Default::default);
+    if let Some(senses) = seen.lock().ok().and_then(|s| s.get(word).cloned()) {
+        return senses;
+    }
+    let senses = crate::language::thesaurus::Thesaurus::shared()
+        .map(|t| t.predicate_senses(word, true, SYNONYM_SENSES))
+        .unwrap_or_default();
+    let rank = |file: u8| match file {
+        VERB_MOTION => 0,
+        VERB_CHANGE => 1,
+        _ => 2,
+    };
+    let mut senses = senses;
+    senses.sort_by_key(|sense| rank(sense.file));
+    if let Ok(mut s) = seen.lock() {
+        s.insert(word.to_string(), senses.clone());
+    }
+    senses
+}
+
 /// WordNet's words for a predicate (see `Thesaurus::predicate_words`), looked up once.
 fn predicate_words(word: &str, verb_first: bool) -> Vec<String> {
     type Seen = std::collections::HashMap<(String, bool), Vec<String>>;
@@ -3251,6 +3521,11 @@ fn describes(w: &[String], st: &[String], at: usize, copula: bool) -> bool {
         at -= 1;
     }
     if at > 0 && verbs.contains(&st[at - 1]) {
+        at -= 1;
+    }
+    // "you're getting super close to the cup", "it's coming close": what is happening, so a
+    // danger described.
+    if copula && at > 0 && matches!(w[at - 1].as_str(), "getting" | "coming" | "creeping") {
         at -= 1;
     }
     while at > 0 && skipped(&w[at - 1]) {

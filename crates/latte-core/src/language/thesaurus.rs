@@ -160,6 +160,11 @@ impl WordFiles {
         lemmas
     }
 
+    /// The number of the lexicographer file of the synset at `offset` (its semantic class).
+    fn lexicographer_file(&self, offset: u32) -> Option<u8> {
+        self.line(offset)?.0.get(1)?.parse().ok()
+    }
+
     /// The fields of the synset line at `offset` (up to the gloss) and its gloss; `None` when
     /// the line there is not that synset's.
     fn line(&self, offset: u32) -> Option<(Vec<&str>, &str)> {
@@ -211,6 +216,16 @@ fn exceptions(dir: &Path, part: &str) -> HashMap<String, String> {
         .collect()
 }
 
+/// Verb and adjective endings (morphy's), read on stems of three letters or more.
+const PREDICATE_RULES: &[(&str, &str)] = &[
+    ("ing", ""),
+    ("ing", "e"),
+    ("ed", ""),
+    ("ed", "e"),
+    ("d", ""),
+    ("s", ""),
+];
+
 /// `word` itself, its irregular base form, and the bases of suffix `rules` (suffix, ending)
 /// that leave a stem of at least `min_stem` letters, in that order.
 fn base_forms(
@@ -250,6 +265,16 @@ struct Graph {
     words: HashMap<String, Arc<Senses>>,
 }
 
+/// One sense of a predicate in WordNet (see [`Thesaurus::predicate_senses`]).
+#[derive(Clone, Debug, Default)]
+pub struct PredicateSense {
+    /// The number of the sense's lexicographer file, its semantic class (0 to 2 adjectives and
+    /// adverbs; 30 `verb.change`, 38 `verb.motion`, …).
+    pub file: u8,
+    /// The sense's other words, with the adjectives WordNet calls similar.
+    pub words: Vec<String>,
+}
+
 pub struct Thesaurus {
     /// The directory the files were read from.
     dir: PathBuf,
@@ -275,13 +300,9 @@ impl Thesaurus {
         })
     }
 
-    /// The words of a predicate's commonest sense, with the adjectives WordNet calls similar
-    /// ("averse": disinclined, loath, reluctant, …), from its base forms ("resisting" is also
-    /// "resist", "shrank" "shrink"): as a verb when `verb_first` and WordNet has the verb ("stop
-    /// trying to": try, not the adjective "trying", hard to endure), else as an adjective;
-    /// empty when the word is not in WordNet or the adjective and verb files are missing.
-    pub fn predicate_words(&self, word: &str, verb_first: bool) -> Vec<String> {
-        let parts = self.predicates.get_or_init(|| {
+    /// The adjective and verb files with their irregular forms, opened once.
+    fn predicate_files(&self) -> &[(WordFiles, HashMap<String, String>)] {
+        self.predicates.get_or_init(|| {
             ["adj", "verb"]
                 .iter()
                 .filter_map(|part| {
@@ -289,35 +310,72 @@ impl Thesaurus {
                     Some((files, exceptions(&self.dir, part)))
                 })
                 .collect()
-        });
-        let mut out: Vec<String> = Vec::new();
+        })
+    }
+
+    /// The words of a predicate's commonest sense, with the adjectives WordNet calls similar
+    /// ("averse": disinclined, loath, reluctant, …), from its base forms ("resisting" is also
+    /// "resist", "shrank" "shrink"): as a verb when `verb_first` and WordNet has the verb ("stop
+    /// trying to": try, not the adjective "trying", hard to endure), else as an adjective;
+    /// empty when the word is not in WordNet or the adjective and verb files are missing.
+    pub fn predicate_words(&self, word: &str, verb_first: bool) -> Vec<String> {
+        self.predicate_senses(word, verb_first, 1)
+            .into_iter()
+            .next()
+            .map(|sense| sense.words)
+            .unwrap_or_default()
+    }
+
+    /// As [`Thesaurus::predicate_words`], for each of the word's `senses` commonest senses,
+    /// commonest first (a sense with no other word has empty `words`).
+    pub fn predicate_senses(
+        &self,
+        word: &str,
+        verb_first: bool,
+        senses: usize,
+    ) -> Vec<PredicateSense> {
+        let parts = self.predicate_files();
         let order: Vec<&(WordFiles, HashMap<String, String>)> = if verb_first {
             parts.iter().rev().collect()
         } else {
             parts.iter().collect()
         };
-        // Verb and adjective endings, on stems of three letters or more.
-        const RULES: &[(&str, &str)] = &[
-            ("ing", ""),
-            ("ing", "e"),
-            ("ed", ""),
-            ("ed", "e"),
-            ("d", ""),
-            ("s", ""),
-        ];
         for (files, exceptions) in order {
-            let forms = base_forms(word, exceptions, RULES, 3);
-            if let Some(&first) = forms
-                .iter()
-                .find_map(|f| files.index.get(f))
-                .and_then(|o| o.first())
-            {
-                for lemma in files.lemmas_and_similar(first) {
-                    if lemma != word && !out.contains(&lemma) {
-                        out.push(lemma);
-                    }
+            let forms = base_forms(word, exceptions, PREDICATE_RULES, 3);
+            if let Some(offsets) = forms.iter().find_map(|f| files.index.get(f)) {
+                return offsets
+                    .iter()
+                    .take(senses)
+                    .map(|&offset| {
+                        let others = |lemmas: Vec<String>| {
+                            let mut out: Vec<String> = Vec::new();
+                            for lemma in lemmas {
+                                if lemma != word && !out.contains(&lemma) {
+                                    out.push(lemma);
+                                }
+                            }
+                            out
+                        };
+                        PredicateSense {
+                            file: files.lexicographer_file(offset).unwrap_or(u8::MAX),
+                            words: others(files.lemmas_and_similar(offset)),
+                        }
+                    })
+                    .collect();
+            }
+        }
+        Vec::new()
+    }
+
+    /// The base forms of `word` that WordNet has as a verb or an adjective, irregular ones
+    /// included ("risen": rise; "shrank": shrink), without `word` itself.
+    pub fn predicate_bases(&self, word: &str) -> Vec<String> {
+        let mut out: Vec<String> = Vec::new();
+        for (files, exceptions) in self.predicate_files() {
+            for form in base_forms(word, exceptions, PREDICATE_RULES, 3) {
+                if form != word && files.index.contains_key(&form) && !out.contains(&form) {
+                    out.push(form);
                 }
-                break;
             }
         }
         out

@@ -291,6 +291,14 @@ fn a_description_of_the_robot_is_a_complaint_and_an_order_is_not() {
 }
 
 /// Each (command, names an object, sense) reads as that sense; all misreadings are listed.
+/// WordNet is a test dependency (see the README): the synonym backoff reads through it.
+fn assert_wordnet() {
+    assert!(
+        crate::language::thesaurus::Thesaurus::shared().is_some(),
+        "WordNet not found"
+    );
+}
+
 fn assert_reads(cases: &[(&str, bool, Sense)]) {
     let wrong: Vec<String> = cases
         .iter()
@@ -923,10 +931,7 @@ fn a_negation_on_a_predicate_of_dislike_leaves_the_action_as_it_is() {
 fn a_predicate_the_sentiment_lexicon_lacks_is_read_through_wordnet() {
     // VADER scores none of "loath", "wary", "resist"; WordNet's words for them ("reluctant",
     // "shy", "refuse") it scores as negative. WordNet is a test dependency (see the README).
-    assert!(
-        crate::language::thesaurus::Thesaurus::shared().is_some(),
-        "WordNet not found"
-    );
+    assert_wordnet();
     let cases: &[(&str, bool, Sense)] = &[
         ("i'm not loath to move left", false, LEFT),
         ("don't be wary of getting close to the cup", true, Toward),
@@ -1034,6 +1039,39 @@ fn words_of_attention_keep_clear_of_the_object_or_slow_down() {
         ("could you please mind the cup this time round", true, Away),
         // "careful around" stays slower near the object.
         ("careful around the cup", true, Slower),
+    ];
+    assert_reads(cases);
+}
+
+#[test]
+fn a_call_of_alarm_leaves_what_follows_it_to_say_the_change() {
+    let cases: &[(&str, bool, Sense)] = &[
+        // A call of alarm and the object, or where the object is: a warning.
+        ("oh no oh no, cup", true, Away),
+        ("warning! cup!!", true, Away),
+        ("alert: cup in the way", true, Away),
+        ("heads up, cup within reach", true, Away),
+        ("watch it, cup close by", true, Away),
+        ("stop stop, the cup!", true, Away),
+        ("careful there, that's the cup", true, Away),
+        // A description after the call is read as it would be alone.
+        ("yikes, that's fast", false, Slower),
+        ("oh dear, this is slow", false, Faster),
+        ("ugh, so sluggish", false, Faster),
+        ("alert, you're speeding past the cup", true, Slower),
+        ("careful, cup is very near", true, Away),
+        ("hey, the cup is far away, come in", true, Toward),
+        ("heads up, you're drifting right", false, LEFT),
+        // What is happening is a danger described.
+        ("gosh, you're getting super close to the cup", true, Away),
+        // "such a crawl" is too much of one.
+        ("ugh, such a crawl around the cup", true, Faster),
+        // An order after the call is still the order; "careful" alone still says slower.
+        ("whoa, slow down", false, Slower),
+        ("yikes, get away from the cup", true, Away),
+        ("careful, near the cup", true, Slower),
+        // "no" alone corrects, and "so" after a reason still gives the order.
+        ("the cup is fragile, so keep off it", true, Away),
     ];
     assert_reads(cases);
 }
@@ -1337,4 +1375,94 @@ fn climbing_down_is_down() {
         ("climb down a little please", false, DOWN),
         ("climb a bit", false, UP),
     ]);
+}
+
+#[test]
+fn a_rare_word_is_read_as_the_wordnet_word_for_it_the_table_knows() {
+    // None of these words is in the table; WordNet's words for them are ("plod", "rush",
+    // "climb", "withdraw", "sink", "climb down"). WordNet is a test dependency (see the README).
+    assert_wordnet();
+    let cases: &[(&str, bool, Sense)] = &[
+        ("slog a little", false, Slower),
+        ("hie a little", false, Faster),
+        ("mount a little", false, UP),
+        ("retire a bit", false, BACK),
+        ("slump a little", false, DOWN),
+        ("alight a bit", false, DOWN),
+        ("evade the cup", true, Away),
+        ("tarry by the cup", true, Slower),
+    ];
+    assert_reads(cases);
+    // The cue says which word was read as which.
+    let r = read("mount a little", false).unwrap();
+    assert_eq!(r.cue, "mount ≈ climb");
+    // "soar" is also "zoom" (faster) as well as "soar up": words that disagree read nothing,
+    // and a word with no WordNet word the table knows reads nothing.
+    assert!(read("soar a touch", false).is_none());
+    assert!(read("gallop past the cup", true).is_none());
+    // A command with a word the table uses for a change ("route", "height") is left to the
+    // intent head and the similarity guess: the backoff reads only what would be refused.
+    assert!(read("slog along the whole route", false).is_none());
+    assert!(read("heighten it a bit", false).is_none());
+    // "climb down" (WordNet's word for "alight") is the table's own phrase: down, not "climb".
+    assert_eq!(read("climb down a bit", false).unwrap().sense, DOWN);
+}
+
+#[test]
+fn the_synonym_backoff_leaves_forms_of_table_words_modals_and_words_of_care_alone() {
+    assert_wordnet();
+    // "risen" is a form of "rise", a table word: swapped, it read as the order "rise" (up).
+    assert_ne!(
+        read("it has risen too far", false).map(|r| r.sense),
+        Some(UP)
+    );
+    // "can" is a modal, not WordNet's "can" (to put up, up).
+    let r = read("you can probably afford to keep further off the cup", true);
+    assert!(r.as_ref().is_none_or(|r| r.sense != UP), "{r:?}");
+    // "wary" is a word of care: "shy of" (its WordNet word) read as closer.
+    let r = read("don't be wary of leaving room around the cup", true);
+    assert!(r.as_ref().is_none_or(|r| r.sense != Toward), "{r:?}");
+    // A rare word after a modal is still read.
+    assert_reads(&[
+        ("could you slog a little", false, Slower),
+        ("you might evade the cup", true, Away),
+    ]);
+}
+
+#[test]
+fn idling_along_tempering_and_moderating_are_slower() {
+    assert_reads(&[
+        ("would you idle along when passing the cup", true, Slower),
+        ("we're losing time idling at the cup", true, Faster),
+        ("could you temper the pace throughout", false, Slower),
+        ("moderate the speed near the cup", true, Slower),
+    ]);
+}
+
+#[test]
+fn a_wordnet_phrase_is_not_read_by_its_particle_alone() {
+    // "frame" is WordNet's "set up": not up. "slump" is "slide down", a table verb: down.
+    assert_wordnet();
+    let r = read("let the cup grow in frame", true);
+    assert!(r.as_ref().is_none_or(|r| r.sense != UP), "{r:?}");
+    assert_reads(&[("slump a little", false, DOWN)]);
+}
+
+#[test]
+fn the_synonym_backoff_skips_things_possessed_predictions_and_distance_without_an_object() {
+    assert_wordnet();
+    // "face" after "crate's" is a noun: WordNet's verb "front" read it as the front.
+    let r = read("you're in the cup's face", true);
+    assert!(r.as_ref().is_none_or(|r| r.sense != FRONT), "{r:?}");
+    // "will fall off" says what would happen: not "descend".
+    let r = read("stuff will fall off if you drive like this", false);
+    assert!(r.as_ref().is_none_or(|r| r.sense != DOWN), "{r:?}");
+    // No object named: a synonym that asks a distance is no reading.
+    let r = read("it'll all shake apart at this speed", false);
+    assert!(
+        r.as_ref().is_none_or(|r| !matches!(r.sense, Toward | Away)),
+        "{r:?}"
+    );
+    // A request with "will you" still reads.
+    assert_reads(&[("will you slog a little", false, Slower)]);
 }
