@@ -2171,6 +2171,9 @@ fn read_sentence(text: &str, names_object: bool) -> Option<LexicalReading> {
         Some(m) if m.end() < text.len() => &text[m.end()..],
         _ => text,
     };
+    if let Some(r) = read_report(text, names_object) {
+        return Some(r);
+    }
     // "can't you go a bit higher?", "why don't you slow down", "could you not get nearer the
     // cup": a question that asks for what follows it; "don't hesitate to slow down", "no
     // reason not to go higher": leave to do it. Either way what follows is read as an order,
@@ -2300,6 +2303,139 @@ fn read_sentence(text: &str, names_object: bool) -> Option<LexicalReading> {
         }
     }
     read_clause(text, names_object)
+}
+
+/// Words that may open a remark before a report or a feeling ("honestly, last run …").
+const REMARK_OPENERS: &str =
+    r"(?:(?:ok|okay|well|so|hmm|honestly|seriously|man|look|and|but|ugh|frankly)[,\s]+)*";
+
+/// Runs, passes and tries: what a report of the last one is about.
+const RUNS: &str = r"(?:runs?|go|goes|pass|passes|attempts?|loops?|laps?|tries|try|cycles?|demos?|trials?|tests?|takes?|sessions?|rounds?|sweeps?|passage|outing)";
+
+/// Words that date a run ("last", "previous", "yesterday's").
+const BEFORE_NOW: &str =
+    r"(?:last|previous|earlier|first|second|latest|final|recent|other|morning|afternoon)";
+
+/// "last run you stayed miles off the cup", "during the demo it sat over to the right", "the
+/// previous pass zipped by the cup", "it makes me anxious how close you get to the cup", "i
+/// cringe when you shoot by the cup": a report of what the robot did, or a feeling about what
+/// it does, says what it does, so the other way is wanted — unless an order follows it ("…,
+/// give it more space"), which is the request. What is reported is read as the words would be
+/// alone, then turned (see [`asked_about`]; a complaint, "too hasty", is already the fix).
+fn read_report(text: &str, names_object: bool) -> Option<LexicalReading> {
+    static PATTERNS: std::sync::OnceLock<[regex::Regex; 5]> = std::sync::OnceLock::new();
+    let [dated, run_subject, feeling, watching, gerund] = PATTERNS.get_or_init(|| {
+        let re = |p: String| regex::Regex::new(&p).expect("the report patterns are valid");
+        let connector = r"(?:(?:by|at|with|about|of)\s+)?(?:how|when|whenever|that|every\s+time|each\s+time|to\s+see|seeing|watching)";
+        [
+            // "earlier you …", "last run it …", "on the previous pass you …".
+            re(format!(
+                r"(?i)^\s*{REMARK_OPENERS}(?:earlier(?:\s+on)?|just\s+now|before|yesterday|today|last\s+time|the\s+other\s+day|this\s+(?:morning|afternoon|evening)|(?:last|yesterday['’]?s|today['’]?s|this\s+morning['’]?s)\s+{RUNS}|(?:on|in|during|for|over)\s+(?:the|that|this|my|our|your|yesterday['’]?s|today['’]?s)\s+(?:{BEFORE_NOW}\s+)?{RUNS}(?:\s+before)?)[,\s]+(?P<rest>(?:you|it|we|they|the\s+\w+)\b.*)$"
+            )),
+            // "the previous pass zipped by the cup", "yesterday's run scraped by the cup".
+            re(format!(
+                r"(?i)^\s*{REMARK_OPENERS}(?:(?:the|that|this|my|our|your)\s+(?:very\s+)?{BEFORE_NOW}\s+(?:one|{RUNS})|(?:yesterday['’]?s|today['’]?s|this\s+morning['’]?s)\s+{RUNS}|(?:the|that)\s+(?:demo|trial|test)|(?:the|that)\s+{RUNS}\s+before)\s+(?P<rest>(?:was|were|felt|looked|seemed|went|got|came|had|gave|kept|stayed|crept|flew|shot|ran|drove|swung|slid|sped|tore|rose|sank|fell|hung|sat|stuck|took|made|\w+ed)\b.*)$"
+            )),
+            // "i'm nervous when you …", "it makes me anxious how …", "it bugs me that …",
+            // "it's unnerving how …", "i hate watching you …", "i cringe at how …".
+            re(format!(
+                r"(?i)^\s*{REMARK_OPENERS}(?:(?:i|we)(?:['’]m|\s+am|['’]re|\s+are|\s+was|\s+were|\s+get|\s+got|\s+feel|\s+felt|\s+always\s+get)?\s+(?:so\s+|really\s+|a\s+bit\s+|getting\s+|always\s+|kind\s+of\s+)?(?:nervous|anxious|scared|afraid|worried|uneasy|unhappy|annoyed|irritated|bothered|stressed|tense|uncomfortable|frustrated|impatient|restless|bored|fed\s+up|sick\s+of\s+it|on\s+edge|jumpy|hate(?:\s+it)?|dislike|cringe|wince|flinch|groan|shudder|panic|worry|despair|can['’]?t\s+stand|cannot\s+stand|can['’]?t\s+bear|don['’]?t\s+like|do\s+not\s+like|not\s+happy|hold\s+my\s+breath|tense\s+up)|it(?:['’]s|\s+is|\s+was)\s+(?:so\s+|really\s+|a\s+bit\s+|kind\s+of\s+|pretty\s+|quite\s+)?(?:irritating|annoying|unnerving|stressful|tiresome|painful|frustrating|scary|frightening|nerve[-\s]?(?:racking|wracking)|worrying|alarming|boring|tedious|maddening|uncomfortable|awkward|worrisome|disturbing|upsetting|exhausting|agonising|agonizing|excruciating|infuriating)|it\s+(?:really\s+|always\s+)?(?:irritate[sd]|annoy(?:s|ed)|bug(?:s|ged)|bother(?:s|ed)|worr(?:ies|ied)|scare[sd]|frighten(?:s|ed)|unnerve[sd]|stress(?:es|ed)|frustrate[sd]|upset(?:s)?|freak(?:s|ed)|drives|drove|puts|put|makes|made|gets|got|unsettle[sd]|alarm(?:s|ed)|bore[sd])\s+me(?:\s+(?:out|nuts|crazy|mad|up\s+the\s+wall|on\s+edge|nervous|anxious|uneasy|sick|tense|jumpy|impatient|restless))?)\s+{connector}\b[,\s]*(?P<rest>.+)$"
+            )),
+            // "watching you race around the cup gives me chills".
+            re(r"(?i)^\s*(?:watching|seeing)\s+(?P<rest>(?:you|it|the\s+\w+)\s+.+?)\s+(?:gives|makes|is|scares|stresses|drives|freaks|puts|bores|worries|bugs|annoys|unnerves)\b.*$".to_string()),
+            // "you whipping past the cup unnerves me".
+            re(r"(?i)^\s*(?P<rest>(?:you|it|the\s+\w+)\s+\w+ing\b.*?)\s+(?:\w+s)\s+(?:me|us)(?:\s+(?:out|up))?\s*[.!]*\s*$".to_string()),
+        ]
+    });
+    let (rest, how) = if let Some(c) = dated.captures(text) {
+        (c.name("rest")?.as_str().to_string(), false)
+    } else if let Some(c) = run_subject.captures(text) {
+        (format!("it {}", c.name("rest")?.as_str()), false)
+    } else if let Some(c) = feeling.captures(text) {
+        let how = c.get(0)?.as_str()[..c.name("rest")?.start()]
+            .to_ascii_lowercase()
+            .contains("how");
+        (c.name("rest")?.as_str().to_string(), how)
+    } else if let Some(c) = watching.captures(text).or_else(|| gerund.captures(text)) {
+        (c.name("rest")?.as_str().to_string(), false)
+    } else {
+        return None;
+    };
+    // "…, give it more space", "…; it can be tighter": an order after what is reported is the
+    // request (an order opens with no subject).
+    if let Some(at) = rest.rfind([',', ';']) {
+        let after = rest[at + 1..].trim();
+        let order = words(after)
+            .first()
+            .is_some_and(|w| !SUBJECT_WORDS.contains(&w.as_str()) && w != "so");
+        if order && let Some(r) = read_sentences(after, names_object) {
+            return Some(r);
+        }
+    }
+    let reported = if how { how_said(&rest) } else { rest };
+    let r = read_sentences(&reported, names_object)?;
+    // "it never comes forward enough": what falls short is said, so its reading is the fix.
+    if words(&reported).iter().any(|w| w == "enough") {
+        return Some(r);
+    }
+    Some(asked_about(r))
+}
+
+/// "how close you get to the cup" as "close to the cup", "how low it dips" as "low", "how it
+/// drifts right" as "it drifts right": the degree after "how", with where it applies (from the
+/// first word of place on), without the subject and its verb between them.
+fn how_said(rest: &str) -> String {
+    let w = words(rest);
+    if w.first()
+        .is_some_and(|x| SUBJECT_WORDS.contains(&x.as_str()))
+    {
+        return w.join(" ");
+    }
+    let mut degree = vec![w.first().cloned().unwrap_or_default()];
+    if w.len() > 1
+        && (matches!(degree[0].as_str(), "far" | "so" | "very" | "too" | "much")
+            || matches!(
+                w[1].as_str(),
+                "up" | "down" | "out" | "off" | "away" | "over" | "back" | "forward" | "ahead"
+            ))
+    {
+        degree.push(w[1].clone());
+    }
+    let place = (degree.len()..w.len()).find(|&k| {
+        matches!(
+            w[k].as_str(),
+            "to" | "by"
+                | "past"
+                | "around"
+                | "round"
+                | "near"
+                | "beside"
+                | "from"
+                | "of"
+                | "at"
+                | "next"
+                | "along"
+                | "alongside"
+                | "toward"
+                | "towards"
+                | "into"
+                | "against"
+                | "under"
+                | "over"
+        ) || w[k].starts_with("pass")
+    });
+    let mut said = degree.join(" ");
+    if let Some(k) = place {
+        let tail = if w[k].starts_with("pass") {
+            std::iter::once("past".to_string())
+                .chain(w[k + 1..].iter().cloned())
+                .collect::<Vec<_>>()
+        } else {
+            w[k..].to_vec()
+        };
+        said = format!("{said} {}", tail.join(" "));
+    }
+    said
 }
 
 /// What may open a question before its question words: "hey, why …", "ok so can't you …".

@@ -1044,6 +1044,53 @@ fn words_of_attention_keep_clear_of_the_object_or_slow_down() {
 }
 
 #[test]
+fn reports_of_the_last_run_and_feelings_about_it_ask_for_the_other_way() {
+    let cases: &[(&str, bool, Sense)] = &[
+        // A report of what the robot did.
+        ("just now you kept a long way from the cup", true, Toward),
+        (
+            "during the demo you never got anywhere near the cup",
+            true,
+            Toward,
+        ),
+        ("in the trial you hurtled around the cup", true, Slower),
+        ("earlier it kept straying to the right", false, LEFT),
+        ("the demo plodded along throughout", false, Faster),
+        // A feeling about what it does.
+        ("i cringe when you pass that close to the cup", true, Away),
+        (
+            "it puts me on edge how near you come to the cup",
+            true,
+            Away,
+        ),
+        ("i'm worried by how low it dips", false, UP),
+        (
+            "it's stressful how quick the entire motion is",
+            false,
+            Slower,
+        ),
+        ("i groan when you slog by the cup", true, Faster),
+        ("you whipping past the cup unnerves me", true, Slower),
+        // A complaint is the fix already; what falls short is said as it is.
+        ("i'm unhappy that it stays so far back", false, FRONT),
+        (
+            "it irritates me how it never comes forward enough",
+            false,
+            FRONT,
+        ),
+        // An order after the report is the request.
+        (
+            "earlier you hugged the cup, now stay even closer",
+            true,
+            Toward,
+        ),
+        // An order dated by the time is no report.
+        ("today, go slower near the cup", true, Slower),
+    ];
+    assert_reads(cases);
+}
+
+#[test]
 fn a_call_of_alarm_leaves_what_follows_it_to_say_the_change() {
     let cases: &[(&str, bool, Sense)] = &[
         // A call of alarm and the object, or where the object is: a warning.
