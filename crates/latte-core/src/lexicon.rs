@@ -599,6 +599,8 @@ pub const READ_ONLY: &[Phrase] = &[
     // generator still never writes them and the model never trained on them.
     pred("back off", Away),
     pred("steer clear", Away),
+    // "you stay so far off the cup": off it, far.
+    pred("far off", Away),
     // Speed.
     // "would you idle along past the cup": to idle along is to go slowly, where "idling" alone
     // is a complaint (see `SPEED`).
@@ -2171,7 +2173,7 @@ fn read_sentence(text: &str, names_object: bool) -> Option<LexicalReading> {
         Some(m) if m.end() < text.len() => &text[m.end()..],
         _ => text,
     };
-    if let Some(r) = read_report(text, names_object) {
+    if let Some(r) = read_report(text, names_object).or_else(|| read_gripe(text, names_object)) {
         return Some(r);
     }
     // "can't you go a bit higher?", "why don't you slow down", "could you not get nearer the
@@ -2376,6 +2378,127 @@ fn read_report(text: &str, names_object: bool) -> Option<LexicalReading> {
     let r = read_sentences(&reported, names_object)?;
     // "it never comes forward enough": what falls short is said, so its reading is the fix.
     if words(&reported).iter().any(|w| w == "enough") {
+        return Some(r);
+    }
+    Some(asked_about(r))
+}
+
+/// Words of praise: what comes before a gripe ("great run, only thing is …").
+const PRAISE: &[&str] = &[
+    "good",
+    "great",
+    "nice",
+    "lovely",
+    "perfect",
+    "fine",
+    "solid",
+    "brilliant",
+    "excellent",
+    "fantastic",
+    "awesome",
+    "beautiful",
+    "smooth",
+    "ideal",
+    "love",
+    "like",
+    "cool",
+    "superb",
+    "wonderful",
+    "neat",
+    "decent",
+    "spot",
+    "bad",
+    "well",
+    "top",
+    "sweet",
+    "impressive",
+    "grand",
+    "super",
+    "amazing",
+    "stellar",
+    "gorgeous",
+    "clean",
+    "tidy",
+];
+
+/// "great run, only thing is you cut it fine near the cup", "love the pace, shame you bolt by
+/// the cup", "all good except the near miss with the cup", "the pace is ideal, the line is too
+/// far right though": after praise, the one thing wrong says what the robot does (a gripe of
+/// a noun, "the rush past the cup", names the motion), so the other way is wanted; a complaint
+/// ("too close") is the fix already, and an order after the marker ("only thing is, go
+/// slower", "if anything a bit slower") is read as it is.
+fn read_gripe(text: &str, names_object: bool) -> Option<LexicalReading> {
+    static PATTERNS: std::sync::OnceLock<[regex::Regex; 4]> = std::sync::OnceLock::new();
+    let [marked, excepted, though_first, though_last] = PATTERNS.get_or_init(|| {
+        let re = |p: &str| regex::Regex::new(p).expect("the gripe patterns are valid");
+        [
+            re(r"(?i)^(?P<praise>.*?)\b(?:(?:the\s+)?only\s+(?:thing|issue|problem|complaint|niggle|gripe|quibble|downside|catch|worry|concern|snag)\s+(?:is|was)|my\s+(?:one|only|main|single|biggest)\s+(?:gripe|complaint|issue|niggle|quibble|worry|concern|problem)\s+(?:is|was|would\s+be)|(?:one|a|small|tiny|little)\s+(?:niggle|problem|issue|gripe|quibble|complaint|thing)\s*[:\-–]|(?:the\s+)?(?:only\s+)?(?:downside|drawback)\s+(?:is|was)|the\s+(?:catch|snag)\s+(?:is|was)|(?:what\s+a\s+)?(?:shame|pity)(?:\s+(?:about|that))?|if\s+anything)(?:\b|[\s,:])[\s,:]*(?P<gripe>.+)$"),
+            re(r"(?i)^(?P<praise>.+?)\b(?:except(?:\s+for|\s+that)?|apart\s+from|aside\s+from|other\s+than|save\s+for|but\s+for|bar)\s+(?P<gripe>.+)$"),
+            re(r"(?i)^(?P<praise>.+?),\s*(?:but\s+)?though\s+(?P<gripe>.+)$"),
+            re(r"(?i)^(?P<praise>.+),\s*(?P<gripe>[^,]+?)\s+though\s*[.!]*$"),
+        ]
+    });
+    // Praise that asks for nothing itself ("lovely pace", "the speed is spot on"), not an order
+    // ("great, now go slower except near the cup").
+    let praised = |praise: &str| {
+        words(praise).iter().any(|w| PRAISE.contains(&w.as_str()))
+            && read_clause(praise, names_object).is_none()
+    };
+    let gripe = if let Some(c) = marked.captures(text) {
+        let praise = c.name("praise").map_or("", |m| m.as_str());
+        // With no praise before it, the marker alone says a gripe follows ("shame about the
+        // rush"), unless what comes before it asks for a change itself.
+        (words(praise).is_empty() || praised(praise) || read_clause(praise, names_object).is_none())
+            .then(|| c.name("gripe"))
+            .flatten()
+    } else {
+        [excepted, though_first, though_last].iter().find_map(|re| {
+            let c = re.captures(text)?;
+            praised(c.name("praise")?.as_str())
+                .then(|| c.name("gripe"))
+                .flatten()
+        })
+    }?
+    .as_str();
+    let w = words(gripe);
+    let first = w.first()?.as_str();
+    let described = SUBJECT_WORDS.contains(&first)
+        || is_determiner(first)
+        || first.ends_with("ing")
+        || matches!(
+            first,
+            "a" | "an"
+                | "your"
+                | "way"
+                | "too"
+                | "so"
+                | "not"
+                | "never"
+                | "little"
+                | "bit"
+                | "slightly"
+                | "far"
+                | "much"
+                | "kind"
+                | "sort"
+                | "rather"
+                | "quite"
+                | "how"
+                | "no"
+                | "all"
+        );
+    let r = read_sentences(gripe, names_object)?;
+    // "the slowdown near the cup": where the gripe is, not what it is.
+    if r.sense.is_distance() && says_where(&r.cue) {
+        return None;
+    }
+    // "if anything a bit slower": a comparative asks for itself; "not high enough" says what
+    // falls short.
+    let comparative =
+        r.cue.split_whitespace().last().is_some_and(|c| {
+            c.ends_with("er") && !matches!(c, "over" | "under" | "corner" | "rather")
+        });
+    if !described || comparative || w.iter().any(|x| x == "enough") {
         return Some(r);
     }
     Some(asked_about(r))
@@ -2896,8 +3019,18 @@ fn scan(text: &str) -> Scan {
         if (a..b).any(|j| described_quantities.contains(&j)) {
             continue;
         }
-        // "heads up", "eyes up": a call for attention, not up.
+        // "heads up", "eyes up": a call for attention, not up; "top notch", "top job": praise.
         if p.text == "up" && a > 0 && is(a - 1, &["heads", "eyes"]) {
+            continue;
+        }
+        if p.text == "top"
+            && is(
+                b,
+                &[
+                    "notch", "job", "stuff", "work", "marks", "class", "quality", "drawer",
+                ],
+            )
+        {
             continue;
         }
         // "a few inches away": a measure, not the verb "inch".

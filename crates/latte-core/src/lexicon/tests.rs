@@ -1044,6 +1044,62 @@ fn words_of_attention_keep_clear_of_the_object_or_slow_down() {
 }
 
 #[test]
+fn after_praise_the_gripe_says_what_to_fix() {
+    let cases: &[(&str, bool, Sense)] = &[
+        (
+            "nice work, the only issue is you nearly clip the cup",
+            true,
+            Away,
+        ),
+        (
+            "well done, my only complaint is the tiny margin at the cup",
+            true,
+            Away,
+        ),
+        (
+            "nice work, the only issue is the dash past the cup",
+            true,
+            Slower,
+        ),
+        ("looking good, other than creeping by the cup", true, Faster),
+        ("awesome, save for the drift to the right", false, LEFT),
+        ("pretty good, one niggle: it bulges leftward", false, RIGHT),
+        (
+            "top notch, if anything a little fast overall",
+            false,
+            Slower,
+        ),
+        (
+            "beautiful, only downside is poking out at the front",
+            false,
+            BACK,
+        ),
+        (
+            "lovely pace, the downside is the path leans left",
+            false,
+            RIGHT,
+        ),
+        (
+            "looking good, other than staying so far off the cup",
+            true,
+            Toward,
+        ),
+        // A complaint is the fix already; what falls short is said as it is.
+        ("pretty good, one niggle: way too speedy", false, Slower),
+        ("excellent, one problem: not high enough", false, UP),
+        // An order after the marker, or a comparative, asks for itself.
+        (
+            "great run, if anything a bit slower next time",
+            false,
+            Slower,
+        ),
+        // "except" in an order is an exception to it, not a gripe.
+        ("go slower everywhere except near the cup", true, Slower),
+    ];
+    assert_reads(cases);
+}
+
+#[test]
 fn reports_of_the_last_run_and_feelings_about_it_ask_for_the_other_way() {
     let cases: &[(&str, bool, Sense)] = &[
         // A report of what the robot did.
