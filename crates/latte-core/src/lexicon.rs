@@ -1965,6 +1965,13 @@ fn read_sentences(text: &str, names_object: bool) -> Option<LexicalReading> {
     // "Good speed. More distance from the cup though.": when only one sentence asks for a
     // change, that one is read on its own (words of the others do not reach into it).
     let sentences = sentences(text);
+    // "see that? it swerves right": the sentence after a bare pointer is what it points at.
+    if sentences.len() > 1 && only_points(sentences[0]) {
+        let pointed = format!("{}? {}", sentences[0], sentences[1..].join(". "));
+        if let Some(r) = read_pointing(&pointed, names_object) {
+            return Some(r);
+        }
+    }
     if sentences.len() > 1 {
         // "within a hair of the cup? no, keep away": a sentence that opens with "no" corrects
         // what came before it; it is read without that "no".
@@ -2173,7 +2180,10 @@ fn read_sentence(text: &str, names_object: bool) -> Option<LexicalReading> {
         Some(m) if m.end() < text.len() => &text[m.end()..],
         _ => text,
     };
-    if let Some(r) = read_report(text, names_object).or_else(|| read_gripe(text, names_object)) {
+    if let Some(r) = read_report(text, names_object)
+        .or_else(|| read_gripe(text, names_object))
+        .or_else(|| read_pointing(text, names_object))
+    {
         return Some(r);
     }
     // "can't you go a bit higher?", "why don't you slow down", "could you not get nearer the
@@ -2363,24 +2373,162 @@ fn read_report(text: &str, names_object: bool) -> Option<LexicalReading> {
     } else {
         return None;
     };
-    // "…, give it more space", "…; it can be tighter": an order after what is reported is the
-    // request (an order opens with no subject).
-    if let Some(at) = rest.rfind([',', ';']) {
-        let after = rest[at + 1..].trim();
-        let order = words(after)
-            .first()
-            .is_some_and(|w| !SUBJECT_WORDS.contains(&w.as_str()) && w != "so");
-        if order && let Some(r) = read_sentences(after, names_object) {
-            return Some(r);
-        }
+    if let Some(r) = order_after(&rest, names_object) {
+        return Some(r);
     }
     let reported = if how { how_said(&rest) } else { rest };
-    let r = read_sentences(&reported, names_object)?;
-    // "it never comes forward enough": what falls short is said, so its reading is the fix.
-    if words(&reported).iter().any(|w| w == "enough") {
+    turned(&reported, names_object, true)
+}
+
+/// "…, give it more space", "…; it can be tighter": an order after what is reported is the
+/// request (an order opens with no subject).
+fn order_after(rest: &str, names_object: bool) -> Option<LexicalReading> {
+    let at = rest.rfind([',', ';'])?;
+    let after = rest[at + 1..].trim();
+    let order = words(after)
+        .first()
+        .is_some_and(|w| !SUBJECT_WORDS.contains(&w.as_str()) && w != "so");
+    order.then(|| read_sentences(after, names_object)).flatten()
+}
+
+/// The reading of words that say what the robot does (a report, a gripe, a remark), turned
+/// the other way when they describe it (see [`asked_about`]): a complaint is the fix already;
+/// "if anything a bit slower", a comparative, asks for itself; "it never comes forward enough"
+/// says what falls short; a noun phrase read only as where ("the slowdown near the cup":
+/// "near") gives no reading of its own.
+fn turned(said: &str, names_object: bool, described: bool) -> Option<LexicalReading> {
+    let r = read_sentences(said, names_object)?;
+    let noun_phrase = words(said)
+        .first()
+        .is_some_and(|w| is_determiner(w) || matches!(w.as_str(), "a" | "an"));
+    if noun_phrase && r.sense.is_distance() && says_where(&r.cue) {
+        return None;
+    }
+    let comparative =
+        r.cue.split_whitespace().last().is_some_and(|c| {
+            c.ends_with("er") && !matches!(c, "over" | "under" | "corner" | "rather")
+        });
+    if !described || comparative || words(said).iter().any(|x| x == "enough") {
         return Some(r);
     }
     Some(asked_about(r))
+}
+
+/// Whether words open as a description of what the robot does: a subject, a determiner, an
+/// -ing form or a word of degree ("you nearly clip the cup", "the dash past the cup",
+/// "creeping by the cup", "a little fast"), not an order ("go slower").
+fn opens_description(said: &str) -> bool {
+    let w = words(said);
+    let Some(first) = w.first().map(String::as_str) else {
+        return false;
+    };
+    SUBJECT_WORDS.contains(&first)
+        || is_determiner(first)
+        || first.ends_with("ing")
+        || matches!(
+            first,
+            "a" | "an"
+                | "your"
+                | "way"
+                | "too"
+                | "so"
+                | "not"
+                | "never"
+                | "little"
+                | "bit"
+                | "slightly"
+                | "far"
+                | "much"
+                | "kind"
+                | "sort"
+                | "rather"
+                | "quite"
+                | "how"
+                | "no"
+                | "all"
+        )
+}
+
+/// "look at it keeping miles away from the cup", "see how close it gets to the cup", "there it
+/// goes again, whizzing round the cup", "again with the lurch to the right", "it's doing that
+/// thing where it pulls to the left", "watch it clip the cup": a remark that points at what the
+/// robot is doing describes it, so the other way is wanted (an order after it is the request;
+/// "look, go left" and "watch out for the cup" point at nothing).
+fn read_pointing(text: &str, names_object: bool) -> Option<LexicalReading> {
+    let c = pointing_pattern().captures(text)?;
+    // "watch it near the cup", "watch it!": care, not pointing.
+    if let Some(verb) = c.name("verb") {
+        let verb = verb.as_str().to_ascii_lowercase();
+        if matches!(
+            verb.as_str(),
+            "near"
+                | "around"
+                | "round"
+                | "by"
+                | "at"
+                | "with"
+                | "when"
+                | "past"
+                | "on"
+                | "there"
+                | "here"
+                | "closely"
+                | "now"
+                | "please"
+                | "though"
+        ) {
+            return None;
+        }
+    }
+    let whole = c.get(0)?.as_str();
+    // The verb "watch it clip the cup" names is part of what it does.
+    let rest = match c.name("verb") {
+        Some(v) => format!("it {}", &whole[v.start()..]),
+        None => c.name("rest")?.as_str().to_string(),
+    };
+    let rest = rest.trim();
+    if words(rest).is_empty() {
+        return None;
+    }
+    if let Some(r) = order_after(rest, names_object) {
+        return Some(r);
+    }
+    // "there it goes, off to the right again": where it goes is said of it too.
+    let placed = words(rest).first().is_some_and(|w| {
+        matches!(
+            w.as_str(),
+            "off" | "up" | "down" | "over" | "out" | "away" | "back" | "forward" | "into" | "onto"
+        )
+    });
+    let (said, described) = match rest.strip_prefix("how ") {
+        Some(how) => (how_said(how), true),
+        None => (rest.to_string(), placed || opens_description(rest)),
+    };
+    described
+        .then(|| turned(&said, names_object, true))
+        .flatten()
+}
+
+/// The frames of [`read_pointing`]: what they point at is `rest` (or, after "watch it", from
+/// `verb` on).
+fn pointing_pattern() -> &'static regex::Regex {
+    static PATTERN: std::sync::OnceLock<regex::Regex> = std::sync::OnceLock::new();
+    PATTERN.get_or_init(|| {
+        regex::Regex::new(&format!(
+            r"(?i)^\s*{REMARK_OPENERS}(?:(?:oh|just|hey|ooh|wow)[,\s]+)*(?:(?:would\s+you\s+)?look(?:\s+at)?(?:\s+(?:that|this))?|see\s+(?:how\b|(?:that|this|it)\s*\?)|notice(?:\s+how)?|observe(?:\s+how)?|check\s+out(?:\s+how)?|get\s+a\s+load\s+of(?:\s+(?:that|this))?|watch\s+(?:how\b|(?:it|the\s+\w+)\s+(?P<verb>\w+))|there\s+(?:it|she|he)\s+goes(?:\s+again)?|here\s+we\s+go(?:\s+again)?|typical|classic|as\s+usual|yet\s+again|once\s+again|(?:not\s+)?(?:this\s+)?again(?:\s+with)?|it['’]?s\s+doing\s+(?:that|the|its)\s+(?:\w+\s+)?thing\s+(?:where|when))[\s,.!?:;-]*(?P<rest>.*)$"
+        ))
+        .expect("the pointing pattern is valid")
+    })
+}
+
+/// Whether a sentence only points ("see that?", "look at that!"): the next one says at what.
+fn only_points(sentence: &str) -> bool {
+    // The sentence comes without its mark ("see that?" is one only with it).
+    pointing_pattern()
+        .captures(&format!("{sentence}?"))
+        .is_some_and(|c| {
+            c.name("verb").is_none() && c.name("rest").is_some_and(|r| words(r.as_str()).is_empty())
+        })
 }
 
 /// Words of praise: what comes before a gripe ("great run, only thing is …").
@@ -2460,48 +2608,10 @@ fn read_gripe(text: &str, names_object: bool) -> Option<LexicalReading> {
         })
     }?
     .as_str();
-    let w = words(gripe);
-    let first = w.first()?.as_str();
-    let described = SUBJECT_WORDS.contains(&first)
-        || is_determiner(first)
-        || first.ends_with("ing")
-        || matches!(
-            first,
-            "a" | "an"
-                | "your"
-                | "way"
-                | "too"
-                | "so"
-                | "not"
-                | "never"
-                | "little"
-                | "bit"
-                | "slightly"
-                | "far"
-                | "much"
-                | "kind"
-                | "sort"
-                | "rather"
-                | "quite"
-                | "how"
-                | "no"
-                | "all"
-        );
-    let r = read_sentences(gripe, names_object)?;
-    // "the slowdown near the cup": where the gripe is, not what it is.
-    if r.sense.is_distance() && says_where(&r.cue) {
-        return None;
-    }
-    // "if anything a bit slower": a comparative asks for itself; "not high enough" says what
-    // falls short.
-    let comparative =
-        r.cue.split_whitespace().last().is_some_and(|c| {
-            c.ends_with("er") && !matches!(c, "over" | "under" | "corner" | "rather")
-        });
-    if !described || comparative || w.iter().any(|x| x == "enough") {
-        return Some(r);
-    }
-    Some(asked_about(r))
+    // "the slowdown near the cup", "you're hasty near the cup": a gripe read only as where
+    // says nothing of what is wrong.
+    let r = turned(gripe, names_object, opens_description(gripe))?;
+    (!(r.sense.is_distance() && says_where(&r.cue))).then_some(r)
 }
 
 /// "how close you get to the cup" as "close to the cup", "how low it dips" as "low", "how it

@@ -1044,6 +1044,27 @@ fn words_of_attention_keep_clear_of_the_object_or_slow_down() {
 }
 
 #[test]
+fn a_remark_that_points_at_what_the_robot_does_asks_for_the_other_way() {
+    let cases: &[(&str, bool, Sense)] = &[
+        ("oh look, it stays miles from the cup", true, Toward),
+        ("notice how it keeps well back from the cup", true, Toward),
+        ("just look how it zips by the cup", true, Slower),
+        ("there she goes, creeping by the cup as usual", true, Faster),
+        ("typical, it hugs the cup every time", true, Away),
+        ("oh look, it dawdles along", false, Faster),
+        ("there she goes, off to the right again", false, LEFT),
+        ("see that? it floats up", false, DOWN),
+        ("just look how it sinks down", false, UP),
+        // Orders and care are not pointing.
+        ("look, go left", false, LEFT),
+        ("watch out for the cup", true, Away),
+        ("again, slower please", false, Slower),
+        ("check out the new route, go left", false, LEFT),
+    ];
+    assert_reads(cases);
+}
+
+#[test]
 fn after_praise_the_gripe_says_what_to_fix() {
     let cases: &[(&str, bool, Sense)] = &[
         (
