@@ -2043,13 +2043,14 @@ fn read_after_call(text: &str, names_object: bool) -> Option<LexicalReading> {
     let at = text.find([',', ':', '!', ';'])?;
     let call = words(&text[..at]);
     let rest = text[at + 1..].trim_start_matches([',', ':', '!', ';', ' ']);
-    if !is_call(&call) || words(rest).is_empty() {
+    let rest_words = words(rest);
+    if !is_call(&call) || rest_words.is_empty() {
         return None;
     }
     let r = read_sentences(rest, names_object)?;
     let alarm = call.iter().any(|x| ALARMS.contains(&x.as_str()))
         || call.iter().any(|x| x == "heads" || x == "eyes");
-    let statement = words(rest).iter().take(4).any(|x| {
+    let statement = rest_words.iter().take(4).any(|x| {
         is_copula(x)
             || matches!(
                 x.as_str(),
@@ -2364,7 +2365,7 @@ fn read_report(text: &str, names_object: bool) -> Option<LexicalReading> {
     } else if let Some(c) = run_subject.captures(text) {
         (format!("it {}", c.name("rest")?.as_str()), false)
     } else if let Some(c) = feeling.captures(text) {
-        let how = c.get(0)?.as_str()[..c.name("rest")?.start()]
+        let how = text[..c.name("rest")?.start()]
             .to_ascii_lowercase()
             .contains("how");
         (c.name("rest")?.as_str().to_string(), how)
@@ -2401,7 +2402,7 @@ fn turned(said: &str, names_object: bool, described: bool) -> Option<LexicalRead
     let noun_phrase = words(said)
         .first()
         .is_some_and(|w| is_determiner(w) || matches!(w.as_str(), "a" | "an"));
-    if noun_phrase && r.sense.is_distance() && says_where(&r.cue) {
+    if noun_phrase && reads_only_where(&r) {
         return None;
     }
     let comparative =
@@ -2480,26 +2481,22 @@ fn read_pointing(text: &str, names_object: bool) -> Option<LexicalReading> {
             return None;
         }
     }
-    let whole = c.get(0)?.as_str();
     // The verb "watch it clip the cup" names is part of what it does.
     let rest = match c.name("verb") {
-        Some(v) => format!("it {}", &whole[v.start()..]),
+        Some(v) => format!("it {}", &text[v.start()..]),
         None => c.name("rest")?.as_str().to_string(),
     };
     let rest = rest.trim();
-    if words(rest).is_empty() {
-        return None;
-    }
+    let rest_words = words(rest);
+    let first = rest_words.first()?;
     if let Some(r) = order_after(rest, names_object) {
         return Some(r);
     }
     // "there it goes, off to the right again": where it goes is said of it too.
-    let placed = words(rest).first().is_some_and(|w| {
-        matches!(
-            w.as_str(),
-            "off" | "up" | "down" | "over" | "out" | "away" | "back" | "forward" | "into" | "onto"
-        )
-    });
+    let placed = matches!(
+        first.as_str(),
+        "off" | "up" | "down" | "over" | "out" | "away" | "back" | "forward" | "into" | "onto"
+    );
     let (said, described) = match rest.strip_prefix("how ") {
         Some(how) => (how_said(how), true),
         None => (rest.to_string(), placed || opens_description(rest)),
@@ -2611,7 +2608,13 @@ fn read_gripe(text: &str, names_object: bool) -> Option<LexicalReading> {
     // "the slowdown near the cup", "you're hasty near the cup": a gripe read only as where
     // says nothing of what is wrong.
     let r = turned(gripe, names_object, opens_description(gripe))?;
-    (!(r.sense.is_distance() && says_where(&r.cue))).then_some(r)
+    (!reads_only_where(&r)).then_some(r)
+}
+
+/// Whether a reading is only where something is: a distance read from a word of place alone
+/// ("near", "beside"), as speed commands say where.
+fn reads_only_where(r: &LexicalReading) -> bool {
+    r.sense.is_distance() && says_where(&r.cue)
 }
 
 /// "how close you get to the cup" as "close to the cup", "how low it dips" as "low", "how it
