@@ -232,9 +232,7 @@ impl FieldEngine {
                 opposite_similarity: y,
             }));
         }
-        // "this thing loops way round the cup" is nearest "the long way round the object":
-        // a statement of what the robot does wants the other way, as a negation does.
-        let sense = if lexicon::negated(command) != lexicon::states_what_it_does(command) {
+        let sense = if lexicon::negated(command) {
             sense.opposite()
         } else {
             *sense

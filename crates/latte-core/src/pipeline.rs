@@ -815,34 +815,7 @@ impl Pipeline {
                 // The shared lexicon reads the words first (negations, complaints, amounts);
                 // the network is given the paper's template of that reading. Only a command the
                 // lexicon cannot read goes to the network as typed, with its intent head's checks.
-                let words_read = match crate::lexicon::read(command, referred.is_some()) {
-                    Some(r) => Some(r),
-                    // "this thing loops way round the cup": a statement of what the robot does
-                    // that the table cannot read; the intent head reads what it says the robot
-                    // does, and the other way is asked for.
-                    None if crate::lexicon::states_what_it_does(command)
-                        && crate::lexicon::has_change_word(command) =>
-                    {
-                        let input = self.model_input(req, command, framed, grounding)?;
-                        model
-                            .read_intent(&input)?
-                            .map(|e| e[0])
-                            .filter(|(_, p)| *p >= MIN_INTENT_CONFIDENCE)
-                            .map(|(said, p)| crate::lexicon::LexicalReading {
-                                sense: crate::lexicon::Sense::of_effect(said.opposite()),
-                                strength: crate::lexicon::strength(command),
-                                cue: format!(
-                                    "the intent head: {}, {:.0}% sure",
-                                    said.describe(),
-                                    100.0 * p
-                                ),
-                                negated: false,
-                                stated: true,
-                            })
-                    }
-                    None => None,
-                };
-                if let Some(r) = words_read {
+                if let Some(r) = crate::lexicon::read(command, referred.is_some()) {
                     let effect = r.sense.effect(referred.is_some());
                     if effect.needs_object() && referred.is_none() {
                         warnings.push(no_object_warning(command, effect, names, grounding));
@@ -938,11 +911,6 @@ impl Pipeline {
                                 .filter(|(_, p)| *p >= MIN_INTENT_CONFIDENCE),
                             _ => None,
                         };
-                        // A statement of what the robot does: the head reads what it says the
-                        // robot does, the template (turned) what is asked.
-                        let statement = crate::lexicon::states_what_it_does(command);
-                        let model_reads =
-                            model_reads.map(|(e, p)| (if statement { e.opposite() } else { e }, p));
                         if let Some((read, p)) =
                             model_reads.filter(|(e, _)| e.contradicts(r.effect))
                         {
