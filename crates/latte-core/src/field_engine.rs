@@ -232,7 +232,9 @@ impl FieldEngine {
                 opposite_similarity: y,
             }));
         }
-        let sense = if lexicon::negated(command) {
+        // "this thing loops way round the cup" is nearest "the long way round the object":
+        // a statement of what the robot does wants the other way, as a negation does.
+        let sense = if lexicon::negated(command) != lexicon::states_what_it_does(command) {
             sense.opposite()
         } else {
             *sense

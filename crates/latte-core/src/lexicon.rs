@@ -547,6 +547,8 @@ pub const READ_ONLY: &[Phrase] = &[
     pred("rub", Toward),
     pred("collide with", Toward),
     pred("smack into", Toward),
+    // "the path smacks right into the cup".
+    pred("smack", Toward),
     pred("crash into", Toward),
     pred("run into", Toward),
     complaint("miles from", Toward),
@@ -648,6 +650,8 @@ pub const READ_ONLY: &[Phrase] = &[
     // "you're too hesitant", "you're dithering": too slow.
     rel("hesitant", Slower, false),
     rel("dither", Slower, false),
+    // "the bot stalls beside the cup": all but stops.
+    rel("stall", Slower, false),
     // "it drags", "the part by the cup is dragging": a complaint about slowness.
     complaint("drag", Faster),
     // "it lags behind": at the back, so forward.
@@ -1597,8 +1601,16 @@ fn word_forms(word: &str) -> Vec<String> {
 pub fn read(text: &str, names_object: bool) -> Option<LexicalReading> {
     // WordNet's words only for a command latte would otherwise refuse: one it reads some other
     // way (by the intent head or the similarity guess) is not read anew.
-    read_table(text, names_object)
-        .or_else(|| (!has_change_word(text)).then(|| read_by_synonyms(text, names_object))?)
+    read_table(text, names_object).or_else(|| {
+        if has_change_word(text) {
+            return None;
+        }
+        // "the bot scoots by the cup": the swapped words ("the bot dash by …") lose the
+        // verb's ending, so a statement is turned once here, on what was typed.
+        let turned = statement(text) == Some(false);
+        let r = reading_no_statement(|| read_by_synonyms(text, names_object))?;
+        Some(if turned { turn(r, text, true) } else { r })
+    })
 }
 
 /// [`read`] with the table's words alone.
@@ -2184,6 +2196,7 @@ fn read_sentence(text: &str, names_object: bool) -> Option<LexicalReading> {
     if let Some(r) = read_report(text, names_object)
         .or_else(|| read_gripe(text, names_object))
         .or_else(|| read_pointing(text, names_object))
+        .or_else(|| read_statement(text, names_object))
     {
         return Some(r);
     }
@@ -2405,14 +2418,33 @@ fn turned(said: &str, names_object: bool, described: bool) -> Option<LexicalRead
     if noun_phrase && reads_only_where(&r) {
         return None;
     }
-    let comparative =
-        r.cue.split_whitespace().last().is_some_and(|c| {
-            c.ends_with("er") && !matches!(c, "over" | "under" | "corner" | "rather")
-        });
+    Some(turn(r, said, described))
+}
+
+/// A reading of `said` turned the other way when the words describe what the robot does (see
+/// [`turned`]).
+fn turn(r: LexicalReading, said: &str, described: bool) -> LexicalReading {
+    let comparative = r.cue.split_whitespace().last().is_some_and(is_comparative);
     if !described || comparative || words(said).iter().any(|x| x == "enough") {
-        return Some(r);
+        return r;
     }
-    Some(asked_about(r))
+    asked_about(r)
+}
+
+/// Words in -er that are no comparative: verbs of motion ("it dithers near the cup", "the
+/// drone hovers"), places and time.
+const NOT_COMPARATIVES: &[&str] = &[
+    "over", "under", "corner", "rather", "dither", "forever", "linger", "loiter", "smother",
+    "temper", "hover", "wander", "meander", "saunter", "totter", "falter", "teeter", "scamper",
+    "clamber", "lumber", "slither", "steer", "veer", "stagger", "flutter", "quiver", "waver",
+    "tower", "order", "enter", "after", "never", "ever", "other", "either", "neither", "together",
+    "border", "center", "centre", "counter", "quarter", "meter", "metre", "cover", "hither",
+];
+
+/// Whether the last word of a cue is a comparative ("slower", "closer", "further"): it asks
+/// for itself, however it is said.
+fn is_comparative(word: &str) -> bool {
+    word.ends_with("er") && !NOT_COMPARATIVES.contains(&word)
 }
 
 /// Whether words open as a description of what the robot does: a subject, a determiner, an
@@ -2516,6 +2548,224 @@ fn pointing_pattern() -> &'static regex::Regex {
         ))
         .expect("the pointing pattern is valid")
     })
+}
+
+/// Nouns for the robot, its parts and its path as the subject of a statement ("the bot
+/// drifts right", "this thing crawls", "the end effector nearly hit the cup").
+const ROBOT_NOUNS: &[&str] = &[
+    "robot",
+    "bot",
+    "arm",
+    "gripper",
+    "tool",
+    "drone",
+    "effector",
+    "manipulator",
+    "machine",
+    "thing",
+    "rover",
+    "cart",
+    "vehicle",
+    "platform",
+    "path",
+    "route",
+    "trajectory",
+    "motion",
+    "course",
+    "line",
+];
+
+/// Adverbs between a subject and its verb ("it always swings wide", "you just race past").
+const VERB_ADVERBS: &[&str] = &[
+    "always",
+    "never",
+    "just",
+    "still",
+    "constantly",
+    "really",
+    "totally",
+    "basically",
+    "nearly",
+    "almost",
+    "practically",
+    "virtually",
+    "simply",
+    "often",
+    "usually",
+    "again",
+    "even",
+    "also",
+    "somehow",
+    "kinda",
+    "kind",
+    "sort",
+    "of",
+    "literally",
+    "actually",
+    "then",
+];
+
+/// Verbs after a subject that ask, wish, foretell or state rather than say what the robot
+/// does ("it should go left", "you need to slow down", "it will hit the cup", "it is close"):
+/// [`describes`] reads copulas, the requests are orders.
+const NOT_DOING: &[&str] = &[
+    "is", "are", "was", "were", "be", "been", "am", "seems", "seem", "looks", "look", "feels",
+    "feel", "appears", "sounds", "can", "could", "should", "would", "will", "must", "might", "may",
+    "shall", "ought", "need", "needs", "needed", "has", "have", "had", "want", "wants", "wanted",
+    "gotta", "better", "cant", "cannot", "couldnt", "shouldnt", "wont", "wouldnt", "mustnt",
+    "hasnt", "havent", "isnt", "arent", "wasnt", "werent", "please", "too", "so", "and", "or",
+    "but", "not",
+];
+
+/// Verbs that after "you" still give an order ("you stay close to the cup", "you go left").
+const ORDER_VERBS: &[&str] = &[
+    "stay", "keep", "remain", "hold", "go", "move", "get", "come", "try", "take", "give", "make",
+    "let", "leave", "put", "bring", "shift", "slow", "speed", "turn", "head", "aim", "steer",
+    "back", "pull", "push", "lower", "raise", "lift", "drop", "avoid", "approach", "stop", "start",
+    "use", "pass", "do",
+];
+
+/// Past forms without -ed ("it swung wide of the cup", "the bot rose up").
+const IRREGULAR_PAST: &[&str] = &[
+    "went", "ran", "flew", "shot", "swung", "slid", "sped", "tore", "rose", "sank", "fell", "hung",
+    "sat", "stuck", "took", "came", "kept", "crept", "drove", "got", "gave", "made", "held",
+    "swept", "bent", "dove", "drew", "spun", "struck", "hit", "cut", "stood", "strode",
+];
+
+thread_local! {
+    /// Set while a statement is read again as its words alone (see [`read_statement`]).
+    static READING_STATEMENT: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+/// `read` with statements read as their words alone: what [`read_statement`] turns is read
+/// once, not again on the way in.
+fn reading_no_statement<T>(read: impl FnOnce() -> T) -> T {
+    struct Restore(bool);
+    impl Drop for Restore {
+        fn drop(&mut self) {
+            READING_STATEMENT.set(self.0);
+        }
+    }
+    let _restore = Restore(READING_STATEMENT.replace(true));
+    read()
+}
+
+/// Whether a command opens with a statement of what the robot does: a subject that is the
+/// robot, its part or its path ("it", "you", "the bot", "this thing", "the end effector"), and
+/// a finite verb that is not "be", a modal or a wish ("swings", "veer", "drooped", "doesn't").
+pub fn states_what_it_does(text: &str) -> bool {
+    statement(text).is_some()
+}
+
+/// Whether [`states_what_it_does`], and then whether the statement denies its verb ("it
+/// doesn't slow down at the cup", "you never go left").
+fn statement(text: &str) -> Option<bool> {
+    let w = words(text);
+    let mut k = 0;
+    while k < w.len()
+        && matches!(
+            w[k].as_str(),
+            "ok" | "okay"
+                | "well"
+                | "so"
+                | "hmm"
+                | "honestly"
+                | "seriously"
+                | "man"
+                | "and"
+                | "but"
+                | "ugh"
+                | "frankly"
+                | "oh"
+                | "yeah"
+                | "now"
+        )
+    {
+        k += 1;
+    }
+    let first = w.get(k)?;
+    let person = match first.as_str() {
+        "it" => 3,
+        "you" | "we" => 2,
+        x if is_determiner(x) => {
+            // "the robot", "the end effector", "this whole thing": a noun within three words.
+            let noun =
+                (k + 1..(k + 4).min(w.len())).find(|&j| ROBOT_NOUNS.contains(&w[j].as_str()))?;
+            k = noun;
+            3
+        }
+        _ => return None,
+    };
+    k += 1;
+    let mut denied = false;
+    let before_adverbs = k;
+    while k < w.len() && VERB_ADVERBS.contains(&w[k].as_str()) {
+        denied |= w[k] == "never";
+        k += 1;
+    }
+    let habit = k > before_adverbs;
+    let verb = w.get(k).map(String::as_str)?;
+    if NOT_DOING.contains(&verb) || !verb.chars().all(|c| c.is_ascii_alphabetic()) {
+        return None;
+    }
+    denied |= matches!(verb, "doesnt" | "didnt" | "dont");
+    let finite = matches!(verb, "does" | "doesnt" | "did" | "didnt")
+        || (person == 2 && matches!(verb, "do" | "dont"))
+        || IRREGULAR_PAST.contains(&verb)
+        || (verb.len() > 3 && verb.ends_with("ed"))
+        || (person == 3
+            && verb.len() > 2
+            && verb.ends_with('s')
+            && !verb.ends_with("ss")
+            && !verb.ends_with("us"))
+        // "you veer right", "you always stay miles off": a verb after "you", but not one
+        // that orders as well ("you stay close to the cup" is an order) unless an adverb says
+        // it is what the robot does ("you keep edging right" too).
+        || (person == 2
+            && !SIDES.iter().any(|(side, _)| *side == verb)
+            && !verb.ends_with("ly")
+            && (habit
+                || !ORDER_VERBS.contains(&verb)
+                || (verb == "keep" && w.get(k + 1).is_some_and(|x| x.ends_with("ing")))));
+    finite.then_some(denied)
+}
+
+/// "it swings wide of the cup", "you race past the cup", "the bot drifts right", "this thing
+/// dithers", "the arm drooped": a statement of what the robot does ([`states_what_it_does`])
+/// says so for every sense, and the other way is wanted — as [`describes`] reads "it is
+/// close" — unless an order follows it ("it slid right, so go left"), which is the request. A
+/// comparative or a complaint ("you go slower", "it takes forever") is read as it is (see
+/// [`turn`]), and so is a denial the words already read as what is missing ("it doesn't slow
+/// down at the cup": slower).
+fn read_statement(text: &str, names_object: bool) -> Option<LexicalReading> {
+    if READING_STATEMENT.get() {
+        return None;
+    }
+    let denied = statement(text)?;
+    if let Some(at) = text.rfind([',', ';']) {
+        let after = words(&text[at + 1..]);
+        let start = after
+            .iter()
+            .position(|x| {
+                !matches!(
+                    x.as_str(),
+                    "so" | "then" | "and" | "just" | "now" | "please"
+                )
+            })
+            .unwrap_or(after.len());
+        let ordered = after
+            .get(start)
+            .is_some_and(|x| !SUBJECT_WORDS.contains(&x.as_str()));
+        if ordered && let Some(r) = read_sentences(&after[start..].join(" "), names_object) {
+            return Some(r);
+        }
+    }
+    let r = reading_no_statement(|| read_sentences(text, names_object))?;
+    // The words of a denial are read as what is missing ("slow down"), which is the request.
+    if denied || r.negated {
+        return Some(r);
+    }
+    Some(turn(r, text, true))
 }
 
 /// Whether a sentence only points ("see that?", "look at that!"): the next one says at what.

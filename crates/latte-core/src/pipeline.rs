@@ -911,6 +911,11 @@ impl Pipeline {
                                 .filter(|(_, p)| *p >= MIN_INTENT_CONFIDENCE),
                             _ => None,
                         };
+                        // A statement of what the robot does: the head reads what it says the
+                        // robot does, the template (turned) what is asked.
+                        let statement = crate::lexicon::states_what_it_does(command);
+                        let model_reads =
+                            model_reads.map(|(e, p)| (if statement { e.opposite() } else { e }, p));
                         if let Some((read, p)) =
                             model_reads.filter(|(e, _)| e.contradicts(r.effect))
                         {

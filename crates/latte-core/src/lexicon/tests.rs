@@ -1590,3 +1590,39 @@ fn the_synonym_backoff_skips_things_possessed_predictions_and_distance_without_a
     // A request with "will you" still reads.
     assert_reads(&[("will you slog a little", false, Slower)]);
 }
+
+#[test]
+fn a_statement_of_what_the_robot_does_asks_for_the_other_way() {
+    let cases: &[(&str, bool, Sense)] = &[
+        ("this thing crowds the cup", true, Away),
+        ("the tool knocks into the cup", true, Away),
+        ("the bot hurries by the cup", true, Slower),
+        ("this thing dithers near the cup", true, Faster),
+        ("the bot stalls beside the cup", true, Faster),
+        ("the bot speeds along", false, Slower),
+        ("this thing plods", false, Faster),
+        ("the bot tilts rightwards", false, LEFT),
+        ("it holds back", false, FRONT),
+        ("the trajectory advances toward the front", false, BACK),
+        ("the bot ducks down", false, UP),
+        ("this thing went up high", false, DOWN),
+        ("it ascends", false, DOWN),
+        // A denial is read as what is missing.
+        ("it doesn't slow down at the cup", true, Slower),
+        ("the bot doesn't go near the cup", true, Toward),
+        ("it doesn't move left", false, LEFT),
+        // An order after the statement is the request; orders, wishes and comparatives are
+        // read as they are.
+        ("the trajectory swerved right, so go left", false, LEFT),
+        ("it should go left", false, LEFT),
+        ("you need to slow down near the cup", true, Slower),
+        ("it goes slower near the cup", true, Slower),
+        ("the robot will hit the cup", true, Away),
+        ("go up high", false, UP),
+    ];
+    assert_reads(cases);
+    assert!(states_what_it_does("the end effector nearly hit the cup"));
+    assert!(!states_what_it_does("the cup is fragile"));
+    assert!(!states_what_it_does("it should go left"));
+    assert!(!is_comparative("dither") && is_comparative("slower"));
+}
