@@ -1607,9 +1607,12 @@ pub fn read(text: &str, names_object: bool) -> Option<LexicalReading> {
         }
         // "the bot scoots by the cup": the swapped words ("the bot dash by …") lose the
         // verb's ending, so a statement is turned once here, on what was typed.
-        let turned = statement(text) == Some(false);
         let r = reading_no_statement(|| read_by_synonyms(text, names_object))?;
-        Some(if turned { turn(r, text, true) } else { r })
+        Some(if statement(text) == Some(false) {
+            turn(r, text, true)
+        } else {
+            r
+        })
     })
 }
 
@@ -2331,9 +2334,27 @@ fn read_sentence(text: &str, names_object: bool) -> Option<LexicalReading> {
     read_clause(text, names_object)
 }
 
-/// Words that may open a remark before a report or a feeling ("honestly, last run …").
-const REMARK_OPENERS: &str =
-    r"(?:(?:ok|okay|well|so|hmm|honestly|seriously|man|look|and|but|ugh|frankly)[,\s]+)*";
+/// Words that may open a remark before a report, a feeling or a statement ("honestly, last
+/// run …", "ok so it drifts right").
+const REMARK_OPENER_WORDS: &[&str] = &[
+    "ok",
+    "okay",
+    "well",
+    "so",
+    "hmm",
+    "honestly",
+    "seriously",
+    "man",
+    "and",
+    "but",
+    "ugh",
+    "frankly",
+];
+
+/// [`REMARK_OPENER_WORDS`] (and "look") as a pattern, each with its comma or space.
+fn remark_openers() -> String {
+    format!(r"(?:(?:{}|look)[,\s]+)*", REMARK_OPENER_WORDS.join("|"))
+}
 
 /// Runs, passes and tries: what a report of the last one is about.
 const RUNS: &str = r"(?:runs?|go|goes|pass|passes|attempts?|loops?|laps?|tries|try|cycles?|demos?|trials?|tests?|takes?|sessions?|rounds?|sweeps?|passage|outing)";
@@ -2352,20 +2373,21 @@ fn read_report(text: &str, names_object: bool) -> Option<LexicalReading> {
     static PATTERNS: std::sync::OnceLock<[regex::Regex; 5]> = std::sync::OnceLock::new();
     let [dated, run_subject, feeling, watching, gerund] = PATTERNS.get_or_init(|| {
         let re = |p: String| regex::Regex::new(&p).expect("the report patterns are valid");
+        let remark_openers = remark_openers();
         let connector = r"(?:(?:by|at|with|about|of)\s+)?(?:how|when|whenever|that|every\s+time|each\s+time|to\s+see|seeing|watching)";
         [
             // "earlier you …", "last run it …", "on the previous pass you …".
             re(format!(
-                r"(?i)^\s*{REMARK_OPENERS}(?:earlier(?:\s+on)?|just\s+now|before|yesterday|today|last\s+time|the\s+other\s+day|this\s+(?:morning|afternoon|evening)|(?:last|yesterday['’]?s|today['’]?s|this\s+morning['’]?s)\s+{RUNS}|(?:on|in|during|for|over)\s+(?:the|that|this|my|our|your|yesterday['’]?s|today['’]?s)\s+(?:{BEFORE_NOW}\s+)?{RUNS}(?:\s+before)?)[,\s]+(?P<rest>(?:you|it|we|they|the\s+\w+)\b.*)$"
+                r"(?i)^\s*{remark_openers}(?:earlier(?:\s+on)?|just\s+now|before|yesterday|today|last\s+time|the\s+other\s+day|this\s+(?:morning|afternoon|evening)|(?:last|yesterday['’]?s|today['’]?s|this\s+morning['’]?s)\s+{RUNS}|(?:on|in|during|for|over)\s+(?:the|that|this|my|our|your|yesterday['’]?s|today['’]?s)\s+(?:{BEFORE_NOW}\s+)?{RUNS}(?:\s+before)?)[,\s]+(?P<rest>(?:you|it|we|they|the\s+\w+)\b.*)$"
             )),
             // "the previous pass zipped by the cup", "yesterday's run scraped by the cup".
             re(format!(
-                r"(?i)^\s*{REMARK_OPENERS}(?:(?:the|that|this|my|our|your)\s+(?:very\s+)?{BEFORE_NOW}\s+(?:one|{RUNS})|(?:yesterday['’]?s|today['’]?s|this\s+morning['’]?s)\s+{RUNS}|(?:the|that)\s+(?:demo|trial|test)|(?:the|that)\s+{RUNS}\s+before)\s+(?P<rest>(?:was|were|felt|looked|seemed|went|got|came|had|gave|kept|stayed|crept|flew|shot|ran|drove|swung|slid|sped|tore|rose|sank|fell|hung|sat|stuck|took|made|\w+ed)\b.*)$"
+                r"(?i)^\s*{remark_openers}(?:(?:the|that|this|my|our|your)\s+(?:very\s+)?{BEFORE_NOW}\s+(?:one|{RUNS})|(?:yesterday['’]?s|today['’]?s|this\s+morning['’]?s)\s+{RUNS}|(?:the|that)\s+(?:demo|trial|test)|(?:the|that)\s+{RUNS}\s+before)\s+(?P<rest>(?:was|were|felt|looked|seemed|went|got|came|had|gave|kept|stayed|crept|flew|shot|ran|drove|swung|slid|sped|tore|rose|sank|fell|hung|sat|stuck|took|made|\w+ed)\b.*)$"
             )),
             // "i'm nervous when you …", "it makes me anxious how …", "it bugs me that …",
             // "it's unnerving how …", "i hate watching you …", "i cringe at how …".
             re(format!(
-                r"(?i)^\s*{REMARK_OPENERS}(?:(?:i|we)(?:['’]m|\s+am|['’]re|\s+are|\s+was|\s+were|\s+get|\s+got|\s+feel|\s+felt|\s+always\s+get)?\s+(?:so\s+|really\s+|a\s+bit\s+|getting\s+|always\s+|kind\s+of\s+)?(?:nervous|anxious|scared|afraid|worried|uneasy|unhappy|annoyed|irritated|bothered|stressed|tense|uncomfortable|frustrated|impatient|restless|bored|fed\s+up|sick\s+of\s+it|on\s+edge|jumpy|hate(?:\s+it)?|dislike|cringe|wince|flinch|groan|shudder|panic|worry|despair|can['’]?t\s+stand|cannot\s+stand|can['’]?t\s+bear|don['’]?t\s+like|do\s+not\s+like|not\s+happy|hold\s+my\s+breath|tense\s+up)|it(?:['’]s|\s+is|\s+was)\s+(?:so\s+|really\s+|a\s+bit\s+|kind\s+of\s+|pretty\s+|quite\s+)?(?:irritating|annoying|unnerving|stressful|tiresome|painful|frustrating|scary|frightening|nerve[-\s]?(?:racking|wracking)|worrying|alarming|boring|tedious|maddening|uncomfortable|awkward|worrisome|disturbing|upsetting|exhausting|agonising|agonizing|excruciating|infuriating)|it\s+(?:really\s+|always\s+)?(?:irritate[sd]|annoy(?:s|ed)|bug(?:s|ged)|bother(?:s|ed)|worr(?:ies|ied)|scare[sd]|frighten(?:s|ed)|unnerve[sd]|stress(?:es|ed)|frustrate[sd]|upset(?:s)?|freak(?:s|ed)|drives|drove|puts|put|makes|made|gets|got|unsettle[sd]|alarm(?:s|ed)|bore[sd])\s+me(?:\s+(?:out|nuts|crazy|mad|up\s+the\s+wall|on\s+edge|nervous|anxious|uneasy|sick|tense|jumpy|impatient|restless))?)\s+{connector}\b[,\s]*(?P<rest>.+)$"
+                r"(?i)^\s*{remark_openers}(?:(?:i|we)(?:['’]m|\s+am|['’]re|\s+are|\s+was|\s+were|\s+get|\s+got|\s+feel|\s+felt|\s+always\s+get)?\s+(?:so\s+|really\s+|a\s+bit\s+|getting\s+|always\s+|kind\s+of\s+)?(?:nervous|anxious|scared|afraid|worried|uneasy|unhappy|annoyed|irritated|bothered|stressed|tense|uncomfortable|frustrated|impatient|restless|bored|fed\s+up|sick\s+of\s+it|on\s+edge|jumpy|hate(?:\s+it)?|dislike|cringe|wince|flinch|groan|shudder|panic|worry|despair|can['’]?t\s+stand|cannot\s+stand|can['’]?t\s+bear|don['’]?t\s+like|do\s+not\s+like|not\s+happy|hold\s+my\s+breath|tense\s+up)|it(?:['’]s|\s+is|\s+was)\s+(?:so\s+|really\s+|a\s+bit\s+|kind\s+of\s+|pretty\s+|quite\s+)?(?:irritating|annoying|unnerving|stressful|tiresome|painful|frustrating|scary|frightening|nerve[-\s]?(?:racking|wracking)|worrying|alarming|boring|tedious|maddening|uncomfortable|awkward|worrisome|disturbing|upsetting|exhausting|agonising|agonizing|excruciating|infuriating)|it\s+(?:really\s+|always\s+)?(?:irritate[sd]|annoy(?:s|ed)|bug(?:s|ged)|bother(?:s|ed)|worr(?:ies|ied)|scare[sd]|frighten(?:s|ed)|unnerve[sd]|stress(?:es|ed)|frustrate[sd]|upset(?:s)?|freak(?:s|ed)|drives|drove|puts|put|makes|made|gets|got|unsettle[sd]|alarm(?:s|ed)|bore[sd])\s+me(?:\s+(?:out|nuts|crazy|mad|up\s+the\s+wall|on\s+edge|nervous|anxious|uneasy|sick|tense|jumpy|impatient|restless))?)\s+{connector}\b[,\s]*(?P<rest>.+)$"
             )),
             // "watching you race around the cup gives me chills".
             re(r"(?i)^\s*(?:watching|seeing)\s+(?P<rest>(?:you|it|the\s+\w+)\s+.+?)\s+(?:gives|makes|is|scares|stresses|drives|freaks|puts|bores|worries|bugs|annoys|unnerves)\b.*$".to_string()),
@@ -2543,8 +2565,9 @@ fn read_pointing(text: &str, names_object: bool) -> Option<LexicalReading> {
 fn pointing_pattern() -> &'static regex::Regex {
     static PATTERN: std::sync::OnceLock<regex::Regex> = std::sync::OnceLock::new();
     PATTERN.get_or_init(|| {
+        let remark_openers = remark_openers();
         regex::Regex::new(&format!(
-            r"(?i)^\s*{REMARK_OPENERS}(?:(?:oh|just|hey|ooh|wow)[,\s]+)*(?:(?:would\s+you\s+)?look(?:\s+at)?(?:\s+(?:that|this))?|see\s+(?:how\b|(?:that|this|it)\s*\?)|notice(?:\s+how)?|observe(?:\s+how)?|check\s+out(?:\s+how)?|get\s+a\s+load\s+of(?:\s+(?:that|this))?|watch\s+(?:how\b|(?:it|the\s+\w+)\s+(?P<verb>\w+))|there\s+(?:it|she|he)\s+goes(?:\s+again)?|here\s+we\s+go(?:\s+again)?|typical|classic|as\s+usual|yet\s+again|once\s+again|(?:not\s+)?(?:this\s+)?again(?:\s+with)?|it['’]?s\s+doing\s+(?:that|the|its)\s+(?:\w+\s+)?thing\s+(?:where|when))[\s,.!?:;-]*(?P<rest>.*)$"
+            r"(?i)^\s*{remark_openers}(?:(?:oh|just|hey|ooh|wow)[,\s]+)*(?:(?:would\s+you\s+)?look(?:\s+at)?(?:\s+(?:that|this))?|see\s+(?:how\b|(?:that|this|it)\s*\?)|notice(?:\s+how)?|observe(?:\s+how)?|check\s+out(?:\s+how)?|get\s+a\s+load\s+of(?:\s+(?:that|this))?|watch\s+(?:how\b|(?:it|the\s+\w+)\s+(?P<verb>\w+))|there\s+(?:it|she|he)\s+goes(?:\s+again)?|here\s+we\s+go(?:\s+again)?|typical|classic|as\s+usual|yet\s+again|once\s+again|(?:not\s+)?(?:this\s+)?again(?:\s+with)?|it['’]?s\s+doing\s+(?:that|the|its)\s+(?:\w+\s+)?thing\s+(?:where|when))[\s,.!?:;-]*(?P<rest>.*)$"
         ))
         .expect("the pointing pattern is valid")
     })
@@ -2663,23 +2686,8 @@ fn statement(text: &str) -> Option<bool> {
     let w = words(text);
     let mut k = 0;
     while k < w.len()
-        && matches!(
-            w[k].as_str(),
-            "ok" | "okay"
-                | "well"
-                | "so"
-                | "hmm"
-                | "honestly"
-                | "seriously"
-                | "man"
-                | "and"
-                | "but"
-                | "ugh"
-                | "frankly"
-                | "oh"
-                | "yeah"
-                | "now"
-        )
+        && (REMARK_OPENER_WORDS.contains(&w[k].as_str())
+            || matches!(w[k].as_str(), "oh" | "yeah" | "now"))
     {
         k += 1;
     }
