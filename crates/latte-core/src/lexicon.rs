@@ -1489,6 +1489,7 @@ struct Stemmed {
     lean_verbs: Vec<String>,
     disliked: Vec<String>,
     passing_negation: Vec<String>,
+    wish_frames: Vec<String>,
 }
 
 fn stemmed() -> &'static Stemmed {
@@ -1502,6 +1503,7 @@ fn stemmed() -> &'static Stemmed {
         lean_verbs: stem_list(LEAN_VERBS),
         disliked: stem_list(DISLIKED),
         passing_negation: stem_list(PASSING_NEGATION),
+        wish_frames: stem_list(WISH_FRAMES),
     })
 }
 
@@ -1608,7 +1610,7 @@ pub fn read(text: &str, names_object: bool) -> Option<LexicalReading> {
         // "the bot scoots by the cup": the swapped words ("the bot dash by …") lose the
         // verb's ending, so a statement is turned once here, on what was typed.
         let r = reading_no_statement(|| read_by_synonyms(text, names_object))?;
-        Some(if statement(text) == Some(false) {
+        Some(if statement_anywhere(text) == Some(false) {
             turn(r, text, true)
         } else {
             r
@@ -2200,6 +2202,7 @@ fn read_sentence(text: &str, names_object: bool) -> Option<LexicalReading> {
         .or_else(|| read_gripe(text, names_object))
         .or_else(|| read_pointing(text, names_object))
         .or_else(|| read_statement(text, names_object))
+        .or_else(|| read_framed_statement(text, names_object))
     {
         return Some(r);
     }
@@ -2675,9 +2678,10 @@ fn reading_no_statement<T>(read: impl FnOnce() -> T) -> T {
 
 /// Whether a command opens with a statement of what the robot does: a subject that is the
 /// robot, its part or its path ("it", "you", "the bot", "this thing", "the end effector"), and
-/// a finite verb that is not "be", a modal or a wish ("swings", "veer", "drooped", "doesn't").
+/// a finite verb that is not "be", a modal or a wish ("swings", "veer", "drooped", "doesn't"),
+/// or such a statement after a frame that asks for nothing ("funny how it drifts right").
 pub fn states_what_it_does(text: &str) -> bool {
-    statement(text).is_some()
+    statement_anywhere(text).is_some()
 }
 
 /// Whether [`states_what_it_does`], and then whether the statement denies its verb ("it
@@ -2696,9 +2700,11 @@ fn statement(text: &str) -> Option<bool> {
         "it" => 3,
         "you" | "we" => 2,
         x if is_determiner(x) => {
-            // "the robot", "the end effector", "this whole thing": a noun within three words.
-            let noun =
-                (k + 1..(k + 4).min(w.len())).find(|&j| ROBOT_NOUNS.contains(&w[j].as_str()))?;
+            // "the robot", "the end effector", "this whole thing": a noun within three words,
+            // before another determiner ("the plan: the tool crawls" has no such subject).
+            let noun = (k + 1..(k + 4).min(w.len()))
+                .take_while(|&j| !is_determiner(&w[j]))
+                .find(|&j| ROBOT_NOUNS.contains(&w[j].as_str()))?;
             k = noun;
             3
         }
@@ -2774,6 +2780,106 @@ fn read_statement(text: &str, names_object: bool) -> Option<LexicalReading> {
         return Some(r);
     }
     Some(turn(r, text, true))
+}
+
+/// "i noticed that it swings way out around the cup", "for what it's worth, the arm droops",
+/// "funny how the drone climbs": a statement of what the robot does after a frame that asks
+/// for nothing (no word for a change, no request or condition: not "make sure that it stays
+/// left", "when you pass the cup, …") is read as the statement alone ([`read_statement`]).
+fn read_framed_statement(text: &str, names_object: bool) -> Option<LexicalReading> {
+    if READING_STATEMENT.get() {
+        return None;
+    }
+    let at = framed_statement_at(text)?;
+    read_statement(&text[at..], names_object)
+}
+
+/// Words of a frame that wishes ("ideally, …", "in a perfect world, …", "the goal is that
+/// …"): the statement after it is what should happen, read as it is.
+const WISH_FRAMES: &[&str] = &[
+    "ideally",
+    "hopefully",
+    "preferably",
+    "perfect",
+    "best",
+    "goal",
+    "plan",
+    "dream",
+    "aim",
+    "target",
+    "idea",
+];
+
+/// Orders for a result, first in a frame before "that" ("check that it stays left").
+const RESULT_ORDERS: &[&str] = &[
+    "see", "check", "double", "mind", "verify", "confirm", "watch",
+];
+
+/// Where a statement after a frame that asks for nothing starts (see
+/// [`read_framed_statement`]).
+fn framed_statement_at(text: &str) -> Option<usize> {
+    static SPLIT: std::sync::OnceLock<regex::Regex> = std::sync::OnceLock::new();
+    let split = SPLIT.get_or_init(|| {
+        regex::Regex::new(r"(?i)(?:[,:;]|\s[-–—]+\s*|\b(?:that|how|the\s+way|when|whenever)\b)\s*")
+            .expect("the frame pattern is valid")
+    });
+    split.find_iter(text).find_map(|m| {
+        let before = words(&text[..m.start()]);
+        // "i can tell that …", "you can see that …" say what is seen; "can you …" asks.
+        let request = |k: usize| {
+            let sees = before
+                .get(k + 1)
+                .is_some_and(|w| matches!(w.as_str(), "see" | "tell" | "notice"));
+            REQUESTS.contains(&before[k].as_str())
+                && !(matches!(before[k].as_str(), "can" | "could")
+                    && k > 0
+                    && (matches!(before[k - 1].as_str(), "i" | "we")
+                        || (before[k - 1] == "you" && sees)))
+        };
+        // "ideally, it drifts left": a frame that wishes says what should happen.
+        let wishes = stems(&before)
+            .iter()
+            .any(|x| stemmed().wish_frames.contains(x));
+        // "see that it rises", "just check that you keep left": an order for a result (not
+        // "i can see that …", which reports, nor "see how …", which points).
+        let orders_result = m.as_str().trim().eq_ignore_ascii_case("that")
+            && before
+                .iter()
+                .find(|w| {
+                    !matches!(
+                        w.as_str(),
+                        "please" | "just" | "and" | "so" | "now" | "then"
+                    )
+                })
+                .is_some_and(|w| RESULT_ORDERS.contains(&w.as_str()));
+        let asks = before.is_empty()
+            || wishes
+            || orders_result
+            || (0..before.len()).any(request)
+            || before.ends_with(&["see".to_string(), "to".to_string(), "it".to_string()])
+            || frame_has_change(&before)
+            || reading_no_statement(|| read_sentences(&text[..m.start()], true)).is_some();
+        (!asks && statement(&text[m.end()..]).is_some()).then_some(m.end())
+    })
+}
+
+/// Whether the words of a frame hold a word for a change ("a snail's pace, that's how it
+/// moves" asks for the pace, even where the table cannot read it). Not counted: "enough", which
+/// says how much of a change ("oddly enough, …"), and in a frame that says how often ("every
+/// time it runs, …", "each time i watch, …") its "time" and a verb of going alone.
+fn frame_has_change(frame: &[String]) -> bool {
+    let how_often =
+        |k: usize| frame[k] == "time" && k > 0 && matches!(frame[k - 1].as_str(), "every" | "each");
+    let often = (0..frame.len()).any(how_often);
+    (0..frame.len()).any(|k| {
+        let going = often && SPEED_VERBS.contains(&stems(&[frame[k].clone()])[0].as_str());
+        !how_often(k) && !going && frame[k] != "enough" && is_change_word(&frame[k])
+    })
+}
+
+/// [`statement`] at the start of a command or after a frame that asks for nothing.
+fn statement_anywhere(text: &str) -> Option<bool> {
+    statement(text).or_else(|| framed_statement_at(text).and_then(|at| statement(&text[at..])))
 }
 
 /// Whether a sentence only points ("see that?", "look at that!"): the next one says at what.

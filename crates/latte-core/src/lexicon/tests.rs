@@ -1626,3 +1626,78 @@ fn a_statement_of_what_the_robot_does_asks_for_the_other_way() {
     assert!(!states_what_it_does("it should go left"));
     assert!(!is_comparative("dither") && is_comparative("slower"));
 }
+
+#[test]
+fn a_statement_after_a_frame_that_asks_nothing_asks_for_the_other_way() {
+    let cases: &[(&str, bool, Sense)] = &[
+        ("mate, this thing avoids the cup by a mile", true, Toward),
+        ("it's obvious that the bot clips the cup", true, Away),
+        ("i can tell that the bot hustles past the cup", true, Slower),
+        ("mate, this thing dithers near the cup", true, Faster),
+        (
+            "every time i watch, the tool hurries everything",
+            false,
+            Slower,
+        ),
+        ("you know, this thing plods", false, Faster),
+        ("interesting how the trajectory swerves right", false, LEFT),
+        ("i can tell that the bot falls back", false, FRONT),
+        ("note: the trajectory peaks way up", false, DOWN),
+        // Frames that ask, or a change before the split, are read as they are.
+        ("make sure that it stays away from the cup", true, Away),
+        ("see to it that the arm goes left", false, LEFT),
+        ("when you pass the cup, it should slow down", true, Slower),
+        ("go left, the arm drifts right", false, LEFT),
+        // A frame that wishes says what should happen.
+        ("ideally, the bot drifts left", false, LEFT),
+        (
+            "the goal is that the tool keeps away from the cup",
+            true,
+            Away,
+        ),
+        (
+            "in a perfect world, this thing tiptoes by the cup",
+            true,
+            Slower,
+        ),
+    ];
+    assert_reads(cases);
+    assert!(states_what_it_does("fyi - the end effector knocks the cup"));
+    assert!(!states_what_it_does("make sure that the arm goes left"));
+}
+
+#[test]
+fn a_frame_with_a_word_for_a_change_asks_for_it() {
+    let cases: &[(&str, bool, Sense)] = &[
+        // The frame asks: the statement after it is read as it is, or agrees.
+        ("more room, the arm scrapes the cup", true, Away),
+        ("the idea: the arm stays near the cup", true, Toward),
+        // "the plan: the tool …" is a wish, not a subject "the plan the tool".
+        ("the plan: the tool crawls past the cup", true, Slower),
+        // How often, and how much, are no change: the statement is turned.
+        ("every time i look, the bot zips past the cup", true, Slower),
+        ("each time it runs, you hug the cup", true, Away),
+        ("oddly enough, the bot steers leftward", false, RIGHT),
+    ];
+    assert_reads(cases);
+    assert!(!states_what_it_does("the plan: the tool crawls"));
+    // The frame holds a change the table cannot read: no statement to turn.
+    assert!(!states_what_it_does("a snail's pace, that's how it moves"));
+    assert!(states_what_it_does("every time it runs, the tool crawls"));
+}
+
+#[test]
+fn an_order_for_a_result_before_a_statement_asks_for_it() {
+    let cases: &[(&str, bool, Sense)] = &[
+        ("see that it stays clear of the cup", true, Away),
+        ("just check that the arm slows by the cup", true, Slower),
+        ("please double check that you go left", false, LEFT),
+        ("verify that the drone climbs a bit", false, UP),
+        // Reports and pointing still say what the robot does.
+        ("you can see that it veers to the left", false, RIGHT),
+        ("mind you, the robot creeps along", false, Faster),
+    ];
+    assert_reads(cases);
+    assert!(!states_what_it_does("check that the tool crawls"));
+    assert!(states_what_it_does("i can see that the tool crawls"));
+}
