@@ -2823,18 +2823,27 @@ fn framed_statement_at(text: &str) -> Option<usize> {
         regex::Regex::new(r"(?i)(?:[,:;]|\s[-–—]+\s*|\b(?:that|how|the\s+way|when|whenever)\b)\s*")
             .expect("the frame pattern is valid")
     });
+    let question = text.trim_end().ends_with('?');
     split.find_iter(text).find_map(|m| {
         let before = words(&text[..m.start()]);
-        // "i can tell that …", "you can see that …" say what is seen; "can you …" asks.
+        let at_that = m.as_str().trim().eq_ignore_ascii_case("that");
+        // "i can tell that …", "you can see that …" say what is seen, and "can you see how …",
+        // "can you see that …?" point; "can you …", "could you see that it slows …" ask.
+        let sees = |k: usize| {
+            before[k + 1..]
+                .iter()
+                .take(2)
+                .any(|w| matches!(w.as_str(), "see" | "tell" | "notice"))
+        };
+        let seen = |k: usize| {
+            (k > 0
+                && (matches!(before[k - 1].as_str(), "i" | "we")
+                    || (before[k - 1] == "you" && sees(k))))
+                || (sees(k) && (question || !at_that))
+        };
         let request = |k: usize| {
-            let sees = before
-                .get(k + 1)
-                .is_some_and(|w| matches!(w.as_str(), "see" | "tell" | "notice"));
             REQUESTS.contains(&before[k].as_str())
-                && !(matches!(before[k].as_str(), "can" | "could")
-                    && k > 0
-                    && (matches!(before[k - 1].as_str(), "i" | "we")
-                        || (before[k - 1] == "you" && sees)))
+                && !(matches!(before[k].as_str(), "can" | "could") && seen(k))
         };
         // "ideally, it drifts left": a frame that wishes says what should happen.
         let wishes = stems(&before)
@@ -2842,7 +2851,7 @@ fn framed_statement_at(text: &str) -> Option<usize> {
             .any(|x| stemmed().wish_frames.contains(x));
         // "see that it rises", "just check that you keep left": an order for a result (not
         // "i can see that …", which reports, nor "see how …", which points).
-        let orders_result = m.as_str().trim().eq_ignore_ascii_case("that")
+        let orders_result = at_that
             && before
                 .iter()
                 .find(|w| {

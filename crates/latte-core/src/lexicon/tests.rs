@@ -1701,3 +1701,19 @@ fn an_order_for_a_result_before_a_statement_asks_for_it() {
     assert!(!states_what_it_does("check that the tool crawls"));
     assert!(states_what_it_does("i can see that the tool crawls"));
 }
+
+#[test]
+fn a_question_that_points_with_a_verb_of_seeing_asks_for_the_other_way() {
+    let cases: &[(&str, bool, Sense)] = &[
+        ("can you see that you drift left?", false, RIGHT),
+        ("can you notice how it speeds along?", false, Slower),
+        ("can you see the way the tool rushes by the cup?", true, Slower),
+        ("could you see how the gripper edges forward?", false, BACK),
+        // Without a question mark, "could you see that …" asks for what it says.
+        ("could you see that it slows down by the cup", true, Slower),
+        ("can you make sure that it goes left", false, LEFT),
+    ];
+    assert_reads(cases);
+    assert!(states_what_it_does("can you see how the tool crawls?"));
+    assert!(!states_what_it_does("could you see that the tool crawls"));
+}
