@@ -2841,9 +2841,22 @@ fn framed_statement_at(text: &str) -> Option<usize> {
                     || (before[k - 1] == "you" && sees(k))))
                 || (sees(k) && (question || !at_that))
         };
+        // "if i'm honest, …", "when i watch it, …", "if memory serves, …", "if you ask me, …":
+        // a condition on the speaker, not on the robot.
+        let about_speaker = |k: usize| {
+            let next = |j: usize| before.get(k + j).map(String::as_str);
+            matches!(
+                before[k].as_str(),
+                "if" | "when" | "whenever" | "once" | "while" | "until"
+            ) && (matches!(next(1), Some("i" | "im" | "ive" | "id" | "we" | "memory"))
+                || (next(1) == Some("you") && matches!(next(2), Some("ask" | "want"))))
+        };
         let request = |k: usize| {
             REQUESTS.contains(&before[k].as_str())
                 && !(matches!(before[k].as_str(), "can" | "could") && seen(k))
+                && !about_speaker(k)
+                // The "want" of "if you want my opinion".
+                && !(k >= 2 && before[k - 1] == "you" && about_speaker(k - 2))
         };
         // "ideally, it drifts left": a frame that wishes says what should happen.
         let wishes = stems(&before)

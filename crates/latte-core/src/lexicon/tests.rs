@@ -1707,7 +1707,11 @@ fn a_question_that_points_with_a_verb_of_seeing_asks_for_the_other_way() {
     let cases: &[(&str, bool, Sense)] = &[
         ("can you see that you drift left?", false, RIGHT),
         ("can you notice how it speeds along?", false, Slower),
-        ("can you see the way the tool rushes by the cup?", true, Slower),
+        (
+            "can you see the way the tool rushes by the cup?",
+            true,
+            Slower,
+        ),
         ("could you see how the gripper edges forward?", false, BACK),
         // Without a question mark, "could you see that …" asks for what it says.
         ("could you see that it slows down by the cup", true, Slower),
@@ -1716,4 +1720,21 @@ fn a_question_that_points_with_a_verb_of_seeing_asks_for_the_other_way() {
     assert_reads(cases);
     assert!(states_what_it_does("can you see how the tool crawls?"));
     assert!(!states_what_it_does("could you see that the tool crawls"));
+}
+
+#[test]
+fn a_condition_on_the_speaker_asks_for_nothing() {
+    let cases: &[(&str, bool, Sense)] = &[
+        ("if i'm honest, the gripper creeps toward the front", false, BACK),
+        ("when i stand here, you brush the cup", true, Away),
+        ("whenever we test it, the drone sinks low", false, UP),
+        ("if memory serves me, it floats high", false, DOWN),
+        ("if you want my honest opinion, you loop wide of the cup", true, Toward),
+        // A condition on the robot still asks.
+        ("when you reach the cup, go slower", true, Slower),
+        ("once we start, go left", false, LEFT),
+    ];
+    assert_reads(cases);
+    assert!(states_what_it_does("if you ask me, the tool crawls"));
+    assert!(!states_what_it_does("if you pass the cup, the tool crawls"));
 }
