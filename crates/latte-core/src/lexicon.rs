@@ -2825,64 +2825,73 @@ fn framed_statement_at(text: &str) -> Option<usize> {
     });
     let question = text.trim_end().ends_with('?');
     split.find_iter(text).find_map(|m| {
-        let before = words(&text[..m.start()]);
         let at_that = m.as_str().trim().eq_ignore_ascii_case("that");
-        // "i can tell that …", "you can see that …" say what is seen, and "can you see how …",
-        // "can you see that …?" point; "can you …", "could you see that it slows …" ask.
-        let sees = |k: usize| {
-            before[k + 1..]
-                .iter()
-                .take(2)
-                .any(|w| matches!(w.as_str(), "see" | "tell" | "notice"))
-        };
-        let seen = |k: usize| {
-            (k > 0
-                && (matches!(before[k - 1].as_str(), "i" | "we")
-                    || (before[k - 1] == "you" && sees(k))))
-                || (sees(k) && (question || !at_that))
-        };
-        // "if i'm honest, …", "when i watch it, …", "if memory serves, …", "if you ask me, …":
-        // a condition on the speaker, not on the robot.
-        let about_speaker = |k: usize| {
-            let next = |j: usize| before.get(k + j).map(String::as_str);
-            matches!(
-                before[k].as_str(),
-                "if" | "when" | "whenever" | "once" | "while" | "until"
-            ) && (matches!(next(1), Some("i" | "im" | "ive" | "id" | "we" | "memory"))
-                || (next(1) == Some("you") && matches!(next(2), Some("ask" | "want"))))
-        };
-        let request = |k: usize| {
-            REQUESTS.contains(&before[k].as_str())
-                && !(matches!(before[k].as_str(), "can" | "could") && seen(k))
-                && !about_speaker(k)
-                // The "want" of "if you want my opinion".
-                && !(k >= 2 && before[k - 1] == "you" && about_speaker(k - 2))
-        };
-        // "ideally, it drifts left": a frame that wishes says what should happen.
-        let wishes = stems(&before)
-            .iter()
-            .any(|x| stemmed().wish_frames.contains(x));
-        // "see that it rises", "just check that you keep left": an order for a result (not
-        // "i can see that …", which reports, nor "see how …", which points).
-        let orders_result = at_that
-            && before
-                .iter()
-                .find(|w| {
-                    !matches!(
-                        w.as_str(),
-                        "please" | "just" | "and" | "so" | "now" | "then"
-                    )
-                })
-                .is_some_and(|w| RESULT_ORDERS.contains(&w.as_str()));
-        let asks = before.is_empty()
-            || wishes
-            || orders_result
-            || (0..before.len()).any(request)
-            || before.ends_with(&["see".to_string(), "to".to_string(), "it".to_string()])
-            || frame_has_change(&before)
-            || reading_no_statement(|| read_sentences(&text[..m.start()], true)).is_some();
-        (!asks && statement(&text[m.end()..]).is_some()).then_some(m.end())
+        (statement(&text[m.end()..]).is_some()
+            && !frame_asks(&text[..m.start()], at_that, question))
+        .then_some(m.end())
     })
+}
+
+/// Whether the words before a statement ask for something (see [`read_framed_statement`]):
+/// empty, a request or a condition on the robot, a wish, an order for a result, a word for a
+/// change, or a reading of their own. `at_that`: the statement follows "that"; `question`: the
+/// command ends with "?".
+fn frame_asks(frame: &str, at_that: bool, question: bool) -> bool {
+    let before = words(frame);
+    // "i can tell that …", "you can see that …" say what is seen, and "can you see how …",
+    // "can you see that …?" point; "can you …", "could you see that it slows …" ask.
+    let sees = |k: usize| {
+        before[k + 1..]
+            .iter()
+            .take(2)
+            .any(|w| matches!(w.as_str(), "see" | "tell" | "notice"))
+    };
+    let seen = |k: usize| {
+        (k > 0
+            && (matches!(before[k - 1].as_str(), "i" | "we")
+                || (before[k - 1] == "you" && sees(k))))
+            || (sees(k) && (question || !at_that))
+    };
+    // "if i'm honest, …", "when i watch it, …", "if memory serves, …", "if you ask me, …":
+    // a condition on the speaker, not on the robot.
+    let about_speaker = |k: usize| {
+        let next = |j: usize| before.get(k + j).map(String::as_str);
+        matches!(
+            before[k].as_str(),
+            "if" | "when" | "whenever" | "once" | "while" | "until"
+        ) && (matches!(next(1), Some("i" | "im" | "ive" | "id" | "we" | "memory"))
+            || (next(1) == Some("you") && matches!(next(2), Some("ask" | "want"))))
+    };
+    let request = |k: usize| {
+        REQUESTS.contains(&before[k].as_str())
+            && !(matches!(before[k].as_str(), "can" | "could") && seen(k))
+            && !about_speaker(k)
+            // The "want" of "if you want my opinion".
+            && !(k >= 2 && before[k - 1] == "you" && about_speaker(k - 2))
+    };
+    // "ideally, it drifts left": a frame that wishes says what should happen.
+    let wishes = stems(&before)
+        .iter()
+        .any(|x| stemmed().wish_frames.contains(x));
+    // "see that it rises", "just check that you keep left": an order for a result (not
+    // "i can see that …", which reports, nor "see how …", which points).
+    let orders_result = at_that
+        && before
+            .iter()
+            .find(|w| {
+                !matches!(
+                    w.as_str(),
+                    "please" | "just" | "and" | "so" | "now" | "then"
+                )
+            })
+            .is_some_and(|w| RESULT_ORDERS.contains(&w.as_str()));
+    before.is_empty()
+        || wishes
+        || orders_result
+        || (0..before.len()).any(request)
+        || before.ends_with(&["see".to_string(), "to".to_string(), "it".to_string()])
+        || frame_has_change(&before)
+        || reading_no_statement(|| read_sentences(frame, true)).is_some()
 }
 
 /// Whether the words of a frame hold a word for a change ("a snail's pace, that's how it

@@ -1725,11 +1725,19 @@ fn a_question_that_points_with_a_verb_of_seeing_asks_for_the_other_way() {
 #[test]
 fn a_condition_on_the_speaker_asks_for_nothing() {
     let cases: &[(&str, bool, Sense)] = &[
-        ("if i'm honest, the gripper creeps toward the front", false, BACK),
+        (
+            "if i'm honest, the gripper creeps toward the front",
+            false,
+            BACK,
+        ),
         ("when i stand here, you brush the cup", true, Away),
         ("whenever we test it, the drone sinks low", false, UP),
         ("if memory serves me, it floats high", false, DOWN),
-        ("if you want my honest opinion, you loop wide of the cup", true, Toward),
+        (
+            "if you want my honest opinion, you loop wide of the cup",
+            true,
+            Toward,
+        ),
         // A condition on the robot still asks.
         ("when you reach the cup, go slower", true, Slower),
         ("once we start, go left", false, LEFT),
