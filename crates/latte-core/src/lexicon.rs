@@ -2744,6 +2744,10 @@ fn statement(text: &str) -> Option<bool> {
     finite.then_some(denied)
 }
 
+/// Words that may come before an order without changing it ("so go left", "just check that
+/// …").
+const ORDER_FILLERS: &[&str] = &["so", "then", "and", "just", "now", "please"];
+
 /// "it swings wide of the cup", "you race past the cup", "the bot drifts right", "this thing
 /// dithers", "the arm drooped": a statement of what the robot does ([`states_what_it_does`])
 /// says so for every sense, and the other way is wanted — as [`describes`] reads "it is
@@ -2760,12 +2764,7 @@ fn read_statement(text: &str, names_object: bool) -> Option<LexicalReading> {
         let after = words(&text[at + 1..]);
         let start = after
             .iter()
-            .position(|x| {
-                !matches!(
-                    x.as_str(),
-                    "so" | "then" | "and" | "just" | "now" | "please"
-                )
-            })
+            .position(|x| !ORDER_FILLERS.contains(&x.as_str()))
             .unwrap_or(after.len());
         let ordered = after
             .get(start)
@@ -2790,7 +2789,7 @@ fn read_framed_statement(text: &str, names_object: bool) -> Option<LexicalReadin
     if READING_STATEMENT.get() {
         return None;
     }
-    let at = framed_statement_at(text)?;
+    let (at, _) = framed_statement(text)?;
     read_statement(&text[at..], names_object)
 }
 
@@ -2816,8 +2815,8 @@ const RESULT_ORDERS: &[&str] = &[
 ];
 
 /// Where a statement after a frame that asks for nothing starts (see
-/// [`read_framed_statement`]).
-fn framed_statement_at(text: &str) -> Option<usize> {
+/// [`read_framed_statement`]), and whether it denies its verb (as [`statement`]).
+fn framed_statement(text: &str) -> Option<(usize, bool)> {
     static SPLIT: std::sync::OnceLock<regex::Regex> = std::sync::OnceLock::new();
     let split = SPLIT.get_or_init(|| {
         regex::Regex::new(r"(?i)(?:[,:;]|\s[-–—]+\s*|\b(?:that|how|the\s+way|when|whenever)\b)\s*")
@@ -2826,9 +2825,8 @@ fn framed_statement_at(text: &str) -> Option<usize> {
     let question = text.trim_end().ends_with('?');
     split.find_iter(text).find_map(|m| {
         let at_that = m.as_str().trim().eq_ignore_ascii_case("that");
-        (statement(&text[m.end()..]).is_some()
-            && !frame_asks(&text[..m.start()], at_that, question))
-        .then_some(m.end())
+        let denied = statement(&text[m.end()..])?;
+        (!frame_asks(&text[..m.start()], at_that, question)).then_some((m.end(), denied))
     })
 }
 
@@ -2878,12 +2876,7 @@ fn frame_asks(frame: &str, at_that: bool, question: bool) -> bool {
     let orders_result = at_that
         && before
             .iter()
-            .find(|w| {
-                !matches!(
-                    w.as_str(),
-                    "please" | "just" | "and" | "so" | "now" | "then"
-                )
-            })
+            .find(|w| !ORDER_FILLERS.contains(&w.as_str()))
             .is_some_and(|w| RESULT_ORDERS.contains(&w.as_str()));
     before.is_empty()
         || wishes
@@ -2902,15 +2895,16 @@ fn frame_has_change(frame: &[String]) -> bool {
     let how_often =
         |k: usize| frame[k] == "time" && k > 0 && matches!(frame[k - 1].as_str(), "every" | "each");
     let often = (0..frame.len()).any(how_often);
+    let stemmed = stems(frame);
     (0..frame.len()).any(|k| {
-        let going = often && SPEED_VERBS.contains(&stems(&[frame[k].clone()])[0].as_str());
+        let going = often && SPEED_VERBS.contains(&stemmed[k].as_str());
         !how_often(k) && !going && frame[k] != "enough" && is_change_word(&frame[k])
     })
 }
 
 /// [`statement`] at the start of a command or after a frame that asks for nothing.
 fn statement_anywhere(text: &str) -> Option<bool> {
-    statement(text).or_else(|| framed_statement_at(text).and_then(|at| statement(&text[at..])))
+    statement(text).or_else(|| framed_statement(text).map(|(_, denied)| denied))
 }
 
 /// Whether a sentence only points ("see that?", "look at that!"): the next one says at what.
