@@ -1899,7 +1899,13 @@ fn opens_reason(clause: &str) -> bool {
             "the" | "a" | "an" | "your" | "my" | "its" | "this" | "that" | "where" | "there"
         );
     let comparison = word(0) == "as" && word(2) == "as";
-    !place && !comparison
+    // "as usual, …", "as ever", "as expected": a remark on what it does, no reason.
+    let remark = word(0) == "as"
+        && matches!(
+            word(1),
+            "usual" | "ever" | "always" | "expected" | "predicted" | "feared" | "suspected"
+        );
+    !place && !comparison && !remark
 }
 
 /// `read` of a command with no reason clause to set aside.
@@ -2508,10 +2514,12 @@ fn opens_description(said: &str) -> bool {
 }
 
 /// "look at it keeping miles away from the cup", "see how close it gets to the cup", "there it
-/// goes again, whizzing round the cup", "again with the lurch to the right", "it's doing that
-/// thing where it pulls to the left", "watch it clip the cup": a remark that points at what the
-/// robot is doing describes it, so the other way is wanted (an order after it is the request;
-/// "look, go left" and "watch out for the cup" point at nothing).
+/// goes again, whizzing round the cup", "off you go, brushing the cup", "caught it again,
+/// veering right", "as ever, the arm sagging low", "see it sinking?", "again with the lurch to
+/// the right", "it's doing that thing where it pulls to the left", "watch it clip the cup": a
+/// remark that points at what the robot is doing describes it, so the other way is wanted (an
+/// order after it is the request; "look, go left" and "watch out for the cup" point at
+/// nothing).
 fn read_pointing(text: &str, names_object: bool) -> Option<LexicalReading> {
     let c = pointing_pattern().captures(text)?;
     // "watch it near the cup", "watch it!": care, not pointing.
@@ -2538,10 +2546,12 @@ fn read_pointing(text: &str, names_object: bool) -> Option<LexicalReading> {
             return None;
         }
     }
-    // The verb "watch it clip the cup" names is part of what it does.
-    let rest = match c.name("verb") {
-        Some(v) => format!("it {}", &text[v.start()..]),
-        None => c.name("rest")?.as_str().to_string(),
+    // The verb "watch it clip the cup" names is part of what it does, and so is the one seen
+    // ("see it sinking too low?").
+    let rest = match (c.name("verb"), c.name("seen")) {
+        (Some(v), _) => format!("it {}", &text[v.start()..]),
+        (None, Some(seen)) => text[seen.start()..].to_string(),
+        (None, None) => c.name("rest")?.as_str().to_string(),
     };
     let rest = rest.trim();
     let rest_words = words(rest);
@@ -2570,7 +2580,7 @@ fn pointing_pattern() -> &'static regex::Regex {
     PATTERN.get_or_init(|| {
         let remark_openers = remark_openers();
         regex::Regex::new(&format!(
-            r"(?i)^\s*{remark_openers}(?:(?:oh|just|hey|ooh|wow)[,\s]+)*(?:(?:would\s+you\s+)?look(?:\s+at)?(?:\s+(?:that|this))?|see\s+(?:how\b|(?:that|this|it)\s*\?)|notice(?:\s+how)?|observe(?:\s+how)?|check\s+out(?:\s+how)?|get\s+a\s+load\s+of(?:\s+(?:that|this))?|watch\s+(?:how\b|(?:it|the\s+\w+)\s+(?P<verb>\w+))|there\s+(?:it|she|he)\s+goes(?:\s+again)?|here\s+we\s+go(?:\s+again)?|typical|classic|as\s+usual|yet\s+again|once\s+again|(?:not\s+)?(?:this\s+)?again(?:\s+with)?|it['’]?s\s+doing\s+(?:that|the|its)\s+(?:\w+\s+)?thing\s+(?:where|when))[\s,.!?:;-]*(?P<rest>.*)$"
+            r"(?i)^\s*{remark_openers}(?:(?:oh|just|hey|ooh|wow)[,\s]+)*(?:(?:would\s+you\s+)?look(?:\s+at)?(?:\s+(?:that|this))?|see\s+(?:how\b|(?:that|this|it)\s*\?)|notice(?:\s+how)?|observe(?:\s+how)?|check\s+out(?:\s+how)?|get\s+a\s+load\s+of(?:\s+(?:that|this))?|watch\s+(?:how\b|(?:it|the\s+\w+)\s+(?P<verb>\w+))|(?:see|spot)\s+(?P<seen>it|you|the\s+\w+)\s+\w+ing\b|(?:there|here|off|away)\s+(?:it|she|he|you|we)\s+(?:goes|go|is|are|comes|come)(?:\s+again)?|caught\s+(?:it|you|the\s+\w+)(?:\s+at\s+it)?(?:\s+again)?|same\s+old\s+(?:story|thing)|same\s+as\s+(?:always|ever|usual)|typical|classic|as\s+(?:usual|ever|always)|yet\s+again|once\s+again|(?:not\s+)?(?:this\s+)?again(?:\s+with)?|it['’]?s\s+doing\s+(?:that|the|its)\s+(?:\w+\s+)?thing\s+(?:where|when))[\s,.!?:;-]*(?P<rest>.*)$"
         ))
         .expect("the pointing pattern is valid")
     })
@@ -3732,7 +3742,9 @@ fn dislikes(word: &str, stem: &str, verb_first: bool) -> bool {
     let disliked = negative(word)
         || lists.disliked.iter().any(|s| s == stem)
         || (!valence.contains_key(word) && by_wordnet());
+    // "the cart leaning right": the robot is the subject, no predicate ("cart" is a verb too).
     disliked
+        && !ROBOT_NOUNS.contains(&word)
         && !lists.passing_negation.iter().any(|s| s == stem)
         && !NEGATORS.contains(&word)
         && !DENIALS.contains(&word)

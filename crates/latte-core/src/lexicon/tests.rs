@@ -1746,3 +1746,24 @@ fn a_condition_on_the_speaker_asks_for_nothing() {
     assert!(states_what_it_does("if you ask me, the tool crawls"));
     assert!(!states_what_it_does("if you pass the cup, the tool crawls"));
 }
+
+#[test]
+fn a_gerund_after_pointing_says_what_the_robot_does() {
+    let cases: &[(&str, bool, Sense)] = &[
+        ("off we go, swinging wide of the cup", true, Toward),
+        ("here it comes again, rushing by the cup", true, Slower),
+        ("away you go, brushing the cup", true, Away),
+        ("caught you at it, veering to the right", false, LEFT),
+        ("same old thing, the gripper sagging low", false, UP),
+        ("as ever, the drone soaring up high", false, DOWN),
+        ("same as usual, the arm dawdling along", false, Faster),
+        ("spot the tool edging forward?", false, BACK),
+        ("see you lagging at the back?", false, FRONT),
+        // "cart" is the robot here, not a verb of dislike that negates what follows.
+        ("typical, the cart leaning right", false, LEFT),
+        // After "as usual" an order still asks for what it says.
+        ("as usual, go slow near the cup", true, Slower),
+        ("off you go, but keep left", false, LEFT),
+    ];
+    assert_reads(cases);
+}
