@@ -2311,13 +2311,17 @@ fn read_sentence(text: &str, names_object: bool) -> Option<LexicalReading> {
         }
     }
     // "the right is blocked, go left", "the camera can't see from there, go up a bit": a
-    // statement, then an order after the last comma; the order is the request.
+    // statement, then an order after the last comma; the order is the request. So it is after
+    // a condition ("if it drifts left, steer right", "when you get close to the cup, back
+    // off"): what the condition says the robot does is what the order undoes.
     if let Some(at) = lower.rfind(", ") {
         let (before, after) = (&text[..at], &text[at + 2..]);
-        let statement = words(before)
+        let opening = words(before);
+        let statement = opening
             .iter()
             .find(|w| !OPENERS.contains(&w.as_str()))
-            .is_some_and(|w| SUBJECT_WORDS.contains(&w.as_str()));
+            .is_some_and(|w| SUBJECT_WORDS.contains(&w.as_str()))
+            || opens_condition(&opening);
         let ordered = words(after);
         // "the path is off to the right, bring it back" returns it: the two are read together.
         let returning = (0..ordered.len()).any(|k| brings_it_back(&ordered, k));
@@ -2329,9 +2333,31 @@ fn read_sentence(text: &str, names_object: bool) -> Option<LexicalReading> {
             return Some(r);
         }
     }
+    // "back away if it gets close to the cup", "speed up whenever you dawdle": an order, then a
+    // condition on what the robot does; the order is the request.
+    static TRAILING_CONDITION: std::sync::OnceLock<regex::Regex> = std::sync::OnceLock::new();
+    let trailing_condition = TRAILING_CONDITION.get_or_init(|| {
+        regex::Regex::new(&format!(
+            r"(?i)\s(?:{}|(?:every|each|any)\s+time|the\s+moment|as\s+soon\s+as)\s+(?:it|its|it['’]s|you|you['’]re|we|we['’]re|the)\b",
+            CONDITION_WORDS.join("|")
+        ))
+        .expect("the condition pattern is valid")
+    });
+    if let Some(m) = trailing_condition.find(text) {
+        let order = &text[..m.start()];
+        let ordered = words(order).first().is_some_and(|first| {
+            !SUBJECT_WORDS.contains(&first.as_str())
+                && !words(order)
+                    .iter()
+                    .any(|x| MISHAPS.iter().any(|m| x.starts_with(m)))
+        });
+        if let Some(r) = ordered.then(|| read_clause(order, names_object)).flatten() {
+            return Some(r);
+        }
+    }
+    let w = words(text);
     // "it gets near the cup, stop that", "rushing past the cup isn't safe": what comes before
     // is what the robot should not do.
-    let w = words(text);
     if let Some(tail) = REJECTIONS.iter().find(|t| {
         t.len() < w.len() && w.ends_with(&t.iter().map(|x| x.to_string()).collect::<Vec<_>>())
     }) {
@@ -2341,6 +2367,27 @@ fn read_sentence(text: &str, names_object: bool) -> Option<LexicalReading> {
         }
     }
     read_clause(text, names_object)
+}
+
+/// Words that open a condition or a time clause ("if it drifts left", "whenever you …").
+const CONDITION_WORDS: &[&str] = &[
+    "if", "when", "whenever", "once", "while", "until", "anytime",
+];
+
+/// Whether words open with a condition or a time clause ("if …", "as soon as …", "every time
+/// …", "the moment …"), perhaps after words that open a remark ("ok so if …").
+fn opens_condition(w: &[String]) -> bool {
+    let k = w
+        .iter()
+        .position(|x| !OPENERS.contains(&x.as_str()))
+        .unwrap_or(w.len());
+    let at = |j: usize| w.get(k + j).map_or("", String::as_str);
+    CONDITION_WORDS.contains(&at(0))
+        || matches!(
+            (at(0), at(1)),
+            ("every" | "each" | "any", "time") | ("the", "moment")
+        )
+        || (at(0), at(1), at(2)) == ("as", "soon", "as")
 }
 
 /// Words that may open a remark before a report, a feeling or a statement ("honestly, last
@@ -2864,11 +2911,9 @@ fn frame_asks(frame: &str, at_that: bool, question: bool) -> bool {
     // a condition on the speaker, not on the robot.
     let about_speaker = |k: usize| {
         let next = |j: usize| before.get(k + j).map(String::as_str);
-        matches!(
-            before[k].as_str(),
-            "if" | "when" | "whenever" | "once" | "while" | "until"
-        ) && (matches!(next(1), Some("i" | "im" | "ive" | "id" | "we" | "memory"))
-            || (next(1) == Some("you") && matches!(next(2), Some("ask" | "want"))))
+        CONDITION_WORDS.contains(&before[k].as_str())
+            && (matches!(next(1), Some("i" | "im" | "ive" | "id" | "we" | "memory"))
+                || (next(1) == Some("you") && matches!(next(2), Some("ask" | "want"))))
     };
     let request = |k: usize| {
         REQUESTS.contains(&before[k].as_str())

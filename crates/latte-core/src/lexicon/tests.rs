@@ -1767,3 +1767,27 @@ fn a_gerund_after_pointing_says_what_the_robot_does() {
     ];
     assert_reads(cases);
 }
+
+#[test]
+fn an_order_with_a_condition_on_what_the_robot_does_asks_for_the_order() {
+    let cases: &[(&str, bool, Sense)] = &[
+        ("if you drift right, head left", false, LEFT),
+        ("when it creeps past the cup, hurry", true, Faster),
+        ("whenever you hover high, come lower", false, DOWN),
+        ("as soon as it nears the cup, back off", true, Away),
+        ("every time you lag behind, push forward", false, FRONT),
+        (
+            "the moment it swings wide of the cup, move closer",
+            true,
+            Toward,
+        ),
+        ("slow down whenever you zoom by the cup", true, Slower),
+        ("go up if the gripper dips low", false, UP),
+        ("shift right once it wanders left", false, RIGHT),
+        // A mishap, then its cause: the cause is what should change.
+        ("you'll hit the cup if you stay this close", true, Away),
+        // A statement with a time clause is still a statement.
+        ("it slows right down when it reaches the cup", true, Faster),
+    ];
+    assert_reads(cases);
+}
