@@ -2228,6 +2228,32 @@ fn read_sentence(text: &str, names_object: bool) -> Option<LexicalReading> {
             return Some(r);
         }
     }
+    // "mind if it goes higher?", "would you mind if we slowed down", "mind going a bit
+    // quicker?": asking leave for what follows, no dislike of it ("mind going fast" with no
+    // question is a warning).
+    static LEAVE: std::sync::OnceLock<regex::Regex> = std::sync::OnceLock::new();
+    let leave = LEAVE.get_or_init(|| {
+        regex::Regex::new(&format!(
+            r"(?i)^{QUESTION_OPENERS}(?P<asked>(?:do|would|will)\s+you\s+)?mind(?:\s+(?:terribly|much|awfully|at\s+all))?\s+(?:(?P<if>if)\s+{QUESTION_SUBJECT}|(?P<ing>\w+ing\b))"
+        ))
+        .expect("the leave pattern is valid")
+    });
+    if let Some(c) = leave.captures(text) {
+        let question = text.trim_end().ends_with('?');
+        let rest = match (c.name("if"), c.name("ing")) {
+            (Some(_), _) => Some(&text[c.get(0).map_or(0, |m| m.end())..]),
+            (None, Some(ing)) if question || c.name("asked").is_some() => {
+                Some(&text[ing.start()..])
+            }
+            _ => None,
+        };
+        if let Some(r) = rest
+            .filter(|rest| !rest.trim().is_empty())
+            .and_then(|rest| read_sentence(rest, names_object))
+        {
+            return Some(r);
+        }
+    }
     // "why are you rushing past the cup?", "how come you stay so far out", "do you have to go
     // so slowly?", "what's the rush?", "what's it doing so far right?": a question about what
     // the robot does; the other way is wanted ("why do you never go near the cup" too: what it
@@ -2321,7 +2347,8 @@ fn read_sentence(text: &str, names_object: bool) -> Option<LexicalReading> {
             .iter()
             .find(|w| !OPENERS.contains(&w.as_str()))
             .is_some_and(|w| SUBJECT_WORDS.contains(&w.as_str()))
-            || opens_condition(&opening);
+            || opens_condition(&opening)
+            || negated_remark(before);
         let ordered = words(after);
         // "the path is off to the right, bring it back" returns it: the two are read together.
         let returning = (0..ordered.len()).any(|k| brings_it_back(&ordered, k));
@@ -2367,6 +2394,25 @@ fn read_sentence(text: &str, names_object: bool) -> Option<LexicalReading> {
         }
     }
     read_clause(text, names_object)
+}
+
+/// "don't worry", "never fear", "no hard feelings", "you've got nothing to fear": a remark
+/// that negates, with a word of its own besides the negation ("never, ever …" has none) and no
+/// reading ("don't lose heart": "lose" alone asks for nothing); its negation is its own, not
+/// that of an order after it.
+fn negated_remark(remark: &str) -> bool {
+    const NEGATING: &[&str] = &[
+        "dont", "not", "never", "no", "nothing", "nobody", "nobodys", "none", "without", "neither",
+        "nor",
+    ];
+    const EMPTY: &[&str] = &[
+        "ever", "please", "just", "really", "so", "oh", "at", "all", "do",
+    ];
+    let w = words(remark);
+    w.iter().any(|x| NEGATING.contains(&x.as_str()))
+        && w.iter()
+            .any(|x| !NEGATING.contains(&x.as_str()) && !EMPTY.contains(&x.as_str()))
+        && read_clause(remark, true).is_none()
 }
 
 /// Words that open a condition or a time clause ("if it drifts left", "whenever you …").

@@ -1791,3 +1791,27 @@ fn an_order_with_a_condition_on_what_the_robot_does_asks_for_the_order() {
     ];
     assert_reads(cases);
 }
+
+#[test]
+fn a_negated_remark_before_an_order_leaves_the_order_as_it_is() {
+    let cases: &[(&str, bool, Sense)] = &[
+        ("don't be nervy, head closer to the cup", true, Toward),
+        ("never fear, speed up", false, Faster),
+        ("no hard feelings, move leftward", false, LEFT),
+        ("nothing to worry about, go lower", false, DOWN),
+        ("don't take offence, slow down near the cup", true, Slower),
+        // A remark of negators alone is no such remark.
+        ("never, ever go fast near the cup", true, Slower),
+        // Asking leave asks for what follows.
+        ("mind if it goes higher?", false, UP),
+        ("would you mind if we went slower", false, Slower),
+        ("mind edging to the right?", false, RIGHT),
+        // "Mind" before the cup is a warning of it.
+        ("mind the cup", true, Away),
+    ];
+    assert_reads(cases);
+    // One that asks for a change itself is none either.
+    assert!(negated_remark("don't worry"));
+    assert!(!negated_remark("don't rush"));
+    assert!(!negated_remark("never"));
+}
