@@ -2204,7 +2204,8 @@ fn read_sentence(text: &str, names_object: bool) -> Option<LexicalReading> {
         Some(m) if m.end() < text.len() => &text[m.end()..],
         _ => text,
     };
-    if let Some(r) = read_report(text, names_object)
+    if let Some(r) = read_overstated(text, names_object)
+        .or_else(|| read_report(text, names_object))
         .or_else(|| read_gripe(text, names_object))
         .or_else(|| read_pointing(text, names_object))
         .or_else(|| read_statement(text, names_object))
@@ -2413,6 +2414,43 @@ fn negated_remark(remark: &str) -> bool {
         && w.iter()
             .any(|x| !NEGATING.contains(&x.as_str()) && !EMPTY.contains(&x.as_str()))
         && read_clause(remark, true).is_none()
+}
+
+/// "could the robot be any slower?", "any higher and it'll hit the ceiling", "if it drifted any
+/// further left, it'd hit the wall": a comparative that the words say the robot could hardly
+/// go past says what it does, so the other way is wanted (a comparative asks for itself
+/// elsewhere, see [`turn`]).
+fn read_overstated(text: &str, names_object: bool) -> Option<LexicalReading> {
+    static PATTERNS: std::sync::OnceLock<[regex::Regex; 3]> = std::sync::OnceLock::new();
+    let patterns = PATTERNS.get_or_init(|| {
+        let re = |p: String| regex::Regex::new(&p).expect("the overstatement patterns are valid");
+        let remark_openers = remark_openers();
+        [
+            // "could you be any faster?", "would the cart care to be any further back?".
+            re(format!(
+                r"(?i)^{QUESTION_OPENERS}(?:could|can|would|will|might)\s+(?:it|you|we|(?:the|this|that)\s+\w+(?:\s+\w+)?)(?:\s+(?:possibly|honestly|really|even|ever|actually|seriously))*(?:\s+(?:like|care|want)\s+to)?\s+be\s+any\s+(?P<said>[^?]+)"
+            )),
+            // "any closer to the cup and you'll knock it".
+            re(format!(
+                r"(?i)^\s*{remark_openers}any\s+(?P<said>.+?)\s+and\s+\S"
+            )),
+            // "if you went any slower past the cup, you'd stop".
+            re(format!(
+                r"(?i)^\s*{remark_openers}(?:if|when)\s+(?:\S+\s+){{1,4}}?any\s+(?P<said>[^,;]+)[,;]"
+            )),
+        ]
+    });
+    let said = patterns
+        .iter()
+        .find_map(|re| re.captures(text))?
+        .name("said")?
+        .as_str();
+    let first = words(said).into_iter().next()?;
+    let comparative = is_comparative(&first) || matches!(first.as_str(), "more" | "less");
+    let r = comparative
+        .then(|| read_clause(said, names_object))
+        .flatten()?;
+    Some(asked_about(r))
 }
 
 /// Words that open a condition or a time clause ("if it drifts left", "whenever you …").

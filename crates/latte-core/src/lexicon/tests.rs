@@ -1815,3 +1815,29 @@ fn a_negated_remark_before_an_order_leaves_the_order_as_it_is() {
     assert!(!negated_remark("don't rush"));
     assert!(!negated_remark("never"));
 }
+
+#[test]
+fn a_comparative_the_robot_could_hardly_pass_asks_for_the_other_way() {
+    let cases: &[(&str, bool, Sense)] = &[
+        ("could you be any slower?", false, Faster),
+        ("can the gripper be any more to the left?", false, RIGHT),
+        (
+            "would the arm care to be any closer to the cup?",
+            true,
+            Away,
+        ),
+        ("any faster and it'll fall apart", false, Slower),
+        ("any nearer the cup and it's gone", true, Away),
+        ("if it sat any lower, it would scrape the bench", false, UP),
+        (
+            "if you drifted any further back, you'd fall off",
+            false,
+            FRONT,
+        ),
+        // A plain question for more, and a comparison with something else, ask for themselves.
+        ("could you go any faster?", false, Faster),
+        ("my dog walks faster than that", false, Faster),
+        ("any chance you could go higher?", false, UP),
+    ];
+    assert_reads(cases);
+}
