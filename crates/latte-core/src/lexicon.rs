@@ -2205,6 +2205,8 @@ fn read_sentence(text: &str, names_object: bool) -> Option<LexicalReading> {
         _ => text,
     };
     if let Some(r) = read_overstated(text, names_object)
+        .or_else(|| read_meaning(text, names_object))
+        .or_else(|| read_sarcastic_order(text, names_object))
         .or_else(|| read_report(text, names_object))
         .or_else(|| read_gripe(text, names_object))
         .or_else(|| read_pointing(text, names_object))
@@ -2299,9 +2301,7 @@ fn read_sentence(text: &str, names_object: bool) -> Option<LexicalReading> {
     // what should change ("you won't hit it if you go left" is the remedy, read as it is).
     if let Some(at) = lower.find(" if you ") {
         let (outcome, cause) = (words(&text[..at]), &text[at + " if you ".len()..]);
-        let mishap = outcome
-            .iter()
-            .any(|w| MISHAPS.iter().any(|m| w.starts_with(m)))
+        let mishap = outcome.iter().any(|w| is_mishap(w))
             && !outcome
                 .iter()
                 .any(|w| matches!(w.as_str(), "wont" | "not" | "dont" | "doesnt" | "cant"));
@@ -2374,10 +2374,7 @@ fn read_sentence(text: &str, names_object: bool) -> Option<LexicalReading> {
     if let Some(m) = trailing_condition.find(text) {
         let order = &text[..m.start()];
         let ordered = words(order).first().is_some_and(|first| {
-            !SUBJECT_WORDS.contains(&first.as_str())
-                && !words(order)
-                    .iter()
-                    .any(|x| MISHAPS.iter().any(|m| x.starts_with(m)))
+            !SUBJECT_WORDS.contains(&first.as_str()) && !words(order).iter().any(|x| is_mishap(x))
         });
         if let Some(r) = ordered.then(|| read_clause(order, names_object)).flatten() {
             return Some(r);
@@ -2451,6 +2448,78 @@ fn read_overstated(text: &str, names_object: bool) -> Option<LexicalReading> {
         .then(|| read_clause(said, names_object))
         .flatten()?;
     Some(asked_about(r))
+}
+
+/// "are you trying to break the sound barrier?", "does the arm want to hug the right side?",
+/// "is it afraid of heights?": a question about what the robot means, wants or fears says what
+/// it does. What it means is read and turned the other way; what it fears, or is in love with,
+/// is read as a place to go ("afraid of the cup": closer, "in love with the cup": so further).
+/// "Do you want to …?" is left alone: it offers as often as it mocks.
+fn read_meaning(text: &str, names_object: bool) -> Option<LexicalReading> {
+    static PATTERN: std::sync::OnceLock<regex::Regex> = std::sync::OnceLock::new();
+    let pattern = PATTERN.get_or_init(|| {
+        regex::Regex::new(&format!(
+            r"(?i)^{QUESTION_OPENERS}(?P<asked>(?:are|is|do|does|did|was|were|have|has)\s+(?P<who>you|it|we|(?:the|this|that)\s+\w+)\s+(?:really\s+|actually\s+|just\s+|got\s+)*)?(?P<verb>trying\s+to|aiming\s+(?:to|for|at)|hoping\s+to|going\s+for|planning\s+to|plans?\s+to|wants?\s+to|in\s+love\s+with|(?:(?:have|has|got)\s+)?a\s+thing\s+(?:for|about)|(?:(?:have|has|got)\s+)?something\s+against|afraid\s+of|scared\s+of|frightened\s+of)\s+(?P<rest>[^?]+?)(?:,?\s+or\s+(?:what|something|anything))?\s*(?P<mark>\?)?\s*$"
+        ))
+        .expect("the meaning pattern is valid")
+    });
+    let c = pattern.captures(text)?;
+    if c.name("asked").is_none() && c.name("mark").is_none() {
+        return None;
+    }
+    let verb = c.name("verb")?.as_str().to_ascii_lowercase();
+    let rest = c.name("rest")?.as_str();
+    let who = c.name("who").map(|m| m.as_str().to_ascii_lowercase());
+    if verb.starts_with("want") && who.as_deref() == Some("you") {
+        return None;
+    }
+    let feared = ["afraid", "scared", "frightened", "something"]
+        .iter()
+        .any(|f| verb.contains(f));
+    let place = feared
+        || ["love", "thing", "aiming for", "aiming at", "going for"]
+            .iter()
+            .any(|f| verb.contains(f));
+    // A place it keeps to or from: "heights" are up high.
+    let said = match rest.to_ascii_lowercase().as_str() {
+        "heights" => "go up high".to_string(),
+        _ if place => format!("go toward {rest}"),
+        _ => rest.to_string(),
+    };
+    let r = read_clause(&said, names_object)?;
+    Some(if feared { r } else { asked_about(r) })
+}
+
+/// "great, drift even further right, why don't you", "perfect, dawdle by the cup some more",
+/// "sure, go ahead and bump the cup": praise before an order that dares, or that asks for even
+/// more of a change, or for a mishap, is sarcasm: the other way is wanted. "Again" alone dares
+/// nothing ("perfect, go left again" may mean it).
+fn read_sarcastic_order(text: &str, names_object: bool) -> Option<LexicalReading> {
+    static PATTERNS: std::sync::OnceLock<[regex::Regex; 3]> = std::sync::OnceLock::new();
+    let [praised, dared, even] = PATTERNS.get_or_init(|| {
+        let re = |p: &str| regex::Regex::new(p).expect("the sarcasm patterns are valid");
+        [
+            re(r"(?i)^\s*(?:(?:oh|ah|yeah)[,\s]+)?(?:great|brilliant|perfect|lovely|fantastic|wonderful|sure|yeah|terrific|marvell?ous|excellent|super|awesome)(?:\s+thing)?\s*[,!.:;]\s*(?P<order>.+)$"),
+            re(r"(?i)[,\s]*(?:why\s+don['’]?t\s+you|why\s+not|while\s+you['’]?re\s+at\s+it|see\s+what\s+happens|i\s+dare\s+you|be\s+my\s+guest|some\s+more|even\s+more)\s*[.!?]*\s*$"),
+            re(r"(?i)\beven\s+(?:more\s+|further\s+|farther\s+)?\w+er\b"),
+        ]
+    });
+    let order = praised.captures(text)?.name("order")?.as_str();
+    let (order, tail) = match dared.find(order) {
+        Some(m) => (&order[..m.start()], true),
+        None => (order, false),
+    };
+    const AHEAD: &str = "go ahead and ";
+    let (order, ahead) = match order.get(..AHEAD.len()) {
+        Some(start) if start.eq_ignore_ascii_case(AHEAD) => (&order[AHEAD.len()..], true),
+        _ => (order, false),
+    };
+    let mishap = ahead && words(order).iter().any(|x| is_collision(x));
+    let first = words(order).into_iter().next()?;
+    if SUBJECT_WORDS.contains(&first.as_str()) || !(tail || mishap || even.is_match(order)) {
+        return None;
+    }
+    Some(asked_about(read_clause(order, names_object)?))
 }
 
 /// Words that open a condition or a time clause ("if it drifts left", "whenever you …").
@@ -3241,39 +3310,34 @@ fn brings_it_back(w: &[String], at: usize) -> bool {
         && matches!(w[at - 2].as_str(), "bring" | "put" | "get")
 }
 
-/// The start of words for what goes wrong ("hit", "clipping", "topples", "overshoot"): before
-/// "if you …" they make what follows the cause of it.
+/// The start of words for misses and falls ("overshoot", "tips"); with [`COLLISIONS`], what
+/// goes wrong ([`is_mishap`]): before "if you …" it makes what follows the cause of it.
 const MISHAPS: &[&str] = &[
-    "hit",
-    "clip",
-    "bump",
-    "knock",
-    "toppl",
-    "break",
-    "spill",
-    "crash",
-    "scrape",
-    "smash",
     "tip",
-    "damag",
-    "hurt",
-    "wreck",
-    "collid",
-    "snag",
-    "graz",
-    "scratch",
     "overshoot",
     "undershoot",
     "short",
     "fall",
     "drop",
     "miss",
-    "bang",
-    "bash",
-    "ram",
-    "whack",
     "never",
 ];
+
+/// The start of words for a collision, the mishaps no one asks for ("sure, go ahead and ram
+/// the cup" mocks; "go ahead and drop lower" may not): with [`MISHAPS`], what goes wrong.
+const COLLISIONS: &[&str] = &[
+    "hit", "clip", "bump", "knock", "toppl", "break", "spill", "crash", "scrape", "smash", "damag",
+    "hurt", "wreck", "collid", "snag", "graz", "scratch", "bang", "bash", "ram", "whack",
+];
+
+/// Whether a word says what goes wrong ("hit", "knocked", "toppling", "overshoot").
+fn is_mishap(word: &str) -> bool {
+    is_collision(word) || MISHAPS.iter().any(|m| word.starts_with(m))
+}
+
+fn is_collision(word: &str) -> bool {
+    COLLISIONS.iter().any(|m| word.starts_with(m))
+}
 
 /// Words that open a clause with its subject rather than an order ("…, so you don't hit it").
 const SUBJECT_WORDS: &[&str] = &[

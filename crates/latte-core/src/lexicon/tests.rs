@@ -1841,3 +1841,41 @@ fn a_comparative_the_robot_could_hardly_pass_asks_for_the_other_way() {
     ];
     assert_reads(cases);
 }
+
+#[test]
+fn a_question_about_what_the_robot_means_or_fears_asks_for_the_other_way() {
+    let cases: &[(&str, bool, Sense)] = &[
+        ("are you trying to rush past the cup?", true, Slower),
+        (
+            "is the gripper hoping to creep along forever?",
+            false,
+            Faster,
+        ),
+        ("does it want to drift left?", false, RIGHT),
+        ("are you scared of the cup?", true, Toward),
+        ("is it afraid of heights?", false, UP),
+        ("does the drone have a thing for the cup?", true, Away),
+        // "Do you want to …?" offers as often as it mocks: read as it is.
+        ("do you want to slow down near the cup?", true, Slower),
+    ];
+    assert_reads(cases);
+}
+
+#[test]
+fn a_sarcastic_order_asks_for_the_other_way() {
+    let cases: &[(&str, bool, Sense)] = &[
+        ("great, drift right some more", false, LEFT),
+        ("brilliant, go even faster, why not", false, Slower),
+        ("oh perfect, crawl past the cup even slower", true, Faster),
+        ("sure, go ahead and knock into the cup", true, Away),
+        ("lovely, sink lower, i dare you", false, UP),
+        // Praise before a plain order, or with "again" alone, means it.
+        ("great, go left", false, LEFT),
+        ("perfect, slow down again", false, Slower),
+        ("sure, go ahead and move closer to the cup", true, Toward),
+    ];
+    assert_reads(cases);
+    // A fall is no collision: "go ahead and drop lower" may mean it.
+    assert!(read_sarcastic_order("sure, go ahead and drop lower", false).is_none());
+    assert!(read_sarcastic_order("sure, go ahead and bump the cup", true).is_some());
+}
