@@ -2215,6 +2215,20 @@ fn read_sentence(text: &str, names_object: bool) -> Option<LexicalReading> {
     {
         return Some(r);
     }
+    // "go ahead and slide left", "sure, go right ahead and lower it": leave to do what follows
+    // "and", so "ahead" is no move to the front ("go ahead a bit" still is).
+    static LEAVE_TO: std::sync::OnceLock<regex::Regex> = std::sync::OnceLock::new();
+    let leave_to = LEAVE_TO.get_or_init(|| {
+        regex::Regex::new(
+            r"(?i)^\s*(?:(?:ok|okay|sure|yes|yeah|yep|fine|alright|right|well|so|then|now|please|by\s+all\s+means)[,\s]+)*(?:(?:you\s+can|you\s+may|feel\s+free\s+to|just)\s+)*go\s+(?:right\s+)?ahead\s+and\s+",
+        )
+        .expect("the leave pattern is valid")
+    });
+    if let Some(m) = leave_to.find(text).filter(|m| m.end() < text.len()) {
+        if let Some(r) = read_sentence(&text[m.end()..], names_object) {
+            return Some(r);
+        }
+    }
     // "can't you go a bit higher?", "why don't you slow down", "could you not get nearer the
     // cup": a question that asks for what follows it; "don't hesitate to slow down", "no
     // reason not to go higher": leave to do it. Either way what follows is read as an order,

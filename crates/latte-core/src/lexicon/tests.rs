@@ -1879,3 +1879,21 @@ fn a_sarcastic_order_asks_for_the_other_way() {
     assert!(read_sarcastic_order("sure, go ahead and drop lower", false).is_none());
     assert!(read_sarcastic_order("sure, go ahead and bump the cup", true).is_some());
 }
+
+#[test]
+fn go_ahead_and_gives_leave_for_the_order_after_it() {
+    let cases: &[(&str, bool, Sense)] = &[
+        ("go ahead and drop lower", false, DOWN),
+        ("sure, go right ahead and move back a bit", false, BACK),
+        ("you can go ahead and shift left", false, LEFT),
+        (
+            "by all means go ahead and slow down near the cup",
+            true,
+            Slower,
+        ),
+        // Without "and" it is still a move to the front; sarcasm is still sarcasm.
+        ("go ahead a bit", false, FRONT),
+        ("sure, go ahead and bump the cup", true, Away),
+    ];
+    assert_reads(cases);
+}
