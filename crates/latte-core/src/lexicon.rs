@@ -2217,14 +2217,14 @@ fn read_sentence(text: &str, names_object: bool) -> Option<LexicalReading> {
     }
     // "go ahead and slide left", "sure, go right ahead and lower it": leave to do what follows
     // "and", so "ahead" is no move to the front ("go ahead a bit" still is).
-    static LEAVE_TO: std::sync::OnceLock<regex::Regex> = std::sync::OnceLock::new();
-    let leave_to = LEAVE_TO.get_or_init(|| {
+    static GIVING_LEAVE: std::sync::OnceLock<regex::Regex> = std::sync::OnceLock::new();
+    let giving_leave = GIVING_LEAVE.get_or_init(|| {
         regex::Regex::new(
             r"(?i)^\s*(?:(?:ok|okay|sure|yes|yeah|yep|fine|alright|right|well|so|then|now|please|by\s+all\s+means)[,\s]+)*(?:(?:you\s+can|you\s+may|feel\s+free\s+to|just)\s+)*go\s+(?:right\s+)?ahead\s+and\s+",
         )
         .expect("the leave pattern is valid")
     });
-    if let Some(m) = leave_to.find(text).filter(|m| m.end() < text.len()) {
+    if let Some(m) = giving_leave.find(text).filter(|m| m.end() < text.len()) {
         if let Some(r) = read_sentence(&text[m.end()..], names_object) {
             return Some(r);
         }
@@ -2248,14 +2248,14 @@ fn read_sentence(text: &str, names_object: bool) -> Option<LexicalReading> {
     // "mind if it goes higher?", "would you mind if we slowed down", "mind going a bit
     // quicker?": asking leave for what follows, no dislike of it ("mind going fast" with no
     // question is a warning).
-    static LEAVE: std::sync::OnceLock<regex::Regex> = std::sync::OnceLock::new();
-    let leave = LEAVE.get_or_init(|| {
+    static ASKING_LEAVE: std::sync::OnceLock<regex::Regex> = std::sync::OnceLock::new();
+    let asking_leave = ASKING_LEAVE.get_or_init(|| {
         regex::Regex::new(&format!(
             r"(?i)^{QUESTION_OPENERS}(?P<asked>(?:do|would|will)\s+you\s+)?mind(?:\s+(?:terribly|much|awfully|at\s+all))?\s+(?:(?P<if>if)\s+{QUESTION_SUBJECT}|(?P<ing>\w+ing\b))"
         ))
         .expect("the leave pattern is valid")
     });
-    if let Some(c) = leave.captures(text) {
+    if let Some(c) = asking_leave.captures(text) {
         let question = text.trim_end().ends_with('?');
         let rest = match (c.name("if"), c.name("ing")) {
             (Some(_), _) => Some(&text[c.get(0).map_or(0, |m| m.end())..]),
@@ -2387,16 +2387,17 @@ fn read_sentence(text: &str, names_object: bool) -> Option<LexicalReading> {
     });
     if let Some(m) = trailing_condition.find(text) {
         let order = &text[..m.start()];
-        let ordered = words(order).first().is_some_and(|first| {
-            !SUBJECT_WORDS.contains(&first.as_str()) && !words(order).iter().any(|x| is_mishap(x))
+        let ordered_words = words(order);
+        let ordered = ordered_words.first().is_some_and(|first| {
+            !SUBJECT_WORDS.contains(&first.as_str()) && !ordered_words.iter().any(|x| is_mishap(x))
         });
         if let Some(r) = ordered.then(|| read_clause(order, names_object)).flatten() {
             return Some(r);
         }
     }
-    let w = words(text);
     // "it gets near the cup, stop that", "rushing past the cup isn't safe": what comes before
     // is what the robot should not do.
+    let w = words(text);
     if let Some(tail) = REJECTIONS.iter().find(|t| {
         t.len() < w.len() && w.ends_with(&t.iter().map(|x| x.to_string()).collect::<Vec<_>>())
     }) {
@@ -2506,7 +2507,7 @@ fn read_meaning(text: &str, names_object: bool) -> Option<LexicalReading> {
 
 /// "great, drift even further right, why don't you", "perfect, dawdle by the cup some more",
 /// "sure, go ahead and bump the cup": praise before an order that dares, or that asks for even
-/// more of a change, or for a mishap, is sarcasm: the other way is wanted. "Again" alone dares
+/// more of a change, or for a collision, is sarcasm: the other way is wanted. "Again" alone dares
 /// nothing ("perfect, go left again" may mean it).
 fn read_sarcastic_order(text: &str, names_object: bool) -> Option<LexicalReading> {
     static PATTERNS: std::sync::OnceLock<[regex::Regex; 3]> = std::sync::OnceLock::new();
@@ -3349,6 +3350,7 @@ fn is_mishap(word: &str) -> bool {
     is_collision(word) || MISHAPS.iter().any(|m| word.starts_with(m))
 }
 
+/// Whether a word is one of [`COLLISIONS`] ("bumped", "ramming").
 fn is_collision(word: &str) -> bool {
     COLLISIONS.iter().any(|m| word.starts_with(m))
 }
