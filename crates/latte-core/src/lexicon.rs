@@ -2380,8 +2380,13 @@ fn read_sentence(text: &str, names_object: bool) -> Option<LexicalReading> {
     static TRAILING_CONDITION: std::sync::OnceLock<regex::Regex> = std::sync::OnceLock::new();
     let trailing_condition = TRAILING_CONDITION.get_or_init(|| {
         regex::Regex::new(&format!(
-            r"(?i)\s(?:{}|(?:every|each|any)\s+time|the\s+moment|as\s+soon\s+as)\s+(?:it|its|it['’]s|you|you['’]re|we|we['’]re|the)\b",
-            CONDITION_WORDS.join("|")
+            r"(?i)\s(?:{}|{})\s+(?:it|its|it['’]s|you|you['’]re|we|we['’]re|the)\b",
+            CONDITION_WORDS.join("|"),
+            CONDITION_PHRASES
+                .iter()
+                .map(|p| p.replace(' ', r"\s+"))
+                .collect::<Vec<_>>()
+                .join("|")
         ))
         .expect("the condition pattern is valid")
     });
@@ -2542,6 +2547,15 @@ const CONDITION_WORDS: &[&str] = &[
     "if", "when", "whenever", "once", "while", "until", "anytime",
 ];
 
+/// Phrases that open a condition or a time clause as [`CONDITION_WORDS`] do.
+const CONDITION_PHRASES: &[&str] = &[
+    "every time",
+    "each time",
+    "any time",
+    "the moment",
+    "as soon as",
+];
+
 /// Whether words open with a condition or a time clause ("if …", "as soon as …", "every time
 /// …", "the moment …"), perhaps after words that open a remark ("ok so if …").
 fn opens_condition(w: &[String]) -> bool {
@@ -2549,13 +2563,12 @@ fn opens_condition(w: &[String]) -> bool {
         .iter()
         .position(|x| !OPENERS.contains(&x.as_str()))
         .unwrap_or(w.len());
-    let at = |j: usize| w.get(k + j).map_or("", String::as_str);
-    CONDITION_WORDS.contains(&at(0))
-        || matches!(
-            (at(0), at(1)),
-            ("every" | "each" | "any", "time") | ("the", "moment")
-        )
-        || (at(0), at(1), at(2)) == ("as", "soon", "as")
+    w.get(k)
+        .is_some_and(|x| CONDITION_WORDS.contains(&x.as_str()))
+        || CONDITION_PHRASES.iter().any(|phrase| {
+            let phrase: Vec<&str> = phrase.split(' ').collect();
+            w.len() >= k + phrase.len() && phrase.iter().zip(&w[k..]).all(|(a, b)| a == b)
+        })
 }
 
 /// Words that may open a remark before a report, a feeling or a statement ("honestly, last
