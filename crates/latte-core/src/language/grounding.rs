@@ -204,8 +204,8 @@ impl Grounder {
 
     /// Text mode: the command against each object name.
     pub fn ground_names(&self, command: &str, names: &[String]) -> Result<Grounding> {
-        let scores =
-            self.text_scores(command, &reference_phrases(command), names, &[], &[], &[])?;
+        let phrases = reference_phrases(command);
+        let scores = self.text_scores(command, &phrases, names, &[], &[], &[])?;
         Ok(self.finish(GroundingMode::Text, scores, self.min_score))
     }
 
@@ -250,7 +250,10 @@ impl Grounder {
     /// what WordNet says of a phrase and the name (`thesaurus`), for an object of the phrase's
     /// colour if it names one (`colours`: each object's colour names); WordNet evidence through
     /// a common ancestor only counts unless another object's embedding match is clearly better
-    /// ([`ANCESTOR_OUTWEIGHED_BY`]).
+    /// ([`ANCESTOR_OUTWEIGHED_BY`]). A phrase said with its other names ("the lorry" as "truck",
+    /// see `everyday`) counts through the names, and through WordNet's synonyms and kinds when
+    /// WordNet has the other name whole: an other name has senses of its own ("stroller": also
+    /// a person strolling), so its shape words and distant relatives would be the wrong thing's.
     fn text_scores(
         &self,
         command: &str,
@@ -260,19 +263,40 @@ impl Grounder {
         kinds: &[Vec<&str>],
         colours: &[&[&str]],
     ) -> Result<Vec<f32>> {
+        let otherwise = super::everyday::said_otherwise(phrases);
         let mut texts: Vec<&str> = vec![command];
+        texts.extend(otherwise.iter().map(|s| s.as_str()));
         texts.extend(phrases.iter().map(|s| s.as_str()));
         texts.extend(names.iter().map(|s| s.as_str()));
         texts.extend(descriptions.iter().flatten().map(|s| s.as_str()));
         texts.extend(kinds.iter().flatten().copied());
         let embs = self.encoder.encode_batch(&texts)?;
         let (command_e, rest) = embs.split_first().expect("the command is encoded");
+        let (otherwise_e, rest) = rest.split_at(otherwise.len());
         let (phrase_e, rest) = rest.split_at(phrases.len());
         let (name_e, rest) = rest.split_at(names.len());
         let (mut description_e, mut kind_e) =
             rest.split_at(descriptions.iter().map(Vec::len).sum());
         let said = crate::lexicon::padded_words(command);
         let related = self.thesaurus_scores(phrases, names, colours);
+        // Other names WordNet has whole: read by a head noun ("cool box": a box), an other name
+        // would count for every box of the scene.
+        let known_otherwise: Vec<String> = otherwise
+            .iter()
+            .filter(|o| {
+                let words = crate::lexicon::words(o);
+                let noun: Vec<&str> = words
+                    .iter()
+                    .map(String::as_str)
+                    .filter(|w| !super::describe::is_colour_word(w))
+                    .collect();
+                self.thesaurus
+                    .as_ref()
+                    .is_some_and(|t| t.has_noun(&noun.join(" ")))
+            })
+            .cloned()
+            .collect();
+        let related_otherwise = self.thesaurus_scores(&known_otherwise, names, colours).rest;
         let mut embedded = Vec::with_capacity(names.len());
         for (i, name) in names.iter().enumerate() {
             let (own, next) = description_e.split_at(descriptions.get(i).map_or(0, Vec::len));
@@ -284,6 +308,9 @@ impl Grounder {
                 continue;
             }
             let mut best = cosine(command_e, &name_e[i]);
+            for o in otherwise_e {
+                best = best.max(cosine(o, &name_e[i]));
+            }
             for p in phrase_e {
                 for d in std::iter::once(&name_e[i]).chain(own) {
                     best = best.max(cosine(p, d));
@@ -309,7 +336,10 @@ impl Grounder {
                 } else {
                     related.by_ancestor[i]
                 };
-                embedded[i].max(related.rest[i]).max(by_ancestor)
+                embedded[i]
+                    .max(related.rest[i])
+                    .max(by_ancestor)
+                    .max(related_otherwise[i])
             })
             .collect();
         Ok(scores)

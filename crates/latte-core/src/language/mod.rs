@@ -3,6 +3,7 @@
 
 pub mod clip;
 pub mod describe;
+pub mod everyday;
 pub mod grounding;
 pub mod models;
 pub mod row_bert;

@@ -95,7 +95,12 @@ struct Node {
     lemmas: Vec<String>,
     gloss_words: HashSet<String>,
     physical: bool,
+    /// Filed under people (`noun.person`): a worker, a copycat, "a nice guy".
+    person: bool,
 }
+
+/// WordNet's lexicographer file of people (`noun.person`).
+const PEOPLE_FILE: u8 = 18;
 
 /// WordNet's files for one part of speech: the index (lemma → synset offsets, commonest sense
 /// first) in memory, the data file as bytes, parsed synset by synset (a synset's offset is its
@@ -145,7 +150,7 @@ impl WordFiles {
     /// The lemmas of the synset at `offset` and of the synsets its similar-to pointers (`&`,
     /// adjectives) lead to.
     fn lemmas_and_similar(&self, offset: u32) -> Vec<String> {
-        let Some((mut lemmas, _, _)) = self.synset(offset) else {
+        let Some((mut lemmas, _, _, _)) = self.synset(offset) else {
             return Vec::new();
         };
         let similar = self
@@ -153,7 +158,7 @@ impl WordFiles {
             .and_then(|(f, _)| Self::pointers(&f, |p| p[0] == "&"))
             .map_or(Vec::new(), |(_, targets)| targets);
         for similar in similar {
-            if let Some((more, _, _)) = self.synset(similar) {
+            if let Some((more, _, _, _)) = self.synset(similar) {
                 lemmas.extend(more);
             }
         }
@@ -191,15 +196,16 @@ impl WordFiles {
         Some((words, targets))
     }
 
-    /// The synset at `offset`: its lemmas, noun hypernyms (`@`, `@i`) and gloss; `None` when
-    /// the line is not a synset.
-    fn synset(&self, offset: u32) -> Option<(Vec<String>, Vec<u32>, &str)> {
+    /// The synset at `offset`: its lemmas, noun hypernyms (`@`, `@i`), gloss and lexicographer
+    /// file (18: people); `None` when the line is not a synset.
+    fn synset(&self, offset: u32) -> Option<(Vec<String>, Vec<u32>, &str, u8)> {
         let (f, gloss) = self.line(offset)?;
+        let lexicographer_file = f.get(1)?.parse().ok()?;
         let (words, hypernyms) = Self::pointers(&f, |p| matches!(p[0], "@" | "@i") && p[2] == "n")?;
         let lemmas = (0..words)
             .map(|i| f.get(4 + 2 * i).map(|w| clean_lemma(w)))
             .collect::<Option<Vec<_>>>()?;
-        Some((lemmas, hypernyms, gloss.trim()))
+        Some((lemmas, hypernyms, gloss.trim(), lexicographer_file))
     }
 }
 
@@ -423,6 +429,14 @@ impl Thesaurus {
             .clone()
     }
 
+    /// Whether WordNet has `text` whole as a noun ("cooler", "cash register"; not "cool box",
+    /// which `relation` reads by its head noun).
+    pub fn has_noun(&self, text: &str) -> bool {
+        self.base_forms(text)
+            .iter()
+            .any(|form| self.nouns.index.contains_key(form))
+    }
+
     /// What WordNet says of the noun phrase `phrase` ("glasshouse", from "the glasshouse") as
     /// a name for an object called `name`, over their senses; `None` when either is unknown
     /// or not a physical thing. Both are read whole ("straw man"), then by their last words,
@@ -434,8 +448,19 @@ impl Thesaurus {
         if p.ids.is_empty() || n.ids.is_empty() {
             return None;
         }
+        // A scene's people are named as people: an object whose name is first something else
+        // is not one by a person sense of the word ("parrot": a copycat, "cat": a guy), which
+        // would tie it with the real person for "the man" or "the individual".
+        let person = |i: &u32| graph.nodes[i].person;
+        let not_a_person = !person(&n.ids[0]);
+        let name_senses: Vec<u32> = n
+            .ids
+            .iter()
+            .copied()
+            .filter(|i| !(not_a_person && person(i)))
+            .collect();
         let phrase_words = noun_heads(&graph, &p.ids);
-        let name_words = noun_heads(&graph, &n.ids);
+        let name_words = noun_heads(&graph, &name_senses);
         let mut best = Relation {
             similarity: 0.0,
             common_depth: 0,
@@ -445,10 +470,10 @@ impl Thesaurus {
             names_its_kind: false,
         };
         // Each sense's ancestors once, not once per pair.
-        let up_n: Vec<HashSet<u32>> = n.ids.iter().map(|&b| ancestors(&graph, b)).collect();
+        let up_n: Vec<HashSet<u32>> = name_senses.iter().map(|&b| ancestors(&graph, b)).collect();
         for (rank, &a) in p.ids.iter().enumerate() {
             let up_a = ancestors(&graph, a);
-            for (&b, up_b) in n.ids.iter().zip(&up_n) {
+            for (&b, up_b) in name_senses.iter().zip(&up_n) {
                 let (similarity, common_depth) = wu_palmer(&graph, (a, &up_a), (b, up_b));
                 let kind_of_it = up_b.contains(&a);
                 best.names_its_kind |= kind_of_it && graph.nodes[&a].depth >= SPECIFIC_DEPTH;
@@ -478,12 +503,25 @@ impl Thesaurus {
     }
 
     /// The physical-object senses of `text`: of the whole text if WordNet has it, else of its
-    /// last words, the head noun ("garden shed" is a shed). Only when the last word is no noun
+    /// last words, the head noun ("garden shed" is a shed; "sack of dog food" a sack). Only when the last word is no noun
     /// at all are words ending earlier read ("furniture you sit on" → furniture): a head noun
     /// WordNet knows as something abstract ("bench vice": a vice is a moral failing there) is
     /// no licence to read its modifier as the thing meant.
     fn concepts(&self, graph: &mut Graph, text: &str) -> Arc<Senses> {
         let words = crate::lexicon::words(text);
+        // "sack of dog food", "bag of flour": the thing is what comes before "of" (unless
+        // WordNet has the whole, "coat of arms"); what it holds is read only if that is not a
+        // physical thing.
+        if let Some(of) = words.iter().position(|w| w == "of").filter(|&k| k > 0) {
+            let whole = self.word_senses(graph, &words.join(" "));
+            if !whole.ids.is_empty() {
+                return whole;
+            }
+            let holder = self.concepts(graph, &words[..of].join(" "));
+            if !holder.ids.is_empty() {
+                return holder;
+            }
+        }
         for end in (1..=words.len()).rev() {
             for start in 0..end {
                 let senses = self.word_senses(graph, &words[start..end].join(" "));
@@ -570,7 +608,7 @@ impl Thesaurus {
         if level > 64 {
             return false;
         }
-        let Some((lemmas, parents, gloss)) = self.nouns.synset(offset) else {
+        let Some((lemmas, parents, gloss, lexicographer_file)) = self.nouns.synset(offset) else {
             return false;
         };
         let hypernyms: Vec<u32> = parents
@@ -599,6 +637,7 @@ impl Thesaurus {
                 lemmas,
                 gloss_words,
                 physical,
+                person: lexicographer_file == PEOPLE_FILE,
             },
         );
         true
@@ -758,5 +797,41 @@ mod tests {
         // Words WordNet does not know, and abstract senses, give no relation.
         assert_eq!(t.relation("xqzzy", "kettle"), None);
         assert_eq!(t.relation("speed", "kettle"), None);
+    }
+
+    #[test]
+    fn an_object_is_read_as_what_its_name_first_means() {
+        let t = thesaurus();
+        // A parrot is also "a copycat", a cat "a guy" in WordNet: neither is a person in a
+        // scene, so "the human" names the shop assistant alone, and "the man" is nearer him.
+        for animal in ["parrot", "cat"] {
+            let human = t.relation("human", animal).unwrap();
+            assert!(
+                !human.names_its_kind && !human.lineage,
+                "{animal}: {human:?}"
+            );
+            let man = t.relation("man", animal).unwrap();
+            assert!(man.common_depth < SPECIFIC_DEPTH, "{animal}: {man:?}");
+        }
+        assert!(
+            t.relation("human", "shop assistant")
+                .unwrap()
+                .names_its_kind
+        );
+        assert!(t.relation("animal", "parrot").unwrap().names_its_kind);
+        // A name that is first a person keeps its senses ("teacher").
+        assert!(t.relation("person", "teacher").unwrap().names_its_kind);
+        // "sack of dog food" is a sack (a bag), not dog food; "coat of arms" is read whole.
+        assert!(
+            t.relation("bag", "sack of dog food")
+                .unwrap()
+                .names_its_kind
+        );
+        assert!(
+            t.relation("food", "sack of dog food")
+                .is_none_or(|r| !r.names_its_kind)
+        );
+        assert!(t.relation("bag of flour", "sack").unwrap().lineage);
+        assert!(t.relation("emblem", "coat of arms").unwrap().names_its_kind);
     }
 }
