@@ -507,12 +507,13 @@ fn objects_are_found_by_where_they_are() {
 
 #[test]
 fn objects_no_table_lists_are_found_through_the_dictionary() {
-    // WordNet (Debian's wordnet-base, in the README's apt line): a digger is an excavator (one
-    // synset), an outhouse a kind of toilet, a kid the only person on the supermarket floor.
+    // WordNet (Debian's wordnet-base, in the README's apt line): a steam shovel is an excavator
+    // (one synset), an outhouse a kind of toilet, a kid the only person on the supermarket floor.
+    // ("The digger" is found without WordNet too now: the other-names table has it.)
     let cases = [
         (
             "assets/eval/scenes/dev-building-site.ron",
-            "stay away from the digger",
+            "stay away from the steam shovel",
             "excavator",
         ),
         (
@@ -558,6 +559,47 @@ fn objects_no_table_lists_are_found_through_the_dictionary() {
             "{command} without WordNet"
         );
     }
+}
+
+#[test]
+fn things_named_the_other_side_of_the_atlantic_are_found() {
+    // `assets/names/everyday-names.tsv`: "cool box" is British for a cooler (an ice chest in
+    // WordNet), "JCB" a digger; "esky" and "till" were added from the development files.
+    assert_referred(&[
+        (
+            "assets/eval/scenes/dev-forecourt.ron",
+            "stay away from the cool box",
+            "ice chest",
+        ),
+        (
+            "assets/eval/scenes/dev-forecourt.ron",
+            "go slower past the esky",
+            "ice chest",
+        ),
+        (
+            "assets/eval/scenes/dev-building-site.ron",
+            "keep away from the JCB",
+            "excavator",
+        ),
+        (
+            "assets/eval/scenes/dev-supermarket.ron",
+            "avoid the till",
+            "checkout counter",
+        ),
+        // An other name counts through WordNet only when WordNet has it whole: "cooler" is
+        // British "cool box", which read by its head noun would be the fruit crate (a box).
+        (
+            "assets/eval/scenes/dev-supermarket.ron",
+            "avoid the cooler",
+            "freezer",
+        ),
+        // A parrot is "a copycat" in WordNet, a person by a rarer sense: not for "the human".
+        (
+            "assets/eval/scenes/dev-petshop.ron",
+            "slow down near the human",
+            "shop assistant",
+        ),
+    ]);
 }
 
 #[test]
