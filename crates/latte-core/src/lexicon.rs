@@ -1601,6 +1601,101 @@ fn word_forms(word: &str) -> Vec<String> {
 /// distance phrases when the command names an object, then directions), flipped by a negation
 /// before a plain phrase, and the intensity. `None` when no phrase of the table occurs.
 pub fn read(text: &str, names_object: bool) -> Option<LexicalReading> {
+    // "go left, no wait, right": a speaker who takes an order back means the one after.
+    if let Some(meant) = taken_back(text, names_object) {
+        return read_as_said(&meant, names_object);
+    }
+    read_as_said(text, names_object)
+}
+
+/// Words that take back what was just said ("no wait", "sorry, I meant", "scratch that",
+/// "correction:", "or rather", "er"), each with what may follow it. "No" alone takes back
+/// only before a comma or dash ("no, right"; not "no closer than 5 cm"), "sorry" only before
+/// one or "I mean" (not "sorry to be a pain").
+const TAKING_BACK: &str = r"(?ix)^(?:
+      (?: no \s+ wait | wait ,? \s* no | no ,? \s* no | nope | hang \s+ on | hold \s+ on
+        | sorry ,? \s* i \s+ meant? | i \s+ meant? | i \s+ misspoke
+        | scratch \s+ that | strike \s+ that | ignore \s+ that | forget \s+ that
+        | correction | make \s+ that | or \s+ rather | on \s+ second \s+ thoughts?
+        | oops | whoops | my \s+ bad | my \s+ mistake | er | erm | um | uh | actually ) \b
+    | (?: no | wait | sorry ) \s* (?: [,—–-] | $ )
+    )[\s,:;.!…—–-]*";
+
+/// The order meant when a speaker takes one back for another ("move away from the cup, no
+/// wait, closer to it" → "closer to it"): the text after the last words of [`TAKING_BACK`]
+/// that follow a clause boundary, when the text before them reads as an order and the text
+/// after as another. What the later order leaves unsaid stays the earlier one's: the object
+/// is grounded from the whole command ("faster by the cup, scratch that, slower" is slower by
+/// the cup), a bare comparative keeps the earlier quantity ("nearer the cup, no, further" is
+/// further from it; "more room, on second thought, less" is less room). Words of taking back
+/// that open the command take back nothing said; they are dropped ("no, no, slower").
+fn taken_back(text: &str, names_object: bool) -> Option<std::borrow::Cow<'_, str>> {
+    static MARKER: std::sync::OnceLock<regex::Regex> = std::sync::OnceLock::new();
+    let marker = MARKER.get_or_init(|| regex::Regex::new(TAKING_BACK).expect("valid pattern"));
+    fn after_markers<'a>(marker: &regex::Regex, from: &'a str) -> Option<&'a str> {
+        let mut rest = from.trim_start();
+        let mut took_back = false;
+        while let Some(m) = marker.find(rest).filter(|m| m.end() > 0) {
+            rest = &rest[m.end()..];
+            took_back = true;
+        }
+        (took_back && !rest.trim().is_empty()).then_some(rest)
+    }
+    let boundaries: Vec<(usize, char)> = text
+        .char_indices()
+        .filter(|&(i, c)| {
+            matches!(c, ',' | ';' | ':' | '.' | '!' | '?' | '…' | '—' | '–')
+                || (c == '-' && text[..i].ends_with(' ') && text[i + 1..].starts_with(' '))
+        })
+        .collect();
+    for &(at, c) in boundaries.iter().rev() {
+        let Some(rest) = after_markers(marker, &text[at + c.len_utf8()..]) else {
+            continue;
+        };
+        let before = &text[..at];
+        if read_as_said(before, names_object).is_none() {
+            continue;
+        }
+        if read_as_said(rest, names_object).is_some() {
+            return Some(rest.into());
+        }
+        if let Some(whole) = elided(before, rest)
+            && read_as_said(&whole, names_object).is_some()
+        {
+            return Some(whole.into());
+        }
+    }
+    after_markers(marker, text)
+        .filter(|rest| read_as_said(rest, names_object).is_some())
+        .map(Into::into)
+}
+
+/// A bare comparative said to correct an order, with what it leaves unsaid from the order:
+/// "less" or "more" in the order's place ("more room around the cup" → "less room around the
+/// cup"), another comparative as a distance ("further" → "further from it").
+fn elided(order: &str, correction: &str) -> Option<String> {
+    let said = words(correction);
+    let [word] = said.as_slice() else {
+        return None;
+    };
+    let word = word.as_str();
+    if matches!(word, "less" | "more") {
+        let order_words = words(order);
+        let other = if word == "less" { "more" } else { "less" };
+        order_words.iter().any(|w| w == other).then(|| {
+            order_words
+                .iter()
+                .map(|w| if w == other { word } else { w.as_str() })
+                .collect::<Vec<_>>()
+                .join(" ")
+        })
+    } else {
+        Some(format!("{word} from it"))
+    }
+}
+
+/// [`read`] of a command as it stands, no order in it taken back.
+fn read_as_said(text: &str, names_object: bool) -> Option<LexicalReading> {
     // WordNet's words only for a command latte would otherwise refuse: one it reads some other
     // way (by the intent head or the similarity guess) is not read anew.
     read_table(text, names_object).or_else(|| {

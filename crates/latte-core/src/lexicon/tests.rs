@@ -1897,3 +1897,43 @@ fn go_ahead_and_gives_leave_for_the_order_after_it() {
     ];
     assert_reads(cases);
 }
+
+#[test]
+fn a_taken_back_order_gives_way_to_the_one_after() {
+    let cases: &[(&str, bool, Sense)] = &[
+        ("move left, no wait, right", false, RIGHT),
+        (
+            "keep away from the cup — sorry, i meant closer",
+            true,
+            Toward,
+        ),
+        ("hurry past the cup, scratch that, slower", true, Slower),
+        ("go up, oops, i mean go back", false, BACK),
+        ("lower, er, higher", false, UP),
+        ("faster... actually, no, calm down", false, Slower),
+        ("hug the cup — correction: give it room", true, Away),
+        // No earlier order, nothing taken back.
+        ("actually, slow down near the cup", true, Slower),
+        ("sorry, could you go a bit faster", false, Faster),
+        ("i mean it, keep away from the cup", true, Away),
+        // "No" before a limit, "sorry" before an apology: no taking back.
+        ("keep away from the cup, no closer than that", true, Away),
+    ];
+    assert_reads(cases);
+    assert_eq!(
+        taken_back("go left, no wait, go right", false).as_deref(),
+        Some("go right")
+    );
+    assert_eq!(taken_back("go left please", false), None);
+    // A bare comparative keeps the order's quantity.
+    assert_reads(&[
+        ("nearer the cup, wait, no, further", true, Away),
+        (
+            "more room around the cup, on second thought, less",
+            true,
+            Toward,
+        ),
+        ("less speed, actually, more", false, Faster),
+        ("no, no, slower", false, Slower),
+    ]);
+}
