@@ -1601,7 +1601,11 @@ fn word_forms(word: &str) -> Vec<String> {
 /// distance phrases when the command names an object, then directions), flipped by a negation
 /// before a plain phrase, and the intensity. `None` when no phrase of the table occurs.
 pub fn read(text: &str, names_object: bool) -> Option<LexicalReading> {
-    // "go left, no wait, right": a speaker who takes an order back means the one after.
+    // "go left, no wait, right": a speaker who takes an order back means the one after;
+    // "go left — no, the other way" means its opposite.
+    if let Some(turned) = turned_round(text, names_object) {
+        return Some(turned);
+    }
     if let Some(meant) = taken_back(text, names_object) {
         return read_as_said(&meant, names_object);
     }
@@ -1630,30 +1634,8 @@ const TAKING_BACK: &str = r"(?ix)^(?:
 /// further from it; "more room, on second thought, less" is less room). Words of taking back
 /// that open the command take back nothing said; they are dropped ("no, no, slower").
 fn taken_back(text: &str, names_object: bool) -> Option<std::borrow::Cow<'_, str>> {
-    static MARKER: std::sync::OnceLock<regex::Regex> = std::sync::OnceLock::new();
-    let marker = MARKER.get_or_init(|| regex::Regex::new(TAKING_BACK).expect("valid pattern"));
-    fn after_markers<'a>(marker: &regex::Regex, from: &'a str) -> Option<&'a str> {
-        let mut rest = from.trim_start();
-        let mut took_back = false;
-        while let Some(m) = marker.find(rest).filter(|m| m.end() > 0) {
-            rest = &rest[m.end()..];
-            took_back = true;
-        }
-        (took_back && !rest.trim().is_empty()).then_some(rest)
-    }
-    let boundaries: Vec<(usize, char)> = text
-        .char_indices()
-        .filter(|&(i, c)| {
-            matches!(c, ',' | ';' | ':' | '.' | '!' | '?' | '…' | '—' | '–')
-                || (c == '-' && text[..i].ends_with(' ') && text[i + 1..].starts_with(' '))
-        })
-        .collect();
-    for &(at, c) in boundaries.iter().rev() {
-        let Some(rest) = after_markers(marker, &text[at + c.len_utf8()..]) else {
-            continue;
-        };
-        let before = &text[..at];
-        if read_as_said(before, names_object).is_none() {
+    for (before, rest, took_back) in corrections(text) {
+        if !took_back || read_as_said(before, names_object).is_none() {
             continue;
         }
         if read_as_said(rest, names_object).is_some() {
@@ -1665,9 +1647,92 @@ fn taken_back(text: &str, names_object: bool) -> Option<std::borrow::Cow<'_, str
             return Some(whole.into());
         }
     }
-    after_markers(marker, text)
+    after_taking_back(text)
         .filter(|rest| read_as_said(rest, names_object).is_some())
         .map(Into::into)
+}
+
+/// Each place a command may take back what it said, last first: the text before a clause
+/// boundary, the text after it less any words of [`TAKING_BACK`] that open it, and whether
+/// there were such words.
+fn corrections(text: &str) -> Vec<(&str, &str, bool)> {
+    let boundaries = text.char_indices().filter(|&(i, c)| {
+        matches!(c, ',' | ';' | ':' | '.' | '!' | '?' | '…' | '—' | '–')
+            || (c == '-' && text[..i].ends_with(' ') && text[i + 1..].starts_with(' '))
+    });
+    let mut out: Vec<(&str, &str, bool)> = boundaries
+        .filter_map(|(at, c)| {
+            let after = text[at + c.len_utf8()..].trim_start();
+            let (rest, took_back) = match after_taking_back(after) {
+                Some(rest) => (rest, true),
+                None => (after, false),
+            };
+            (!rest.trim().is_empty()).then_some((&text[..at], rest, took_back))
+        })
+        .collect();
+    out.reverse();
+    out
+}
+
+/// The text after the words of [`TAKING_BACK`] that open `text`, if any open it and some text
+/// follows them.
+fn after_taking_back(text: &str) -> Option<&str> {
+    static MARKER: std::sync::OnceLock<regex::Regex> = std::sync::OnceLock::new();
+    let marker = MARKER.get_or_init(|| regex::Regex::new(TAKING_BACK).expect("valid pattern"));
+    let mut rest = text.trim_start();
+    let mut took_back = false;
+    while let Some(m) = marker.find(rest).filter(|m| m.end() > 0) {
+        rest = &rest[m.end()..];
+        took_back = true;
+    }
+    (took_back && !rest.trim().is_empty()).then_some(rest)
+}
+
+/// A correction that names only the turn: "the other way (round)", "the opposite
+/// (direction)", "the reverse", "reverse that", "flip it", "wrong way, the other way".
+const TURNED_ROUND: &str = r"(?ix)^
+    (?: (?: i \s+ meant? | do | go | it | that | make \s+ it ) \s+ )?
+    (?: wrong \s+ (?:way|direction) [\s,;:.!—–-]* (?: go \s+ )? )?
+    (?: the \s+ )?
+    (?: other \s+ (?:way|direction) (?: \s+ (?:round|around) )?
+      | opposite (?: \s+ (?:way|direction) )? | contrary | reverse (?: \s+ (?:that|it) )?
+      | flip \s+ (?:that|it) | wrong \s+ (?:way|direction) )
+    (?: [\s,]+ please )? [\s.!?]* $";
+
+/// The opposite of an order that a later phrase turns round ("move right — no, the other
+/// way"; "give the cup more room, or rather the opposite"), with its object: the text after a
+/// clause boundary, once the words that take back are dropped, is only a phrase of
+/// [`TURNED_ROUND`], and the text before it reads as an order (after a remark, the fix).
+fn turned_round(text: &str, names_object: bool) -> Option<LexicalReading> {
+    static TURN: std::sync::OnceLock<regex::Regex> = std::sync::OnceLock::new();
+    let turn = TURN.get_or_init(|| regex::Regex::new(TURNED_ROUND).expect("valid pattern"));
+    // The first boundary the turn follows: "move right — no, the other way" turns "move
+    // right", not "move right — no".
+    corrections(text)
+        .into_iter()
+        .rev()
+        .find_map(|(before, rest, _)| {
+            if !turn.is_match(rest.trim()) {
+                return None;
+            }
+            let order = read(before, names_object)?;
+            // After a remark ("you're hanging too far right, go the other way": it opens with a
+            // subject, so it is no order) the other way is away from what it says the robot does:
+            // the fix it already reads as.
+            let remark = words(before)
+                .first()
+                .is_some_and(|w| SUBJECT_WORDS.contains(&w.as_str()));
+            let sense = if remark {
+                order.sense
+            } else {
+                order.sense.opposite()
+            };
+            Some(LexicalReading {
+                sense,
+                cue: format!("{} … {}", order.cue, rest.trim()),
+                ..order
+            })
+        })
 }
 
 /// A bare comparative said to correct an order, with what it leaves unsaid from the order:

@@ -1937,3 +1937,37 @@ fn a_taken_back_order_gives_way_to_the_one_after() {
         ("no, no, slower", false, Slower),
     ]);
 }
+
+#[test]
+fn an_order_turned_round_asks_for_its_opposite() {
+    let cases: &[(&str, bool, Sense)] = &[
+        ("move right — no, the other way", false, LEFT),
+        (
+            "give the cup more room, or rather the opposite",
+            true,
+            Toward,
+        ),
+        ("pick up the pace, actually, do the reverse", false, Slower),
+        ("drift left, actually, reverse that", false, RIGHT),
+        ("descend... no, other way round", false, UP),
+        ("slide right... wrong way, the other way", false, LEFT),
+        ("hurry past the cup, hang on, flip that", true, Slower),
+        // A correction before the turn is read first.
+        ("go left, no wait, right... no, the other way", false, LEFT),
+        // After a complaint the other way is its fix.
+        (
+            "you're hanging too far right, go the other way",
+            false,
+            LEFT,
+        ),
+        // "The other way" that is no turn of the order.
+        (
+            "keep away from the cup, the other way is blocked",
+            true,
+            Away,
+        ),
+        ("go left, the opposite side is crowded", false, LEFT),
+    ];
+    assert_reads(cases);
+    assert!(turned_round("the other way", false).is_none());
+}
