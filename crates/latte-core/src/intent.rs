@@ -157,7 +157,11 @@ pub fn read_cases(path: &Path) -> Result<Vec<IntentCase>> {
                 i + 1
             )
         })?;
-        if case.effect.needs_object() != case.text.contains("{obj}") {
+        // A direction may be said against an object ("pass to the left of the {obj}"); a
+        // speed change everywhere names none (with one it is a change near it).
+        let names_object = case.text.contains("{obj}");
+        let may_name = case.effect.needs_object() || case.effect.axis().is_some();
+        if case.effect.needs_object() != names_object && !(may_name && names_object) {
             bail!(
                 "{}:{}: a {:?} command {} name an object with {{obj}}",
                 path.display(),
@@ -417,7 +421,7 @@ pub fn evaluate(
         let object = nearest_object(scene);
         for case in cases {
             progress.advance(1);
-            let (text, position) = match (case.effect.needs_object(), object) {
+            let (text, position) = match (case.text.contains("{obj}"), object) {
                 (true, Some(i)) => (
                     case.text.replace("{obj}", &scene.objects[i].name),
                     Some(scene.objects[i].position),
@@ -554,6 +558,24 @@ mod tests {
 
     fn line() -> Trajectory {
         Trajectory::from_rows((0..40).map(|i| [i as f64 * 0.025, 0.0, 0.2, 0.1]))
+    }
+
+    #[test]
+    fn a_direction_may_name_an_object_a_speed_everywhere_may_not() {
+        let dir = std::env::temp_dir().join(format!("latte-intent-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let file = |name: &str, line: &str| {
+            let p = dir.join(name);
+            std::fs::write(&p, format!("{line}\n")).unwrap();
+            read_cases(&p)
+        };
+        assert!(file("left.jsonl", r#"{"text": "pass left of the {obj}", "effect": "left"}"#).is_ok());
+        assert!(file("up.jsonl", r#"{"text": "go up", "effect": "up"}"#).is_ok());
+        let slower = file("slower.jsonl", r#"{"text": "slower by the {obj}", "effect": "slower"}"#);
+        assert!(format!("{:#}", slower.unwrap_err()).contains("must not name an object"));
+        let closer = file("closer.jsonl", r#"{"text": "get closer", "effect": "closer"}"#);
+        assert!(format!("{:#}", closer.unwrap_err()).contains("must name an object"));
+        std::fs::remove_dir_all(&dir).ok();
     }
 
     #[test]
