@@ -569,11 +569,23 @@ mod tests {
             std::fs::write(&p, format!("{line}\n")).unwrap();
             read_cases(&p)
         };
-        assert!(file("left.jsonl", r#"{"text": "pass left of the {obj}", "effect": "left"}"#).is_ok());
+        assert!(
+            file(
+                "left.jsonl",
+                r#"{"text": "pass left of the {obj}", "effect": "left"}"#
+            )
+            .is_ok()
+        );
         assert!(file("up.jsonl", r#"{"text": "go up", "effect": "up"}"#).is_ok());
-        let slower = file("slower.jsonl", r#"{"text": "slower by the {obj}", "effect": "slower"}"#);
+        let slower = file(
+            "slower.jsonl",
+            r#"{"text": "slower by the {obj}", "effect": "slower"}"#,
+        );
         assert!(format!("{:#}", slower.unwrap_err()).contains("must not name an object"));
-        let closer = file("closer.jsonl", r#"{"text": "get closer", "effect": "closer"}"#);
+        let closer = file(
+            "closer.jsonl",
+            r#"{"text": "get closer", "effect": "closer"}"#,
+        );
         assert!(format!("{:#}", closer.unwrap_err()).contains("must name an object"));
         std::fs::remove_dir_all(&dir).ok();
     }

@@ -1761,6 +1761,131 @@ fn elided(order: &str, correction: &str) -> Option<String> {
 
 /// [`read`] of a command as it stands, no order in it taken back.
 fn read_as_said(text: &str, names_object: bool) -> Option<LexicalReading> {
+    placed_against_object(text, read_plainly(text, names_object))
+}
+
+/// The robot, as a command names it after a relation ("behind you", "under the arm").
+const ROBOT_NAMED: &str = r"(?:you|yourself|the\s+(?:robot|arm|drone|bot|rover|gripper))\b";
+/// The robot's, before a side ("your left", "the robot's right").
+const ROBOT_OWNED: &str = r"(?:your|the\s+(?:robot|arm|drone|bot|rover|gripper)['’]?s)";
+
+/// A direction said against an object: where the object should be from the robot ("keep the
+/// cup on your left", "the cup should stay beneath the drone": the robot goes the other way,
+/// right, up) or which side of the object the robot takes ("go past the cup on its left", "go
+/// behind the cup", "hop over the cup"). The reader reads the relation's word as it stands
+/// ("left"), so an object placed from the robot turns that reading round; a side of the object
+/// counts when nothing else was read. A change of speed or distance read elsewhere stays ("slow
+/// down in front of the cup", "keep away from the cup on your left").
+fn placed_against_object(text: &str, read: Option<LexicalReading>) -> Option<LexicalReading> {
+    static PLACED: std::sync::OnceLock<Vec<(regex::Regex, bool)>> = std::sync::OnceLock::new();
+    let placed = PLACED.get_or_init(|| {
+        let object = r"\b(?:the|that|this)\s+(?P<thing>[\w-]+)\b(?:[^,;.!?]*?)";
+        let from_robot = [
+            // "the cup on your left", "the cup sits on the right of the arm"
+            format!(r"{object}\b(?:on|to|at|off|by)\s+{ROBOT_OWNED}\s+(?P<side>left|right)\b"),
+            format!(
+                r"{object}\b(?:on|to|at)\s+the\s+(?P<side>left|right)(?:[\s-]*hand)?(?:\s+side)?\s+of\s+{ROBOT_NAMED}"
+            ),
+            // "the cup behind you", "the cup beneath the drone", "the cup at your back"
+            format!(
+                r"{object}\b(?P<rel>behind|in\s+front\s+of|ahead\s+of|below|beneath|underneath|under|above|over)\s+{ROBOT_NAMED}"
+            ),
+            format!(r"{object}\b(?:at|to)\s+{ROBOT_OWNED}\s+(?P<rel>back|rear|front)\b"),
+            format!(r"{object}\b(?P<rel>overhead|up\s+above|down\s+below|out\s+in\s+front)\b"),
+        ];
+        let of_object = [
+            // "on its left", "the cup's right", "by its left flank", "keeping round its back"
+            r"\b(?:on|by|to|round|around)\s+its\s+(?P<side>left|right|back|front)\b".to_string(),
+            r"\bthe\s+(?P<thing>[\w-]+)(?:\s+[\w-]+)?['’]s\s+(?P<side>left|right)\b".to_string(),
+            r"\b(?P<rel>behind|in\s+front\s+of|ahead\s+of|to\s+the\s+rear\s+of|at\s+the\s+back\s+of|a?round\s+the\s+back\s+of|a?round\s+the\s+front\s+of|over\s+the\s+top\s+of|on\s+top\s+of|over|above|under|underneath|beneath|below|higher\s+than|lower\s+than)\s+the\s+(?P<thing>[\w-]+)".to_string(),
+        ];
+        let from_robot = from_robot.into_iter().map(|p| (p, true));
+        let of_object = of_object.into_iter().map(|p| (p, false));
+        from_robot
+            .chain(of_object)
+            .map(|(p, turned)| {
+                let re = regex::Regex::new(&format!("(?i){p}")).expect("valid pattern");
+                (re, turned)
+            })
+            .collect()
+    });
+    let relation = |word: &str| -> Option<Dir> {
+        let word = word.to_lowercase();
+        let first = word.split_whitespace().next().unwrap_or("");
+        Some(match first {
+            "left" => Dir::Left,
+            "right" => Dir::Right,
+            "behind" | "back" | "rear" | "to" | "at" => Dir::Back,
+            "in" | "ahead" | "front" | "out" => Dir::Front,
+            "over" | "above" | "on" | "higher" | "up" => Dir::Up,
+            "below" | "beneath" | "underneath" | "under" | "lower" | "down" => Dir::Down,
+            "overhead" => Dir::Up,
+            "round" | "around" | "a" => {
+                if word.contains("front") {
+                    Dir::Front
+                } else {
+                    Dir::Back
+                }
+            }
+            _ => return None,
+        })
+    };
+    for (pattern, turned) in placed {
+        let Some(c) = pattern.captures(text) else {
+            continue;
+        };
+        // "under the arm", "move the path to your left": the robot or its path, not a thing
+        // it passes.
+        let robot = c.name("thing").is_some_and(|t| {
+            matches!(
+                t.as_str().to_lowercase().as_str(),
+                "robot"
+                    | "arm"
+                    | "drone"
+                    | "bot"
+                    | "rover"
+                    | "gripper"
+                    | "path"
+                    | "route"
+                    | "trajectory"
+                    | "line"
+                    | "whole"
+                    | "speed"
+                    | "end"
+                    | "goal"
+            )
+        });
+        if robot {
+            continue;
+        }
+        let said = c.name("side").or_else(|| c.name("rel")).map(|m| m.as_str());
+        let Some(literal) = said.and_then(relation) else {
+            continue;
+        };
+        let meant = if *turned { literal.opposite() } else { literal };
+        let cue = c.get(0).map_or("", |m| m.as_str()).trim().to_string();
+        let here = LexicalReading {
+            sense: Sense::Direction(meant),
+            strength: 1.0,
+            cue,
+            negated: false,
+            stated: false,
+        };
+        return match read {
+            None => Some(here),
+            // The relation's own word, read as it stands: turned round.
+            Some(r) if *turned && r.sense == Sense::Direction(literal) => Some(LexicalReading {
+                strength: r.strength,
+                ..here
+            }),
+            other => other,
+        };
+    }
+    read
+}
+
+/// [`read_as_said`] before any direction said against an object.
+fn read_plainly(text: &str, names_object: bool) -> Option<LexicalReading> {
     // WordNet's words only for a command latte would otherwise refuse: one it reads some other
     // way (by the intent head or the similarity guess) is not read anew.
     read_table(text, names_object).or_else(|| {

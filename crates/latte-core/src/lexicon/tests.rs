@@ -1971,3 +1971,34 @@ fn an_order_turned_round_asks_for_its_opposite() {
     assert_reads(cases);
     assert!(turned_round("the other way", false).is_none());
 }
+
+#[test]
+fn a_direction_said_against_an_object_is_the_robot_s() {
+    let cases: &[(&str, bool, Sense)] = &[
+        // Where the object should be from the robot: the robot goes the other way.
+        ("keep the cup on your left", true, RIGHT),
+        (
+            "as you pass, the cup should be off your right shoulder",
+            true,
+            LEFT,
+        ),
+        (
+            "route it so the cup sits on the right of the arm",
+            true,
+            LEFT,
+        ),
+        ("the cup should stay beneath the drone", true, UP),
+        ("pass with the cup at your back", true, FRONT),
+        // Which side of the object the robot takes.
+        ("go past the cup on its left", true, LEFT),
+        ("swing by the cup, keeping round its back", true, BACK),
+        ("hop up and over the cup", true, UP),
+        // Nothing against an object, or a change of another kind read: as before.
+        ("move to your left", false, LEFT),
+        ("move the arm to your left", false, LEFT),
+        ("keep away from the cup on your left", true, Away),
+        ("slow down in front of the cup", true, Slower),
+        ("move left, the cup is behind you", true, LEFT),
+    ];
+    assert_reads(cases);
+}
