@@ -1764,10 +1764,21 @@ fn read_as_said(text: &str, names_object: bool) -> Option<LexicalReading> {
     placed_against_object(text, read_plainly(text, names_object))
 }
 
-/// The robot, as a command names it after a relation ("behind you", "under the arm").
-const ROBOT_NAMED: &str = r"(?:you|yourself|the\s+(?:robot|arm|drone|bot|rover|gripper))\b";
-/// The robot's, before a side ("your left", "the robot's right").
-const ROBOT_OWNED: &str = r"(?:your|the\s+(?:robot|arm|drone|bot|rover|gripper)['’]?s)";
+/// The robot's names after a relation ("behind the arm", "the drone's left"); [`ROBOT_NOUNS`]
+/// also holds things a scene may have ("cart", "machine").
+const ROBOT_NAMES: &[&str] = &["robot", "arm", "drone", "bot", "rover", "gripper"];
+/// What stands for the robot's path rather than a thing it passes ("move the path to your
+/// left").
+const PATH_WORDS: &[&str] = &[
+    "path",
+    "route",
+    "trajectory",
+    "line",
+    "whole",
+    "speed",
+    "end",
+    "goal",
+];
 
 /// A direction said against an object: where the object should be from the robot ("keep the
 /// cup on your left", "the cup should stay beneath the drone": the robot goes the other way,
@@ -1779,18 +1790,24 @@ const ROBOT_OWNED: &str = r"(?:your|the\s+(?:robot|arm|drone|bot|rover|gripper)[
 fn placed_against_object(text: &str, read: Option<LexicalReading>) -> Option<LexicalReading> {
     static PLACED: std::sync::OnceLock<Vec<(regex::Regex, bool)>> = std::sync::OnceLock::new();
     let placed = PLACED.get_or_init(|| {
+        let names = ROBOT_NAMES.join("|");
+        // The robot, after a relation ("behind you", "under the arm") and before a side ("your
+        // left", "the robot's right").
+        let robot_named = format!(r"(?:you|yourself|the\s+(?:{names}))\b");
+        let robot_owned = format!(r"(?:your|the\s+(?:{names})['’]?s)");
+        let (robot_named, robot_owned) = (robot_named.as_str(), robot_owned.as_str());
         let object = r"\b(?:the|that|this)\s+(?P<thing>[\w-]+)\b(?:[^,;.!?]*?)";
         let from_robot = [
             // "the cup on your left", "the cup sits on the right of the arm"
-            format!(r"{object}\b(?:on|to|at|off|by)\s+{ROBOT_OWNED}\s+(?P<side>left|right)\b"),
+            format!(r"{object}\b(?:on|to|at|off|by)\s+{robot_owned}\s+(?P<side>left|right)\b"),
             format!(
-                r"{object}\b(?:on|to|at)\s+the\s+(?P<side>left|right)(?:[\s-]*hand)?(?:\s+side)?\s+of\s+{ROBOT_NAMED}"
+                r"{object}\b(?:on|to|at)\s+the\s+(?P<side>left|right)(?:[\s-]*hand)?(?:\s+side)?\s+of\s+{robot_named}"
             ),
             // "the cup behind you", "the cup beneath the drone", "the cup at your back"
             format!(
-                r"{object}\b(?P<rel>behind|in\s+front\s+of|ahead\s+of|below|beneath|underneath|under|above|over)\s+{ROBOT_NAMED}"
+                r"{object}\b(?P<rel>behind|in\s+front\s+of|ahead\s+of|below|beneath|underneath|under|above|over)\s+{robot_named}"
             ),
-            format!(r"{object}\b(?:at|to)\s+{ROBOT_OWNED}\s+(?P<rel>back|rear|front)\b"),
+            format!(r"{object}\b(?:at|to)\s+{robot_owned}\s+(?P<rel>back|rear|front)\b"),
             format!(r"{object}\b(?P<rel>overhead|up\s+above|down\s+below|out\s+in\s+front)\b"),
         ];
         let of_object = [
@@ -1837,23 +1854,8 @@ fn placed_against_object(text: &str, read: Option<LexicalReading>) -> Option<Lex
         // "under the arm", "move the path to your left": the robot or its path, not a thing
         // it passes.
         let robot = c.name("thing").is_some_and(|t| {
-            matches!(
-                t.as_str().to_lowercase().as_str(),
-                "robot"
-                    | "arm"
-                    | "drone"
-                    | "bot"
-                    | "rover"
-                    | "gripper"
-                    | "path"
-                    | "route"
-                    | "trajectory"
-                    | "line"
-                    | "whole"
-                    | "speed"
-                    | "end"
-                    | "goal"
-            )
+            let t = t.as_str().to_lowercase();
+            ROBOT_NAMES.contains(&t.as_str()) || PATH_WORDS.contains(&t.as_str())
         });
         if robot {
             continue;

@@ -72,6 +72,15 @@ pub fn is_colour_word(word: &str) -> bool {
     PALETTE.iter().any(|names| names.contains(&word))
 }
 
+/// A noun phrase's colour words and, apart, the rest of it: its noun ("red pillar box" →
+/// (["red"], "pillar box")).
+pub fn colours_and_noun(phrase: &str) -> (Vec<String>, String) {
+    let (colours, noun): (Vec<String>, Vec<String>) = crate::lexicon::words(phrase)
+        .into_iter()
+        .partition(|w| is_colour_word(w));
+    (colours, noun.join(" "))
+}
+
 /// The palette's name for a colour word it lacks: a CSS named colour ("navy" is blue, "crimson"
 /// red, "tan" a light brown), `None` for a palette word or a word that names no colour.
 pub fn palette_name(word: &str) -> Option<&'static str> {

@@ -36,19 +36,11 @@ fn other_names() -> &'static HashMap<String, Vec<String>> {
 pub fn said_otherwise(phrases: &[String]) -> Vec<String> {
     let mut out: Vec<String> = Vec::new();
     for phrase in phrases {
-        let words = crate::lexicon::words(phrase);
-        let (colours, noun): (Vec<&String>, Vec<&String>) = words
-            .iter()
-            .partition(|w| super::describe::is_colour_word(w));
-        let noun = noun
-            .iter()
-            .map(|w| w.as_str())
-            .collect::<Vec<_>>()
-            .join(" ");
+        let (colours, noun) = super::describe::colours_and_noun(phrase);
         for other in other_names().get(&noun).into_iter().flatten() {
             let said = colours
                 .iter()
-                .map(|c| c.as_str())
+                .map(String::as_str)
                 .chain([other.as_str()])
                 .collect::<Vec<_>>()
                 .join(" ");

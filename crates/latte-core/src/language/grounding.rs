@@ -284,15 +284,8 @@ impl Grounder {
         let known_otherwise: Vec<String> = otherwise
             .iter()
             .filter(|o| {
-                let words = crate::lexicon::words(o);
-                let noun: Vec<&str> = words
-                    .iter()
-                    .map(String::as_str)
-                    .filter(|w| !super::describe::is_colour_word(w))
-                    .collect();
-                self.thesaurus
-                    .as_ref()
-                    .is_some_and(|t| t.has_noun(&noun.join(" ")))
+                let (_, noun) = super::describe::colours_and_noun(o);
+                self.thesaurus.as_ref().is_some_and(|t| t.has_noun(&noun))
             })
             .cloned()
             .collect();
@@ -366,15 +359,7 @@ impl Grounder {
             return out;
         };
         for phrase in phrases {
-            let words = crate::lexicon::words(phrase);
-            let (colour, noun): (Vec<&String>, Vec<&String>) = words
-                .iter()
-                .partition(|w| super::describe::is_colour_word(w));
-            let noun = noun
-                .iter()
-                .map(|w| w.as_str())
-                .collect::<Vec<_>>()
-                .join(" ");
+            let (colour, noun) = super::describe::colours_and_noun(phrase);
             let relations: Vec<Option<Relation>> = names
                 .iter()
                 .enumerate()
