@@ -1761,7 +1761,47 @@ fn elided(order: &str, correction: &str) -> Option<String> {
 
 /// [`read`] of a command as it stands, no order in it taken back.
 fn read_as_said(text: &str, names_object: bool) -> Option<LexicalReading> {
+    if let Some(r) = advised_after(text, names_object) {
+        return Some(r);
+    }
     placed_against_object(text, read_plainly(text, names_object))
+}
+
+/// Advice after the run, in the past: what should (ought to, could, might) have been is what to
+/// do now ("you should have gone nearer the cup", "it would have been better to slow down");
+/// what should not (need not) have been is what the robot did, so the other way ("you
+/// shouldn't have rushed past the cup" is slower; "it shouldn't have drifted right", left).
+fn advised_after(text: &str, names_object: bool) -> Option<LexicalReading> {
+    static ADVICE: std::sync::OnceLock<[regex::Regex; 3]> = std::sync::OnceLock::new();
+    let [should, better, should_not] = ADVICE.get_or_init(|| {
+        let who = r"^\s*(?:(?:you|it|we|the\s+[\w-]+)\s+)?(?:really\s+|honestly\s+|probably\s+)?";
+        let have = r"\s*(?:\s+have|['’]ve)\s+(?:been\s+)?";
+        [
+            format!(r"(?i){who}(?:should|ought\s+to|could|might){have}(?P<rest>.+)$"),
+            format!(
+                r"(?i){who}(?:would|['’]d){have}(?:\w+\s+)?(?:better|wiser|safer|nicer|smarter|quicker|best)\s+(?:to\s+)?(?P<rest>.+)$"
+            ),
+            format!(
+                r"(?i){who}(?:(?:shouldn['’]t|should\s+not|needn['’]t|need\s+not|oughtn['’]t(?:\s+to)?|ought\s+not(?:\s+to)?){have}|(?:didn['’]t|did\s+not)\s+need\s+to\s+(?:have\s+)?)(?P<rest>.+)$"
+            ),
+        ]
+        .map(|p| regex::Regex::new(&p).expect("valid pattern"))
+    });
+    let rest = |re: &regex::Regex| {
+        re.captures(text)
+            .and_then(|c| c.name("rest"))
+            .map(|m| m.as_str())
+    };
+    if let Some(done) = rest(should_not) {
+        let r = read_plainly(done, names_object)?;
+        return Some(LexicalReading {
+            sense: r.sense.opposite(),
+            stated: true,
+            ..r
+        });
+    }
+    let advised = rest(better).or_else(|| rest(should))?;
+    read_plainly(advised, names_object)
 }
 
 /// The robot's names after a relation ("behind the arm", "the drone's left"); [`ROBOT_NOUNS`]

@@ -2002,3 +2002,21 @@ fn a_direction_said_against_an_object_is_the_robot_s() {
     ];
     assert_reads(cases);
 }
+
+#[test]
+fn advice_in_the_past_asks_for_it_now() {
+    let cases: &[(&str, bool, Sense)] = &[
+        ("you could've moved left", false, LEFT),
+        ("you really should've stayed back", false, BACK),
+        ("you might've zipped past the cup", true, Faster),
+        ("it'd have been smarter to rise a bit", false, UP),
+        // What should not have been is what the robot did.
+        ("you didn't need to race past the cup", true, Slower),
+        ("it oughtn't to have swung over to the left", false, RIGHT),
+        ("you shouldn't have dropped so low", false, UP),
+        // Not advice: as before.
+        ("you should slow down near the cup", true, Slower),
+        ("you could go a bit higher", false, UP),
+    ];
+    assert_reads(cases);
+}
