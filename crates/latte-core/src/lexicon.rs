@@ -1603,10 +1603,11 @@ fn word_forms(word: &str) -> Vec<String> {
 pub fn read(text: &str, names_object: bool) -> Option<LexicalReading> {
     // "go left, no wait, right": a speaker who takes an order back means the one after;
     // "go left — no, the other way" means its opposite.
-    if let Some(turned) = turned_round(text, names_object) {
+    let places = corrections(text);
+    if let Some(turned) = turned_round(&places, names_object) {
         return Some(turned);
     }
-    if let Some(meant) = taken_back(text, names_object) {
+    if let Some(meant) = taken_back(text, &places, names_object) {
         return read_as_said(&meant, names_object);
     }
     read_as_said(text, names_object)
@@ -1633,8 +1634,12 @@ const TAKING_BACK: &str = r"(?ix)^(?:
 /// the cup), a bare comparative keeps the earlier quantity ("nearer the cup, no, further" is
 /// further from it; "more room, on second thought, less" is less room). Words of taking back
 /// that open the command take back nothing said; they are dropped ("no, no, slower").
-fn taken_back(text: &str, names_object: bool) -> Option<std::borrow::Cow<'_, str>> {
-    for (before, rest, took_back) in corrections(text) {
+fn taken_back<'a>(
+    text: &'a str,
+    places: &[(&'a str, &'a str, bool)],
+    names_object: bool,
+) -> Option<std::borrow::Cow<'a, str>> {
+    for &(before, rest, took_back) in places {
         if !took_back || read_as_said(before, names_object).is_none() {
             continue;
         }
@@ -1700,39 +1705,36 @@ const TURNED_ROUND: &str = r"(?ix)^
     (?: [\s,]+ please )? [\s.!?]* $";
 
 /// The opposite of an order that a later phrase turns round ("move right — no, the other
-/// way"; "give the cup more room, or rather the opposite"), with its object: the text after a
-/// clause boundary, once the words that take back are dropped, is only a phrase of
+/// way"; "give the cup more room, or rather the opposite"), with its object: of the command's
+/// [`corrections`], the text after a clause boundary, once the words that take back are dropped, is only a phrase of
 /// [`TURNED_ROUND`], and the text before it reads as an order (after a remark, the fix).
-fn turned_round(text: &str, names_object: bool) -> Option<LexicalReading> {
+fn turned_round(places: &[(&str, &str, bool)], names_object: bool) -> Option<LexicalReading> {
     static TURN: std::sync::OnceLock<regex::Regex> = std::sync::OnceLock::new();
     let turn = TURN.get_or_init(|| regex::Regex::new(TURNED_ROUND).expect("valid pattern"));
     // The first boundary the turn follows: "move right — no, the other way" turns "move
     // right", not "move right — no".
-    corrections(text)
-        .into_iter()
-        .rev()
-        .find_map(|(before, rest, _)| {
-            if !turn.is_match(rest.trim()) {
-                return None;
-            }
-            let order = read(before, names_object)?;
-            // After a remark ("you're hanging too far right, go the other way": it opens with a
-            // subject, so it is no order) the other way is away from what it says the robot does:
-            // the fix it already reads as.
-            let remark = words(before)
-                .first()
-                .is_some_and(|w| SUBJECT_WORDS.contains(&w.as_str()));
-            let sense = if remark {
-                order.sense
-            } else {
-                order.sense.opposite()
-            };
-            Some(LexicalReading {
-                sense,
-                cue: format!("{} … {}", order.cue, rest.trim()),
-                ..order
-            })
+    places.iter().rev().find_map(|&(before, rest, _)| {
+        if !turn.is_match(rest.trim()) {
+            return None;
+        }
+        let order = read(before, names_object)?;
+        // After a remark ("you're hanging too far right, go the other way": it opens with a
+        // subject, so it is no order) the other way is away from what it says the robot does:
+        // the fix it already reads as.
+        let remark = words(before)
+            .first()
+            .is_some_and(|w| SUBJECT_WORDS.contains(&w.as_str()));
+        let sense = if remark {
+            order.sense
+        } else {
+            order.sense.opposite()
+        };
+        Some(LexicalReading {
+            sense,
+            cue: format!("{} … {}", order.cue, rest.trim()),
+            ..order
         })
+    })
 }
 
 /// A bare comparative said to correct an order, with what it leaves unsaid from the order:
@@ -1866,24 +1868,18 @@ fn placed_against_object(text: &str, read: Option<LexicalReading>) -> Option<Lex
             })
             .collect()
     });
-    let relation = |word: &str| -> Option<Dir> {
-        let word = word.to_lowercase();
-        let first = word.split_whitespace().next().unwrap_or("");
-        Some(match first {
-            "left" => Dir::Left,
-            "right" => Dir::Right,
-            "behind" | "back" | "rear" | "to" | "at" => Dir::Back,
-            "in" | "ahead" | "front" | "out" => Dir::Front,
-            "over" | "above" | "on" | "higher" | "up" => Dir::Up,
-            "below" | "beneath" | "underneath" | "under" | "lower" | "down" => Dir::Down,
-            "overhead" => Dir::Up,
-            "round" | "around" | "a" => {
-                if word.contains("front") {
-                    Dir::Front
-                } else {
-                    Dir::Back
-                }
-            }
+    // The direction a relation's words name: "over the top of" up, "at the back of" back.
+    let relation = |said: &str| -> Option<Dir> {
+        let said = said.to_lowercase();
+        let w: Vec<&str> = said.split_whitespace().collect();
+        let has = |of: &[&str]| w.iter().any(|x| of.contains(x));
+        Some(match w.as_slice() {
+            ["left"] => Dir::Left,
+            ["right"] => Dir::Right,
+            _ if has(&["front", "ahead"]) => Dir::Front,
+            _ if has(&["back", "rear", "behind"]) => Dir::Back,
+            _ if has(&["over", "above", "top", "higher", "up", "overhead"]) => Dir::Up,
+            _ if has(&["under", "underneath", "beneath", "below", "lower", "down"]) => Dir::Down,
             _ => return None,
         })
     };

@@ -1920,11 +1920,12 @@ fn a_taken_back_order_gives_way_to_the_one_after() {
         ("keep away from the cup, no closer than that", true, Away),
     ];
     assert_reads(cases);
+    let taken = |text: &str| taken_back(text, &corrections(text), false).map(|t| t.to_string());
     assert_eq!(
-        taken_back("go left, no wait, go right", false).as_deref(),
+        taken("go left, no wait, go right").as_deref(),
         Some("go right")
     );
-    assert_eq!(taken_back("go left please", false), None);
+    assert_eq!(taken("go left please"), None);
     // A bare comparative keeps the order's quantity.
     assert_reads(&[
         ("nearer the cup, wait, no, further", true, Away),
@@ -1969,7 +1970,7 @@ fn an_order_turned_round_asks_for_its_opposite() {
         ("go left, the opposite side is crowded", false, LEFT),
     ];
     assert_reads(cases);
-    assert!(turned_round("the other way", false).is_none());
+    assert!(turned_round(&corrections("the other way"), false).is_none());
 }
 
 #[test]
