@@ -1601,6 +1601,14 @@ fn word_forms(word: &str) -> Vec<String> {
 /// distance phrases when the command names an object, then directions), flipped by a negation
 /// before a plain phrase, and the intensity. `None` when no phrase of the table occurs.
 pub fn read(text: &str, names_object: bool) -> Option<LexicalReading> {
+    // "tell it that it crawls past the cup": the message is what is read, as if said to the
+    // robot (the statement is turned like any other); the whole when the message reads as
+    // nothing.
+    if let Some(message) = passed_on(text)
+        && let Some(r) = read(&message, names_object)
+    {
+        return Some(r);
+    }
     // "go left, no wait, right": a speaker who takes an order back means the one after;
     // "go left — no, the other way" means its opposite.
     let places = corrections(text);
@@ -1611,6 +1619,51 @@ pub fn read(text: &str, names_object: bool) -> Option<LexicalReading> {
         return read_as_said(&meant, names_object);
     }
     read_as_said(text, names_object)
+}
+
+/// The robot as the one a message is passed on to ("tell the arm …", "remind it …").
+const MESSAGE_TAKERS: &str =
+    r"it|them|him|her|the\s+(?:robot|arm|drone|bot|gripper|machine|rover|cart)";
+
+/// A message passed on to the robot through someone else, as said to it: "tell it that it
+/// crawls past the cup", "let the arm know it's too slow" (the message as it stands), "remind
+/// the drone to keep left", "ask the bot to slow down", "get it to go higher" (the order),
+/// "tell it not to rush" ("don't rush"), "have the arm drop the path a touch" (the bare verb's
+/// order). `None` when the command passes nothing on.
+fn passed_on(text: &str) -> Option<String> {
+    static PASSED: std::sync::OnceLock<[regex::Regex; 3]> = std::sync::OnceLock::new();
+    let [telling, asking, having] = PASSED.get_or_init(|| {
+        let lead = r"^\s*(?:(?:please|just|and|so)[\s,]+)*(?:(?:could|can|would|will)\s+(?:you|someone|somebody|anyone|anybody)\s+)?(?:please\s+|just\s+)*";
+        let taker = format!(r"(?:{MESSAGE_TAKERS})\b");
+        let negated = r"(?P<negated>(?:not|never)\s+)?";
+        [
+            // The message as it stands, or an order after "to".
+            format!(
+                r"(?i){lead}(?:(?:tell|remind|warn)\s+{taker}|let\s+{taker}\s+know)(?:\s+that)?\s+{negated}(?P<to>to\s+)?(?P<message>.+)$"
+            ),
+            format!(r"(?i){lead}(?:ask|get|beg|urge)\s+{taker}\s+{negated}to\s+(?P<message>.+)$"),
+            format!(r"(?i){lead}(?:have|make)\s+{taker}\s+(?P<message>.+)$"),
+        ]
+        .map(|p| regex::Regex::new(&p).expect("valid pattern"))
+    });
+    if let Some(c) = telling.captures(text) {
+        let message = c.name("message")?.as_str();
+        return match (c.name("negated"), c.name("to")) {
+            (Some(_), Some(_)) => Some(format!("don't {message}")),
+            // "tell it not so close": no order to negate.
+            (Some(_), None) => None,
+            (None, _) => Some(message.to_string()),
+        };
+    }
+    if let Some(c) = asking.captures(text) {
+        let message = c.name("message")?.as_str();
+        return Some(match c.name("negated") {
+            Some(_) => format!("don't {message}"),
+            None => message.to_string(),
+        });
+    }
+    let c = having.captures(text)?;
+    Some(c.name("message")?.as_str().to_string())
 }
 
 /// Words that take back what was just said ("no wait", "sorry, I meant", "scratch that",

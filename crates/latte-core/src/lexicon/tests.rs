@@ -2021,3 +2021,27 @@ fn advice_in_the_past_asks_for_it_now() {
     ];
     assert_reads(cases);
 }
+
+#[test]
+fn a_message_passed_on_is_read_as_said_to_the_robot() {
+    let cases: &[(&str, bool, Sense)] = &[
+        // A statement passed on is turned as the statement is.
+        ("tell the arm that it zips past the cup", true, Slower),
+        ("let it know it dawdles by the cup", true, Faster),
+        (
+            "could you tell the bot it hangs out on the right",
+            false,
+            LEFT,
+        ),
+        // An order passed on, and one not to.
+        ("remind the rover to stay clear of the cup", true, Away),
+        ("please get the drone to lift its path", false, UP),
+        ("have the gripper nudge left", false, LEFT),
+        ("warn the arm never to drift left", false, RIGHT),
+        ("urge it not to creep past the cup", true, Faster),
+        // Nothing passed on: as before.
+        ("tell me when it is closer to the cup", true, Toward),
+        ("get away from the cup", true, Away),
+    ];
+    assert_reads(cases);
+}
