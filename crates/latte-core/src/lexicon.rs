@@ -1609,12 +1609,6 @@ pub fn read(text: &str, names_object: bool) -> Option<LexicalReading> {
     {
         return Some(r);
     }
-    // "again, but closer to the cup": the one thing to do differently.
-    if let Some(different) = asked_again(text)
-        && let Some(r) = read(&different, names_object)
-    {
-        return Some(r);
-    }
     // "go left, no wait, right": a speaker who takes an order back means the one after;
     // "go left — no, the other way" means its opposite.
     let places = corrections(text);
@@ -1670,52 +1664,6 @@ fn passed_on(text: &str) -> Option<String> {
     }
     let c = having.captures(text)?;
     Some(c.name("message")?.as_str().to_string())
-}
-
-/// Words that ask for the run again, at the start of a command ("again", "same as before",
-/// "like last time", "take two", "from the top", "redo that"), before a stop or a joining word
-/// ("same old story, …" and "same as ever" are remarks; "again with the …" is a complaint).
-const ASKED_AGAIN: &str = r"(?ix)^\s*(?:(?:ok|okay|right|alright|now|so)[\s,]+)?
-    (?: (?:once\s+)? again
-      | once\s+more
-      | one\s+more\s+(?:time|go|pass|run|try)
-      | (?:the\s+)? same (?:\s+(?:run|path|route|pass|thing))?
-        (?:\s+(?:again|as\s+before|as\s+last\s+time|as\s+the\s+last\s+(?:one|run|pass|time)))?
-      | like\s+(?:last\s+time|before|the\s+last\s+(?:one|run|pass))
-      | as\s+before
-      | take\s+two
-      | (?:take\s+it\s+)?from\s+the\s+top
-      | let['’]?s\s+(?:go|do\s+it|do\s+that|try\s+it|try\s+that)\s+again
-      | (?:run|do|try|redo|repeat|replay)\s+(?:it|that|this|the\s+last\s+one|the\s+(?:run|pass|path|route))
-        (?:\s+(?:again|once\s+more))?
-    )
-    (?:\s+(?:again|once\s+more|from\s+the\s+(?:start|top|beginning)))?
-    \b \s* (?P<stop>[,:;—–-]|\.\.\.|…)? \s*
-    (?P<joined>(?:(?:but|only|just|except|and|this\s+time)\b[\s,]*)*)
-    (?P<with>with\s+)? (?P<rest>\S.*)$";
-
-/// What a command asking for the run again asks to do differently ("same as before, just
-/// nearer the cup" → "nearer the cup"; "once more, minus the rush" → "without the rush").
-fn asked_again(text: &str) -> Option<String> {
-    static AGAIN: std::sync::OnceLock<[regex::Regex; 2]> = std::sync::OnceLock::new();
-    let [again, minus] = AGAIN.get_or_init(|| {
-        [ASKED_AGAIN, r"(?i)\bminus\b"].map(|p| regex::Regex::new(p).expect("valid pattern"))
-    });
-    if words(text).starts_with(&["again".to_string(), "with".to_string()]) {
-        return None;
-    }
-    let c = again.captures(text)?;
-    let joined = c.name("joined").is_some_and(|j| !j.as_str().is_empty());
-    if c.name("stop").is_none() && !joined && c.name("with").is_none() {
-        return None;
-    }
-    let rest = minus.replace_all(c.name("rest")?.as_str(), "without");
-    // "with the path lifted" is the run wanted, not a statement of what it does: as "get the
-    // path lifted".
-    Some(match c.name("with") {
-        Some(_) => format!("get {rest}"),
-        None => rest.into_owned(),
-    })
 }
 
 /// Words that take back what was just said ("no wait", "sorry, I meant", "scratch that",
@@ -3946,10 +3894,6 @@ fn scan(text: &str) -> Scan {
         }
         if is(i, CLOSE_NEGATORS) {
             close_negated.push(i + 1);
-            // "without the rush": a determiner between.
-            if is(i, &["without"]) && is(i + 1, &["the", "that", "this", "all", "any"]) {
-                close_negated.push(i + 2);
-            }
         }
         // "instead of going left, go right", "lower rather than higher", "the opposite of
         // right": the next phrase is what is not wanted.

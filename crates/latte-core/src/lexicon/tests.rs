@@ -2045,21 +2045,3 @@ fn a_message_passed_on_is_read_as_said_to_the_robot() {
     ];
     assert_reads(cases);
 }
-
-#[test]
-fn a_run_asked_for_again_is_read_by_what_is_to_be_different() {
-    let cases: &[(&str, bool, Sense)] = &[
-        // "top" of "from the top" is no direction, "last" no speed.
-        ("from the top, a little further left", false, LEFT),
-        ("like last time, just gentler past the cup", true, Slower),
-        ("same as before, with the route lowered", false, DOWN),
-        ("redo it, minus the dawdling by the cup", true, Faster),
-        ("once more but without the rushing", false, Slower),
-        ("take two, not so close to the cup", true, Away),
-        // A complaint that opens "again with" is no run asked for again.
-        ("again with the lurch to the left", false, RIGHT),
-        ("same as always, the bot hanging back", false, FRONT),
-        ("same old story, the drone sagging low", false, UP),
-    ];
-    assert_reads(cases);
-}
