@@ -648,7 +648,8 @@ fn eval_grounding_scores_a_reference_file_and_names_a_bad_line() {
     std::fs::write(
         &good,
         "{\"scene\": \"scenes/floor.ron\", \"text\": \"avoid the red box\", \"object\": \"toolbox\", \"kind\": \"attribute\"}\n\
-         {\"scene\": \"scenes/floor.ron\", \"text\": \"go near the ball\", \"object\": \"ball\", \"kind\": \"name\"}\n",
+         {\"scene\": \"scenes/floor.ron\", \"text\": \"go near the ball\", \"object\": \"ball\", \"kind\": \"name\"}\n\
+         {\"scene\": \"scenes/floor.ron\", \"text\": \"go much faster\", \"object\": null, \"kind\": \"none\"}\n",
     )
     .unwrap();
     let out = run_ok(
@@ -659,8 +660,25 @@ fn eval_grounding_scores_a_reference_file_and_names_a_bad_line() {
             .arg("--json"),
     );
     let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    assert_eq!(report["total"], 2);
-    assert_eq!(report["correct"], 2);
+    assert_eq!(report["total"], 3);
+    assert_eq!(report["correct"], 3);
+    // A command that names no object is right only when nothing is grounded.
+    let named = dir.join("named.jsonl");
+    std::fs::write(
+        &named,
+        "{\"scene\": \"scenes/floor.ron\", \"text\": \"go near the ball\", \"object\": null}\n",
+    )
+    .unwrap();
+    let out = run_ok(
+        latte()
+            .current_dir(root())
+            .args(["eval", "--grounding"])
+            .arg(&named)
+            .args(["--json", "--show-misses"]),
+    );
+    let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(report["correct"], 0);
+    assert_eq!(report["misses"][0]["grounded"], "ball");
     // Misses are counted, and listed only on request (a held-out set stays unread).
     let missing = dir.join("miss.jsonl");
     std::fs::write(
@@ -705,6 +723,22 @@ fn eval_grounding_scores_a_reference_file_and_names_a_bad_line() {
         err.contains("bad.jsonl:1") && err.contains("\"object\""),
         "{err}"
     );
+    // A line without "object" is an error, not a command that names nothing.
+    let forgot = dir.join("forgot.jsonl");
+    std::fs::write(
+        &forgot,
+        "{\"scene\": \"scenes/floor.ron\", \"text\": \"avoid the box\"}\n",
+    )
+    .unwrap();
+    let out = latte()
+        .current_dir(root())
+        .args(["eval", "--grounding"])
+        .arg(&forgot)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("forgot.jsonl:1"), "{err}");
 }
 
 #[test]

@@ -640,8 +640,12 @@ pub struct ReferenceCase {
     /// Relative to the folder `latte eval` runs in.
     pub scene: std::path::PathBuf,
     pub text: String,
-    pub object: String,
-    /// How the object is referred to: synonym, attribute, size, general…
+    /// The object meant; `null` for a command that names none ("don't race through the job"),
+    /// which is right only when nothing is grounded. Required: a line that forgets it is an
+    /// error, not a command naming nothing.
+    #[serde(deserialize_with = "Option::deserialize")]
+    pub object: Option<String>,
+    /// How the object is referred to: synonym, attribute, size, general, none…
     #[serde(default)]
     pub kind: String,
 }
@@ -650,7 +654,8 @@ pub struct ReferenceCase {
 pub struct ReferenceMiss {
     pub scene: String,
     pub text: String,
-    pub wanted: String,
+    /// `None`: the command names no object.
+    pub wanted: Option<String>,
     pub grounded: Option<String>,
 }
 
@@ -698,18 +703,21 @@ pub fn evaluate_grounding(
             scenes.insert(case.scene.clone(), s.scene);
         }
         let scene = &scenes[&case.scene];
-        if !scene.objects.iter().any(|o| o.name == case.object) {
+        if let Some(object) = &case.object
+            && !scene.objects.iter().any(|o| &o.name == object)
+        {
             bail!(
-                "{}:{}: field \"object\": {} has no object named {:?}",
+                "{}:{}: field \"object\": {} has no object named {:?} (null: the command names \
+                 none)",
                 path.display(),
                 i + 1,
                 case.scene.display(),
-                case.object
+                object
             );
         }
         let g = grounder.ground_scene(&case.text, scene)?;
         let grounded = g.referred.map(|o| scene.objects[o].name.clone());
-        let ok = grounded.as_deref() == Some(case.object.as_str());
+        let ok = grounded == case.object;
         let entry = report.by_kind.entry(case.kind.clone()).or_default();
         entry.1 += 1;
         report.total += 1;
@@ -759,7 +767,7 @@ pub fn format_grounding(r: &GroundingReport) -> String {
             m.text,
             m.scene,
             m.grounded.as_deref().unwrap_or("nothing"),
-            m.wanted
+            m.wanted.as_deref().unwrap_or("nothing")
         );
     }
     out
