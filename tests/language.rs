@@ -642,22 +642,6 @@ fn a_command_that_names_no_object_is_left_unchanged_with_the_candidates() {
 }
 
 #[test]
-fn a_noun_for_an_act_names_no_object_by_a_weak_likeness() {
-    // "task" is as like "plate" (0.41) as anything on the counter: no object is meant, and the
-    // speed changes everywhere, not near the plate.
-    let report = report_on("scenes/kitchen.ron", "hurry through the task");
-    assert!(report["referred"].is_null(), "{report}");
-    let understood = report["understood"].as_str().unwrap();
-    assert!(understood.starts_with("faster everywhere"), "{understood}");
-    // A thing said by a loose word still counts.
-    assert_referred(&[(
-        "assets/eval/scenes/garage.ron",
-        "slow down near the wheels",
-        "car",
-    )]);
-}
-
-#[test]
 fn eval_grounding_scores_a_reference_file_and_names_a_bad_line() {
     let dir = out_dir("eval-grounding");
     let good = dir.join("refs.jsonl");

@@ -25,10 +25,6 @@ pub const NEAREST_KIND_SCORE: f32 = 0.7;
 /// for the freezer, see `thesaurus::Relation::names_its_kind`): over a near kind, under a
 /// synonym.
 pub const KIND_SCORE: f32 = 0.9;
-/// The floor for a command whose every noun phrase WordNet knows only as something abstract
-/// ("hurry through the task": the task is no thing) and that says no object's name: a likeness
-/// under it ("task" and "plate", 0.41) names nothing.
-pub const ABSTRACT_MIN_SCORE: f32 = 0.5;
 /// How much nearer (in Wu–Palmer similarity) than every other object that object must be.
 pub const NEAREST_KIND_MARGIN: f32 = 0.1;
 /// Two objects whose scores are closer than this are too close to call: the user is asked.
@@ -210,7 +206,7 @@ impl Grounder {
     pub fn ground_names(&self, command: &str, names: &[String]) -> Result<Grounding> {
         let phrases = reference_phrases(command);
         let scores = self.text_scores(command, &phrases, names, &[], &[], &[])?;
-        Ok(self.finish(GroundingMode::Text, scores, self.floor(&phrases)))
+        Ok(self.finish(GroundingMode::Text, scores, self.min_score))
     }
 
     /// Text mode on a scene: names, the colour and shape words of each object, and size words
@@ -244,24 +240,7 @@ impl Grounder {
                 scores[r] = scores[r].min(PLACE_RIVAL_SCORE);
             }
         }
-        Ok(self.finish(GroundingMode::Text, scores, self.floor(&phrases)))
-    }
-
-    /// The score an object needs to be the one meant: [`ABSTRACT_MIN_SCORE`] when WordNet knows
-    /// every noun phrase of the command only as something abstract, else `min_score`.
-    fn floor(&self, phrases: &[String]) -> f32 {
-        let abstract_only = !phrases.is_empty()
-            && self.thesaurus.as_ref().is_some_and(|t| {
-                phrases.iter().all(|p| {
-                    let (_, noun) = super::describe::colours_and_noun(p);
-                    t.names_nothing_physical(&noun)
-                })
-            });
-        if abstract_only {
-            self.min_score.max(ABSTRACT_MIN_SCORE)
-        } else {
-            self.min_score
-        }
+        Ok(self.finish(GroundingMode::Text, scores, self.min_score))
     }
 
     /// Text scores: an object the command names word for word scores 1; otherwise its score is

@@ -437,19 +437,6 @@ impl Thesaurus {
             .any(|form| self.nouns.index.contains_key(form))
     }
 
-    /// Whether WordNet knows `phrase` only as something abstract: some word of it is a noun,
-    /// but no commonest sense of the phrase (whole, or by its head noun as `relation` reads it)
-    /// is a physical thing ("the task", "the chore", "the rush hour": acts and times). `false`
-    /// for a phrase WordNet does not know ("the bowser"): unknown is not abstract.
-    pub fn names_nothing_physical(&self, phrase: &str) -> bool {
-        let words = crate::lexicon::words(phrase);
-        if !words.iter().any(|w| self.is_noun(w)) {
-            return false;
-        }
-        let mut graph = self.graph.lock().unwrap_or_else(|e| e.into_inner());
-        self.concepts(&mut graph, phrase).ids.is_empty()
-    }
-
     /// What WordNet says of the noun phrase `phrase` ("glasshouse", from "the glasshouse") as
     /// a name for an object called `name`, over their senses; `None` when either is unknown
     /// or not a physical thing. Both are read whole ("straw man"), then by their last words,
@@ -724,27 +711,6 @@ mod tests {
         assert!(trying.contains(&"attempt".to_string()), "{trying:?}");
         assert!(!trying.contains(&"trying".to_string()));
         assert!(t.predicate_words("xqzzy", false).is_empty());
-    }
-
-    #[test]
-    fn acts_and_times_are_known_as_nothing_physical() {
-        let t = thesaurus();
-        for phrase in ["task", "chore", "commute", "rush hour", "inspection"] {
-            assert!(t.names_nothing_physical(phrase), "{phrase}");
-        }
-        // Things, a thing by its head noun, words WordNet does not know, and words with a
-        // physical sense among their commonest ("rush" is also a marsh plant, "job" a workplace).
-        for phrase in [
-            "cup",
-            "brewing gear",
-            "garden shed",
-            "xqzzy",
-            "bowser",
-            "rush",
-            "job",
-        ] {
-            assert!(!t.names_nothing_physical(phrase), "{phrase}");
-        }
     }
 
     #[test]
