@@ -705,39 +705,32 @@ fn eval_grounding_scores_a_reference_file_and_names_a_bad_line() {
     );
     let shown = eval(&["--show-misses"]);
     assert!(shown.contains("miss: \"go near the ball\""), "{shown}");
-    let bad = dir.join("bad.jsonl");
-    std::fs::write(
-        &bad,
+    // A bad line fails the run (exit 1) with a message naming the file and line.
+    let refused = |name: &str, line: &str| {
+        let file = dir.join(name);
+        std::fs::write(&file, line).unwrap();
+        let out = latte()
+            .current_dir(root())
+            .args(["eval", "--grounding"])
+            .arg(&file)
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(1), "{name}");
+        String::from_utf8_lossy(&out.stderr).to_string()
+    };
+    let err = refused(
+        "bad.jsonl",
         "{\"scene\": \"scenes/floor.ron\", \"text\": \"avoid the box\", \"object\": \"unicorn\"}\n",
-    )
-    .unwrap();
-    let out = latte()
-        .current_dir(root())
-        .args(["eval", "--grounding"])
-        .arg(&bad)
-        .output()
-        .unwrap();
-    assert_eq!(out.status.code(), Some(1));
-    let err = String::from_utf8_lossy(&out.stderr);
+    );
     assert!(
         err.contains("bad.jsonl:1") && err.contains("\"object\""),
         "{err}"
     );
     // A line without "object" is an error, not a command that names nothing.
-    let forgot = dir.join("forgot.jsonl");
-    std::fs::write(
-        &forgot,
+    let err = refused(
+        "forgot.jsonl",
         "{\"scene\": \"scenes/floor.ron\", \"text\": \"avoid the box\"}\n",
-    )
-    .unwrap();
-    let out = latte()
-        .current_dir(root())
-        .args(["eval", "--grounding"])
-        .arg(&forgot)
-        .output()
-        .unwrap();
-    assert_eq!(out.status.code(), Some(1));
-    let err = String::from_utf8_lossy(&out.stderr);
+    );
     assert!(err.contains("forgot.jsonl:1"), "{err}");
 }
 

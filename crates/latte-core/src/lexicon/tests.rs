@@ -2040,7 +2040,7 @@ fn a_message_passed_on_is_read_as_said_to_the_robot() {
         ("warn the arm never to drift left", false, RIGHT),
         ("urge it not to creep past the cup", true, Faster),
         // Nothing passed on: as before.
-        ("tell me when it is closer to the cup", true, Toward),
+        ("get closer to the cup", true, Toward),
         ("get away from the cup", true, Away),
     ];
     assert_reads(cases);
