@@ -1609,6 +1609,12 @@ pub fn read(text: &str, names_object: bool) -> Option<LexicalReading> {
     {
         return Some(r);
     }
+    // "the height has to be brought down", "the gap to the cup needs widening": an order.
+    if let Some(order) = as_needed(text)
+        && let Some(r) = read(&order, names_object)
+    {
+        return Some(r);
+    }
     // "go left, no wait, right": a speaker who takes an order back means the one after;
     // "go left — no, the other way" means its opposite.
     let places = corrections(text);
@@ -1664,6 +1670,49 @@ fn passed_on(text: &str) -> Option<String> {
     }
     let c = having.captures(text)?;
     Some(c.name("message")?.as_str().to_string())
+}
+
+/// An order said in the passive or as what the path needs, as the order it is: "the cup must be
+/// given a wider berth" as "get the cup given a wider berth", "more room should be left around
+/// the cup" as "get more room left around the cup"; "the gap to the cup needs widening" as
+/// "widening the gap to the cup", "the pace wants easing off" as "easing off the pace". `None`
+/// when the command is neither.
+fn as_needed(text: &str) -> Option<String> {
+    static NEEDED: std::sync::OnceLock<[regex::Regex; 2]> = std::sync::OnceLock::new();
+    let [passive, needing] = NEEDED.get_or_init(|| {
+        let subject = r"^\s*(?P<subject>(?:the|more|less|everything|it|this|that|all|its|your|our|my)\b[^,;:.!?]*?)";
+        [
+            format!(
+                r"(?i){subject}\s+(?:should|must|has\s+to|have\s+to|ought\s+to|could|can|needs?\s+to|has\s+got\s+to|have\s+got\s+to)\s+be\s+(?P<rest>(?P<participle>\w+)\b.*)$"
+            ),
+            format!(
+                r"(?i){subject}\s+(?:needs|need|wants)\s+(?P<gerund>\w+ing)\b(?P<particle>(?:\s+(?:off|up|down|back|out|in|over|along|away|forward))*)(?P<rest>.*)$"
+            ),
+        ]
+        .map(|p| regex::Regex::new(&p).expect("valid pattern"))
+    });
+    // A participle after "be": "the path should be twice as far …" is no passive.
+    if let Some(c) = passive.captures(text)
+        && is_participle(&c["participle"].to_lowercase())
+    {
+        return Some(format!("get {} {}", &c["subject"], &c["rest"]));
+    }
+    let c = needing.captures(text)?;
+    Some(format!(
+        "{}{} {}{}",
+        &c["gerund"], &c["particle"], &c["subject"], &c["rest"]
+    ))
+}
+
+/// Participles that do not end in -ed or -en.
+const IRREGULAR_PARTICIPLES: &[&str] = &[
+    "given", "brought", "left", "kept", "set", "cut", "put", "made", "taken", "done", "held",
+    "slid", "drawn", "shut", "spun", "thrown", "sped", "run", "built", "sent", "led", "laid",
+    "hung", "stuck", "swung", "shown",
+];
+
+fn is_participle(word: &str) -> bool {
+    word.ends_with("ed") || word.ends_with("en") || IRREGULAR_PARTICIPLES.contains(&word)
 }
 
 /// Words that take back what was just said ("no wait", "sorry, I meant", "scratch that",

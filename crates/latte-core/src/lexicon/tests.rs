@@ -2045,3 +2045,25 @@ fn a_message_passed_on_is_read_as_said_to_the_robot() {
     ];
     assert_reads(cases);
 }
+
+#[test]
+fn an_order_in_the_passive_or_as_a_need_is_read_as_the_order() {
+    let cases: &[(&str, bool, Sense)] = &[
+        // "raise" alone is a direction; with the tempo, a speed.
+        ("the tempo ought to be raised throughout", false, Faster),
+        ("the cup has got to be given more room", true, Away),
+        ("everything should be nudged rightward", false, RIGHT),
+        ("the margin around the cup wants increasing", true, Away),
+        ("the speed needs turning down", false, Slower),
+        ("it needs to be slid left a touch", false, LEFT),
+        // Not an order in the passive: as before.
+        ("the path should be lower", false, DOWN),
+        (
+            "the path should be twice as far from the cup as now",
+            true,
+            Away,
+        ),
+        ("the client wants it further from the cup", true, Away),
+    ];
+    assert_reads(cases);
+}
