@@ -1706,11 +1706,13 @@ fn as_needed(text: &str) -> Option<String> {
 
 /// Participles that do not end in -ed or -en.
 const IRREGULAR_PARTICIPLES: &[&str] = &[
-    "given", "brought", "left", "kept", "set", "cut", "put", "made", "taken", "done", "held",
-    "slid", "drawn", "shut", "spun", "thrown", "sped", "run", "built", "sent", "led", "laid",
-    "hung", "stuck", "swung", "shown",
+    "brought", "left", "kept", "set", "cut", "put", "made", "done", "held", "slid", "drawn",
+    "shut", "spun", "thrown", "sped", "run", "built", "sent", "led", "laid", "hung", "stuck",
+    "swung", "shown",
 ];
 
+/// Whether a word (lower case) is a past participle: in -ed or -en ("lowered", "given"), or
+/// one of [`IRREGULAR_PARTICIPLES`].
 fn is_participle(word: &str) -> bool {
     word.ends_with("ed") || word.ends_with("en") || IRREGULAR_PARTICIPLES.contains(&word)
 }
