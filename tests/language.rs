@@ -652,14 +652,18 @@ fn eval_grounding_scores_a_reference_file_and_names_a_bad_line() {
          {\"scene\": \"scenes/floor.ron\", \"text\": \"go much faster\", \"object\": null, \"kind\": \"none\"}\n",
     )
     .unwrap();
-    let out = run_ok(
-        latte()
-            .current_dir(root())
-            .args(["eval", "--grounding"])
-            .arg(&good)
-            .arg("--json"),
-    );
-    let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let report_of = |file: &std::path::Path, extra: &[&str]| -> serde_json::Value {
+        let out = run_ok(
+            latte()
+                .current_dir(root())
+                .args(["eval", "--grounding"])
+                .arg(file)
+                .arg("--json")
+                .args(extra),
+        );
+        serde_json::from_slice(&out.stdout).unwrap()
+    };
+    let report = report_of(&good, &[]);
     assert_eq!(report["total"], 3);
     assert_eq!(report["correct"], 3);
     // A command that names no object is right only when nothing is grounded.
@@ -669,14 +673,7 @@ fn eval_grounding_scores_a_reference_file_and_names_a_bad_line() {
         "{\"scene\": \"scenes/floor.ron\", \"text\": \"go near the ball\", \"object\": null}\n",
     )
     .unwrap();
-    let out = run_ok(
-        latte()
-            .current_dir(root())
-            .args(["eval", "--grounding"])
-            .arg(&named)
-            .args(["--json", "--show-misses"]),
-    );
-    let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let report = report_of(&named, &["--show-misses"]);
     assert_eq!(report["correct"], 0);
     assert_eq!(report["misses"][0]["grounded"], "ball");
     // Misses are counted, and listed only on request (a held-out set stays unread).

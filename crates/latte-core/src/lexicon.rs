@@ -1601,19 +1601,16 @@ fn word_forms(word: &str) -> Vec<String> {
 /// distance phrases when the command names an object, then directions), flipped by a negation
 /// before a plain phrase, and the intensity. `None` when no phrase of the table occurs.
 pub fn read(text: &str, names_object: bool) -> Option<LexicalReading> {
-    // "tell it that it crawls past the cup": the message is what is read, as if said to the
-    // robot (the statement is turned like any other); the whole when the message reads as
-    // nothing.
-    if let Some(message) = passed_on(text)
-        && let Some(r) = read(&message, names_object)
-    {
-        return Some(r);
-    }
-    // "the height has to be brought down", "the gap to the cup needs widening": an order.
-    if let Some(order) = as_needed(text)
-        && let Some(r) = read(&order, names_object)
-    {
-        return Some(r);
+    // Said another way, read as said plainly: a message passed on ("tell it that it crawls
+    // past the cup", as said to the robot, a statement turned like any other) and an order in
+    // the passive or as a need ("the gap to the cup needs widening"); the whole command when
+    // the plain saying reads as nothing.
+    for say_plainly in [passed_on, as_needed] {
+        if let Some(plain) = say_plainly(text)
+            && let Some(r) = read(&plain, names_object)
+        {
+            return Some(r);
+        }
     }
     // "go left, no wait, right": a speaker who takes an order back means the one after;
     // "go left — no, the other way" means its opposite.
@@ -1627,9 +1624,9 @@ pub fn read(text: &str, names_object: bool) -> Option<LexicalReading> {
     read_as_said(text, names_object)
 }
 
-/// The robot as the one a message is passed on to ("tell the arm …", "remind it …").
-const MESSAGE_TAKERS: &str =
-    r"it|them|him|her|the\s+(?:robot|arm|drone|bot|gripper|machine|rover|cart)";
+/// Besides [`ROBOT_NAMES`], the robot's names a message may be passed on to ("tell the machine
+/// …"): not relation words, as a scene may hold a cart or a machine to pass.
+const OTHER_MESSAGE_TAKERS: &[&str] = &["machine", "cart"];
 
 /// A message passed on to the robot through someone else, as said to it: "tell it that it
 /// crawls past the cup", "let the arm know it's too slow" (the message as it stands), "remind
@@ -1640,7 +1637,12 @@ fn passed_on(text: &str) -> Option<String> {
     static PASSED: std::sync::OnceLock<[regex::Regex; 3]> = std::sync::OnceLock::new();
     let [telling, asking, having] = PASSED.get_or_init(|| {
         let lead = r"^\s*(?:(?:please|just|and|so)[\s,]+)*(?:(?:could|can|would|will)\s+(?:you|someone|somebody|anyone|anybody)\s+)?(?:please\s+|just\s+)*";
-        let taker = format!(r"(?:{MESSAGE_TAKERS})\b");
+        // The robot as the one a message is passed on to ("tell the arm …", "remind it …").
+        let names = ROBOT_NAMES.iter().chain(OTHER_MESSAGE_TAKERS).copied();
+        let taker = format!(
+            r"(?:it|them|him|her|the\s+(?:{}))\b",
+            names.collect::<Vec<_>>().join("|")
+        );
         let negated = r"(?P<negated>(?:not|never)\s+)?";
         [
             // The message as it stands, or an order after "to".
