@@ -774,47 +774,6 @@ pub const NEAR_FORMS: &[&str] = &[
     "once you reach",
 ];
 
-/// Words that put a change by something when a noun phrase follows them ("slow down near the
-/// oven", "ease up as you pass the telly", "hurry past the pram"): [`NEAR_FORMS`]' words and
-/// the like.
-const PLACE_WORDS: &[&str] = &[
-    "near", "nearer", "by", "past", "around", "round", "beside", "besides", "alongside", "along",
-    "at", "over", "under", "above", "below", "beneath", "underneath", "behind", "between",
-    "among", "amongst", "toward", "towards", "within", "approach", "approaches", "approaching",
-    "pass", "passes", "passing", "reach", "reaches", "reaching",
-];
-
-/// Words that put a change by something with "to" or "of" after them ("next to the cup", "in
-/// front of the van", "in the vicinity of the oven").
-const PLACE_WORDS_WITH_LINK: &[&str] = &[
-    "next", "close", "closer", "front", "vicinity", "proximity", "surroundings", "surrounding",
-    "area",
-];
-
-/// Whether `text` puts its change by something: a word of place before a noun phrase ("near
-/// the oven", "next to the cup", "as you approach the skid"), or one that says the place on
-/// its own ("where the cat sleeps", "when the nurse is nearby"). "Take the milking slower" and
-/// "hurry through the task" put it nowhere: the change is to the whole run.
-pub fn places_the_change(text: &str) -> bool {
-    let w = words(text);
-    let determiner = |k: usize| {
-        w.get(k).is_some_and(|x| {
-            matches!(
-                x.as_str(),
-                "the" | "a" | "an" | "that" | "this" | "those" | "these" | "my" | "our" | "your"
-            )
-        })
-    };
-    (0..w.len()).any(|i| {
-        let word = w[i].as_str();
-        matches!(word, "nearby" | "where")
-            || (PLACE_WORDS.contains(&word) && determiner(i + 1))
-            || (PLACE_WORDS_WITH_LINK.contains(&word)
-                && w.get(i + 1).is_some_and(|x| x == "to" || x == "of")
-                && determiner(i + 2))
-    })
-}
-
 /// Phrase families of the held-out intent set: no training family may use them.
 pub const HELDOUT_PHRASES: &[&str] = &[
     "back off",
