@@ -799,3 +799,42 @@ fn a_command_as_near_two_opposite_templates_is_left_unchanged() {
         assert_eq!(report["modified"], report["original"], "{command}");
     }
 }
+
+#[test]
+fn a_speed_change_names_an_object_only_where_the_command_puts_it() {
+    // "Take the milking slower" likens the milking to the milk churn (0.63) but asks for a
+    // slower run: put by nothing, a speed change names no object by likeness alone.
+    for (scene, command) in [
+        ("assets/eval/scenes/barn.ron", "take the milking slower"),
+        ("assets/eval/scenes/loading-bay.ron", "speed up the loading"),
+        ("scenes/tabletop.ron", "hurry through the task"),
+    ] {
+        let report = report_on(scene, command);
+        assert!(report["referred"].is_null(), "{command}: {report}");
+        let understood = report["understood"].as_str().unwrap_or_default();
+        assert!(understood.contains("everywhere"), "{command}: {understood}");
+    }
+    // Without WordNet a synonym has only its likeness to go by, and grounding is as before.
+    let mut without = apply_field(
+        "take the milking slower",
+        &root().join("assets/eval/scenes/barn.ron"),
+    );
+    let out = run_ok(without.env("LATTE_WORDNET", "off"));
+    let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(report["referred"].as_str(), Some("milk churn"), "{report}");
+    // Put by the thing, or said of it in a clause of its own, a likeness still names it; a
+    // name said word for word always does.
+    assert_referred(&[
+        (
+            "assets/eval/scenes/hangar.ron",
+            "slow down near the fuel",
+            "fuel truck",
+        ),
+        (
+            "scenes/kitchen.ron",
+            "the brew pot is hot, go gently",
+            "teapot",
+        ),
+        ("scenes/kitchen.ron", "take the kettle slower", "kettle"),
+    ]);
+}

@@ -774,6 +774,115 @@ pub const NEAR_FORMS: &[&str] = &[
     "once you reach",
 ];
 
+/// Words that put a change by something when a noun phrase follows them ("slow down near the
+/// oven", "ease up as you pass the telly", "hurry past the pram"): [`NEAR_FORMS`]' words and
+/// the like.
+const PLACE_WORDS: &[&str] = &[
+    "near",
+    "nearer",
+    "by",
+    "past",
+    "around",
+    "round",
+    "beside",
+    "besides",
+    "alongside",
+    "along",
+    "at",
+    "over",
+    "under",
+    "above",
+    "below",
+    "beneath",
+    "underneath",
+    "behind",
+    "between",
+    "among",
+    "amongst",
+    "toward",
+    "towards",
+    "within",
+    "approach",
+    "approaches",
+    "approaching",
+    "pass",
+    "passes",
+    "passing",
+    "reach",
+    "reaches",
+    "reaching",
+];
+
+/// Words that put a change by something with "to" or "of" after them ("next to the cup", "in
+/// front of the van", "in the vicinity of the oven").
+const PLACE_WORDS_WITH_LINK: &[&str] = &[
+    "next",
+    "close",
+    "closer",
+    "front",
+    "vicinity",
+    "proximity",
+    "surroundings",
+    "surrounding",
+    "area",
+];
+
+/// Whether `text` puts its change by something: a word of place before a noun phrase ("near
+/// the oven", "next to the cup", "as you approach the skid"), or one that says the place on
+/// its own ("where the cat sleeps", "when the nurse is nearby"). "Take the milking slower" and
+/// "hurry through the task" put it nowhere: the change is to the whole run.
+pub fn places_the_change(text: &str) -> bool {
+    let w = words(text);
+    let determiner = |k: usize| {
+        w.get(k).is_some_and(|x| {
+            matches!(
+                x.as_str(),
+                "the" | "a" | "an" | "that" | "this" | "those" | "these" | "my" | "our" | "your"
+            )
+        })
+    };
+    (0..w.len()).any(|i| {
+        let word = w[i].as_str();
+        matches!(word, "nearby" | "where")
+            || (PLACE_WORDS.contains(&word) && determiner(i + 1))
+            || (PLACE_WORDS_WITH_LINK.contains(&word)
+                && w.get(i + 1).is_some_and(|x| x == "to" || x == "of")
+                && determiner(i + 2))
+    })
+}
+
+/// Words that join a clause of its own to a speed order ("the cot is occupied, so go slowly").
+const CLAUSE_JOINS: &[&str] = &["so", "and", "because", "since", "as", "but"];
+
+/// Whether `text` has a clause of its own about a thing that is there: one that begins with a
+/// noun phrase and does not by itself ask a change of speed ("the brew pot is hot", in "the brew
+/// pot is hot, go gently"). Its noun phrase names an object of the scene however loosely, as
+/// people say what they see; "the unloading should be gentler" is the speed order itself.
+pub fn speaks_of_a_thing_there(text: &str) -> bool {
+    let lower = text.to_lowercase();
+    let mut clauses: Vec<Vec<String>> = Vec::new();
+    for part in lower.split([',', ';', ':', '.', '!', '?']) {
+        let mut clause = Vec::new();
+        for word in words(part) {
+            if CLAUSE_JOINS.contains(&word.as_str()) {
+                clauses.push(std::mem::take(&mut clause));
+            } else {
+                clause.push(word);
+            }
+        }
+        clauses.push(clause);
+    }
+    clauses.retain(|c| !c.is_empty());
+    clauses.len() > 1
+        && clauses.iter().any(|c| {
+            matches!(
+                c[0].as_str(),
+                "the" | "this" | "that" | "these" | "those" | "my" | "our"
+            ) && c.len() > 2
+                && read(&c.join(" "), true).is_none_or(|r| !r.sense.is_speed())
+        })
+}
+
 /// Phrase families of the held-out intent set: no training family may use them.
 pub const HELDOUT_PHRASES: &[&str] = &[
     "back off",

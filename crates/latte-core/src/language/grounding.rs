@@ -15,6 +15,11 @@ use super::thesaurus::{Relation, SPECIFIC_DEPTH, Thesaurus};
 pub const TEXT_TEMPERATURE: f32 = 0.05;
 /// Below this best similarity the command is taken to name no object.
 pub const TEXT_MIN_SCORE: f32 = 0.35;
+/// The least score of the object of a speed change the command puts nowhere ("take the
+/// milking slower"), with WordNet: a synonym or a kind word ("the jug" for the bottle) and
+/// more, not a likeness ("the milking" and "milk churn" score 0.63, "the loading" and "loader"
+/// 0.75).
+pub const UNPLACED_SPEED_MIN_SCORE: f32 = 0.85;
 /// A noun phrase counts as naming an object's kind ("the technician" for a person) only this
 /// close to one of the kind's words (see `describe::category_words`).
 pub const KIND_MIN_SIMILARITY: f32 = 0.6;
@@ -240,7 +245,22 @@ impl Grounder {
                 scores[r] = scores[r].min(PLACE_RIVAL_SCORE);
             }
         }
-        Ok(self.finish(GroundingMode::Text, scores, self.min_score))
+        // A change of speed is near an object only where the command puts it there: "take the
+        // milking slower" likens the milking to the milk churn, but asks for a slower run, not
+        // a slower pass by the churn. Put nowhere, a speed change names an object by its name,
+        // a synonym or a kind word, not by likeness alone — unless the command speaks of the
+        // thing on its own ("the brew pot is hot, go gently"). Only WordNet scores synonyms and
+        // kind words that high: without it a synonym has only its likeness, and the floor stays.
+        let speed = self.thesaurus.is_some()
+            && crate::lexicon::read(command, true).is_some_and(|r| r.sense.is_speed());
+        let placed = crate::lexicon::places_the_change(command)
+            || crate::lexicon::speaks_of_a_thing_there(command);
+        let min_score = if speed && !placed {
+            self.min_score.max(UNPLACED_SPEED_MIN_SCORE)
+        } else {
+            self.min_score
+        };
+        Ok(self.finish(GroundingMode::Text, scores, min_score))
     }
 
     /// Text scores: an object the command names word for word scores 1; otherwise its score is

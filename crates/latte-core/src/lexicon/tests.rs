@@ -2067,3 +2067,49 @@ fn an_order_in_the_passive_or_as_a_need_is_read_as_the_order() {
     ];
     assert_reads(cases);
 }
+
+#[test]
+fn a_change_is_placed_by_a_word_of_place_before_a_noun_phrase() {
+    for placed in [
+        "slow down near the oven",
+        "ease up as you pass the telly",
+        "take it slower as you near the dryer",
+        "slow down next to the cabinet of servers",
+        "go slowly in the vicinity of the crib",
+        "hurry past the pram",
+        "slow down where the cat sleeps",
+    ] {
+        assert!(places_the_change(placed), "{placed}");
+    }
+    for nowhere in [
+        "take the milking slower",
+        "hurry through the task",
+        "speed up the loading",
+        "the watering round should be quicker",
+        "slow down for the rush hour",
+        "go faster by 20 percent",
+    ] {
+        assert!(!places_the_change(nowhere), "{nowhere}");
+    }
+}
+
+#[test]
+fn a_clause_of_its_own_about_a_thing_is_told_from_the_speed_order() {
+    for there in [
+        "the brew pot is hot, go gently",
+        "slow down, the tv is on",
+        "the barrow is full of soil so take it slowly",
+    ] {
+        assert!(speaks_of_a_thing_there(there), "{there}");
+    }
+    for order in [
+        // The noun phrase is what the order is about, in its one clause.
+        "the unloading should be gentler",
+        "take the milking slower",
+        // A clause that asks a change of speed itself.
+        "slow down, the pace is too quick",
+        "the run is too slow, hurry",
+    ] {
+        assert!(!speaks_of_a_thing_there(order), "{order}");
+    }
+}
