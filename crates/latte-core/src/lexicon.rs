@@ -1714,7 +1714,7 @@ pub fn read(text: &str, names_object: bool) -> Option<LexicalReading> {
     // past the cup", as said to the robot, a statement turned like any other) and an order in
     // the passive or as a need ("the gap to the cup needs widening"); the whole command when
     // the plain saying reads as nothing.
-    for say_plainly in [passed_on, as_needed] {
+    for say_plainly in [passed_on, as_needed, change_brought_forward] {
         if let Some(plain) = say_plainly(text)
             && let Some(r) = read(&plain, names_object)
         {
@@ -1813,6 +1813,144 @@ fn as_needed(text: &str) -> Option<String> {
         "{}{} {}{}",
         &c["gerund"], &c["particle"], &c["subject"], &c["rest"]
     ))
+}
+
+/// The path's own nouns, which a direction moves ("shift the whole route, end to end, left").
+const PATH_NOUNS_MOVED: &[&str] = &["path", "route", "trajectory", "line", "course", "track"];
+
+/// Words a phrase between a quantity and its change word may open with: where ("the speed
+/// near the cup down"), whose ("the gap you leave beside the cup down"), over what ("the pace
+/// throughout the run up", "the path, end to end, left").
+const PHRASE_OPENERS: &[&str] = &[
+    "you",
+    "we",
+    "i",
+    "it",
+    "they",
+    "of",
+    "on",
+    "for",
+    "from",
+    "to",
+    "throughout",
+    "across",
+    "through",
+    "during",
+    "all",
+    "every",
+    "each",
+    "end",
+    "start",
+    "the",
+    "its",
+    "whole",
+    "entire",
+    "going",
+    "when",
+    "while",
+    "as",
+];
+
+/// Particles that say a quantity's change ("bring the speed down").
+const CHANGE_PARTICLES: &[&str] = &["up", "down", "back", "in", "out"];
+
+/// Words of a direction at the end of a command ("… over to the left", "… forwards").
+const DIRECTION_ENDS: &[&str] = &[
+    "left",
+    "right",
+    "front",
+    "rear",
+    "forward",
+    "forwards",
+    "backward",
+    "backwards",
+    "leftward",
+    "leftwards",
+    "rightward",
+    "rightwards",
+    "upward",
+    "upwards",
+    "downward",
+    "downwards",
+];
+
+/// Words that lead to a direction ("over to the left", "further forward").
+const DIRECTION_LEADS: &[&str] = &[
+    "to", "over", "across", "toward", "towards", "further", "farther", "more", "the", "a", "bit",
+    "little",
+];
+
+/// How much, after the change word ("down a notch").
+const DEGREE_ENDS: &[&[&str]] = &[
+    &["a", "bit"],
+    &["a", "little"],
+    &["a", "touch"],
+    &["a", "notch"],
+    &["a", "tad"],
+    &["a", "fraction"],
+    &["slightly"],
+    &["somewhat"],
+];
+
+/// A change word said after a phrase that sits between it and what it changes, brought next
+/// to it: "bring the speed near the cup down" as "bring the speed down near the cup", "turn
+/// the pace throughout the run up a bit" as "turn the pace up a bit throughout the run",
+/// "shift the whole path, end to end, over to the left" as "shift the whole path over to the
+/// left end to end". The quantity or path noun is among the first five words; the phrase
+/// opens with a word of place or one of [`PHRASE_OPENERS`]; the change is a particle
+/// ("down", "back up") or a direction at the end, with how much after it.
+fn change_brought_forward(text: &str) -> Option<String> {
+    let w = words(text);
+    // The object of the order's verb: "bring the speed …", "shift the whole path …" (not
+    // "lovely pace, …" or "route it so …").
+    let q = (2..w.len().min(5)).find(|&i| {
+        let word = w[i].as_str();
+        (PATH_NOUNS_MOVED.contains(&word)
+            || quantities().any(|(s, _)| word == *s || word.strip_suffix('s') == Some(s)))
+            && matches!(
+                w[i - 1].as_str(),
+                "the" | "whole" | "entire" | "its" | "your" | "this" | "that"
+            )
+    })?;
+    // How much, at the very end.
+    let degree = DEGREE_ENDS
+        .iter()
+        .find(|d| w.len() >= d.len() && w[w.len() - d.len()..].iter().eq(d.iter()))
+        .map_or(0, |d| d.len());
+    let end = w.len() - degree;
+    // The change: particles, or a direction with what leads to it.
+    let is_particle = |k: usize| CHANGE_PARTICLES.contains(&w[k].as_str());
+    let mut k = end;
+    while k > q + 1 && is_particle(k - 1) && end - (k - 1) <= 2 {
+        k -= 1;
+    }
+    if k == end && end > q + 1 && DIRECTION_ENDS.contains(&w[end - 1].as_str()) {
+        k = end - 1;
+        while k > q + 1 && end - k < 4 && DIRECTION_LEADS.contains(&w[k - 1].as_str()) {
+            k -= 1;
+        }
+    }
+    let middle = &w[q + 1..k];
+    let opens = middle.first().is_some_and(|m| {
+        PHRASE_OPENERS.contains(&m.as_str())
+            || PLACE_WORDS.contains(&m.as_str())
+            || PLACE_WORDS_WITH_LINK.contains(&m.as_str())
+    });
+    // A phrase, not a clause of its own ("the speed, the downside is the path leans left").
+    let clause = middle.iter().any(|m| {
+        is_copula(m)
+            || matches!(
+                m.as_str(),
+                "so" | "then" | "but" | "because" | "if" | "until"
+            )
+    });
+    if clause {
+        return None;
+    }
+    if k == end || !opens {
+        return None;
+    }
+    Some([&w[..=q], &w[k..], middle].concat().join(" "))
 }
 
 /// Participles that do not end in -ed or -en.

@@ -2113,3 +2113,33 @@ fn a_clause_of_its_own_about_a_thing_is_told_from_the_speed_order() {
         assert!(!speaks_of_a_thing_there(order), "{order}");
     }
 }
+
+#[test]
+fn a_change_word_after_a_phrase_is_read_with_what_it_changes() {
+    let cases: &[(&str, bool, Sense)] = &[
+        // "near the cup" had read as closer; the speed there is what comes down.
+        ("bring the speed near the cup down", true, Slower),
+        ("turn the tempo around the cup up a notch", true, Faster),
+        ("bring the gap next to the cup up", true, Away),
+        ("turn the space you keep from the cup down", true, Toward),
+        ("bring the pace along the whole run up", false, Faster),
+        (
+            "shift the track, all of it, over to the right",
+            false,
+            RIGHT,
+        ),
+        // Not a phrase before the change word: as before.
+        (
+            "lovely pace, the downside is the path leans left",
+            false,
+            RIGHT,
+        ),
+        (
+            "route it so the cup ends up at the robot's back",
+            true,
+            FRONT,
+        ),
+        ("bring the speed down near the cup", true, Slower),
+    ];
+    assert_reads(cases);
+}
