@@ -1874,11 +1874,46 @@ const DIRECTION_ENDS: &[&str] = &[
     "downwards",
 ];
 
-/// Words that lead to a direction ("over to the left", "further forward").
+/// Words that lead to a direction ("over to the left", "further forward", "shifted left", "sit
+/// further back").
 const DIRECTION_LEADS: &[&str] = &[
     "to", "over", "across", "toward", "towards", "further", "farther", "more", "the", "a", "bit",
-    "little",
+    "little", "shifted", "moved", "nudged", "pushed", "pulled", "slid", "sit", "sits", "set",
+    "placed", "put", "brought",
 ];
+
+/// Words before a change word that say how much ("much lower", "a lot larger", "even smaller").
+const CHANGE_INTENSITIES: &[&str] = &["much", "far", "way", "lot", "a", "even", "bit", "little"];
+
+/// Whether `word` says more or less of a quantity as an adjective or participle: a word of
+/// [`MORE_WORDS`] or [`LESS_WORDS`] by its stem ("widened", "reduced", "lowered"), or a
+/// comparative of one or of a word of a quantity's scale ("smaller", "bigger", "quicker",
+/// "gentler", "brisker").
+fn says_more_or_less(word: &str) -> bool {
+    let Stemmed { more, less, .. } = stemmed();
+    let stem = stems(&[word.to_string()]).remove(0);
+    let listed = |w: &str| {
+        MORE_WORDS.contains(&w)
+            || LESS_WORDS.contains(&w)
+            || HIGH_ON_SCALE.contains(&w)
+            || LOW_ON_SCALE.contains(&w)
+            || CAUTIOUS.contains(&w)
+    };
+    let comparative = word.strip_suffix("er").is_some_and(|base| {
+        let undoubled = base
+            .len()
+            .checked_sub(2)
+            .filter(|&n| base.as_bytes()[n] == base.as_bytes()[n + 1])
+            .map(|n| &base[..=n]);
+        let base_e = format!("{base}e");
+        let base_y = base.strip_suffix('i').map(|b| format!("{b}y"));
+        listed(base)
+            || undoubled.is_some_and(listed)
+            || listed(&base_e)
+            || base_y.as_deref().is_some_and(listed)
+    });
+    more.contains(&stem) || less.contains(&stem) || listed(word) || comparative
+}
 
 /// How much, after the change word ("down a notch").
 const DEGREE_ENDS: &[&[&str]] = &[
@@ -1898,7 +1933,8 @@ const DEGREE_ENDS: &[&[&str]] = &[
 /// "shift the whole path, end to end, over to the left" as "shift the whole path over to the
 /// left end to end". The quantity or path noun is among the first five words; the phrase
 /// opens with a word of place or one of [`PHRASE_OPENERS`]; the change is a particle
-/// ("down", "back up") or a direction at the end, with how much after it.
+/// ("down", "back up"), a direction ("shifted left") or a word that says more or less of the
+/// quantity ("smaller", "widened") at the end, with how much after it.
 fn change_brought_forward(text: &str) -> Option<String> {
     let w = words(text);
     // The object of the order's verb: "bring the speed …", "shift the whole path …" (not
@@ -1927,6 +1963,13 @@ fn change_brought_forward(text: &str) -> Option<String> {
     if k == end && end > q + 1 && DIRECTION_ENDS.contains(&w[end - 1].as_str()) {
         k = end - 1;
         while k > q + 1 && end - k < 4 && DIRECTION_LEADS.contains(&w[k - 1].as_str()) {
+            k -= 1;
+        }
+    }
+    // "make the gap by the cup smaller", "get the gap next to the cup widened".
+    if k == end && end > q + 1 && says_more_or_less(&w[end - 1]) {
+        k = end - 1;
+        while k > q + 1 && end - k < 3 && CHANGE_INTENSITIES.contains(&w[k - 1].as_str()) {
             k -= 1;
         }
     }

@@ -2128,6 +2128,20 @@ fn a_change_word_after_a_phrase_is_read_with_what_it_changes() {
             false,
             RIGHT,
         ),
+        // The change as an adjective, a participle or a place at the end.
+        (
+            "make the distance you keep from the cup smaller",
+            true,
+            Toward,
+        ),
+        ("get the gap next to the cup widened", true, Away),
+        ("keep the speed past the cup lower", true, Slower),
+        ("keep the tempo along the whole run higher", false, Faster),
+        (
+            "make the path, every bit of it, sit further back",
+            false,
+            BACK,
+        ),
         // Not a phrase before the change word: as before.
         (
             "lovely pace, the downside is the path leans left",
