@@ -1714,6 +1714,9 @@ pub fn read(text: &str, names_object: bool) -> Option<LexicalReading> {
     // past the cup", as said to the robot, a statement turned like any other) and an order in
     // the passive or as a need ("the gap to the cup needs widening"); the whole command when
     // the plain saying reads as nothing.
+    if let Some(r) = away_from_a_surface(text) {
+        return Some(r);
+    }
     for say_plainly in [passed_on, as_needed, change_brought_forward] {
         if let Some(plain) = say_plainly(text)
             && let Some(r) = read(&plain, names_object)
@@ -1994,6 +1997,204 @@ fn change_brought_forward(text: &str) -> Option<String> {
         return None;
     }
     Some([&w[..=q], &w[k..], middle].concat().join(" "))
+}
+
+/// Surfaces of the room below the robot ("it's practically lying on the floor": too low).
+const FLOOR_SURFACES: &[&str] = &[
+    "floor",
+    "floors",
+    "ground",
+    "carpet",
+    "lino",
+    "deck",
+    "tiles",
+    "floorboards",
+    "grass",
+    "lawn",
+    "rug",
+    "flooring",
+    "pavement",
+];
+
+/// Surfaces of the room above the robot ("it's practically in the rafters": too high).
+const CEILING_SURFACES: &[&str] = &[
+    "ceiling",
+    "roof",
+    "rafters",
+    "beams",
+    "skylight",
+    "fittings",
+    "chandelier",
+];
+
+/// Surfaces at a side of the room ("you're hugging the wall on the right"), with the side said
+/// near them.
+const SIDE_SURFACES: &[&str] = &["wall", "walls", "edge", "fence", "panel", "rail", "railing"];
+
+/// Words of touching or closeness in a statement about a surface.
+const TOUCHING_WORDS: &[&str] = &[
+    "touch",
+    "touching",
+    "touches",
+    "scrape",
+    "scrapes",
+    "scraping",
+    "scratching",
+    "graze",
+    "grazes",
+    "grazing",
+    "brush",
+    "brushes",
+    "brushing",
+    "hug",
+    "hugs",
+    "hugging",
+    "rub",
+    "rubs",
+    "rubbing",
+    "skim",
+    "skims",
+    "skimming",
+    "sweep",
+    "sweeps",
+    "sweeping",
+    "drag",
+    "drags",
+    "dragging",
+    "kiss",
+    "kisses",
+    "kissing",
+    "bump",
+    "bumps",
+    "bumping",
+    "hit",
+    "hits",
+    "hitting",
+    "scuff",
+    "scuffs",
+    "scuffing",
+    "grind",
+    "grinding",
+    "dust",
+    "dusting",
+    "mow",
+    "mowing",
+    "crawl",
+    "crawling",
+    "slide",
+    "sliding",
+    "skid",
+    "skidding",
+    "pressed",
+    "against",
+    "on",
+    "in",
+    "into",
+    "among",
+    "at",
+    "close",
+    "near",
+    "nearly",
+    "practically",
+    "barely",
+    "whisker",
+    "breadth",
+    "virtually",
+    "lying",
+];
+
+/// Words of distance that make a statement about a surface say the robot is far from it.
+const FAR_FROM_SURFACE: &[&str] = &["far", "above", "over", "high", "away", "clear", "miles"];
+
+/// A statement of what the robot does that says it is at or touching a surface of the room
+/// asks to move away from it: "it's practically lying on the floor" (up), "it's almost
+/// grazing the ceiling fan" (down), "you're hugging the wall on the right" (left). A word of
+/// distance ("it flies way above the floor") says the other thing and is left to the reader.
+fn away_from_a_surface(text: &str) -> Option<LexicalReading> {
+    let w = words(text);
+    // Said of the robot: "it's …", "you're …", "the arm keeps …" ([`states_what_it_does`]
+    // wants a verb it knows, and "it's practically on the ground" has none), not an order or
+    // a wish ("the path should stay near the floor").
+    let subject = w.first().is_some_and(|x| {
+        matches!(
+            x.as_str(),
+            "it" | "its" | "youre" | "you" | "were" | "we" | "thats"
+        ) || (is_determiner(x)
+            && w.iter()
+                .skip(1)
+                .take(3)
+                .any(|n| ROBOT_NOUNS.contains(&n.as_str())))
+    });
+    let asks = w.iter().any(|x| {
+        matches!(
+            x.as_str(),
+            "should"
+                | "must"
+                | "could"
+                | "can"
+                | "need"
+                | "needs"
+                | "want"
+                | "wants"
+                | "ought"
+                | "would"
+                | "will"
+                | "please"
+                | "let"
+                | "make"
+                | "keep"
+                | "stay"
+                | "go"
+                | "move"
+        )
+    });
+    if !subject || asks {
+        return None;
+    }
+    let has = |list: &[&str]| w.iter().find(|x| list.contains(&x.as_str()));
+    // "The far wall" is a side, not a distance.
+    let far = (0..w.len()).any(|i| {
+        FAR_FROM_SURFACE.contains(&w[i].as_str())
+            && !(w[i] == "far"
+                && w.get(i + 1)
+                    .is_some_and(|x| SIDE_SURFACES.contains(&x.as_str())))
+    });
+    if far {
+        return None;
+    }
+    let touching = has(TOUCHING_WORDS)?.clone();
+    let side_of = |i: usize| {
+        let near = i.saturating_sub(3)..(i + 5).min(w.len());
+        near.filter_map(|j| match w[j].as_str() {
+            "left" => Some(Dir::Left),
+            "right" => Some(Dir::Right),
+            "back" | "rear" | "behind" => Some(Dir::Back),
+            "front" | "ahead" | "far" => Some(Dir::Front),
+            _ => None,
+        })
+        .next()
+    };
+    // The first surface said names it ("the ceiling tiles" are the ceiling's).
+    let i = w.iter().position(|x| {
+        [FLOOR_SURFACES, CEILING_SURFACES, SIDE_SURFACES]
+            .iter()
+            .any(|list| list.contains(&x.as_str()))
+    })?;
+    let dir = if FLOOR_SURFACES.contains(&w[i].as_str()) {
+        Dir::Up
+    } else if CEILING_SURFACES.contains(&w[i].as_str()) {
+        Dir::Down
+    } else {
+        side_of(i)?.opposite()
+    };
+    let surface = w[i].clone();
+    Some(LexicalReading {
+        sense: Sense::Direction(dir),
+        strength: 1.0,
+        cue: format!("{touching} … {surface}"),
+        negated: false,
+        stated: true,
+    })
 }
 
 /// Participles that do not end in -ed or -en.
