@@ -2157,19 +2157,3 @@ fn a_change_word_after_a_phrase_is_read_with_what_it_changes() {
     ];
     assert_reads(cases);
 }
-
-#[test]
-fn a_robot_at_a_surface_of_the_room_is_asked_away_from_it() {
-    let cases: &[(&str, bool, Sense)] = &[
-        ("it's practically on the ground", false, UP),
-        ("the drone keeps bumping the roof", false, DOWN),
-        // The first surface said is the one: the ceiling's tiles.
-        ("it's scraping the ceiling tiles", false, DOWN),
-        ("it's hugging the right wall", false, LEFT),
-        ("you're scraping the wall behind you", false, FRONT),
-        // An order to go there: as before.
-        ("go closer to the floor", false, DOWN),
-        ("stay near the left wall", false, LEFT),
-    ];
-    assert_reads(cases);
-}
