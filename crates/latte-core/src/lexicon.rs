@@ -1927,12 +1927,12 @@ const DEGREE_ENDS: &[&[&str]] = &[
     &["somewhat"],
 ];
 
-/// A change word said after a phrase that sits between it and what it changes, brought next
-/// to it: "bring the speed near the cup down" as "bring the speed down near the cup", "turn
-/// the pace throughout the run up a bit" as "turn the pace up a bit throughout the run",
-/// "shift the whole path, end to end, over to the left" as "shift the whole path over to the
-/// left end to end". The quantity or path noun is among the first five words; the phrase
-/// opens with a word of place or one of [`PHRASE_OPENERS`]; the change is a particle
+/// A change word said after a phrase that sits between it and what it changes, brought next to
+/// it: "bring the speed near the cup down" as "bring the speed down near the cup", "turn the
+/// pace throughout the run up a bit" as "turn the pace up a bit throughout the run", "shift the
+/// whole path, end to end, over to the left" as "shift the whole path over to the left end to
+/// end". The quantity or path noun is among the first five words, after a determiner; the
+/// phrase opens with a word of place or one of [`PHRASE_OPENERS`]; the change is a particle
 /// ("down", "back up"), a direction ("shifted left") or a word that says more or less of the
 /// quantity ("smaller", "widened") at the end, with how much after it.
 fn change_brought_forward(text: &str) -> Option<String> {
@@ -1954,7 +1954,7 @@ fn change_brought_forward(text: &str) -> Option<String> {
         .find(|d| w.len() >= d.len() && w[w.len() - d.len()..].iter().eq(d.iter()))
         .map_or(0, |d| d.len());
     let end = w.len() - degree;
-    // The change: particles, or a direction with what leads to it.
+    // The change: particles, a direction with what leads to it, or a word of more or less.
     let is_particle = |k: usize| CHANGE_PARTICLES.contains(&w[k].as_str());
     let mut k = end;
     while k > q + 1 && is_particle(k - 1) && end - (k - 1) <= 2 {
@@ -1987,10 +1987,7 @@ fn change_brought_forward(text: &str) -> Option<String> {
                 "so" | "then" | "but" | "because" | "if" | "until"
             )
     });
-    if clause {
-        return None;
-    }
-    if k == end || !opens {
+    if k == end || !opens || clause {
         return None;
     }
     Some([&w[..=q], &w[k..], middle].concat().join(" "))
