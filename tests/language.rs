@@ -407,6 +407,13 @@ fn report_on(scene: &str, command: &str) -> serde_json::Value {
     serde_json::from_slice(&out.stdout).unwrap()
 }
 
+/// [`report_on`] with WordNet switched off (`LATTE_WORDNET=off`).
+fn report_on_without_wordnet(scene: &str, command: &str) -> serde_json::Value {
+    let mut without = apply_field(command, &root().join(scene));
+    let out = run_ok(without.env("LATTE_WORDNET", "off"));
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
 /// Grounding as `latte apply` does it on a scene file: the referred object's name.
 fn referred_on(scene: &str, command: &str) -> Option<String> {
     report_on(scene, command)["referred"]
@@ -550,9 +557,7 @@ fn objects_no_table_lists_are_found_through_the_dictionary() {
             "{command}"
         );
         // Without the dictionary the names and embeddings alone get these wrong.
-        let mut without = apply_field(command, &root().join(scene));
-        let out = run_ok(without.env("LATTE_WORDNET", "off"));
-        let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        let report = report_on_without_wordnet(scene, command);
         assert_ne!(
             report["referred"].as_str(),
             Some(want),
@@ -815,12 +820,8 @@ fn a_speed_change_names_an_object_only_where_the_command_puts_it() {
         assert!(understood.contains("everywhere"), "{command}: {understood}");
     }
     // Without WordNet a synonym has only its likeness to go by, and grounding is as before.
-    let mut without = apply_field(
-        "take the milking slower",
-        &root().join("assets/eval/scenes/barn.ron"),
-    );
-    let out = run_ok(without.env("LATTE_WORDNET", "off"));
-    let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let report =
+        report_on_without_wordnet("assets/eval/scenes/barn.ron", "take the milking slower");
     assert_eq!(report["referred"].as_str(), Some("milk churn"), "{report}");
     // Put by the thing, or said of it in a clause of its own, a likeness still names it; a
     // name said word for word always does.

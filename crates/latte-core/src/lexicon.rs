@@ -851,6 +851,10 @@ pub fn places_the_change(text: &str) -> bool {
     })
 }
 
+/// Words a noun phrase that may name an object starts with ("the red box", "that plant", "our
+/// printer"); not "your": "keep your distance", "your arm" are the robot's.
+pub const NOUN_PHRASE_OPENERS: &[&str] = &["the", "that", "this", "those", "these", "my", "our"];
+
 /// Words that join a clause of its own to a speed order ("the cot is occupied, so go slowly").
 const CLAUSE_JOINS: &[&str] = &["so", "and", "because", "since", "as", "but"];
 
@@ -859,9 +863,8 @@ const CLAUSE_JOINS: &[&str] = &["so", "and", "because", "since", "as", "but"];
 /// pot is hot, go gently"). Its noun phrase names an object of the scene however loosely, as
 /// people say what they see; "the unloading should be gentler" is the speed order itself.
 pub fn speaks_of_a_thing_there(text: &str) -> bool {
-    let lower = text.to_lowercase();
     let mut clauses: Vec<Vec<String>> = Vec::new();
-    for part in lower.split([',', ';', ':', '.', '!', '?']) {
+    for part in text.split([',', ';', ':', '.', '!', '?']) {
         let mut clause = Vec::new();
         for word in words(part) {
             if CLAUSE_JOINS.contains(&word.as_str()) {
@@ -875,10 +878,8 @@ pub fn speaks_of_a_thing_there(text: &str) -> bool {
     clauses.retain(|c| !c.is_empty());
     clauses.len() > 1
         && clauses.iter().any(|c| {
-            matches!(
-                c[0].as_str(),
-                "the" | "this" | "that" | "these" | "those" | "my" | "our"
-            ) && c.len() > 2
+            NOUN_PHRASE_OPENERS.contains(&c[0].as_str())
+                && c.len() > 2
                 && read(&c.join(" "), true).is_none_or(|r| !r.sense.is_speed())
         })
 }

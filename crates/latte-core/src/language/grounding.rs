@@ -102,20 +102,16 @@ const COLOUR_LINKS: &[&str] = &[
     "all", "a", "an", "mostly",
 ];
 
-/// The noun phrases of a command: up to three words after each "the", "that", "this",
-/// "those", "these", "my" or "our", ending at punctuation or a word of `PHRASE_ENDS` ("keep away from the red box
-/// please" → "red box").
+/// The noun phrases of a command: up to three words after each word of
+/// [`crate::lexicon::NOUN_PHRASE_OPENERS`] ("the", "that", "our", …), ending at punctuation or
+/// a word of `PHRASE_ENDS` ("keep away from the red box please" → "red box").
 pub fn reference_phrases(command: &str) -> Vec<String> {
     let lower = command.to_lowercase();
     let mut out = Vec::new();
     for clause in lower.split([',', '.', '!', '?', ';']) {
         let w = crate::lexicon::words(clause);
         for (i, word) in w.iter().enumerate() {
-            // Not "your": "keep your distance", "your arm" are the robot's.
-            if !matches!(
-                word.as_str(),
-                "the" | "that" | "this" | "those" | "these" | "my" | "our"
-            ) {
+            if !crate::lexicon::NOUN_PHRASE_OPENERS.contains(&word.as_str()) {
                 continue;
             }
             let phrase: Vec<&str> = w[i + 1..]
@@ -251,11 +247,12 @@ impl Grounder {
         // a synonym or a kind word, not by likeness alone — unless the command speaks of the
         // thing on its own ("the brew pot is hot, go gently"). Only WordNet scores synonyms and
         // kind words that high: without it a synonym has only its likeness, and the floor stays.
-        let speed = self.thesaurus.is_some()
-            && crate::lexicon::read(command, true).is_some_and(|r| r.sense.is_speed());
-        let placed = crate::lexicon::places_the_change(command)
-            || crate::lexicon::speaks_of_a_thing_there(command);
-        let min_score = if speed && !placed {
+        // (Each check reads the command, so the next runs only when the one before holds.)
+        let unplaced_speed = self.thesaurus.is_some()
+            && crate::lexicon::read(command, true).is_some_and(|r| r.sense.is_speed())
+            && !crate::lexicon::places_the_change(command)
+            && !crate::lexicon::speaks_of_a_thing_there(command);
+        let min_score = if unplaced_speed {
             self.min_score.max(UNPLACED_SPEED_MIN_SCORE)
         } else {
             self.min_score
