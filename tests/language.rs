@@ -839,3 +839,35 @@ fn a_speed_change_names_an_object_only_where_the_command_puts_it() {
         ("scenes/kitchen.ron", "take the kettle slower", "kettle"),
     ]);
 }
+
+#[test]
+fn a_word_of_heed_before_a_thing_names_it_in_a_speed_change() {
+    // "For the trolley of books" and "careful with the water feature" point at a thing that
+    // only a likeness finds (0.81, 0.46): the speed change is near it.
+    assert_referred(&[
+        (
+            "assets/eval/scenes/library.ron",
+            "slow down for the trolley of books",
+            "book cart",
+        ),
+        (
+            "assets/eval/scenes/garden.ron",
+            "careful with the water feature, slow down",
+            "fountain",
+        ),
+    ]);
+    // Before an act or a time the same words point at nothing in the scene.
+    for (scene, command) in [
+        (
+            "assets/eval/scenes/dev-petshop.ron",
+            "take it slow with the feeding",
+        ),
+        (
+            "assets/eval/scenes/dev-supermarket.ron",
+            "go faster because of the rush hour",
+        ),
+    ] {
+        let report = report_on(scene, command);
+        assert!(report["referred"].is_null(), "{command}: {report}");
+    }
+}

@@ -855,6 +855,9 @@ pub fn places_the_change(text: &str) -> bool {
 /// printer"); not "your": "keep your distance", "your arm" are the robot's.
 pub const NOUN_PHRASE_OPENERS: &[&str] = &["the", "that", "this", "those", "these", "my", "our"];
 
+/// Marks that end a clause ("the brew pot is hot, go gently").
+const CLAUSE_ENDS: [char; 6] = [',', ';', ':', '.', '!', '?'];
+
 /// Words that join a clause of its own to a speed order ("the cot is occupied, so go slowly").
 const CLAUSE_JOINS: &[&str] = &["so", "and", "because", "since", "as", "but"];
 
@@ -864,7 +867,7 @@ const CLAUSE_JOINS: &[&str] = &["so", "and", "because", "since", "as", "but"];
 /// people say what they see; "the unloading should be gentler" is the speed order itself.
 pub fn speaks_of_a_thing_there(text: &str) -> bool {
     let mut clauses: Vec<Vec<String>> = Vec::new();
-    for part in text.split([',', ';', ':', '.', '!', '?']) {
+    for part in text.split(CLAUSE_ENDS) {
         let mut clause = Vec::new();
         for word in words(part) {
             if CLAUSE_JOINS.contains(&word.as_str()) {
@@ -882,6 +885,63 @@ pub fn speaks_of_a_thing_there(text: &str) -> bool {
                 && c.len() > 2
                 && read(&c.join(" "), true).is_none_or(|r| !r.sense.is_speed())
         })
+}
+
+/// Words that point at a thing to heed without saying where the change is ("careful with the
+/// blade", "mind the cart", "slow down for the calf", "there's a cot"), each a run of words.
+const HEED_WORDS: &[&[&str]] = &[
+    &["mind"],
+    &["watch"],
+    &["for"],
+    &["with"],
+    &["careful", "of"],
+    &["beware", "of"],
+    &["because", "of"],
+    &["on", "account", "of"],
+    &["due", "to"],
+    &["theres"],
+    &["there", "is"],
+    &["there", "are"],
+];
+
+/// The noun phrases `text` points at with a word of heed ("the dough roller" in "careful of
+/// the dough roller, ease off"): the words after the heed word and a determiner, up to a
+/// function word or the end of the clause, three at most. Whether one names a thing and not an
+/// act ("careful with the kneading") is WordNet's to say.
+pub fn heeded_phrases(text: &str) -> Vec<String> {
+    let mut phrases = Vec::new();
+    for part in text.split(CLAUSE_ENDS) {
+        let w = words(part);
+        for i in 0..w.len() {
+            let Some(heed) = HEED_WORDS.iter().find(|h| starts_with_run(&w[i..], h)) else {
+                continue;
+            };
+            let k = i + heed.len();
+            if !w.get(k).is_some_and(|x| opens_noun_phrase(x)) {
+                continue;
+            }
+            let phrase: Vec<&str> = w[k + 1..]
+                .iter()
+                .map(String::as_str)
+                .take_while(|x| !FUNCTION_WORDS.contains(x) && !CLAUSE_JOINS.contains(x))
+                .take(3)
+                .collect();
+            if !phrase.is_empty() {
+                phrases.push(phrase.join(" "));
+            }
+        }
+    }
+    phrases
+}
+
+/// Whether `word` opens a noun phrase: one of [`NOUN_PHRASE_OPENERS`] or an article.
+fn opens_noun_phrase(word: &str) -> bool {
+    NOUN_PHRASE_OPENERS.contains(&word) || matches!(word, "a" | "an")
+}
+
+/// Whether the words `w` begin with the run of words `run`.
+fn starts_with_run(w: &[String], run: &[&str]) -> bool {
+    w.len() >= run.len() && run.iter().zip(w).all(|(a, b)| a == b)
 }
 
 /// Phrase families of the held-out intent set: no training family may use them.
@@ -1709,13 +1769,82 @@ fn word_forms(word: &str) -> Vec<String> {
 
 /// Reads a command with the table: the sense of its main phrase (speed phrases win, then
 /// distance phrases when the command names an object, then directions), flipped by a negation
-/// before a plain phrase, and the intensity. `None` when no phrase of the table occurs.
+/// before a plain phrase, and the intensity; a statement that the robot is at a surface of the
+/// room ([`away_from_a_surface`]) where no speed or distance is read. `None` when no phrase of
+/// the table occurs.
 pub fn read(text: &str, names_object: bool) -> Option<LexicalReading> {
+    let reading = read_without_surfaces(text, names_object);
+    // A surface of the room says where the robot is, not how fast it goes or how near it
+    // comes to a thing: "it races across the floor" is about speed, "the gripper keeps bumping
+    // the cup on the floor" about the cup. "It keeps bumping the roof" names no thing but the
+    // roof, whatever object grounding likened it to.
+    if reading.as_ref().is_some_and(|r| {
+        r.sense.is_speed() || (r.sense.is_distance() && names_a_thing_besides_surfaces(text))
+    }) {
+        return reading;
+    }
+    away_from_a_surface(text).or(reading)
+}
+
+/// Words of a noun phrase that is not a thing in the scene: sides, and stretches of the path
+/// or of time ("the whole way", "this time").
+const NOT_THINGS: &[&str] = &[
+    "left",
+    "right",
+    "lefthand",
+    "righthand",
+    "front",
+    "back",
+    "rear",
+    "far",
+    "side",
+    "hand",
+    "whole",
+    "entire",
+    "time",
+    "run",
+    "trip",
+    "job",
+    "top",
+    "bottom",
+    "end",
+    "start",
+    "middle",
+];
+
+/// Whether a noun phrase of the command names something other than the robot, its path, a
+/// surface of the room or a side: "the cup" in "it brushes the cup by the wall", but nothing
+/// in "you're touching the wall on your right".
+fn names_a_thing_besides_surfaces(text: &str) -> bool {
+    let w = words(text);
+    (0..w.len()).any(|i| {
+        let opens = opens_noun_phrase(&w[i]);
+        let phrase: Vec<&str> = w[i + 1..]
+            .iter()
+            .take(3)
+            .map(String::as_str)
+            .take_while(|x| !FUNCTION_WORDS.contains(x))
+            .collect();
+        opens
+            && !phrase.is_empty()
+            && !phrase
+                .iter()
+                .any(|x| is_surface(x) || ROBOT_NOUNS.contains(x) || NOT_THINGS.contains(x))
+    })
+}
+
+/// [`read`] before a surface of the room is looked for.
+fn read_without_surfaces(text: &str, names_object: bool) -> Option<LexicalReading> {
     // Said another way, read as said plainly: a message passed on ("tell it that it crawls
     // past the cup", as said to the robot, a statement turned like any other) and an order in
     // the passive or as a need ("the gap to the cup needs widening"); the whole command when
     // the plain saying reads as nothing.
-    for say_plainly in [passed_on, as_needed, change_brought_forward] {
+    for say_plainly in [
+        passed_on,
+        as_needed,
+        change_brought_forward,
+        heeded_then_ordered,
+    ] {
         if let Some(plain) = say_plainly(text)
             && let Some(r) = read(&plain, names_object)
         {
@@ -1782,6 +1911,34 @@ fn passed_on(text: &str) -> Option<String> {
     }
     let c = having.captures(text)?;
     Some(c.name("message")?.as_str().to_string())
+}
+
+/// An order to look at or heed a thing, then an order, as the order after it: "watch the cup
+/// and slow down" as "slow down", "keep your eyes on the glass, then move left" as "move left".
+/// Heeding the thing asks nothing of its own, and what comes after is no description of it
+/// ("watch it clip the cup" points at what the robot does: no noun phrase, no "and"); an order
+/// has no subject and is no question ("look at the cup and how close you get"). `None` when
+/// the command is not so.
+fn heeded_then_ordered(text: &str) -> Option<String> {
+    static PATTERN: std::sync::OnceLock<regex::Regex> = std::sync::OnceLock::new();
+    let pattern = PATTERN.get_or_init(|| {
+        regex::Regex::new(
+            r"(?i)^\s*(?:(?:ok|okay|so|now|please)[,\s]+)*(?:watch|look\s+at|notice|observe|check(?:\s+out)?|spot|see|note|mind|keep\s+an\s+eye\s+on|keep\s+your\s+eyes\s+on|keep\s+watching|eyes\s+on|pay\s+attention\s+to|take\s+note\s+of)\s+(?:the|that|this|those|these|your|my|our)\s+(?P<thing>[^,;.!?]+?)(?:\s*,\s*(?:(?:and\s+then|and|then)\s+)?|\s+(?:and\s+then|and|then)\s+)(?P<order>[^,;.!?].*)$",
+        )
+        .expect("the heed pattern is valid")
+    });
+    let c = pattern.captures(text)?;
+    if words(c.name("thing")?.as_str()).len() > 4 {
+        return None;
+    }
+    let order = c.name("order")?.as_str().trim();
+    let first = words(order).into_iter().next()?;
+    let opens_order = !SUBJECT_WORDS.contains(&first.as_str())
+        && !matches!(
+            first.as_str(),
+            "how" | "what" | "where" | "when" | "why" | "so" | "a" | "an" | "his" | "her" | "their"
+        );
+    opens_order.then(|| order.to_string())
 }
 
 /// An order said in the passive or as what the path needs, as the order it is: "the cup must be
@@ -1992,6 +2149,207 @@ fn change_brought_forward(text: &str) -> Option<String> {
         return None;
     }
     Some([&w[..=q], &w[k..], middle].concat().join(" "))
+}
+
+/// Surfaces of the room below the robot ("it's practically lying on the floor": too low).
+const FLOOR_SURFACES: &[&str] = &[
+    "floor",
+    "floors",
+    "ground",
+    "carpet",
+    "lino",
+    "deck",
+    "tiles",
+    "floorboards",
+    "grass",
+    "lawn",
+    "rug",
+    "flooring",
+    "pavement",
+];
+
+/// Surfaces of the room above the robot ("it's practically in the rafters": too high).
+const CEILING_SURFACES: &[&str] = &[
+    "ceiling",
+    "roof",
+    "rafters",
+    "beams",
+    "skylight",
+    "fittings",
+    "chandelier",
+];
+
+/// Surfaces at a side of the room ("you're hugging the wall on the right"), with the side said
+/// near them.
+const SIDE_SURFACES: &[&str] = &["wall", "walls", "edge", "fence", "panel", "rail", "railing"];
+
+/// Whether `word` is a surface of the room: a floor, a ceiling or a side.
+fn is_surface(word: &str) -> bool {
+    [FLOOR_SURFACES, CEILING_SURFACES, SIDE_SURFACES]
+        .iter()
+        .any(|list| list.contains(&word))
+}
+
+/// Words of touching or closeness in a statement about a surface.
+const TOUCHING_WORDS: &[&str] = &[
+    "touch",
+    "touching",
+    "touches",
+    "scrape",
+    "scrapes",
+    "scraping",
+    "scratching",
+    "graze",
+    "grazes",
+    "grazing",
+    "brush",
+    "brushes",
+    "brushing",
+    "hug",
+    "hugs",
+    "hugging",
+    "rub",
+    "rubs",
+    "rubbing",
+    "skim",
+    "skims",
+    "skimming",
+    "sweep",
+    "sweeps",
+    "sweeping",
+    "drag",
+    "drags",
+    "dragging",
+    "kiss",
+    "kisses",
+    "kissing",
+    "bump",
+    "bumps",
+    "bumping",
+    "hit",
+    "hits",
+    "hitting",
+    "scuff",
+    "scuffs",
+    "scuffing",
+    "grind",
+    "grinding",
+    "dust",
+    "dusting",
+    "mow",
+    "mowing",
+    "crawl",
+    "crawling",
+    "slide",
+    "sliding",
+    "skid",
+    "skidding",
+    "pressed",
+    "against",
+    "on",
+    "in",
+    "into",
+    "among",
+    "at",
+    "close",
+    "near",
+    "nearly",
+    "practically",
+    "barely",
+    "whisker",
+    "breadth",
+    "virtually",
+    "lying",
+];
+
+/// Words of distance that make a statement about a surface say the robot is far from it.
+const FAR_FROM_SURFACE: &[&str] = &["far", "above", "over", "high", "away", "clear", "miles"];
+
+/// A statement of what the robot does that says it is at or touching a surface of the room
+/// asks to move away from it: "it's practically lying on the floor" (up), "it's almost
+/// grazing the ceiling fan" (down), "you're hugging the wall on the right" (left). A word of
+/// distance ("it flies way above the floor") says the other thing and is left to the reader.
+fn away_from_a_surface(text: &str) -> Option<LexicalReading> {
+    let w = words(text);
+    // Said of the robot: "it's …", "you're …", "the arm keeps …" ([`states_what_it_does`]
+    // wants a verb it knows, and "it's practically on the ground" has none), not an order or
+    // a wish ("the path should stay near the floor").
+    let subject = w.first().is_some_and(|x| {
+        matches!(
+            x.as_str(),
+            "it" | "its" | "youre" | "you" | "were" | "we" | "thats"
+        ) || (is_determiner(x)
+            && w.iter()
+                .skip(1)
+                .take(3)
+                .any(|n| ROBOT_NOUNS.contains(&n.as_str())))
+    });
+    let asks = w.iter().any(|x| {
+        matches!(
+            x.as_str(),
+            "should"
+                | "must"
+                | "could"
+                | "can"
+                | "need"
+                | "needs"
+                | "want"
+                | "wants"
+                | "ought"
+                | "would"
+                | "will"
+                | "please"
+                | "let"
+                | "make"
+                | "keep"
+                | "stay"
+                | "go"
+                | "move"
+        )
+    });
+    if !subject || asks {
+        return None;
+    }
+    let has = |list: &[&str]| w.iter().find(|x| list.contains(&x.as_str()));
+    // "The far wall" is a side, not a distance.
+    let far = (0..w.len()).any(|i| {
+        FAR_FROM_SURFACE.contains(&w[i].as_str())
+            && !(w[i] == "far"
+                && w.get(i + 1)
+                    .is_some_and(|x| SIDE_SURFACES.contains(&x.as_str())))
+    });
+    if far {
+        return None;
+    }
+    let touching = has(TOUCHING_WORDS)?.clone();
+    let side_of = |i: usize| {
+        let near = i.saturating_sub(3)..(i + 5).min(w.len());
+        near.filter_map(|j| match w[j].as_str() {
+            "left" => Some(Dir::Left),
+            "right" => Some(Dir::Right),
+            "back" | "rear" | "behind" => Some(Dir::Back),
+            "front" | "ahead" | "far" => Some(Dir::Front),
+            _ => None,
+        })
+        .next()
+    };
+    // The first surface said names it ("the ceiling tiles" are the ceiling's).
+    let i = w.iter().position(|x| is_surface(x))?;
+    let dir = if FLOOR_SURFACES.contains(&w[i].as_str()) {
+        Dir::Up
+    } else if CEILING_SURFACES.contains(&w[i].as_str()) {
+        Dir::Down
+    } else {
+        side_of(i)?.opposite()
+    };
+    let surface = w[i].clone();
+    Some(LexicalReading {
+        sense: Sense::Direction(dir),
+        strength: 1.0,
+        cue: format!("{touching} … {surface}"),
+        negated: false,
+        stated: true,
+    })
 }
 
 /// Participles that do not end in -ed or -en.
@@ -3284,7 +3642,7 @@ fn opens_condition(w: &[String]) -> bool {
         .is_some_and(|x| CONDITION_WORDS.contains(&x.as_str()))
         || CONDITION_PHRASES.iter().any(|phrase| {
             let phrase: Vec<&str> = phrase.split(' ').collect();
-            w.len() >= k + phrase.len() && phrase.iter().zip(&w[k..]).all(|(a, b)| a == b)
+            starts_with_run(&w[k..], &phrase)
         })
 }
 
@@ -3509,8 +3867,16 @@ fn read_pointing(text: &str, names_object: bool) -> Option<LexicalReading> {
         first.as_str(),
         "off" | "up" | "down" | "over" | "out" | "away" | "back" | "forward" | "into" | "onto"
     );
+    // "See how", "notice how", "watch how" take the "how" into the frame; what follows is
+    // said after it all the same ("see how tightly it hugs the cup").
+    let framed_how = c
+        .name("rest")
+        .is_some_and(|r| words(&text[..r.start()]).last().is_some_and(|w| w == "how"));
     let (said, described) = match rest.strip_prefix("how ") {
         Some(how) => (how_said(how), true),
+        None if framed_how && c.name("verb").is_none() && c.name("seen").is_none() => {
+            (how_said(rest), true)
+        }
         None => (rest.to_string(), placed || opens_description(rest)),
     };
     described
@@ -3960,14 +4326,35 @@ fn reads_only_where(r: &LexicalReading) -> bool {
 }
 
 /// "how close you get to the cup" as "close to the cup", "how low it dips" as "low", "how it
-/// drifts right" as "it drifts right": the degree after "how", with where it applies (from the
-/// first word of place on), without the subject and its verb between them.
+/// drifts right" as "it drifts right", "how much it drifts right" as "it drifts right": the
+/// degree after "how", with where it applies (from the first word of place on), without the
+/// subject and its verb between them; the clause when the degree only says how much of it.
 fn how_said(rest: &str) -> String {
     let w = words(rest);
     if w.first()
         .is_some_and(|x| SUBJECT_WORDS.contains(&x.as_str()))
     {
         return w.join(" ");
+    }
+    // "how much it drifts right", "how hard you rush past the cup": a word that only says how
+    // much, before a clause of its own; the clause says what ("how close it gets" is said by
+    // "close"). "How long it takes" and "how far it falls back" say the time and the distance
+    // with "long" and "far", kept after the clause.
+    if w.first().is_some_and(|x| {
+        matches!(
+            x.as_str(),
+            "much" | "hard" | "badly" | "often" | "long" | "far"
+        )
+    }) && w
+        .get(1)
+        .is_some_and(|x| SUBJECT_WORDS.contains(&x.as_str()))
+    {
+        let clause = w[1..].join(" ");
+        return if matches!(w[0].as_str(), "long" | "far") {
+            format!("{clause} {}", w[0])
+        } else {
+            clause
+        };
     }
     let mut degree = vec![w.first().cloned().unwrap_or_default()];
     if w.len() > 1

@@ -248,10 +248,16 @@ impl Grounder {
         // thing on its own ("the brew pot is hot, go gently"). Only WordNet scores synonyms and
         // kind words that high: without it a synonym has only its likeness, and the floor stays.
         // (Each check reads the command, so the next runs only when the one before holds.)
-        let unplaced_speed = self.thesaurus.is_some()
-            && crate::lexicon::read(command, true).is_some_and(|r| r.sense.is_speed())
-            && !crate::lexicon::places_the_change(command)
-            && !crate::lexicon::speaks_of_a_thing_there(command);
+        // A word of heed before a thing points at it too ("careful with the carving blade,
+        // slow down"), not before an act ("careful with the kneading").
+        let unplaced_speed = self.thesaurus.as_ref().is_some_and(|thesaurus| {
+            crate::lexicon::read(command, true).is_some_and(|r| r.sense.is_speed())
+                && !crate::lexicon::places_the_change(command)
+                && !crate::lexicon::speaks_of_a_thing_there(command)
+                && !crate::lexicon::heeded_phrases(command)
+                    .iter()
+                    .any(|phrase| thesaurus.names_a_thing(phrase))
+        });
         let min_score = if unplaced_speed {
             self.min_score.max(UNPLACED_SPEED_MIN_SCORE)
         } else {

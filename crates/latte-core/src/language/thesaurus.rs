@@ -99,6 +99,10 @@ struct Node {
     person: bool,
 }
 
+/// WordNet's lexicographer files of acts, events and times (`noun.act`, `noun.event`,
+/// `noun.time`): what a word of heed may point at that is no thing in the scene.
+const NOT_THING_FILES: &[u8] = &[4, 11, 28];
+
 /// WordNet's lexicographer file of people (`noun.person`).
 const PEOPLE_FILE: u8 = 18;
 
@@ -437,6 +441,32 @@ impl Thesaurus {
             .any(|form| self.nouns.index.contains_key(form))
     }
 
+    /// Whether the noun phrase `phrase` names a thing one could pass ("the heifer", "the coffee
+    /// maker", "the dough roller"): read whole if WordNet has it, else by its head noun, it has
+    /// a physical sense and no sense that is an act, an event or a time ("the kneading", "the
+    /// check-up", "the reading hour" name none).
+    pub fn names_a_thing(&self, phrase: &str) -> bool {
+        let words = crate::lexicon::words(phrase);
+        let Some(head) = words.last() else {
+            return false;
+        };
+        let offsets = [words.join(" "), head.clone()]
+            .iter()
+            .find_map(|text| self.noun_offsets(text))
+            .cloned()
+            .unwrap_or_default();
+        let mut graph = self.graph.lock().unwrap_or_else(|e| e.into_inner());
+        let physical = offsets
+            .iter()
+            .any(|&o| self.intern(&mut graph, o, 0) && graph.nodes[&o].physical);
+        let doing = offsets.iter().any(|&o| {
+            self.nouns
+                .lexicographer_file(o)
+                .is_some_and(|f| NOT_THING_FILES.contains(&f))
+        });
+        physical && !doing
+    }
+
     /// What WordNet says of the noun phrase `phrase` ("glasshouse", from "the glasshouse") as
     /// a name for an object called `name`, over their senses; `None` when either is unknown
     /// or not a physical thing. Both are read whole ("straw man"), then by their last words,
@@ -563,12 +593,7 @@ impl Thesaurus {
         if let Some(found) = graph.words.get(word) {
             return found.clone();
         }
-        let offsets = self
-            .base_forms(word)
-            .iter()
-            .find_map(|form| self.nouns.index.get(form))
-            .cloned()
-            .unwrap_or_default();
+        let offsets = self.noun_offsets(word).cloned().unwrap_or_default();
         let mut senses = Senses::default();
         for (rank, offset) in offsets.into_iter().take(MAX_SENSES).enumerate() {
             if self.intern(graph, offset, 0) && graph.nodes[&offset].physical {
@@ -579,6 +604,14 @@ impl Thesaurus {
         let senses = Arc::new(senses);
         graph.words.insert(word.to_string(), senses.clone());
         senses
+    }
+
+    /// The noun synsets of `word` (commonest sense first), under its first base form WordNet
+    /// has as a noun.
+    fn noun_offsets(&self, word: &str) -> Option<&Vec<u32>> {
+        self.base_forms(word)
+            .iter()
+            .find_map(|form| self.nouns.index.get(form))
     }
 
     /// `word` itself, its irregular singular, and the singulars of WordNet's noun suffix rules

@@ -2157,3 +2157,105 @@ fn a_change_word_after_a_phrase_is_read_with_what_it_changes() {
     ];
     assert_reads(cases);
 }
+
+#[test]
+fn a_robot_at_a_surface_of_the_room_is_asked_away_from_it() {
+    let cases: &[(&str, bool, Sense)] = &[
+        ("it's practically on the ground", false, UP),
+        ("the drone keeps bumping the roof", false, DOWN),
+        // The first surface said is the one: the ceiling's tiles.
+        ("it's scraping the ceiling tiles", false, DOWN),
+        ("it's hugging the right wall", false, LEFT),
+        ("you're scraping the wall behind you", false, FRONT),
+        // An order to go there: as before.
+        ("go closer to the floor", false, DOWN),
+        ("stay near the left wall", false, LEFT),
+    ];
+    assert_reads(cases);
+}
+
+#[test]
+fn a_surface_leaves_a_reading_of_speed_or_distance_as_it_is() {
+    let cases: &[(&str, bool, Sense)] = &[
+        // A statement: the other way of what it says, the surface only where it is said.
+        (
+            "the robot zooms along close to the floor",
+            false,
+            Sense::Slower,
+        ),
+        ("it dawdles on the ground", false, Sense::Faster),
+        (
+            "the gripper keeps touching the cup on the floor",
+            true,
+            Sense::Away,
+        ),
+        // The surface still says where the robot is when nothing else is read, and when the
+        // only thing named is the surface.
+        ("it's nearly brushing the floor", false, UP),
+        (
+            "you're practically touching the wall on your right",
+            true,
+            LEFT,
+        ),
+        ("the drone keeps bumping the roof", true, DOWN),
+    ];
+    assert_reads(cases);
+}
+
+#[test]
+fn a_word_of_heed_points_at_the_noun_phrase_after_it() {
+    for (text, want) in [
+        (
+            "careful with the carving knife, slow down",
+            vec!["carving knife"],
+        ),
+        ("mind the trolley and go slower", vec!["trolley"]),
+        ("there's a dog, so slow down", vec!["dog"]),
+        ("go slower on account of the wet floor", vec!["wet floor"]),
+        // No word of heed, or none before a determiner.
+        ("slow down near the cup", vec![]),
+        ("take the milking slower", vec![]),
+        ("slow down for now", vec![]),
+    ] {
+        assert_eq!(heeded_phrases(text), want, "{text}");
+    }
+}
+
+#[test]
+fn an_order_after_heeding_a_thing_is_the_order() {
+    let cases: &[(&str, bool, Sense)] = &[
+        ("watch the cup and slow down", true, Slower),
+        ("look at the glass, then move left", true, LEFT),
+        ("keep your eyes on the cup and back away", true, Away),
+        ("notice the crowd and go faster", false, Faster),
+        // Pointing at what the robot does is still a description of it.
+        ("watch it clip the cup", true, Away),
+    ];
+    assert_reads(cases);
+}
+
+#[test]
+fn a_frame_that_ends_in_how_describes_what_follows() {
+    let cases: &[(&str, bool, Sense)] = &[
+        ("see how closely it follows the cup", true, Away),
+        ("notice how high the path goes", false, DOWN),
+        ("watch how it sags down low", false, UP),
+        // As "look how …" was read already.
+        ("look how close it gets to the cup", true, Away),
+    ];
+    assert_reads(cases);
+}
+
+#[test]
+fn a_degree_before_a_clause_after_how_says_how_much_of_it() {
+    let cases: &[(&str, bool, Sense)] = &[
+        ("observe how much it leans left", false, RIGHT),
+        ("look how much it hurries", false, Slower),
+        // "Far" says how far, kept with the clause.
+        ("see how far it falls back", false, FRONT),
+        // A degree with no clause of its own is read as before.
+        ("look how close it gets to the cup", true, Away),
+        ("see how low it dips", false, UP),
+    ];
+    assert_reads(cases);
+}
