@@ -130,9 +130,7 @@ pub fn prepare(
     );
     let phrases: Vec<String> = samples
         .iter()
-        .flat_map(|s| {
-            crate::language::grounding::reference_phrases(&s.text, grounder.thesaurus.as_deref())
-        })
+        .flat_map(|s| crate::language::grounding::reference_phrases(&s.text))
         .collect();
     texts.extend(phrases.iter().map(String::as_str));
     texts.sort_unstable();
