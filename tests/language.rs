@@ -641,7 +641,10 @@ fn a_command_that_names_no_object_is_left_unchanged_with_the_candidates() {
     assert_eq!(report["modified"], report["original"]);
     // Generic words alone pick nothing either.
     assert_eq!(
-        latte_core::language::grounding::reference_phrases("go slower near the thing over there"),
+        latte_core::language::grounding::reference_phrases(
+            "go slower near the thing over there",
+            None
+        ),
         Vec::<String>::new()
     );
 }
@@ -838,6 +841,50 @@ fn a_speed_change_names_an_object_only_where_the_command_puts_it() {
         ),
         ("scenes/kitchen.ron", "take the kettle slower", "kettle"),
     ]);
+}
+
+#[test]
+fn a_thing_said_with_a_any_or_no_determiner_is_grounded() {
+    // "a digger" was no noun phrase; "near any birds" and "around barriers" put no speed
+    // change by a thing, and WordNet's floor for an unplaced change held the parrot and the
+    // barrier back.
+    assert_referred(&[
+        (
+            "assets/eval/scenes/dev-building-site.ron",
+            "keep away from a digger",
+            "excavator",
+        ),
+        (
+            "assets/eval/scenes/dev-petshop.ron",
+            "slow down near any birds",
+            "parrot",
+        ),
+        (
+            "assets/eval/scenes/dev-building-site.ron",
+            "slow down around barriers",
+            "traffic barrier",
+        ),
+    ]);
+    // "a" before a degree or a pace names nothing.
+    for (scene, command) in [
+        (
+            "assets/eval/scenes/dev-petshop.ron",
+            "take a gentler pace overall",
+        ),
+        ("assets/eval/scenes/dev-schoolroom.ron", "go up a bit"),
+    ] {
+        let report = report_on(scene, command);
+        assert!(report["referred"].is_null(), "{command}: {report}");
+    }
+    // "Fruit" is first a thing (also the fruit of one's labour); "a jog" is a pace, which a
+    // likeness alone (without WordNet) had taken for the parrot.
+    assert_referred(&[(
+        "assets/eval/scenes/dev-schoolroom.ron",
+        "keep away from any fruit",
+        "apple",
+    )]);
+    let report = report_on_without_wordnet("assets/eval/scenes/dev-petshop.ron", "go at a jog");
+    assert!(report["referred"].is_null(), "{report}");
 }
 
 #[test]

@@ -443,6 +443,11 @@ fn number(t: &[String], i: usize) -> Option<f64> {
         .or_else(|| NUMBER_WORDS.iter().find(|(n, _)| n == w).map(|(_, x)| *x))
 }
 
+/// Whether `word` is a number ("5", "two", "twenty").
+pub fn is_number_word(word: &str) -> bool {
+    number(&[word.to_string()], 0).is_some()
+}
+
 /// Whether `word` is a unit of length or speed ("cm", "inches", "mps"): a number before it is
 /// an amount ("2 cm"), not text-message shorthand ("2 fast").
 pub fn is_unit_word(word: &str) -> bool {

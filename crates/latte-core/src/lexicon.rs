@@ -837,7 +837,18 @@ pub fn places_the_change(text: &str) -> bool {
         w.get(k).is_some_and(|x| {
             matches!(
                 x.as_str(),
-                "the" | "a" | "an" | "that" | "this" | "those" | "these" | "my" | "our" | "your"
+                "the"
+                    | "a"
+                    | "an"
+                    | "any"
+                    | "some"
+                    | "that"
+                    | "this"
+                    | "those"
+                    | "these"
+                    | "my"
+                    | "our"
+                    | "your"
             )
         })
     };
@@ -854,6 +865,115 @@ pub fn places_the_change(text: &str) -> bool {
 /// Words a noun phrase that may name an object starts with ("the red box", "that plant", "our
 /// printer"); not "your": "keep your distance", "your arm" are the robot's.
 pub const NOUN_PHRASE_OPENERS: &[&str] = &["the", "that", "this", "those", "these", "my", "our"];
+
+/// Words that open a noun phrase of something not yet pointed at ("there's a cot", "near any
+/// birds", "keep clear of some boxes"); the phrase may say a degree instead ("a bit", "some
+/// more speed"), see [`says_a_degree`].
+pub const INDEFINITE_OPENERS: &[&str] = &["a", "an", "any", "some"];
+
+/// Words after "a" that say how much, not what ("a bit faster", "up a notch", "a lot", "a
+/// couple of centimetres", "a quarter", "a second").
+const DEGREE_NOUNS: &[&str] = &[
+    "bit", "little", "lot", "touch", "tad", "notch", "hair", "smidge", "smidgen", "fraction",
+    "shade", "couple", "few", "dozen", "half", "third", "quarter", "fifth", "tenth", "second",
+    "minute", "minutes", "moment",
+];
+
+/// Whether the words of a noun phrase after "a" or "some" say a degree, an amount or a quantity
+/// ("a bit", "an inch", "a few seconds", "a slower pace", "some extra speed") rather than a
+/// thing.
+pub fn says_a_degree(phrase: &[&str]) -> bool {
+    phrase.first().is_some_and(|w| {
+        DEGREE_NOUNS.contains(w)
+            || crate::amount::is_number_word(w)
+            || crate::amount::is_unit_word(w)
+    }) || phrase.iter().any(|w| is_quantity_or_side(w))
+}
+
+/// Whether the words of a clause begin with a noun phrase about a thing, not the robot ("the
+/// cot has a sleeping baby in it", not "the drone keeps near a kid"): what it says with "a" is
+/// said of that thing.
+pub fn opens_with_a_thing(clause: &[String]) -> bool {
+    clause
+        .first()
+        .is_some_and(|w| NOUN_PHRASE_OPENERS.contains(&w.as_str()))
+        && clause
+            .get(1)
+            .is_some_and(|w| !ROBOT_NOUNS.contains(&w.as_str()))
+}
+
+/// Words before "a" that make a likeness, not a reference ("like a tortoise", "as a snail").
+pub const LIKENESS_WORDS: &[&str] = &["like", "as", "than", "such"];
+
+/// Whether `word` puts a change by what follows it ("near", "past", "around", …).
+pub fn is_place_word(word: &str) -> bool {
+    PLACE_WORDS.contains(&word)
+}
+
+/// Whether the words before `w[i]` ("a", "an") make what follows a pace: "at" or "to" not
+/// after a word of place ("go at a jog", "slow to a walk"; not "next to a kid").
+pub fn introduces_a_pace(w: &[String], i: usize) -> bool {
+    let before = |k: usize| i.checked_sub(k).and_then(|j| w.get(j)).map(String::as_str);
+    match before(1) {
+        Some("at") => true,
+        Some("to") => before(2).is_none_or(|x| !PLACE_WORDS_WITH_LINK.contains(&x)),
+        _ => false,
+    }
+}
+
+/// A noun phrase said with no determiner after a word of place or distance ("around cattle",
+/// "away from prams", "close to people").
+#[derive(Clone, Debug, PartialEq)]
+pub struct BarePhrase {
+    pub phrase: String,
+    /// After a word that puts a change by something ("around cattle"), not only one of
+    /// distance ("away from prams").
+    pub placed: bool,
+}
+
+/// Words of distance a bare noun phrase may follow besides the words of place ("away from
+/// prams", "clear of vans", "bump into carts").
+const DISTANCE_LINKS: &[&str] = &["from", "of", "to", "into", "off", "onto"];
+
+/// The noun phrases `text` says with no determiner after a word of place or distance: up to
+/// three words, to a function word or the end of the clause. Whether one names a thing ("from
+/// start to finish" names none) is WordNet's to say.
+pub fn bare_phrases(text: &str) -> Vec<BarePhrase> {
+    let mut out = Vec::new();
+    for part in text.split(CLAUSE_ENDS) {
+        let w = words(part);
+        for i in 1..w.len() {
+            let before = w[i - 1].as_str();
+            let linked = matches!(before, "to" | "of")
+                && i >= 2
+                && PLACE_WORDS_WITH_LINK.contains(&w[i - 2].as_str());
+            let placed = PLACE_WORDS.contains(&before) || linked;
+            if !placed && !DISTANCE_LINKS.contains(&before) {
+                continue;
+            }
+            let phrase: Vec<&str> = w[i..]
+                .iter()
+                .map(String::as_str)
+                .take_while(|x| {
+                    !FUNCTION_WORDS.contains(x)
+                        && !CLAUSE_JOINS.contains(x)
+                        && !PLACE_WORDS.contains(x)
+                        && !opens_noun_phrase(x)
+                        && !INDEFINITE_OPENERS.contains(x)
+                })
+                .take(3)
+                .collect();
+            if phrase.is_empty() || says_a_degree(&phrase) || is_surface(phrase[0]) {
+                continue;
+            }
+            out.push(BarePhrase {
+                phrase: phrase.join(" "),
+                placed,
+            });
+        }
+    }
+    out
+}
 
 /// Marks that end a clause ("the brew pot is hot, go gently").
 const CLAUSE_ENDS: [char; 6] = [',', ';', ':', '.', '!', '?'];

@@ -102,31 +102,70 @@ const COLOUR_LINKS: &[&str] = &[
     "all", "a", "an", "mostly",
 ];
 
+/// Words of a noun phrase that say nothing about which object ("the thing over there").
+const GENERIC_WORDS: &[&str] = &[
+    "thing", "one", "object", "item", "stuff", "there", "here", "over",
+];
+
 /// The noun phrases of a command: up to three words after each word of
-/// [`crate::lexicon::NOUN_PHRASE_OPENERS`] ("the", "that", "our", …), ending at punctuation or
-/// a word of `PHRASE_ENDS` ("keep away from the red box please" → "red box").
-pub fn reference_phrases(command: &str) -> Vec<String> {
+/// [`crate::lexicon::NOUN_PHRASE_OPENERS`] ("the", "that", "our", …) or of
+/// [`crate::lexicon::INDEFINITE_OPENERS`] ("a", "any", …) unless they say a degree ("a bit"),
+/// ending at punctuation or a word of `PHRASE_ENDS` ("keep away from the red box please" →
+/// "red box"); and, with WordNet (`thesaurus`), a phrase with no determiner after a word of
+/// place or distance that names a thing ("slow down around cattle" → "cattle").
+pub fn reference_phrases(command: &str, thesaurus: Option<&Thesaurus>) -> Vec<String> {
     let lower = command.to_lowercase();
     let mut out = Vec::new();
     for clause in lower.split([',', '.', '!', '?', ';']) {
         let w = crate::lexicon::words(clause);
+        // "The cot has a sleeping baby in it": the clause is about the cot; "like a tortoise":
+        // a likeness. Neither "a" names an object.
+        let about_a_thing = crate::lexicon::opens_with_a_thing(&w);
+        if let Some(thesaurus) = thesaurus.filter(|_| !about_a_thing) {
+            for bare in crate::lexicon::bare_phrases(clause) {
+                let generic = crate::lexicon::words(&bare.phrase)
+                    .iter()
+                    .all(|w| GENERIC_WORDS.contains(&w.as_str()));
+                if !generic && thesaurus.names_a_thing(&bare.phrase) {
+                    out.push(bare.phrase);
+                }
+            }
+        }
         for (i, word) in w.iter().enumerate() {
-            if !crate::lexicon::NOUN_PHRASE_OPENERS.contains(&word.as_str()) {
+            let indefinite = crate::lexicon::INDEFINITE_OPENERS.contains(&word.as_str());
+            if !indefinite && !crate::lexicon::NOUN_PHRASE_OPENERS.contains(&word.as_str()) {
                 continue;
             }
+            let likeness = i > 0 && crate::lexicon::LIKENESS_WORDS.contains(&w[i - 1].as_str());
+            let pace = crate::lexicon::introduces_a_pace(&w, i);
+            if indefinite && (about_a_thing || likeness || pace) {
+                continue;
+            }
+            // "a stroll near the chiller": a new phrase ends at a word of place.
             let phrase: Vec<&str> = w[i + 1..]
                 .iter()
-                .take_while(|x| !PHRASE_ENDS.contains(&x.as_str()) && x.as_str() != "the")
+                .take_while(|x| {
+                    !PHRASE_ENDS.contains(&x.as_str())
+                        && x.as_str() != "the"
+                        && !(indefinite && crate::lexicon::is_place_word(x))
+                })
                 .take(3)
                 .map(String::as_str)
                 .collect();
-            // "the thing over there" says nothing about which object.
-            let generic = [
-                "thing", "one", "object", "item", "stuff", "there", "here", "over",
-            ];
-            // "the speed", "the gap", "the front": what the command changes, not an object.
+            // "the speed", "the gap", "the front": what the command changes, not an object;
+            // "a bit", "a slower pace": how much.
             let quantity = phrase.len() == 1 && crate::lexicon::is_quantity_or_side(phrase[0]);
-            if quantity || phrase.is_empty() {
+            let degree = indefinite && crate::lexicon::says_a_degree(&phrase);
+            if quantity || degree || phrase.is_empty() {
+                continue;
+            }
+            // "At a crawl", "up to a jog": what WordNet knows first as an act is no thing there.
+            let head = phrase[phrase.len() - 1];
+            if indefinite
+                && thesaurus.is_some_and(|t| {
+                    t.has_noun(head) && !t.commonly_names_a_thing(&phrase.join(" "))
+                })
+            {
                 continue;
             }
             // "the thing in yellow", "the man wearing orange", "the box that's painted red":
@@ -159,7 +198,7 @@ pub fn reference_phrases(command: &str) -> Vec<String> {
                 })
                 .collect();
             for variant in [described, renamed] {
-                if variant.iter().all(|w| generic.contains(w)) {
+                if variant.iter().all(|w| GENERIC_WORDS.contains(w)) {
                     continue;
                 }
                 let variant = variant.join(" ");
@@ -205,7 +244,7 @@ impl Grounder {
 
     /// Text mode: the command against each object name.
     pub fn ground_names(&self, command: &str, names: &[String]) -> Result<Grounding> {
-        let phrases = reference_phrases(command);
+        let phrases = reference_phrases(command, self.thesaurus.as_deref());
         let scores = self.text_scores(command, &phrases, names, &[], &[], &[])?;
         Ok(self.finish(GroundingMode::Text, scores, self.min_score))
     }
@@ -214,7 +253,7 @@ impl Grounder {
     /// ("the tallest one"), which pick their object outright.
     pub fn ground_scene(&self, command: &str, scene: &crate::scene::Scene) -> Result<Grounding> {
         let names = scene.object_names();
-        let phrases = reference_phrases(command);
+        let phrases = reference_phrases(command, self.thesaurus.as_deref());
         let descriptions = super::describe::descriptions(scene);
         let kinds: Vec<Vec<&str>> = names
             .iter()
@@ -253,6 +292,9 @@ impl Grounder {
         let unplaced_speed = self.thesaurus.as_ref().is_some_and(|thesaurus| {
             crate::lexicon::read(command, true).is_some_and(|r| r.sense.is_speed())
                 && !crate::lexicon::places_the_change(command)
+                && !crate::lexicon::bare_phrases(command)
+                    .iter()
+                    .any(|bare| bare.placed && thesaurus.names_a_thing(&bare.phrase))
                 && !crate::lexicon::speaks_of_a_thing_there(command)
                 && !crate::lexicon::heeded_phrases(command)
                     .iter()

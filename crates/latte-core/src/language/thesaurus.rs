@@ -446,14 +446,26 @@ impl Thesaurus {
     /// a physical sense and no sense that is an act, an event or a time ("the kneading", "the
     /// check-up", "the reading hour" name none).
     pub fn names_a_thing(&self, phrase: &str) -> bool {
+        self.senses_name_a_thing(phrase, usize::MAX)
+    }
+
+    /// As [`Thesaurus::names_a_thing`], by the commonest sense alone: "fruit" is a thing,
+    /// though also the fruit of one's labour (an event); "a crawl" is an act.
+    pub fn commonly_names_a_thing(&self, phrase: &str) -> bool {
+        self.senses_name_a_thing(phrase, 1)
+    }
+
+    /// Whether the `senses` commonest senses of `phrase` (whole, else its head noun) name a
+    /// physical thing and none an act, an event or a time.
+    fn senses_name_a_thing(&self, phrase: &str, senses: usize) -> bool {
         let words = crate::lexicon::words(phrase);
         let Some(head) = words.last() else {
             return false;
         };
-        let offsets = [words.join(" "), head.clone()]
+        let offsets: Vec<u32> = [words.join(" "), head.clone()]
             .iter()
             .find_map(|text| self.noun_offsets(text))
-            .cloned()
+            .map(|o| o.iter().take(senses).copied().collect())
             .unwrap_or_default();
         let mut graph = self.graph.lock().unwrap_or_else(|e| e.into_inner());
         let physical = offsets

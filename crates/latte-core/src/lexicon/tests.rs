@@ -243,9 +243,71 @@ fn quantities_descriptions_and_sides_read_as_people_mean_them() {
 #[test]
 fn the_speed_or_a_side_after_the_is_not_an_object() {
     use crate::language::grounding::reference_phrases;
-    assert!(reference_phrases("half the speed").is_empty());
-    assert!(reference_phrases("move toward the front").is_empty());
-    assert_eq!(reference_phrases("reduce the gap to the cup"), ["cup"]);
+    assert!(reference_phrases("half the speed", None).is_empty());
+    assert!(reference_phrases("move toward the front", None).is_empty());
+    assert_eq!(
+        reference_phrases("reduce the gap to the cup", None),
+        ["cup"]
+    );
+}
+
+#[test]
+fn a_thing_after_a_or_any_is_a_reference_and_a_degree_is_not() {
+    use crate::language::grounding::reference_phrases;
+    assert_eq!(
+        reference_phrases("keep away from a digger", None),
+        ["digger"]
+    );
+    assert_eq!(
+        reference_phrases("slow down near any birds", None),
+        ["birds"]
+    );
+    assert!(reference_phrases("go up a bit", None).is_empty());
+    assert!(reference_phrases("take a gentler pace overall", None).is_empty());
+    assert!(reference_phrases("drop down a tad", None).is_empty());
+    // An amount, a pace or a likeness after "a" is no thing either.
+    assert!(reference_phrases("drop an inch", None).is_empty());
+    assert!(reference_phrases("take a quarter off the speed", None).is_empty());
+    assert_eq!(
+        reference_phrases("give a porter a couple of metres", None),
+        ["porter"]
+    );
+    assert!(reference_phrases("go at a jog", None).is_empty());
+    assert!(reference_phrases("slow to a walk", None).is_empty());
+    let likeness = reference_phrases("like a tortoise, that's how the bot should move", None);
+    assert!(
+        !likeness.iter().any(|p| p.contains("tortoise")),
+        "{likeness:?}"
+    );
+    // A new phrase ends at a word of place; "a" in a clause about a thing is said of it.
+    assert_eq!(
+        reference_phrases("go at a stroll near a chiller", None),
+        ["chiller"]
+    );
+    let said_of_the_cot = reference_phrases("the cot has a sleeping baby in it, go slowly", None);
+    assert!(
+        !said_of_the_cot.iter().any(|p| p.contains("baby")),
+        "{said_of_the_cot:?}"
+    );
+}
+
+#[test]
+fn a_bare_noun_after_a_word_of_place_or_distance_is_read() {
+    let bare = |phrase: &str, placed: bool| BarePhrase {
+        phrase: phrase.to_string(),
+        placed,
+    };
+    assert_eq!(
+        bare_phrases("slow down around barriers"),
+        [bare("barriers", true)]
+    );
+    assert_eq!(
+        bare_phrases("stay clear of computers"),
+        [bare("computers", false)]
+    );
+    // A determiner, a degree or a side is no bare noun.
+    assert!(bare_phrases("keep clear of the laptop").is_empty());
+    assert!(bare_phrases("move the path to the left by a hair").is_empty());
 }
 
 #[test]

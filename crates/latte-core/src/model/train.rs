@@ -130,7 +130,9 @@ pub fn prepare(
     );
     let phrases: Vec<String> = samples
         .iter()
-        .flat_map(|s| crate::language::grounding::reference_phrases(&s.text))
+        .flat_map(|s| {
+            crate::language::grounding::reference_phrases(&s.text, grounder.thesaurus.as_deref())
+        })
         .collect();
     texts.extend(phrases.iter().map(String::as_str));
     texts.sort_unstable();
