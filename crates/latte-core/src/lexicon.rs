@@ -835,21 +835,7 @@ pub fn places_the_change(text: &str) -> bool {
     let w = words(text);
     let determiner = |k: usize| {
         w.get(k).is_some_and(|x| {
-            matches!(
-                x.as_str(),
-                "the"
-                    | "a"
-                    | "an"
-                    | "any"
-                    | "some"
-                    | "that"
-                    | "this"
-                    | "those"
-                    | "these"
-                    | "my"
-                    | "our"
-                    | "your"
-            )
+            opens_noun_phrase(x) || INDEFINITE_OPENERS.contains(&x.as_str()) || x == "your"
         })
     };
     (0..w.len()).any(|i| {
@@ -936,8 +922,8 @@ pub struct BarePhrase {
 const DISTANCE_LINKS: &[&str] = &["from", "of", "to", "into", "off", "onto"];
 
 /// The noun phrases `text` says with no determiner after a word of place or distance: up to
-/// three words, to a function word or the end of the clause. Whether one names a thing ("from
-/// start to finish" names none) is WordNet's to say.
+/// three words, to a function word, a word of place or the end of the clause. Whether one
+/// names a thing ("from start to finish" names none) is WordNet's to say.
 pub fn bare_phrases(text: &str) -> Vec<BarePhrase> {
     let mut out = Vec::new();
     for part in text.split(CLAUSE_ENDS) {
