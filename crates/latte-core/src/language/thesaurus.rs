@@ -436,9 +436,7 @@ impl Thesaurus {
     /// Whether WordNet has `text` whole as a noun ("cooler", "cash register"; not "cool box",
     /// which `relation` reads by its head noun).
     pub fn has_noun(&self, text: &str) -> bool {
-        self.base_forms(text)
-            .iter()
-            .any(|form| self.nouns.index.contains_key(form))
+        self.noun_offsets(text).is_some()
     }
 
     /// Whether the noun phrase `phrase` names a thing one could pass ("the heifer", "the coffee
