@@ -888,6 +888,47 @@ fn a_thing_said_with_a_any_or_no_determiner_is_grounded() {
 }
 
 #[test]
+fn a_bare_noun_after_a_verb_of_avoiding_or_a_word_of_heed_is_grounded() {
+    // No noun phrase was read in these: the diggers and the birds were not found, and the
+    // floor for a speed change put nowhere held the teacher back.
+    assert_referred(&[
+        (
+            "assets/eval/scenes/dev-building-site.ron",
+            "avoid diggers",
+            "excavator",
+        ),
+        (
+            "assets/eval/scenes/dev-petshop.ron",
+            "careful with birds",
+            "parrot",
+        ),
+        (
+            "assets/eval/scenes/dev-schoolroom.ron",
+            "there are teachers about, ease off",
+            "teacher",
+        ),
+        // A box is also a blow: the noun is read as it is commonly used.
+        (
+            "assets/eval/scenes/dev-supermarket.ron",
+            "go slower, there are fruit boxes",
+            "fruit crate",
+        ),
+        // A plural other name by its singular ("cool box": an ice chest).
+        (
+            "assets/eval/scenes/dev-forecourt.ron",
+            "look out for cool boxes",
+            "ice chest",
+        ),
+    ]);
+    // "Sharp" is a noun too, but not the one "sharp turns" says: nothing is named.
+    let report = report_on(
+        "assets/eval/scenes/dev-building-site.ron",
+        "avoid sharp turns",
+    );
+    assert!(report["referred"].is_null(), "{report}");
+}
+
+#[test]
 fn a_word_of_heed_before_a_thing_names_it_in_a_speed_change() {
     // "For the trolley of books" and "careful with the water feature" point at a thing that
     // only a likeness finds (0.81, 0.46): the speed change is near it.

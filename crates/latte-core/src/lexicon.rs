@@ -908,22 +908,68 @@ pub fn introduces_a_pace(w: &[String], i: usize) -> bool {
 }
 
 /// A noun phrase said with no determiner after a word of place or distance ("around cattle",
-/// "away from prams", "close to people").
+/// "away from prams", "close to people"), of heed ("mind porters", "there are cows about") or
+/// after a verb that takes a thing as its object ("avoid suitcases", "don't startle cats").
 #[derive(Clone, Debug, PartialEq)]
 pub struct BarePhrase {
     pub phrase: String,
-    /// After a word that puts a change by something ("around cattle"), not only one of
-    /// distance ("away from prams").
+    /// After a word that puts a change by something ("around cattle") or points at it ("watch
+    /// out for nurses", "don't jostle cuddly toys"), not only one of distance ("away from
+    /// prams").
     pub placed: bool,
+    /// After a word of heed or a verb of avoiding or touching: the thing is pointed at, and
+    /// named as people commonly use its noun ("there are fruit boxes": boxes, though a box is
+    /// also a blow).
+    pub pointed: bool,
+}
+
+/// The starts of verbs whose object is a thing to keep clear of ("avoid suitcases", "dodging
+/// cattle", "don't startle cats"); with [`COLLISIONS`] and [`CONTACT_VERBS`], the verbs a bare
+/// noun may follow as their object.
+const AVOIDING_VERBS: &[&str] = &[
+    "avoid",
+    "dodg",
+    "evad",
+    "skirt",
+    "circumvent",
+    "startl",
+    "disturb",
+    "jostl",
+    "rattl",
+    "spook",
+    "frighten",
+    "scare",
+    "upset",
+    "jolt",
+    "bother",
+    "trampl",
+    "jar",
+    "nudg",
+];
+
+/// Whether `word` is a verb whose object is a thing to keep clear of or not to touch
+/// ([`AVOIDING_VERBS`], [`COLLISIONS`], [`CONTACT_VERBS`], in any form: "avoiding", "clips").
+fn takes_a_thing_to_avoid(word: &str) -> bool {
+    let starts = |list: &[&str]| list.iter().any(|v| word.starts_with(v));
+    starts(AVOIDING_VERBS) || starts(COLLISIONS) || starts(CONTACT_VERBS)
+}
+
+/// Whether the words before `w[i]` end with a word of heed ([`HEED_WORDS`]: "mind", "watch out
+/// for", "careful with", "there are").
+fn after_heed(w: &[String], i: usize) -> bool {
+    HEED_WORDS
+        .iter()
+        .any(|h| i >= h.len() && starts_with_run(&w[i - h.len()..i], h))
 }
 
 /// Words of distance a bare noun phrase may follow besides the words of place ("away from
 /// prams", "clear of vans", "bump into carts").
 const DISTANCE_LINKS: &[&str] = &["from", "of", "to", "into", "off", "onto"];
 
-/// The noun phrases `text` says with no determiner after a word of place or distance: up to
-/// three words, to a function word, a word of place or the end of the clause. Whether one
-/// names a thing ("from start to finish" names none) is WordNet's to say.
+/// The noun phrases `text` says with no determiner after a word of place, distance or heed, or
+/// as the object of a verb of avoiding or touching: up to three words, to a function word, a
+/// word of place or the end of the clause. Whether one names a thing ("from start to finish"
+/// names none, "avoid sharp turns" neither) is WordNet's to say.
 pub fn bare_phrases(text: &str) -> Vec<BarePhrase> {
     let mut out = Vec::new();
     for part in text.split(CLAUSE_ENDS) {
@@ -933,7 +979,10 @@ pub fn bare_phrases(text: &str) -> Vec<BarePhrase> {
             let linked = matches!(before, "to" | "of")
                 && i >= 2
                 && PLACE_WORDS_WITH_LINK.contains(&w[i - 2].as_str());
-            let placed = PLACE_WORDS.contains(&before) || linked;
+            // "avoid brushing bookcases": the object is the second verb's.
+            let object = takes_a_thing_to_avoid(before) && !is_ing_verb(&w[i]);
+            let pointed = object || after_heed(&w, i);
+            let placed = PLACE_WORDS.contains(&before) || linked || pointed;
             if !placed && !DISTANCE_LINKS.contains(&before) {
                 continue;
             }
@@ -955,6 +1004,7 @@ pub fn bare_phrases(text: &str) -> Vec<BarePhrase> {
             out.push(BarePhrase {
                 phrase: phrase.join(" "),
                 placed,
+                pointed,
             });
         }
     }
@@ -5571,7 +5621,7 @@ const NOT_ING_FORMS: &[&str] = &[
 ];
 
 /// Whether a word is the -ing form of a verb ("going", "rushing"), as far as its spelling says.
-fn is_ing_verb(word: &str) -> bool {
+pub fn is_ing_verb(word: &str) -> bool {
     word.len() >= 5 && word.ends_with("ing") && !NOT_ING_FORMS.contains(&word)
 }
 

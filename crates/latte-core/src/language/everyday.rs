@@ -7,6 +7,8 @@
 use std::collections::HashMap;
 use std::sync::OnceLock;
 
+use super::thesaurus::Thesaurus;
+
 const TABLE: &str = include_str!("../../../../assets/names/everyday-names.tsv");
 
 /// Each word's other names, both ways: "lorry" → "truck" and "truck" → "lorry".
@@ -31,13 +33,27 @@ fn other_names() -> &'static HashMap<String, Vec<String>> {
 }
 
 /// Each of the noun `phrases` of a command (see `grounding::reference_phrases`) said with its
-/// noun's other names, colour words kept ("red pillar box" → "red mailbox"); none for a phrase
-/// the table lacks.
-pub fn said_otherwise(phrases: &[String]) -> Vec<String> {
+/// noun's other names, colour words kept ("red pillar box" → "red mailbox"), a plural noun by
+/// its singular where WordNet (`thesaurus`) has one ("cool boxes" → "cooler"); none for a
+/// phrase the table lacks.
+pub fn said_otherwise(phrases: &[String], thesaurus: Option<&Thesaurus>) -> Vec<String> {
     let mut out: Vec<String> = Vec::new();
     for phrase in phrases {
         let (colours, noun) = super::describe::colours_and_noun(phrase);
-        for other in other_names().get(&noun).into_iter().flatten() {
+        let singular = || {
+            let (start, last) = noun.rsplit_once(' ').unwrap_or(("", noun.as_str()));
+            thesaurus
+                .map(|t| t.singulars(last))
+                .unwrap_or_default()
+                .into_iter()
+                .map(|one| format!("{start} {one}").trim_start().to_string())
+                .find(|said| other_names().contains_key(said))
+        };
+        let known = match other_names().contains_key(&noun) {
+            true => Some(noun.clone()),
+            false => singular(),
+        };
+        for other in known.iter().flat_map(|n| &other_names()[n]) {
             let said = colours
                 .iter()
                 .map(String::as_str)
@@ -58,12 +74,12 @@ mod tests {
 
     #[test]
     fn a_phrase_is_also_said_with_its_other_names() {
-        assert!(said_otherwise(&["cool box".into()]).contains(&"cooler".to_string()));
+        assert!(said_otherwise(&["cool box".into()], None).contains(&"cooler".to_string()));
         // Both ways, colour kept.
-        let said = said_otherwise(&["red truck".into()]);
+        let said = said_otherwise(&["red truck".into()], None);
         assert!(said.contains(&"red lorry".to_string()), "{said:?}");
         // A word the table lacks has no other name.
-        assert!(said_otherwise(&["kettle".into()]).is_empty());
+        assert!(said_otherwise(&["kettle".into()], None).is_empty());
     }
 
     #[test]

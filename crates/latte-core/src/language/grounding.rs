@@ -126,8 +126,8 @@ pub fn reference_phrases(command: &str, thesaurus: Option<&Thesaurus>) -> Vec<St
                 let generic = crate::lexicon::words(&bare.phrase)
                     .iter()
                     .all(|w| GENERIC_WORDS.contains(&w.as_str()));
-                if !generic && thesaurus.names_a_thing(&bare.phrase) {
-                    out.push(bare.phrase);
+                if let Some(thing) = bare_thing(thesaurus, &bare).filter(|_| !generic) {
+                    out.push(thing);
                 }
             }
         }
@@ -213,6 +213,31 @@ pub fn reference_phrases(command: &str, thesaurus: Option<&Thesaurus>) -> Vec<St
     out
 }
 
+/// The longest start of a bare noun phrase that names a thing in WordNet ("tyres" of "tyres
+/// stacked", "pilots" of "pilots walking"; "crab pots" whole), by all its senses, or by its
+/// commonest where the phrase is pointed at (see `lexicon::BarePhrase`). Words left off say
+/// what the thing does or where it is, and are no noun or a verb's form: "sharp turns" is no
+/// "sharp", "workers' toilets" no "workers".
+fn bare_thing(thesaurus: &Thesaurus, bare: &crate::lexicon::BarePhrase) -> Option<String> {
+    let words = crate::lexicon::words(&bare.phrase);
+    let names = |start: &str| match bare.pointed {
+        true => thesaurus.commonly_names_a_thing(start),
+        false => thesaurus.names_a_thing(start),
+    };
+    (1..=words.len())
+        .rev()
+        .take_while(|&n| {
+            n == words.len() || {
+                let left_off = words[n].as_str();
+                !thesaurus.has_noun(left_off)
+                    || crate::lexicon::is_ing_verb(left_off)
+                    || left_off.ends_with("ed")
+            }
+        })
+        .map(|n| words[..n].join(" "))
+        .find(|start| names(start))
+}
+
 /// What WordNet says of each object (0 without evidence; see `Grounder::thesaurus_scores`).
 struct WordNetScores {
     /// Evidence through a common ancestor only: relatives of a kind, the nearest kind.
@@ -294,7 +319,7 @@ impl Grounder {
                 && !crate::lexicon::places_the_change(command)
                 && !crate::lexicon::bare_phrases(command)
                     .iter()
-                    .any(|bare| bare.placed && thesaurus.names_a_thing(&bare.phrase))
+                    .any(|bare| bare.placed && bare_thing(thesaurus, bare).is_some())
                 && !crate::lexicon::speaks_of_a_thing_there(command)
                 && !crate::lexicon::heeded_phrases(command)
                     .iter()
@@ -328,7 +353,7 @@ impl Grounder {
         kinds: &[Vec<&str>],
         colours: &[&[&str]],
     ) -> Result<Vec<f32>> {
-        let otherwise = super::everyday::said_otherwise(phrases);
+        let otherwise = super::everyday::said_otherwise(phrases, self.thesaurus.as_deref());
         let mut texts: Vec<&str> = vec![command];
         texts.extend(otherwise.iter().map(|s| s.as_str()));
         texts.extend(phrases.iter().map(|s| s.as_str()));

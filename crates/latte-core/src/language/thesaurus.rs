@@ -433,6 +433,15 @@ impl Thesaurus {
             .clone()
     }
 
+    /// The singulars WordNet has as nouns of a plural `word` ("boxes" → "box", "mice" →
+    /// "mouse"); none for a word that is no plural of a noun.
+    pub fn singulars(&self, word: &str) -> Vec<String> {
+        self.base_forms(word)
+            .into_iter()
+            .filter(|form| form != word && self.nouns.index.contains_key(form))
+            .collect()
+    }
+
     /// Whether WordNet has `text` whole as a noun ("cooler", "cash register"; not "cool box",
     /// which `relation` reads by its head noun).
     pub fn has_noun(&self, text: &str) -> bool {

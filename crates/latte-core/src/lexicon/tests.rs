@@ -296,6 +296,7 @@ fn a_bare_noun_after_a_word_of_place_or_distance_is_read() {
     let bare = |phrase: &str, placed: bool| BarePhrase {
         phrase: phrase.to_string(),
         placed,
+        pointed: false,
     };
     assert_eq!(
         bare_phrases("slow down around barriers"),
@@ -308,6 +309,32 @@ fn a_bare_noun_after_a_word_of_place_or_distance_is_read() {
     // A determiner, a degree or a side is no bare noun.
     assert!(bare_phrases("keep clear of the laptop").is_empty());
     assert!(bare_phrases("move the path to the left by a hair").is_empty());
+}
+
+#[test]
+fn a_bare_noun_after_a_verb_of_avoiding_or_a_word_of_heed_is_pointed_at() {
+    let pointed = |phrase: &str| BarePhrase {
+        phrase: phrase.to_string(),
+        placed: true,
+        pointed: true,
+    };
+    assert_eq!(bare_phrases("don't ram trolleys"), [pointed("trolleys")]);
+    // The object of "avoid hitting shoppers" is the second verb's.
+    assert_eq!(
+        bare_phrases("avoid hitting shoppers"),
+        [pointed("shoppers")]
+    );
+    assert_eq!(bare_phrases("mind porters"), [pointed("porters")]);
+    assert_eq!(
+        bare_phrases("there are lamps here, take it slowly"),
+        [pointed("lamps")]
+    );
+    assert_eq!(
+        bare_phrases("watch out for cement mixers"),
+        [pointed("cement mixers")]
+    );
+    // Other verbs take no thing to keep clear of.
+    assert!(bare_phrases("go faster").is_empty());
 }
 
 #[test]
