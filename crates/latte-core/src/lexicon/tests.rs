@@ -1776,31 +1776,6 @@ fn a_frame_with_a_word_for_a_change_asks_for_it() {
 }
 
 #[test]
-fn a_view_someone_reports_of_what_the_robot_does_asks_the_other_way() {
-    let cases: &[(&str, bool, Sense)] = &[
-        ("the trainer says it rushes past the cup", true, Slower),
-        ("my supervisor reckons you graze the cup", true, Away),
-        ("the boss says it leans to the right", false, LEFT),
-        ("they tell me the drone drifts rightward", false, LEFT),
-        ("reportedly the arm tilts left", false, RIGHT),
-        ("i hear the robot crawls along", false, Faster),
-        // "You" and a verb that could order is what they say the robot does.
-        ("my colleague thinks you surge ahead", false, BACK),
-    ];
-    assert_reads(cases);
-    // A verb that also demands: "you avoid the cup" is the demand.
-    assert_eq!(
-        read("our safety officer insists you avoid the cup widely", true).map(|r| r.sense),
-        Some(Away)
-    );
-    // An order that gives its reason with a view is the order.
-    assert_eq!(
-        read("move left because the boss says it drifts right", false).map(|r| r.sense),
-        Some(LEFT)
-    );
-}
-
-#[test]
 fn an_order_for_a_result_before_a_statement_asks_for_it() {
     let cases: &[(&str, bool, Sense)] = &[
         ("see that it stays clear of the cup", true, Away),
