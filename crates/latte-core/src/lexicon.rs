@@ -4164,6 +4164,12 @@ pub fn states_what_it_does(text: &str) -> bool {
 /// Whether [`states_what_it_does`], and then whether the statement denies its verb ("it
 /// doesn't slow down at the cup", "you never go left").
 fn statement(text: &str) -> Option<bool> {
+    statement_as(text, false)
+}
+
+/// [`statement`]; `reported`: the words are what someone says the robot does ("the operator
+/// says you give the cup a wide berth"), so "you" and a verb that could order is said of it.
+fn statement_as(text: &str, reported: bool) -> Option<bool> {
     let w = words(text);
     let mut k = 0;
     while k < w.len()
@@ -4216,6 +4222,7 @@ fn statement(text: &str) -> Option<bool> {
             && !SIDES.iter().any(|(side, _)| *side == verb)
             && !verb.ends_with("ly")
             && (habit
+                || reported
                 || !ORDER_VERBS.contains(&verb)
                 || (verb == "keep" && w.get(k + 1).is_some_and(|x| x.ends_with("ing")))));
     finite.then_some(denied)
@@ -4233,10 +4240,14 @@ const ORDER_FILLERS: &[&str] = &["so", "then", "and", "just", "now", "please"];
 /// [`turn`]), and so is a denial the words already read as what is missing ("it doesn't slow
 /// down at the cup": slower).
 fn read_statement(text: &str, names_object: bool) -> Option<LexicalReading> {
+    read_stated(text, names_object, statement(text)?)
+}
+
+/// [`read_statement`] of a statement found already, which `denied` its verb or not.
+fn read_stated(text: &str, names_object: bool, denied: bool) -> Option<LexicalReading> {
     if READING_STATEMENT.get() {
         return None;
     }
-    let denied = statement(text)?;
     if let Some(at) = text.rfind([',', ';']) {
         let after = words(&text[at + 1..]);
         let start = after
@@ -4266,8 +4277,8 @@ fn read_framed_statement(text: &str, names_object: bool) -> Option<LexicalReadin
     if READING_STATEMENT.get() {
         return None;
     }
-    let (at, _) = framed_statement(text)?;
-    read_statement(&text[at..], names_object)
+    let (at, denied) = framed_statement(text)?;
+    read_stated(&text[at..], names_object, denied)
 }
 
 /// Words of a frame that wishes ("ideally, …", "in a perfect world, …", "the goal is that
@@ -4300,11 +4311,64 @@ fn framed_statement(text: &str) -> Option<(usize, bool)> {
             .expect("the frame pattern is valid")
     });
     let question = text.trim_end().ends_with('?');
-    split.find_iter(text).find_map(|m| {
-        let at_that = m.as_str().trim().eq_ignore_ascii_case("that");
-        let denied = statement(&text[m.end()..])?;
-        (!frame_asks(&text[..m.start()], at_that, question)).then_some((m.end(), denied))
-    })
+    split
+        .find_iter(text)
+        .find_map(|m| {
+            let at_that = m.as_str().trim().eq_ignore_ascii_case("that");
+            let denied = statement(&text[m.end()..])?;
+            (!frame_asks(&text[..m.start()], at_that, question)).then_some((m.end(), denied))
+        })
+        .or_else(|| reported_statement(text))
+}
+
+/// Verbs of saying, thinking and hearing, and words of hearsay, that report a view of what the
+/// robot does ("my boss thinks …", "the log says …", "i've been told …", "apparently …",
+/// "rumour has it …"), with "that" after them or not.
+const REPORTING: &str = r"(?:says?|said|(?:keeps?\s+|kept\s+)?saying|thinks?|thought|reckons?|reckoned|feels?(?:\s+like)?|felt(?:\s+like)?|claims?|claimed|claiming|insists?|insisted|swears?|swore|mentions|mentioned|notices|noticed|reports|reported|writes|wrote|complains|complained|agrees?|agreed|believes?|believed|suspects?|suspected|hears?|heard|tells?\s+(?:me|us)|told\s+(?:me|us)|(?:i['’]?m|we['’]?re|am|are|is|was|were|been)\s+told|points?\s+out|pointed\s+out|apparently|reportedly|supposedly|allegedly|word\s+is|rumou?r\s+has\s+it)";
+
+/// Where a statement of what the robot does starts after a frame that reports someone's view
+/// of it ("the operator says you hug the cup": at "you"; see [`REPORTING`]), and whether it
+/// denies its verb. The one who holds the view is said in a few words of their own, with no
+/// reading of their own ("move left because the boss says it drifts right" is an order).
+fn reported_statement(text: &str) -> Option<(usize, bool)> {
+    static FRAME: std::sync::OnceLock<regex::Regex> = std::sync::OnceLock::new();
+    let frame = FRAME.get_or_init(|| {
+        regex::Regex::new(&format!(
+            r"(?i)^(?P<who>[^,;:.!?]*?)\b{REPORTING}(?:\s+that)?\b[\s,:]*"
+        ))
+        .expect("the reporting pattern is valid")
+    });
+    let m = frame.captures(text)?;
+    let who = words(&m["who"]);
+    let whole = m.get(0)?;
+    let holder = who.len() <= 4
+        && !who
+            .iter()
+            .any(|w| REQUESTS.contains(&w.as_str()) || CONDITION_WORDS.contains(&w.as_str()))
+        && reading_no_statement(|| read_sentences(&m["who"], true)).is_none();
+    // "The boss says you stay off the cup", "our safety officer insists you avoid the cup": a
+    // verb of saying or one that also demands passes an order on, so "you" and an order verb
+    // after it is the order, not a view.
+    let verb = words(&whole.as_str()[m["who"].len()..]);
+    let passes_on = verb.first().is_some_and(|v| {
+        matches!(
+            v.as_str(),
+            "say" | "says" | "said" | "tell" | "tells" | "told"
+        ) || v.starts_with("insist")
+            || (matches!(v.as_str(), "keep" | "keeps" | "kept")
+                && verb.get(1).is_some_and(|x| x == "saying"))
+    });
+    let rest = &text[whole.end()..];
+    // "I hear you, now slide left": a subject and then a mark ends the clause.
+    let subject_alone = words(rest).first().is_some_and(|first| {
+        let at = rest.to_lowercase().find(first.as_str()).unwrap_or(0) + first.len();
+        rest[at..].trim_start().starts_with(CLAUSE_ENDS)
+    });
+    if subject_alone {
+        return None;
+    }
+    let denied = statement_as(rest, !passes_on)?;
+    holder.then_some((whole.end(), denied))
 }
 
 /// Whether the words before a statement ask for something (see [`read_framed_statement`]):

@@ -1776,6 +1776,48 @@ fn a_frame_with_a_word_for_a_change_asks_for_it() {
 }
 
 #[test]
+fn a_view_someone_reports_of_what_the_robot_does_asks_the_other_way() {
+    let cases: &[(&str, bool, Sense)] = &[
+        ("the trainer says it rushes past the cup", true, Slower),
+        ("my supervisor reckons you graze the cup", true, Away),
+        ("the boss says it leans to the right", false, LEFT),
+        ("they tell me the drone drifts rightward", false, LEFT),
+        ("reportedly the arm tilts left", false, RIGHT),
+        ("i hear the robot crawls along", false, Faster),
+        // "You" and a verb that could order is what they say the robot does.
+        ("my colleague thinks you surge ahead", false, BACK),
+    ];
+    assert_reads(cases);
+    assert_eq!(
+        read("i'm told the drone soars way up", false).map(|r| r.sense),
+        Some(DOWN)
+    );
+    // A verb of saying or one that also demands passes an order on: "you" and an order verb
+    // after it is the order.
+    let passed_on: &[(&str, bool, Sense)] = &[
+        (
+            "our safety officer insists you avoid the cup widely",
+            true,
+            Away,
+        ),
+        ("the boss says you keep nearer to the cup", true, Toward),
+        (
+            "the supervisor told me you slow down by the cup",
+            true,
+            Slower,
+        ),
+        // A subject and a mark end the clause: what follows is the order.
+        ("i hear you, but slow it down", false, Slower),
+    ];
+    assert_reads(passed_on);
+    // An order that gives its reason with a view is the order.
+    assert_eq!(
+        read("move left because the boss says it drifts right", false).map(|r| r.sense),
+        Some(LEFT)
+    );
+}
+
+#[test]
 fn an_order_for_a_result_before_a_statement_asks_for_it() {
     let cases: &[(&str, bool, Sense)] = &[
         ("see that it stays clear of the cup", true, Away),
