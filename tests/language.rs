@@ -929,29 +929,6 @@ fn a_bare_noun_after_a_verb_of_avoiding_or_a_word_of_heed_is_grounded() {
 }
 
 #[test]
-fn a_part_of_an_object_or_its_owner_before_a_possessive_names_it() {
-    // WordNet's parts: a bonnet (a hood) is part of a car. "The digger's bucket" named no
-    // digger; "give the straw bale room" read "straw bale room", a part of a building.
-    assert_referred(&[
-        (
-            "assets/eval/scenes/dev-forecourt.ron",
-            "keep away from the bonnet",
-            "car",
-        ),
-        (
-            "assets/eval/scenes/dev-building-site.ron",
-            "don't touch the digger's bucket",
-            "excavator",
-        ),
-        (
-            "assets/eval/scenes/dev-petshop.ron",
-            "give the straw bale room",
-            "hay bale",
-        ),
-    ]);
-}
-
-#[test]
 fn a_word_of_heed_before_a_thing_names_it_in_a_speed_change() {
     // "For the trolley of books" and "careful with the water feature" point at a thing that
     // only a likeness finds (0.81, 0.46): the speed change is near it.

@@ -1431,15 +1431,10 @@ fn quantities() -> impl Iterator<Item = &'static (&'static str, Sense)> + Clone 
     QUANTITIES.iter().chain(READ_ONLY_QUANTITIES)
 }
 
-/// Whether `word` names a quantity a command changes ("speed", "gap", "room").
-pub fn is_quantity(word: &str) -> bool {
-    quantities().any(|(q, _)| *q == word)
-}
-
 /// Whether `word` names a quantity a command changes ("speed", "gap") or a side of the scene
 /// ("front"): after "the" it is not an object.
 pub fn is_quantity_or_side(word: &str) -> bool {
-    is_quantity(word) || SIDES.iter().any(|(s, _)| *s == word)
+    quantities().any(|(q, _)| *q == word) || SIDES.iter().any(|(s, _)| *s == word)
 }
 
 /// Words that ask for more of a quantity ("raise the speed", "more room").

@@ -118,7 +118,6 @@ pub fn reference_phrases(command: &str, thesaurus: Option<&Thesaurus>) -> Vec<St
     let mut out = Vec::new();
     for clause in lower.split([',', '.', '!', '?', ';']) {
         let w = crate::lexicon::words(clause);
-        let possessives = possessives(clause);
         // "The cot has a sleeping baby in it": the clause is about the cot; "like a tortoise":
         // a likeness. Neither "a" names an object.
         let about_a_thing = crate::lexicon::opens_with_a_thing(&w);
@@ -143,19 +142,15 @@ pub fn reference_phrases(command: &str, thesaurus: Option<&Thesaurus>) -> Vec<St
                 continue;
             }
             // "a stroll near the chiller": a new phrase ends at a word of place.
-            // "give the straw bale room": a quantity after a noun is what is asked of it, not
-            // a part of its name (after "a" the whole phrase may say a degree: "a wide berth").
             let phrase: Vec<&str> = w[i + 1..]
                 .iter()
-                .enumerate()
-                .take_while(|&(k, x)| {
+                .take_while(|x| {
                     !PHRASE_ENDS.contains(&x.as_str())
                         && x.as_str() != "the"
                         && !(indefinite && crate::lexicon::is_place_word(x))
-                        && !(k > 0 && !indefinite && crate::lexicon::is_quantity(x))
                 })
                 .take(3)
-                .map(|(_, x)| x.as_str())
+                .map(String::as_str)
                 .collect();
             // "the speed", "the gap", "the front": what the command changes, not an object;
             // "a bit", "a slower pace": how much.
@@ -202,24 +197,7 @@ pub fn reference_phrases(command: &str, thesaurus: Option<&Thesaurus>) -> Vec<St
                     _ => x,
                 })
                 .collect();
-            // "the digger's bucket", "the pushchair's wheels": the owner is named too, and is
-            // what the scene has.
-            let owner = phrase[..phrase.len() - 1]
-                .iter()
-                .position(|x| possessives.iter().any(|(said, _)| said.as_str() == *x))
-                .map(|j| {
-                    let (_, base) = possessives
-                        .iter()
-                        .find(|(said, _)| said.as_str() == phrase[j])?;
-                    let mut owner: Vec<&str> = phrase[..j].to_vec();
-                    owner.push(base.as_str());
-                    Some(owner)
-                })
-                .flatten();
-            for variant in [Some(described), Some(renamed), owner]
-                .into_iter()
-                .flatten()
-            {
+            for variant in [described, renamed] {
                 if variant.iter().all(|w| GENERIC_WORDS.contains(w)) {
                     continue;
                 }
@@ -233,19 +211,6 @@ pub fn reference_phrases(command: &str, thesaurus: Option<&Thesaurus>) -> Vec<St
     out.sort();
     out.dedup();
     out
-}
-
-/// The possessive words of `clause` ("digger's"), each as `lexicon::words` spells it
-/// ("diggers") and without its "'s" ("digger").
-fn possessives(clause: &str) -> Vec<(String, String)> {
-    static POSSESSIVE: std::sync::OnceLock<regex::Regex> = std::sync::OnceLock::new();
-    let possessive = POSSESSIVE.get_or_init(|| {
-        regex::Regex::new(r"([[:alnum:]]+)['’]s\b").expect("the possessive pattern is valid")
-    });
-    possessive
-        .captures_iter(clause)
-        .map(|c| (format!("{}s", c[1].to_lowercase()), c[1].to_lowercase()))
-        .collect()
 }
 
 /// The longest start of a bare noun phrase that names a thing in WordNet ("tyres" of "tyres

@@ -35,10 +35,6 @@ pub const SYNONYM_SCORE: f32 = 0.95;
 /// the other way round: an association, under a fair embedding match (a bench is "a long seat
 /// for more than one person", and no person).
 pub const GLOSS_SCORE: f32 = 0.55;
-/// The score of an object the phrase names a part of ("the bonnet" → the car: a hood is part
-/// of a car, in WordNet's part holonyms), or of a kind it is ("the udder": part of a bovid, so
-/// of the cow): under a synonym, over most near kinds and the nearest kind.
-pub const PART_SCORE: f32 = 0.85;
 /// A common ancestor from this depth down is a specific kind of thing ("person", "container",
 /// "device"), not a category as broad as "artifact" (5) or "whole" (4): grounding may then pick
 /// the one object clearly nearest a phrase ("the kid" → the shopper) without other evidence.
@@ -66,9 +62,6 @@ pub struct Relation {
     /// A sense of the phrase is a kind the object is, specific enough to name it ("the
     /// appliance" for a freezer: a freezer is a home appliance, an appliance).
     pub names_its_kind: bool,
-    /// A sense of the phrase is a part of the object's concept or of a kind it is ("the
-    /// bonnet" and a car).
-    pub part_of: bool,
 }
 
 impl Relation {
@@ -86,14 +79,10 @@ impl Relation {
     pub fn scores(&self) -> (Option<f32>, Option<f32>) {
         let kind = (self.similarity >= RELATED_MIN).then_some(SYNONYM_SCORE * self.similarity);
         let gloss = self.in_definition.then_some(GLOSS_SCORE);
-        let part = self.part_of.then_some(PART_SCORE);
         if self.lineage {
-            (
-                None,
-                kind.into_iter().chain(gloss).chain(part).reduce(f32::max),
-            )
+            (None, kind.into_iter().chain(gloss).reduce(f32::max))
         } else {
-            (kind, gloss.into_iter().chain(part).reduce(f32::max))
+            (kind, gloss)
         }
     }
 }
@@ -101,9 +90,6 @@ impl Relation {
 /// One noun synset, as parsed from `data.noun`.
 struct Node {
     hypernyms: Vec<u32>,
-    /// What it is a part of (its part holonyms, `#p`: a hood of a car and of an aeroplane),
-    /// as offsets, not parsed.
-    wholes: Vec<u32>,
     /// Nodes from the root "entity" (1) down to this one, along the longest path.
     depth: u32,
     lemmas: Vec<String>,
@@ -181,13 +167,6 @@ impl WordFiles {
             }
         }
         lemmas
-    }
-
-    /// The synsets the synset at `offset` is a part of (its part holonym pointers, `#p`).
-    fn wholes(&self, offset: u32) -> Vec<u32> {
-        self.line(offset)
-            .and_then(|(f, _)| Self::pointers(&f, |p| p[0] == "#p" && p[2] == "n"))
-            .map_or(Vec::new(), |(_, targets)| targets)
     }
 
     /// The number of the lexicographer file of the synset at `offset` (its semantic class).
@@ -538,7 +517,6 @@ impl Thesaurus {
             lineage: false,
             in_definition: false,
             names_its_kind: false,
-            part_of: false,
         };
         // Each sense's ancestors once, not once per pair.
         let up_n: Vec<HashSet<u32>> = name_senses.iter().map(|&b| ancestors(&graph, b)).collect();
@@ -565,7 +543,6 @@ impl Thesaurus {
                 {
                     best.commonest = Some((similarity, common_depth));
                 }
-                best.part_of |= graph.nodes[&a].wholes.iter().any(|w| up_b.contains(w));
                 let (na, nb) = (&graph.nodes[&a], &graph.nodes[&b]);
                 best.in_definition |= name_words.iter().any(|w| na.gloss_words.contains(w))
                     || phrase_words.iter().any(|w| nb.gloss_words.contains(w));
@@ -708,7 +685,6 @@ impl Thesaurus {
             offset,
             Node {
                 hypernyms,
-                wholes: self.nouns.wholes(offset),
                 depth,
                 lemmas,
                 gloss_words,
@@ -861,11 +837,6 @@ mod tests {
                 .names_its_kind
         );
         assert!(t.relation("human", "shopper").unwrap().names_its_kind);
-        // A part names its whole, or a kind of thing the whole is: a hood ("bonnet" in its
-        // second sense) is part of a car, an udder of a bovid and so of a cow.
-        assert_eq!(score("bonnet", "car"), Some(PART_SCORE));
-        assert!(t.relation("udder", "cow").unwrap().part_of);
-        assert!(!t.relation("bonnet", "ladder").is_some_and(|r| r.part_of));
         // Through a rarer sense only the concept and its kinds count: a till is a cashbox
         // there (a cash register is one), not any box.
         assert_eq!(score("till", "crate"), None);

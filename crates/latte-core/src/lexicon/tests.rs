@@ -252,23 +252,6 @@ fn the_speed_or_a_side_after_the_is_not_an_object() {
 }
 
 #[test]
-fn the_owner_before_a_possessive_and_a_noun_before_a_quantity_are_phrases() {
-    use crate::language::grounding::reference_phrases;
-    let digger = reference_phrases("don't touch the digger's bucket", None);
-    assert!(digger.contains(&"digger".to_string()), "{digger:?}");
-    // "Room" is what is asked for the straw bale, not part of its name.
-    assert_eq!(
-        reference_phrases("give the straw bale room", None),
-        ["straw bale"]
-    );
-    // After "a" the whole phrase says a degree.
-    assert_eq!(
-        reference_phrases("give the fella a wide berth", None),
-        ["fella"]
-    );
-}
-
-#[test]
 fn a_thing_after_a_or_any_is_a_reference_and_a_degree_is_not() {
     use crate::language::grounding::reference_phrases;
     assert_eq!(
