@@ -929,6 +929,34 @@ fn a_bare_noun_after_a_verb_of_avoiding_or_a_word_of_heed_is_grounded() {
 }
 
 #[test]
+fn the_owner_before_a_possessive_names_the_object() {
+    // "The digger's bucket" read one phrase, "diggers bucket": a bucket, which is no object.
+    assert_referred(&[
+        (
+            "assets/eval/scenes/dev-building-site.ron",
+            "don't touch the digger's bucket",
+            "excavator",
+        ),
+        (
+            "assets/eval/scenes/dev-hotel-room.ron",
+            "keep clear of the porter's trolley",
+            "bellhop",
+        ),
+        (
+            "assets/eval/scenes/dev-building-site.ron",
+            "give the loo's door some space",
+            "portable toilet",
+        ),
+    ]);
+    // What the robot owns is no object.
+    let report = report_on(
+        "assets/eval/scenes/dev-building-site.ron",
+        "slow the gripper's descent",
+    );
+    assert!(report["referred"].is_null(), "{report}");
+}
+
+#[test]
 fn a_word_of_heed_before_a_thing_names_it_in_a_speed_change() {
     // "For the trolley of books" and "careful with the water feature" point at a thing that
     // only a likeness finds (0.81, 0.46): the speed change is near it.

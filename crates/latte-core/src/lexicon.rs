@@ -2717,6 +2717,17 @@ fn advised_after(text: &str, names_object: bool) -> Option<LexicalReading> {
 /// The robot's names after a relation ("behind the arm", "the drone's left"); [`ROBOT_NOUNS`]
 /// also holds things a scene may have ("cart", "machine").
 const ROBOT_NAMES: &[&str] = &["robot", "arm", "drone", "bot", "rover", "gripper"];
+
+/// Whether `word` names the robot, a part of it or its path ("the arm's swing", "the tool's
+/// tip", "the route's last bit"): what such a word owns is the robot's, no object's.
+pub fn names_the_robot(word: &str) -> bool {
+    ROBOT_NAMES.contains(&word)
+        || PATH_NOUNS_MOVED.contains(&word)
+        || matches!(
+            word,
+            "effector" | "manipulator" | "tool" | "trip" | "run" | "motion"
+        )
+}
 /// What stands for the robot's path rather than a thing it passes ("move the path to your
 /// left").
 const PATH_WORDS: &[&str] = &[

@@ -118,6 +118,7 @@ pub fn reference_phrases(command: &str, thesaurus: Option<&Thesaurus>) -> Vec<St
     let mut out = Vec::new();
     for clause in lower.split([',', '.', '!', '?', ';']) {
         let w = crate::lexicon::words(clause);
+        let possessives = possessives(clause);
         // "The cot has a sleeping baby in it": the clause is about the cot; "like a tortoise":
         // a likeness. Neither "a" names an object.
         let about_a_thing = crate::lexicon::opens_with_a_thing(&w);
@@ -197,7 +198,24 @@ pub fn reference_phrases(command: &str, thesaurus: Option<&Thesaurus>) -> Vec<St
                     _ => x,
                 })
                 .collect();
-            for variant in [described, renamed] {
+            // "the digger's bucket", "the pushchair's wheels": the owner is named too, and is
+            // what the scene has; "the arm's swing", "the route's last bit" are the robot's.
+            let owner = phrase[..phrase.len() - 1]
+                .iter()
+                .position(|x| possessives.iter().any(|(said, _)| said.as_str() == *x))
+                .and_then(|j| {
+                    let (_, base) = possessives
+                        .iter()
+                        .find(|(said, _)| said.as_str() == phrase[j])?;
+                    let mut owner: Vec<&str> = phrase[..j].to_vec();
+                    owner.push(base.as_str());
+                    Some(owner)
+                })
+                .filter(|owner| !owner.iter().any(|x| crate::lexicon::names_the_robot(x)));
+            for variant in [Some(described), Some(renamed), owner]
+                .into_iter()
+                .flatten()
+            {
                 if variant.iter().all(|w| GENERIC_WORDS.contains(w)) {
                     continue;
                 }
@@ -211,6 +229,19 @@ pub fn reference_phrases(command: &str, thesaurus: Option<&Thesaurus>) -> Vec<St
     out.sort();
     out.dedup();
     out
+}
+
+/// The possessive words of `clause` ("digger's"), each as `lexicon::words` spells it
+/// ("diggers") and without its "'s" ("digger").
+fn possessives(clause: &str) -> Vec<(String, String)> {
+    static POSSESSIVE: std::sync::OnceLock<regex::Regex> = std::sync::OnceLock::new();
+    let possessive = POSSESSIVE.get_or_init(|| {
+        regex::Regex::new(r"([[:alnum:]]+)['’]s\b").expect("the possessive pattern is valid")
+    });
+    possessive
+        .captures_iter(clause)
+        .map(|c| (format!("{}s", c[1].to_lowercase()), c[1].to_lowercase()))
+        .collect()
 }
 
 /// The longest start of a bare noun phrase that names a thing in WordNet ("tyres" of "tyres

@@ -252,6 +252,15 @@ fn the_speed_or_a_side_after_the_is_not_an_object() {
 }
 
 #[test]
+fn the_owner_before_a_possessive_is_a_phrase_unless_it_is_the_robot() {
+    use crate::language::grounding::reference_phrases;
+    let digger = reference_phrases("don't touch the digger's bucket", None);
+    assert!(digger.contains(&"digger".to_string()), "{digger:?}");
+    let swing = reference_phrases("slow the arm's swing a bit", None);
+    assert!(!swing.contains(&"arm".to_string()), "{swing:?}");
+}
+
+#[test]
 fn a_thing_after_a_or_any_is_a_reference_and_a_degree_is_not() {
     use crate::language::grounding::reference_phrases;
     assert_eq!(
