@@ -2728,6 +2728,7 @@ pub fn names_the_robot(word: &str) -> bool {
             "effector" | "manipulator" | "tool" | "trip" | "run" | "motion"
         )
 }
+
 /// What stands for the robot's path rather than a thing it passes ("move the path to your
 /// left").
 const PATH_WORDS: &[&str] = &[
@@ -4371,10 +4372,9 @@ fn reported_statement(text: &str) -> Option<(usize, bool)> {
     });
     let rest = &text[whole.end()..];
     // "I hear you, now slide left": a subject and then a mark ends the clause.
-    let subject_alone = words(rest).first().is_some_and(|first| {
-        let at = rest.to_lowercase().find(first.as_str()).unwrap_or(0) + first.len();
-        rest[at..].trim_start().starts_with(CLAUSE_ENDS)
-    });
+    let mut said = rest.split_whitespace();
+    let subject_alone = said.next().is_some_and(|t| t.ends_with(CLAUSE_ENDS))
+        || said.next().is_some_and(|t| t.starts_with(CLAUSE_ENDS));
     if subject_alone {
         return None;
     }

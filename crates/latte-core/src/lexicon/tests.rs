@@ -1824,6 +1824,14 @@ fn a_view_someone_reports_of_what_the_robot_does_asks_the_other_way() {
         read("move left because the boss says it drifts right", false).map(|r| r.sense),
         Some(LEFT)
     );
+    // A subject spelt out from shorthand ("u": you) is longer than what was typed.
+    for typed in [
+        "the boss says u",
+        "i hear u, go left",
+        "they tell me u r slow",
+    ] {
+        let _ = read(typed, false);
+    }
 }
 
 #[test]
