@@ -4346,22 +4346,16 @@ fn reported_statement(text: &str) -> Option<(usize, bool)> {
     static FRAME: std::sync::OnceLock<regex::Regex> = std::sync::OnceLock::new();
     let frame = FRAME.get_or_init(|| {
         regex::Regex::new(&format!(
-            r"(?i)^(?P<who>[^,;:.!?]*?)\b{REPORTING}(?:\s+that)?\b[\s,:]*"
+            r"(?i)^(?P<who>[^,;:.!?]*?)\b(?P<verb>{REPORTING})(?:\s+that)?\b[\s,:]*"
         ))
         .expect("the reporting pattern is valid")
     });
     let m = frame.captures(text)?;
-    let who = words(&m["who"]);
     let whole = m.get(0)?;
-    let holder = who.len() <= 4
-        && !who
-            .iter()
-            .any(|w| REQUESTS.contains(&w.as_str()) || CONDITION_WORDS.contains(&w.as_str()))
-        && reading_no_statement(|| read_sentences(&m["who"], true)).is_none();
     // "The boss says you stay off the cup", "our safety officer insists you avoid the cup": a
     // verb of saying or one that also demands passes an order on, so "you" and an order verb
     // after it is the order, not a view.
-    let verb = words(&whole.as_str()[m["who"].len()..]);
+    let verb = words(&m["verb"]);
     let passes_on = verb.first().is_some_and(|v| {
         matches!(
             v.as_str(),
@@ -4379,6 +4373,13 @@ fn reported_statement(text: &str) -> Option<(usize, bool)> {
         return None;
     }
     let denied = statement_as(rest, !passes_on)?;
+    // Read last: the holder's own reading is the costly check.
+    let who = words(&m["who"]);
+    let holder = who.len() <= 4
+        && !who
+            .iter()
+            .any(|w| REQUESTS.contains(&w.as_str()) || CONDITION_WORDS.contains(&w.as_str()))
+        && reading_no_statement(|| read_sentences(&m["who"], true)).is_none();
     holder.then_some((whole.end(), denied))
 }
 

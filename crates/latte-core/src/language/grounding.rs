@@ -202,14 +202,16 @@ pub fn reference_phrases(command: &str, thesaurus: Option<&Thesaurus>) -> Vec<St
             // what the scene has; "the arm's swing", "the route's last bit" are the robot's.
             let owner = phrase[..phrase.len() - 1]
                 .iter()
-                .position(|x| possessives.iter().any(|(said, _)| said.as_str() == *x))
-                .and_then(|j| {
-                    let (_, base) = possessives
-                        .iter()
-                        .find(|(said, _)| said.as_str() == phrase[j])?;
-                    let mut owner: Vec<&str> = phrase[..j].to_vec();
-                    owner.push(base.as_str());
-                    Some(owner)
+                .enumerate()
+                .find_map(|(j, x)| {
+                    let (_, base) = possessives.iter().find(|(said, _)| said.as_str() == *x)?;
+                    Some(
+                        phrase[..j]
+                            .iter()
+                            .copied()
+                            .chain([base.as_str()])
+                            .collect::<Vec<_>>(),
+                    )
                 })
                 .filter(|owner| !owner.iter().any(|x| crate::lexicon::names_the_robot(x)));
             for variant in [Some(described), Some(renamed), owner]
