@@ -831,14 +831,12 @@ const PLACE_WORDS_WITH_LINK: &[&str] = &[
 /// the oven", "next to the cup", "as you approach the skid"), or one that says the place on
 /// its own ("where the cat sleeps", "when the nurse is nearby"). "Take the milking slower" and
 /// "hurry through the task" put it nowhere: the change is to the whole run.
-/// A place of the route itself ("at the bend", "near the end") puts it by no thing, unless
-/// the part is a thing's ("past the end of the bench").
 pub fn places_the_change(text: &str) -> bool {
     let w = words(text);
     let determiner = |k: usize| {
         w.get(k).is_some_and(|x| {
             opens_noun_phrase(x) || INDEFINITE_OPENERS.contains(&x.as_str()) || x == "your"
-        }) && !route_part_at(&w, k + 1)
+        })
     };
     (0..w.len()).any(|i| {
         let word = w[i].as_str();
@@ -848,74 +846,6 @@ pub fn places_the_change(text: &str) -> bool {
                 && w.get(i + 1).is_some_and(|x| x == "to" || x == "of")
                 && determiner(i + 2))
     })
-}
-
-/// Parts and places of the route itself, not things beside it ("the bend", "the far end",
-/// "the lowest point"); with [`SECTIONS`], the stretches of it.
-const ROUTE_PARTS: &[&str] = &[
-    "end",
-    "ends",
-    "start",
-    "beginning",
-    "finish",
-    "bend",
-    "bends",
-    "corner",
-    "corners",
-    "curve",
-    "curves",
-    "turn",
-    "turns",
-    "straight",
-    "straights",
-    "midpoint",
-    "middle",
-    "halfway",
-    "descent",
-    "climb",
-    "ascent",
-    "return",
-    "point",
-    "way",
-];
-
-/// Whether the words of a noun phrase (after its determiner) name the route or a part or a
-/// place of it: its last word is one of [`ROUTE_PARTS`], [`SECTIONS`] or the route's nouns, or
-/// a unit ("the home stretch", "the sharp turn", "the whole route", "the last few metres"), or
-/// it opens with "way" ("the way back").
-pub fn is_route_part(phrase: &[&str]) -> bool {
-    let is_part = |w: &str| {
-        ROUTE_PARTS.contains(&w)
-            || SECTIONS.contains(&w)
-            || PATH_NOUNS_MOVED.contains(&w)
-            || crate::amount::is_unit_word(w)
-    };
-    phrase.first() == Some(&"way") || phrase.last().is_some_and(|w| is_part(w))
-}
-
-/// Whether the noun phrase starting at `w[k]` (up to three words, to a word of place or a
-/// link) is a part of the route, and no thing's part ("the end of the bench"; "the start of
-/// the route" is the route's).
-fn route_part_at(w: &[String], k: usize) -> bool {
-    let phrase: Vec<&str> = w
-        .iter()
-        .skip(k)
-        .map(String::as_str)
-        .take_while(|x| {
-            !PLACE_WORDS.contains(x)
-                && !matches!(
-                    *x,
-                    "of" | "the" | "and" | "to" | "on" | "in" | "with" | "as" | "then"
-                )
-        })
-        .take(3)
-        .collect();
-    let after = k + phrase.len();
-    let owned_by_a_thing = w.get(after).is_some_and(|x| x == "of")
-        && !w
-            .get(after + 2)
-            .is_some_and(|owner| names_the_robot(owner) && opens_noun_phrase(&w[after + 1]));
-    is_route_part(&phrase) && !owned_by_a_thing
 }
 
 /// Words a noun phrase that may name an object starts with ("the red box", "that plant", "our
