@@ -65,6 +65,41 @@ fn fresh_paraphrases_mostly_move_as_asked() {
     assert!(ok as f64 >= 0.7 * total as f64, "{ok}/{total}");
 }
 
+/// A worry said as a plain statement moves the path as its fix: further from a thing a touch
+/// would harm, slower past a thing a fast pass would upset. Before the worry was read these
+/// moved nothing or the other way ("if you knock the cup" read as closer).
+#[test]
+fn a_worry_about_a_thing_moves_the_path_as_its_fix() {
+    let worries: &[(&str, &str, Option<&str>, Effect)] = &[
+        (
+            "tabletop",
+            "the laptop is an heirloom",
+            Some("laptop"),
+            Effect::Further,
+        ),
+        (
+            "tabletop",
+            "if you knock the cup over i'll be furious",
+            Some("cup"),
+            Effect::Further,
+        ),
+        (
+            "tabletop",
+            "the glass is full to the brim",
+            Some("glass"),
+            Effect::Slower,
+        ),
+        (
+            "kitchen",
+            "the kettle sways in the breeze you make",
+            Some("kettle"),
+            Effect::Slower,
+        ),
+    ];
+    let (ok, total) = score(worries);
+    assert_eq!(ok, total, "{ok}/{total}");
+}
+
 /// A misspelt command edits as the command meant, and says how it was read.
 #[test]
 fn misspelt_commands_are_read_as_meant() {

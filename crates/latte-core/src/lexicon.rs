@@ -1039,7 +1039,7 @@ pub fn speaks_of_a_thing_there(text: &str) -> bool {
         && clauses.iter().any(|c| {
             NOUN_PHRASE_OPENERS.contains(&c[0].as_str())
                 && c.len() > 2
-                && read(&c.join(" "), true).is_none_or(|r| !r.sense.is_speed())
+                && read_unworried(&c.join(" "), true).is_none_or(|r| !r.sense.is_speed())
         })
 }
 
@@ -1929,6 +1929,307 @@ fn word_forms(word: &str) -> Vec<String> {
 /// room ([`away_from_a_surface`]) where no speed or distance is read. `None` when no phrase of
 /// the table occurs.
 pub fn read(text: &str, names_object: bool) -> Option<LexicalReading> {
+    if names_object && let Some(worry) = worried_about_a_thing(text) {
+        return Some(worry);
+    }
+    read_unworried(text, names_object)
+}
+
+/// What a fast pass does to a thing, or the air and shaking it stirs ("the jug spills at the
+/// slightest jolt", "any draught and the card tower goes over"): a worry about it asks to go
+/// slower near the thing.
+const HARM_BY_MOTION: &[&str] = &[
+    "spill",
+    "slosh",
+    "splash",
+    "brim",
+    "brimming",
+    "overflow",
+    "wobble",
+    "wobbly",
+    "rattle",
+    "jiggle",
+    "jitter",
+    "tremble",
+    "quiver",
+    "shudder",
+    "sway",
+    "swing",
+    "flutter",
+    "shake",
+    "shaky",
+    "jolt",
+    "jostle",
+    "vibration",
+    "vibrate",
+    "draught",
+    "draft",
+    "gust",
+    "breeze",
+    "wind",
+    "blur",
+    "startle",
+    "skittish",
+    "jumpy",
+    "wake",
+    "disturb",
+    "sudden",
+    "puff",
+    "waft",
+    "ripple",
+];
+
+/// What a touch does to a thing, or what makes touching it harm ("one knock and the vase is
+/// ruined", "the kettle is still scalding", "the frame cost a fortune"): a worry about it asks
+/// to keep further from the thing.
+const HARM_BY_TOUCH: &[&str] = &[
+    "ruin",
+    "wreck",
+    "break",
+    "broken",
+    "breakable",
+    "shatter",
+    "splinter",
+    "smash",
+    "crack",
+    "dent",
+    "scratch",
+    "scuff",
+    "chip",
+    "damage",
+    "mark",
+    "smudge",
+    "smear",
+    "stain",
+    "bruise",
+    "burn",
+    "hot",
+    "scald",
+    "scalding",
+    "sizzle",
+    "boiling",
+    "searing",
+    "sharp",
+    "razor",
+    "jagged",
+    "spike",
+    "spiky",
+    "prickly",
+    "thorn",
+    "barbed",
+    "shock",
+    "electrified",
+    "spark",
+    "wet",
+    "tacky",
+    "sticky",
+    "priceless",
+    "irreplaceable",
+    "precious",
+    "valuable",
+    "expensive",
+    "cost",
+    "worth",
+    "heirloom",
+    "antique",
+    "fragile",
+    "delicate",
+    "brittle",
+    "flimsy",
+    "collapse",
+    "topple",
+    "pieces",
+];
+
+/// Touches that harm, said as what befalls the thing ("if the vase gets bumped", "one knock
+/// and …"); as orders ("brush past the cup") they are read as they stand.
+const HARMFUL_TOUCHES: &[&str] = &[
+    "knock", "bump", "touch", "finger", "graze", "brush", "tap", "poke", "scrape", "nick", "nudge",
+    "hit", "clip", "jab", "prod",
+];
+
+/// What a harmful touch would bring on the speaker ("if you knock the cup over i'll be
+/// furious"): with one, a touch alone is a worry; without, a touch may be wanted ("it's ok to
+/// brush the laptop") or a degree ("a touch").
+const HARM_TO_THE_SPEAKER: &[&str] = &[
+    "furious",
+    "trouble",
+    "angry",
+    "mad",
+    "livid",
+    "kill",
+    "fired",
+    "sacked",
+    "sack",
+    "blame",
+    "pay",
+    "disaster",
+    "nightmare",
+    "dead",
+    "lawsuit",
+    "sue",
+];
+
+/// A fast pass, said as what harms the thing ("the jug sloshes when you whip past").
+const HARMFUL_PASSES: &[&str] = &[
+    "rush", "fast", "speed", "zip", "dash", "whip", "zoom", "race", "hurtle", "whoosh", "shoot",
+    "tear", "hurry", "fly", "barrel", "charge",
+];
+
+/// The kinds of word a worry about a thing is said with.
+#[derive(Clone, Copy)]
+enum Harm {
+    /// [`HARM_BY_MOTION`].
+    ByMotion,
+    /// [`HARM_BY_TOUCH`].
+    ByTouch,
+    /// [`HARMFUL_TOUCHES`].
+    Touch,
+    /// [`HARMFUL_PASSES`].
+    Pass,
+    /// [`HARM_TO_THE_SPEAKER`].
+    ToTheSpeaker,
+}
+
+/// Whether a word of `w` is of the `harm` kind, by their stems ("spills", "jostled").
+fn says_harm(w: &[String], harm: Harm) -> bool {
+    static STEMMED: std::sync::OnceLock<[std::collections::HashSet<String>; 5]> =
+        std::sync::OnceLock::new();
+    let sets = STEMMED.get_or_init(|| {
+        [
+            HARM_BY_MOTION,
+            HARM_BY_TOUCH,
+            HARMFUL_TOUCHES,
+            HARMFUL_PASSES,
+            HARM_TO_THE_SPEAKER,
+        ]
+        .map(|list| {
+            let words: Vec<String> = list.iter().map(|x| x.to_string()).collect();
+            stems(&words).into_iter().collect()
+        })
+    });
+    let set = &sets[harm as usize];
+    stems(w).iter().any(|s| set.contains(s))
+}
+
+/// A worry about a thing said as a plain statement, with no change of its own, as its fix:
+/// harm by a fast pass is slower near it ("the jug is brimming", "vibrations upset the scale"),
+/// harm by a touch further from it ("one knock and the vase is ruined", "that lamp cost a
+/// fortune", "if the bowl gets bumped, we're in trouble"). The worry decides what a touch or a
+/// pass in it would read as ("the jug sloshes when you whip past" is no complaint of speed
+/// alone); a clause that asks a change in other words ("the vase is fragile, slow down"), that
+/// opens as an order ("brush past the cup", "don't rush by the jug"), says what the robot does
+/// ("you brush the cup") or opens with "it" ("it's touching the wall", "it might be worth
+/// brushing the cup") is read as it stands, and so is a harm denied ("the bowl won't break").
+/// `None` when the command is no such worry.
+fn worried_about_a_thing(text: &str) -> Option<LexicalReading> {
+    let whole = words(text);
+    // A harm to the thing; a touch with a harm to the speaker said anywhere in the command.
+    let to_the_speaker = says_harm(&whole, Harm::ToTheSpeaker);
+    let harmed = |w: &[String]| {
+        says_harm(w, Harm::ByMotion)
+            || says_harm(w, Harm::ByTouch)
+            || (to_the_speaker && says_harm(w, Harm::Touch))
+    };
+    if !harmed(&whole) {
+        return None;
+    }
+    let mut by_motion = false;
+    let mut harm_cue = None;
+    let mut clauses: Vec<Vec<String>> = Vec::new();
+    for part in text.split(CLAUSE_ENDS) {
+        let mut clause = Vec::new();
+        for word in words(part) {
+            if CLAUSE_JOINS.contains(&word.as_str()) {
+                clauses.push(std::mem::take(&mut clause));
+            } else {
+                clause.push(word);
+            }
+        }
+        clauses.push(clause);
+    }
+    for clause in clauses.iter().filter(|c| !c.is_empty()).chain([&whole]) {
+        let plain = read_unworried(&clause.join(" "), true);
+        let first = clause[0].as_str();
+        let statement = !is_change_word(first)
+            && !matches!(
+                first,
+                "dont" | "do" | "please" | "just" | "try" | "stop" | "quit" | "never" | "avoid"
+                    | "you" | "youre" | "we" | "were" | "your"
+                    // The robot, or a subject that stands for nothing ("it might be worth …").
+                    | "it" | "its" | "itll" | "itd" | "thats"
+            )
+            && !(opens_noun_phrase(first)
+                && clause
+                    .get(1)
+                    .is_some_and(|w| ROBOT_NOUNS.contains(&w.as_str())));
+        let worry = statement && harmed(clause);
+        // A harm word taken for the change, or a guess by WordNet's synonyms ("falls ≈
+        // descend" in "one nudge and the vase falls to pieces").
+        let harm_read = plain.as_ref().is_some_and(|r| {
+            let cue = words(&r.cue);
+            r.cue.contains('≈')
+                || [Harm::ByMotion, Harm::ByTouch, Harm::Touch, Harm::Pass]
+                    .iter()
+                    .any(|&h| says_harm(&cue, h))
+        });
+        // A guess by WordNet's synonyms in another clause ("it's scalding": "scald ≈ …") asks
+        // nothing that outweighs the worry.
+        let guess = plain.as_ref().is_some_and(|r| r.cue.contains('≈'));
+        if plain.is_some() && !guess && !(worry && harm_read) {
+            return None;
+        }
+        if worry {
+            let denied = (1..clause.len()).any(|k| {
+                let before = |j: usize| clause[..k].iter().rev().nth(j).map(String::as_str);
+                let linked = matches!(before(0), Some("be" | "get" | "ever" | "easily"));
+                harmed(std::slice::from_ref(&clause[k]))
+                    && (negates(before(0)) || (linked && negates(before(1))))
+            });
+            if denied {
+                return None;
+            }
+            // "The crate will topple if you race past it": the pass does the harm.
+            by_motion |= says_harm(clause, Harm::ByMotion)
+                || (says_harm(clause, Harm::Pass) && !says_harm(clause, Harm::Touch));
+            harm_cue.get_or_insert_with(|| clause.join(" "));
+        }
+    }
+    let cue = harm_cue?;
+    Some(LexicalReading {
+        sense: if by_motion { Slower } else { Away },
+        strength: 1.0,
+        cue,
+        negated: false,
+        stated: true,
+    })
+}
+
+/// Whether `word` denies what follows it ("won't break", "isn't fragile", "never spills").
+fn negates(word: Option<&str>) -> bool {
+    word.is_some_and(|w| {
+        matches!(
+            w,
+            "not"
+                | "never"
+                | "wont"
+                | "isnt"
+                | "doesnt"
+                | "dont"
+                | "cant"
+                | "cannot"
+                | "wouldnt"
+                | "arent"
+                | "didnt"
+                | "hardly"
+                | "rarely"
+                | "nothing"
+        )
+    })
+}
+
+/// [`read`] without reading a worry about a thing.
+fn read_unworried(text: &str, names_object: bool) -> Option<LexicalReading> {
     let reading = read_without_surfaces(text, names_object);
     // A surface of the room says where the robot is, not how fast it goes or how near it
     // comes to a thing: "it races across the floor" is about speed, "the gripper keeps bumping

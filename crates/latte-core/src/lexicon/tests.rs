@@ -409,6 +409,36 @@ fn assert_reads(cases: &[(&str, bool, Sense)]) {
 }
 
 #[test]
+fn a_worry_about_a_thing_is_read_as_its_fix() {
+    assert_reads(&[
+        // Harm by a touch: further.
+        ("the vase is an heirloom", true, Away),
+        ("if the vase gets bumped we're in trouble", true, Away),
+        ("the kettle is boiling hot", true, Away),
+        ("one nudge and the vase falls to pieces", true, Away),
+        ("the frame cracks under the lightest knock", true, Away),
+        // Harm by a fast pass: slower.
+        ("the jug is full to the brim", true, Slower),
+        ("the lamp sways in the breeze you make", true, Slower),
+        ("the jug jolts every time you race by", true, Slower),
+        // An order, a change said in other words, or what the robot does, as it stands.
+        ("brush past the cup", true, Toward),
+        ("rush past the glass", true, Faster),
+        ("the cup is hot, go faster", true, Faster),
+        ("you keep brushing the cup", true, Away),
+        ("the speed near the cup is too low", true, Faster),
+        // "It" may be the robot, or stand for nothing.
+        ("it's touching the right wall", true, LEFT),
+        ("it's ok to brush the laptop", true, Toward),
+        // A guess in another clause does not outweigh the worry.
+        ("the pan is still sizzling, it's scalding", true, Away),
+    ]);
+    // No object, or the harm denied: no worry.
+    assert!(read("the vase is an heirloom", false).is_none());
+    assert!(read("the bowl won't break", true).is_none());
+}
+
+#[test]
 fn a_command_without_a_word_for_a_change_is_not_guessed_at() {
     for text in ["hello", "asdf", "thanks", "nice work", "what is this"] {
         assert!(!has_change_word(text), "{text:?}");
