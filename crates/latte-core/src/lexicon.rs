@@ -1017,11 +1017,8 @@ const CLAUSE_ENDS: [char; 6] = [',', ';', ':', '.', '!', '?'];
 /// Words that join a clause of its own to a speed order ("the cot is occupied, so go slowly").
 const CLAUSE_JOINS: &[&str] = &["so", "and", "because", "since", "as", "but"];
 
-/// Whether `text` has a clause of its own about a thing that is there: one that begins with a
-/// noun phrase and does not by itself ask a change of speed ("the brew pot is hot", in "the brew
-/// pot is hot, go gently"). Its noun phrase names an object of the scene however loosely, as
-/// people say what they see; "the unloading should be gentler" is the speed order itself.
-pub fn speaks_of_a_thing_there(text: &str) -> bool {
+/// The clauses of `text`, as words: split at marks and at [`CLAUSE_JOINS`], none empty.
+fn clauses(text: &str) -> Vec<Vec<String>> {
     let mut clauses: Vec<Vec<String>> = Vec::new();
     for part in text.split(CLAUSE_ENDS) {
         let mut clause = Vec::new();
@@ -1035,6 +1032,15 @@ pub fn speaks_of_a_thing_there(text: &str) -> bool {
         clauses.push(clause);
     }
     clauses.retain(|c| !c.is_empty());
+    clauses
+}
+
+/// Whether `text` has a clause of its own about a thing that is there: one that begins with a
+/// noun phrase and does not by itself ask a change of speed ("the brew pot is hot", in "the brew
+/// pot is hot, go gently"). Its noun phrase names an object of the scene however loosely, as
+/// people say what they see; "the unloading should be gentler" is the speed order itself.
+pub fn speaks_of_a_thing_there(text: &str) -> bool {
+    let clauses = clauses(text);
     clauses.len() > 1
         && clauses.iter().any(|c| {
             NOUN_PHRASE_OPENERS.contains(&c[0].as_str())
@@ -2124,6 +2130,13 @@ fn says_harm(w: &[String], harm: Harm) -> bool {
 /// `None` when the command is no such worry.
 fn worried_about_a_thing(text: &str) -> Option<LexicalReading> {
     let whole = words(text);
+    // "Get cracking" is an order to hurry, not a crack.
+    if whole
+        .windows(2)
+        .any(|w| matches!(w[0].as_str(), "get" | "getting") && w[1] == "cracking")
+    {
+        return None;
+    }
     // A harm to the thing; a touch with a harm to the speaker said anywhere in the command.
     let to_the_speaker = says_harm(&whole, Harm::ToTheSpeaker);
     let harmed = |w: &[String]| {
@@ -2136,19 +2149,7 @@ fn worried_about_a_thing(text: &str) -> Option<LexicalReading> {
     }
     let mut by_motion = false;
     let mut harm_cue = None;
-    let mut clauses: Vec<Vec<String>> = Vec::new();
-    for part in text.split(CLAUSE_ENDS) {
-        let mut clause = Vec::new();
-        for word in words(part) {
-            if CLAUSE_JOINS.contains(&word.as_str()) {
-                clauses.push(std::mem::take(&mut clause));
-            } else {
-                clause.push(word);
-            }
-        }
-        clauses.push(clause);
-    }
-    for clause in clauses.iter().filter(|c| !c.is_empty()).chain([&whole]) {
+    for clause in clauses(text).iter().chain([&whole]) {
         let plain = read_unworried(&clause.join(" "), true);
         let first = clause[0].as_str();
         let statement = !is_change_word(first)

@@ -430,6 +430,8 @@ fn a_worry_about_a_thing_is_read_as_its_fix() {
         // "It" may be the robot, or stand for nothing.
         ("it's touching the right wall", true, LEFT),
         ("it's ok to brush the laptop", true, Toward),
+        // An idiom with a harm word in it is the idiom.
+        ("get cracking near the cup", true, Faster),
         // A guess in another clause does not outweigh the worry.
         ("the pan is still sizzling, it's scalding", true, Away),
     ]);
