@@ -957,40 +957,6 @@ fn the_owner_before_a_possessive_names_the_object() {
 }
 
 #[test]
-fn a_part_of_the_route_names_no_object() {
-    // "Near the end" and "at the corner" found the cup and the toolbox by likeness (0.38,
-    // 0.35), just over the floor: the change is at a part of the route.
-    for (scene, command) in [
-        ("scenes/tabletop.ron", "slow down near the end"),
-        ("scenes/floor.ron", "ease up at the corner"),
-        (
-            "assets/eval/scenes/garden.ron",
-            "gently at the start of the route",
-        ),
-    ] {
-        for report in [
-            report_on(scene, command),
-            report_on_without_wordnet(scene, command),
-        ] {
-            assert!(report["referred"].is_null(), "{scene}: {command}: {report}");
-        }
-    }
-    // An object beside such a part is still named.
-    assert_referred(&[
-        (
-            "assets/eval/scenes/office.ron",
-            "slow down at the corner by the printer",
-            "printer",
-        ),
-        (
-            "assets/eval/scenes/library.ron",
-            "mind the end of the reading table",
-            "reading table",
-        ),
-    ]);
-}
-
-#[test]
 fn a_word_of_heed_before_a_thing_names_it_in_a_speed_change() {
     // "For the trolley of books" and "careful with the water feature" point at a thing that
     // only a likeness finds (0.81, 0.46): the speed change is near it.

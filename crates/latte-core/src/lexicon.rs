@@ -831,14 +831,12 @@ const PLACE_WORDS_WITH_LINK: &[&str] = &[
 /// the oven", "next to the cup", "as you approach the skid"), or one that says the place on
 /// its own ("where the cat sleeps", "when the nurse is nearby"). "Take the milking slower" and
 /// "hurry through the task" put it nowhere: the change is to the whole run.
-/// A place of the route itself ("at the bend", "near the end") puts it by no thing, unless
-/// the part is a thing's ("past the end of the bench").
 pub fn places_the_change(text: &str) -> bool {
     let w = words(text);
     let determiner = |k: usize| {
         w.get(k).is_some_and(|x| {
             opens_noun_phrase(x) || INDEFINITE_OPENERS.contains(&x.as_str()) || x == "your"
-        }) && !route_part_at(&w, k + 1)
+        })
     };
     (0..w.len()).any(|i| {
         let word = w[i].as_str();
@@ -848,92 +846,6 @@ pub fn places_the_change(text: &str) -> bool {
                 && w.get(i + 1).is_some_and(|x| x == "to" || x == "of")
                 && determiner(i + 2))
     })
-}
-
-/// Parts and places of the route itself, not things beside it ("the bend", "the far end",
-/// "the home stretch"). Not "point", "bit", "part" or "leg": things have those as often.
-const ROUTE_PARTS: &[&str] = &[
-    "end",
-    "ends",
-    "start",
-    "beginning",
-    "finish",
-    "bend",
-    "bends",
-    "corner",
-    "corners",
-    "curve",
-    "curves",
-    "turn",
-    "turns",
-    "straight",
-    "straights",
-    "midpoint",
-    "middle",
-    "halfway",
-    "descent",
-    "climb",
-    "ascent",
-    "return",
-    "way",
-    "stretch",
-    "section",
-    "segment",
-    "portion",
-    "approach",
-    "path",
-    "route",
-    "trajectory",
-];
-
-/// Words before a part of the route that say which or how much of it ("the last turn", "the
-/// far end", "the first few metres"); any other ("the desk corner", "the oven front") makes
-/// the part a thing's.
-const ROUTE_PART_MODIFIERS: &[&str] = &[
-    "last", "final", "first", "next", "far", "near", "sharp", "tight", "gentle", "long", "short",
-    "home", "back", "opening", "closing", "middle", "very", "whole", "entire", "few", "lowest",
-    "highest", "steep", "straight", "return", "second", "third", "fourth", "other", "early",
-    "late", "tail", "same",
-];
-
-/// Whether the words of a noun phrase (after its determiner) name the route or a part or a
-/// place of it: its last word is one of [`ROUTE_PARTS`] or a unit ("the home stretch", "the
-/// sharp turn", "the whole route", "the last few metres"), each word before it one of
-/// [`ROUTE_PART_MODIFIERS`] or a number; or it opens with "way" ("the way back").
-pub fn is_route_part(phrase: &[&str]) -> bool {
-    let Some((head, before)) = phrase.split_last() else {
-        return false;
-    };
-    let is_part = ROUTE_PARTS.contains(head) || crate::amount::is_unit_word(head);
-    let says_which = before
-        .iter()
-        .all(|w| ROUTE_PART_MODIFIERS.contains(w) || crate::amount::is_number_word(w));
-    phrase.first() == Some(&"way") || (is_part && says_which)
-}
-
-/// Whether the noun phrase starting at `w[k]` (up to three words, to a word of place or a
-/// link) is a part of the route, and no thing's part ("the end of the bench"; "the start of
-/// the route" is the route's).
-fn route_part_at(w: &[String], k: usize) -> bool {
-    let phrase: Vec<&str> = w
-        .iter()
-        .skip(k)
-        .map(String::as_str)
-        .take_while(|x| {
-            !PLACE_WORDS.contains(x)
-                && !matches!(
-                    *x,
-                    "of" | "the" | "and" | "to" | "on" | "in" | "with" | "as" | "then"
-                )
-        })
-        .take(3)
-        .collect();
-    let after = k + phrase.len();
-    let owned_by_a_thing = w.get(after).is_some_and(|x| x == "of")
-        && !w
-            .get(after + 2)
-            .is_some_and(|owner| names_the_robot(owner) && opens_noun_phrase(&w[after + 1]));
-    is_route_part(&phrase) && !owned_by_a_thing
 }
 
 /// Words a noun phrase that may name an object starts with ("the red box", "that plant", "our

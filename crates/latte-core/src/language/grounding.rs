@@ -157,9 +157,7 @@ pub fn reference_phrases(command: &str, thesaurus: Option<&Thesaurus>) -> Vec<St
             // "a bit", "a slower pace": how much.
             let quantity = phrase.len() == 1 && crate::lexicon::is_quantity_or_side(phrase[0]);
             let degree = indefinite && crate::lexicon::says_a_degree(&phrase);
-            // "the bend", "the home stretch", "the far end": the route's, not an object.
-            let route = crate::lexicon::is_route_part(&phrase);
-            if quantity || degree || route || phrase.is_empty() {
+            if quantity || degree || phrase.is_empty() {
                 continue;
             }
             // "At a crawl", "up to a jog": what WordNet knows first as an act is no thing there.

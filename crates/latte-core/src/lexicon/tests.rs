@@ -252,28 +252,6 @@ fn the_speed_or_a_side_after_the_is_not_an_object() {
 }
 
 #[test]
-fn a_part_of_the_route_is_no_object_and_puts_a_change_by_nothing() {
-    use crate::language::grounding::reference_phrases;
-    assert!(reference_phrases("slow down near the end", None).is_empty());
-    assert!(reference_phrases("take the sharp turn gently", None).is_empty());
-    assert!(reference_phrases("hurry on the home stretch", None).is_empty());
-    assert!(reference_phrases("ease off on the way back", None).is_empty());
-    assert_eq!(
-        reference_phrases("ease past the end of the bench", None),
-        ["bench"]
-    );
-    // A word before the part that is no word of which or how much makes it a thing's.
-    assert_eq!(
-        reference_phrases("mind the sofa corner", None),
-        ["sofa corner"]
-    );
-    assert!(!places_the_change("ease up at the corner"));
-    assert!(!places_the_change("go gently at the start of the route"));
-    assert!(places_the_change("ease past the end of the bench"));
-    assert!(places_the_change("slow down at the bend by the oven"));
-}
-
-#[test]
 fn the_owner_before_a_possessive_is_a_phrase_unless_it_is_the_robot() {
     use crate::language::grounding::reference_phrases;
     let digger = reference_phrases("don't touch the digger's bucket", None);
