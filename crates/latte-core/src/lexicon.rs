@@ -2165,18 +2165,17 @@ fn worried_about_a_thing(text: &str) -> Option<LexicalReading> {
                     .get(1)
                     .is_some_and(|w| ROBOT_NOUNS.contains(&w.as_str())));
         let worry = statement && harmed(clause);
-        // A harm word taken for the change, or a guess by WordNet's synonyms ("falls ≈
-        // descend" in "one nudge and the vase falls to pieces").
-        let harm_read = plain.as_ref().is_some_and(|r| {
-            let cue = words(&r.cue);
-            r.cue.contains('≈')
-                || [Harm::ByMotion, Harm::ByTouch, Harm::Touch, Harm::Pass]
+        // A guess by WordNet's synonyms ("falls ≈ descend" in "one nudge and the vase falls
+        // to pieces"; "it's scalding" in another clause) asks nothing that outweighs the worry,
+        // nor does a harm word taken for the change.
+        let guess = plain.as_ref().is_some_and(|r| r.cue.contains('≈'));
+        let harm_read = guess
+            || plain.as_ref().is_some_and(|r| {
+                let cue = words(&r.cue);
+                [Harm::ByMotion, Harm::ByTouch, Harm::Touch, Harm::Pass]
                     .iter()
                     .any(|&h| says_harm(&cue, h))
-        });
-        // A guess by WordNet's synonyms in another clause ("it's scalding": "scald ≈ …") asks
-        // nothing that outweighs the worry.
-        let guess = plain.as_ref().is_some_and(|r| r.cue.contains('≈'));
+            });
         if plain.is_some() && !guess && !(worry && harm_read) {
             return None;
         }
