@@ -1822,6 +1822,11 @@ struct Stemmed {
     disliked: Vec<String>,
     passing_negation: Vec<String>,
     wish_frames: Vec<String>,
+    harm_by_motion: Vec<String>,
+    harm_by_touch: Vec<String>,
+    harmful_touches: Vec<String>,
+    harmful_passes: Vec<String>,
+    harm_to_the_speaker: Vec<String>,
 }
 
 fn stemmed() -> &'static Stemmed {
@@ -1836,6 +1841,11 @@ fn stemmed() -> &'static Stemmed {
         disliked: stem_list(DISLIKED),
         passing_negation: stem_list(PASSING_NEGATION),
         wish_frames: stem_list(WISH_FRAMES),
+        harm_by_motion: stem_list(HARM_BY_MOTION),
+        harm_by_touch: stem_list(HARM_BY_TOUCH),
+        harmful_touches: stem_list(HARMFUL_TOUCHES),
+        harmful_passes: stem_list(HARMFUL_PASSES),
+        harm_to_the_speaker: stem_list(HARM_TO_THE_SPEAKER),
     })
 }
 
@@ -2082,40 +2092,33 @@ const HARMFUL_PASSES: &[&str] = &[
     "tear", "hurry", "fly", "barrel", "charge",
 ];
 
-/// The kinds of word a worry about a thing is said with.
-#[derive(Clone, Copy)]
-enum Harm {
+/// Which kinds of word of harm a run of stems holds (see [`harm_in`]).
+#[derive(Clone, Copy, Default)]
+struct HarmWords {
     /// [`HARM_BY_MOTION`].
-    ByMotion,
+    by_motion: bool,
     /// [`HARM_BY_TOUCH`].
-    ByTouch,
+    by_touch: bool,
     /// [`HARMFUL_TOUCHES`].
-    Touch,
+    touch: bool,
     /// [`HARMFUL_PASSES`].
-    Pass,
+    pass: bool,
     /// [`HARM_TO_THE_SPEAKER`].
-    ToTheSpeaker,
+    to_the_speaker: bool,
 }
 
-/// Whether a word of `w` is of the `harm` kind, by their stems ("spills", "jostled").
-fn says_harm(w: &[String], harm: Harm) -> bool {
-    static STEMMED: std::sync::OnceLock<[std::collections::HashSet<String>; 5]> =
-        std::sync::OnceLock::new();
-    let sets = STEMMED.get_or_init(|| {
-        [
-            HARM_BY_MOTION,
-            HARM_BY_TOUCH,
-            HARMFUL_TOUCHES,
-            HARMFUL_PASSES,
-            HARM_TO_THE_SPEAKER,
-        ]
-        .map(|list| {
-            let words: Vec<String> = list.iter().map(|x| x.to_string()).collect();
-            stems(&words).into_iter().collect()
-        })
-    });
-    let set = &sets[harm as usize];
-    stems(w).iter().any(|s| set.contains(s))
+/// The words of harm among `word_stems`, the stems of some words ("spills", "jostled").
+fn harm_in(word_stems: &[String]) -> HarmWords {
+    let lists = stemmed();
+    let mut harm = HarmWords::default();
+    for s in word_stems {
+        harm.by_motion |= lists.harm_by_motion.contains(s);
+        harm.by_touch |= lists.harm_by_touch.contains(s);
+        harm.touch |= lists.harmful_touches.contains(s);
+        harm.pass |= lists.harmful_passes.contains(s);
+        harm.to_the_speaker |= lists.harm_to_the_speaker.contains(s);
+    }
+    harm
 }
 
 /// A worry about a thing said as a plain statement, with no change of its own, as its fix:
@@ -2138,13 +2141,9 @@ fn worried_about_a_thing(text: &str) -> Option<LexicalReading> {
         return None;
     }
     // A harm to the thing; a touch with a harm to the speaker said anywhere in the command.
-    let to_the_speaker = says_harm(&whole, Harm::ToTheSpeaker);
-    let harmed = |w: &[String]| {
-        says_harm(w, Harm::ByMotion)
-            || says_harm(w, Harm::ByTouch)
-            || (to_the_speaker && says_harm(w, Harm::Touch))
-    };
-    if !harmed(&whole) {
+    let in_whole = harm_in(&stems(&whole));
+    let harmed = |h: HarmWords| h.by_motion || h.by_touch || (in_whole.to_the_speaker && h.touch);
+    if !harmed(in_whole) {
         return None;
     }
     let mut by_motion = false;
@@ -2164,17 +2163,17 @@ fn worried_about_a_thing(text: &str) -> Option<LexicalReading> {
                 && clause
                     .get(1)
                     .is_some_and(|w| ROBOT_NOUNS.contains(&w.as_str())));
-        let worry = statement && harmed(clause);
+        let stemmed = stems(clause);
+        let in_clause = harm_in(&stemmed);
+        let worry = statement && harmed(in_clause);
         // A guess by WordNet's synonyms ("falls ≈ descend" in "one nudge and the vase falls
         // to pieces"; "it's scalding" in another clause) asks nothing that outweighs the worry,
         // nor does a harm word taken for the change.
         let guess = plain.as_ref().is_some_and(|r| r.cue.contains('≈'));
         let harm_read = guess
             || plain.as_ref().is_some_and(|r| {
-                let cue = words(&r.cue);
-                [Harm::ByMotion, Harm::ByTouch, Harm::Touch, Harm::Pass]
-                    .iter()
-                    .any(|&h| says_harm(&cue, h))
+                let h = harm_in(&stems(&words(&r.cue)));
+                h.by_motion || h.by_touch || h.touch || h.pass
             });
         if plain.is_some() && !guess && !(worry && harm_read) {
             return None;
@@ -2183,15 +2182,14 @@ fn worried_about_a_thing(text: &str) -> Option<LexicalReading> {
             let denied = (1..clause.len()).any(|k| {
                 let before = |j: usize| clause[..k].iter().rev().nth(j).map(String::as_str);
                 let linked = matches!(before(0), Some("be" | "get" | "ever" | "easily"));
-                harmed(std::slice::from_ref(&clause[k]))
+                harmed(harm_in(std::slice::from_ref(&stemmed[k])))
                     && (negates(before(0)) || (linked && negates(before(1))))
             });
             if denied {
                 return None;
             }
             // "The crate will topple if you race past it": the pass does the harm.
-            by_motion |= says_harm(clause, Harm::ByMotion)
-                || (says_harm(clause, Harm::Pass) && !says_harm(clause, Harm::Touch));
+            by_motion |= in_clause.by_motion || (in_clause.pass && !in_clause.touch);
             harm_cue.get_or_insert_with(|| clause.join(" "));
         }
     }
