@@ -1827,6 +1827,8 @@ struct Stemmed {
     harmful_touches: Vec<String>,
     harmful_passes: Vec<String>,
     harm_to_the_speaker: Vec<String>,
+    safe_to_touch: Vec<String>,
+    safe_in_a_pass: Vec<String>,
 }
 
 fn stemmed() -> &'static Stemmed {
@@ -1846,6 +1848,8 @@ fn stemmed() -> &'static Stemmed {
         harmful_touches: stem_list(HARMFUL_TOUCHES),
         harmful_passes: stem_list(HARMFUL_PASSES),
         harm_to_the_speaker: stem_list(HARM_TO_THE_SPEAKER),
+        safe_to_touch: stem_list(SAFE_TO_TOUCH),
+        safe_in_a_pass: stem_list(SAFE_IN_A_PASS),
     })
 }
 
@@ -2092,7 +2096,107 @@ const HARMFUL_PASSES: &[&str] = &[
     "tear", "hurry", "fly", "barrel", "charge",
 ];
 
-/// Which kinds of word of harm a run of stems holds (see [`harm_in`]).
+/// Words saying a touch does a thing no harm, said of it after its verb ("the crate is sturdy",
+/// "the bin is only cardboard", "the kettle has cooled"): a reassurance about it lets the path
+/// come closer. Before the verb they are part of its name ("the foam cup is too close").
+const SAFE_TO_TOUCH: &[&str] = &[
+    "sturdy",
+    "tough",
+    "robust",
+    "unbreakable",
+    "indestructible",
+    "shatterproof",
+    "durable",
+    "rugged",
+    "hardy",
+    "rubber",
+    "foam",
+    "cardboard",
+    "plastic",
+    "cheap",
+    "junk",
+    "scrap",
+    "disposable",
+    "replaceable",
+    "expendable",
+    "worthless",
+    "cool",
+    "cold",
+    "dry",
+    "blunt",
+    "insulated",
+];
+
+/// Words saying a fast pass does a thing no harm, said of it after its verb ("the jug is
+/// empty", "the lamp is bolted down", "the jar has a lid on"): a reassurance about it lets the
+/// robot go faster near the thing.
+const SAFE_IN_A_PASS: &[&str] = &[
+    "empty",
+    "drained",
+    "sealed",
+    "lid",
+    "lidded",
+    "capped",
+    "corked",
+    "stoppered",
+    "bolted",
+    "clamped",
+    "screwed",
+    "anchored",
+    "strapped",
+    "fastened",
+    "secured",
+    "secure",
+    "nailed",
+    "wedged",
+    "tethered",
+    "weighted",
+    "steady",
+    "stable",
+    "stationary",
+    "immovable",
+];
+
+/// Words after a harm that dismiss it ("a dent doesn't matter", "bumping it is fine", "nobody
+/// cares if it gets knocked"), as spelt by [`words`].
+const HARM_DISMISSALS: &[&[&str]] = &[
+    &["doesnt", "matter"],
+    &["dont", "matter"],
+    &["wont", "matter"],
+    &["wouldnt", "matter"],
+    &["no", "big", "deal"],
+    &["not", "a", "big", "deal"],
+    &["no", "problem"],
+    &["not", "a", "problem"],
+    &["no", "harm"],
+    &["harmless"],
+    &["nobody", "cares"],
+    &["no", "one", "cares"],
+    &["who", "cares"],
+    &["dont", "care"],
+    &["doesnt", "care"],
+    &["no", "worries"],
+    &["is", "fine"],
+    &["its", "fine"],
+    &["thats", "fine"],
+    &["be", "fine"],
+    &["are", "fine"],
+    &["is", "ok"],
+    &["is", "okay"],
+    &["its", "ok"],
+    &["its", "okay"],
+    &["is", "alright"],
+];
+
+/// Words after which what a clause says is said of its subject ("the jug *is* empty", "the
+/// kettle *has* cooled", "the crate is *made* of cardboard", "the shelf *isn't* stable").
+const PREDICATE_MARKERS: &[&str] = &[
+    "is", "are", "was", "were", "be", "been", "being", "has", "have", "had", "feels", "feel",
+    "seems", "looks", "stays", "remains", "sits", "made", "got", "gets", "isnt", "arent", "wasnt",
+    "werent", "hasnt",
+];
+
+/// Which kinds of word of harm, or of its absence, a run of stems holds (see [`harm_in`]).
 #[derive(Clone, Copy, Default)]
 struct HarmWords {
     /// [`HARM_BY_MOTION`].
@@ -2105,6 +2209,21 @@ struct HarmWords {
     pass: bool,
     /// [`HARM_TO_THE_SPEAKER`].
     to_the_speaker: bool,
+    /// [`SAFE_TO_TOUCH`].
+    safe_to_touch: bool,
+    /// [`SAFE_IN_A_PASS`].
+    safe_in_a_pass: bool,
+}
+
+impl HarmWords {
+    fn any(self) -> bool {
+        self.by_motion
+            || self.by_touch
+            || self.touch
+            || self.pass
+            || self.safe_to_touch
+            || self.safe_in_a_pass
+    }
 }
 
 /// The words of harm among `word_stems`, the stems of some words ("spills", "jostled").
@@ -2117,20 +2236,177 @@ fn harm_in(word_stems: &[String]) -> HarmWords {
         harm.touch |= lists.harmful_touches.contains(s);
         harm.pass |= lists.harmful_passes.contains(s);
         harm.to_the_speaker |= lists.harm_to_the_speaker.contains(s);
+        harm.safe_to_touch |= lists.safe_to_touch.contains(s);
+        harm.safe_in_a_pass |= lists.safe_in_a_pass.contains(s);
     }
     harm
+}
+
+/// What one statement clause says of harm to a thing (see [`harm_said`]).
+#[derive(Clone, Copy, Default)]
+struct HarmSaid {
+    /// A word of harm after "don't", "never" or "not" that may be an order.
+    forbidden: bool,
+    worry_by_motion: bool,
+    worry_by_touch: bool,
+    no_harm_by_motion: bool,
+    no_harm_by_touch: bool,
+}
+
+/// What a statement clause says of harm to a thing: each word of harm is a worry unless it is
+/// denied — a denial said of the thing before it ("won't break", "nothing can scratch it",
+/// "is not hot"), one just after it ("a knock won't hurt", "wind can't move it") or a
+/// dismissal in the clause ("a dent doesn't matter") — and then a reassurance; "don't",
+/// "never" or another "not" before it may be an order ("i don't care how, just don't scratch
+/// the X") and leave the clause unread. A word of no harm said of the thing ("is sturdy", "is
+/// empty") is a reassurance, and a worry when undone ("isn't stable", "has no lid"); in its
+/// "-ing" form it says no state yet ("the glue is still drying"). A touch is a worry only with
+/// a harm to the speaker in the command, and a reassurance only when dismissed or denied after
+/// it: "nothing may touch the X" forbids.
+fn harm_said(clauses: &[Vec<String>], speaker_harmed: bool) -> HarmSaid {
+    let mut said = HarmSaid::default();
+    for clause in clauses {
+        harm_said_in(clause, speaker_harmed, &mut said);
+    }
+    said
+}
+
+/// [`harm_said`] of one clause, added to `said`.
+fn harm_said_in(clause: &[String], speaker_harmed: bool, said: &mut HarmSaid) {
+    let stemmed = stems(clause);
+    let dismissed = dismissal_in(clause).is_some();
+    for k in 0..clause.len() {
+        let word = harm_in(std::slice::from_ref(&stemmed[k]));
+        let before = |j: usize| clause[..k].iter().rev().nth(j).map(String::as_str);
+        // The negation may stand before a verb that links it to the word ("won't be
+        // damaged", "isn't going to spill", "nothing to spill").
+        let at = if before(0) == Some("to") && before(1) == Some("going") {
+            2
+        } else if matches!(
+            before(0),
+            Some("be" | "get" | "ever" | "easily" | "will" | "would" | "can" | "could" | "to")
+        ) {
+            1
+        } else {
+            0
+        };
+        let denied_before = denies_of_the_thing(before(at), before(at + 1));
+        let forbidden_before = !denied_before && negates(before(at));
+        // After the verb a word is said of the thing; before it, it is the subject, and a
+        // denial after it is said of the harm ("dents don't show", "a knock won't hurt"), where
+        // after "the vase is fragile" it begins an order ("… don't touch it").
+        let of_the_thing = clause[..k]
+            .iter()
+            .any(|w| PREDICATE_MARKERS.contains(&w.as_str()));
+        // What is said of the path or its motion ("near the X the pace should be steady") is an
+        // order about the motion, not a reassurance about a thing.
+        let of_the_motion = clause[..k]
+            .iter()
+            .take_while(|w| !PREDICATE_MARKERS.contains(&w.as_str()))
+            .any(|w| is_motion_word(w));
+        let denied_after = !of_the_thing
+            && clause[k + 1..].iter().take(2).any(|w| {
+                matches!(
+                    w.as_str(),
+                    "wont"
+                        | "cant"
+                        | "cannot"
+                        | "couldnt"
+                        | "wouldnt"
+                        | "never"
+                        | "dont"
+                        | "doesnt"
+                        | "didnt"
+                )
+            });
+        if word.by_motion || word.by_touch {
+            let denied = denied_before || denied_after || dismissed;
+            said.forbidden |= forbidden_before;
+            let worry = !denied && !forbidden_before;
+            said.worry_by_motion |= word.by_motion && worry;
+            said.worry_by_touch |= word.by_touch && worry;
+            said.no_harm_by_motion |= word.by_motion && denied && !of_the_motion;
+            said.no_harm_by_touch |= word.by_touch && denied && !of_the_motion;
+        } else if word.touch {
+            said.worry_by_touch |= speaker_harmed && !(denied_after || dismissed);
+            said.no_harm_by_touch |= (denied_after || dismissed) && !of_the_motion;
+        }
+        if of_the_thing && !clause[k].ends_with("ing") {
+            let undone = negates(before(at))
+                || matches!(before(0), Some("no" | "without" | "loose" | "missing"));
+            said.worry_by_motion |= word.safe_in_a_pass && undone;
+            said.worry_by_touch |= word.safe_to_touch && undone;
+            said.no_harm_by_motion |= word.safe_in_a_pass && !undone && !of_the_motion;
+            said.no_harm_by_touch |= word.safe_to_touch && !undone && !of_the_motion;
+        }
+    }
+}
+
+/// Whether `word` names the path or its motion ([`KEPT_THINGS`]: "speed", "path",
+/// "everything").
+fn is_motion_word(word: &str) -> bool {
+    static MOTION: std::sync::OnceLock<regex::Regex> = std::sync::OnceLock::new();
+    MOTION
+        .get_or_init(|| {
+            regex::Regex::new(&format!(r"^(?:{KEPT_THINGS})$")).expect("the pattern is valid")
+        })
+        .is_match(word)
+}
+
+/// Whether `word`, with `before` the word before it, denies what follows as said of a thing
+/// ("won't", "isn't", "nothing", "is not"), not as an order ("don't", "never").
+fn denies_of_the_thing(word: Option<&str>, before: Option<&str>) -> bool {
+    match word {
+        Some("not") => matches!(
+            before,
+            Some("is" | "are" | "was" | "were" | "will" | "would" | "can" | "could" | "does")
+        ),
+        Some(w) => matches!(
+            w,
+            "wont"
+                | "cant"
+                | "cannot"
+                | "isnt"
+                | "arent"
+                | "wasnt"
+                | "werent"
+                | "doesnt"
+                | "wouldnt"
+                | "couldnt"
+                | "didnt"
+                | "hardly"
+                | "rarely"
+                | "nothing"
+        ),
+        None => false,
+    }
+}
+
+/// Where in `clause` a harm is dismissed ([`HARM_DISMISSALS`]): the dismissal's words.
+/// A dismissal by "fine" or "ok" ends its clause: "the X is fine china" is none.
+fn dismissal_in(clause: &[String]) -> Option<&'static [&'static str]> {
+    HARM_DISMISSALS.iter().copied().find(|d| {
+        let at_end_only = matches!(d.last(), Some(&("fine" | "ok" | "okay" | "alright")));
+        clause.windows(d.len()).enumerate().any(|(i, w)| {
+            w.iter().zip(d.iter()).all(|(a, b)| a == b)
+                && (!at_end_only || i + d.len() == clause.len())
+        })
+    })
 }
 
 /// A worry about a thing said as a plain statement, with no change of its own, as its fix:
 /// harm by a fast pass is slower near it ("the jug is brimming", "vibrations upset the scale"),
 /// harm by a touch further from it ("one knock and the vase is ruined", "that lamp cost a
-/// fortune", "if the bowl gets bumped, we're in trouble"). The worry decides what a touch or a
-/// pass in it would read as ("the jug sloshes when you whip past" is no complaint of speed
-/// alone); a clause that asks a change in other words ("the vase is fragile, slow down"), that
-/// opens as an order ("brush past the cup", "don't rush by the jug"), says what the robot does
-/// ("you brush the cup") or opens with "it" ("it's touching the wall", "it might be worth
-/// brushing the cup") is read as it stands, and so is a harm denied ("the bowl won't break").
-/// `None` when the command is no such worry.
+/// fortune", "if the bowl gets bumped, we're in trouble"). A reassurance, the harm denied or
+/// its absence said ("the bowl won't break", "the jug is empty", "a scratch won't matter on
+/// it"), is read the other way: closer to the thing, or faster near it; with both in one
+/// command the worry is read. The worry decides what a touch or a pass in it would read as
+/// ("the jug sloshes when you whip past" is no complaint of speed alone); a clause that asks a
+/// change in other words ("the vase is fragile, slow down"), that opens as an order ("brush
+/// past the cup", "don't rush by the jug"), says what the robot does ("you brush the cup", but
+/// "you can't break it" is said of the thing) or opens with "it" ("it's touching the wall",
+/// "it might be worth brushing the cup") is read as it stands. `None` when the command is no
+/// such worry or reassurance.
 fn worried_about_a_thing(text: &str) -> Option<LexicalReading> {
     let whole = words(text);
     // "Get cracking" is an order to hurry, not a crack.
@@ -2140,66 +2416,123 @@ fn worried_about_a_thing(text: &str) -> Option<LexicalReading> {
     {
         return None;
     }
-    // A harm to the thing; a touch with a harm to the speaker said anywhere in the command.
     let in_whole = harm_in(&stems(&whole));
-    let harmed = |h: HarmWords| h.by_motion || h.by_touch || (in_whole.to_the_speaker && h.touch);
-    if !harmed(in_whole) {
+    if !(in_whole.by_motion
+        || in_whole.by_touch
+        || in_whole.safe_to_touch
+        || in_whole.safe_in_a_pass
+        || (in_whole.touch && dismissal_in(&whole).is_some()))
+        && !(in_whole.to_the_speaker && in_whole.touch)
+    {
         return None;
     }
-    let mut by_motion = false;
-    let mut harm_cue = None;
-    for clause in clauses(text).iter().chain([&whole]) {
+    let mut said = HarmSaid::default();
+    let mut worry_cue = None;
+    let mut reassurance_cue = None;
+    let parts = clauses(text);
+    // Each clause, then the whole command: a statement as a whole whose later clauses are not
+    // ("the glass is full and it spills"), each clause's words read in their own clause.
+    let passes = parts
+        .iter()
+        .map(|c| (c, std::slice::from_ref(c)))
+        .chain([(&whole, &parts[..])]);
+    for (clause, scope) in passes {
         let plain = read_unworried(&clause.join(" "), true);
         let first = clause[0].as_str();
-        let statement = !is_change_word(first)
-            && !matches!(
-                first,
-                "dont" | "do" | "please" | "just" | "try" | "stop" | "quit" | "never" | "avoid"
-                    | "you" | "youre" | "we" | "were" | "your"
-                    // The robot, or a subject that stands for nothing ("it might be worth …").
-                    | "it" | "its" | "itll" | "itd" | "thats"
-            )
-            && !(opens_noun_phrase(first)
-                && clause
-                    .get(1)
-                    .is_some_and(|w| ROBOT_NOUNS.contains(&w.as_str())));
+        let dismissal = dismissal_in(clause);
+        // "You can't break it" says what the thing is, not what the robot does.
+        let said_of_the_thing = first == "you"
+            && clause
+                .get(1)
+                .is_some_and(|w| matches!(w.as_str(), "cant" | "cannot" | "wont" | "couldnt"));
+        let statement = said_of_the_thing
+            || ((!is_change_word(first) || dismissal.is_some())
+                && !matches!(
+                    first,
+                    "dont" | "do" | "please" | "just" | "try" | "stop" | "quit" | "never"
+                        | "avoid" | "you" | "youre" | "we" | "were" | "your"
+                        // The robot, or a subject that stands for nothing ("it might be …").
+                        | "it" | "its" | "itll" | "itd" | "thats"
+                )
+                && !(opens_noun_phrase(first)
+                    && clause
+                        .get(1)
+                        .is_some_and(|w| ROBOT_NOUNS.contains(&w.as_str()))));
         let stemmed = stems(clause);
-        let in_clause = harm_in(&stemmed);
-        let worry = statement && harmed(in_clause);
+        let here = if statement {
+            harm_said(scope, in_whole.to_the_speaker)
+        } else {
+            HarmSaid::default()
+        };
+        let worry = here.worry_by_motion || here.worry_by_touch;
+        let reassurance = here.no_harm_by_motion || here.no_harm_by_touch;
         // A guess by WordNet's synonyms ("falls ≈ descend" in "one nudge and the vase falls
-        // to pieces"; "it's scalding" in another clause) asks nothing that outweighs the worry,
-        // nor does a harm word taken for the change.
+        // to pieces"; "it's scalding" in another clause) asks nothing that outweighs what is
+        // said of the thing, nor does a word of harm, of its absence or of its dismissal taken
+        // for the change, nor a particle that ends such a word's phrase ("bolted down",
+        // "flutter away"; but "swing wide" is read as it stands).
         let guess = plain.as_ref().is_some_and(|r| r.cue.contains('≈'));
         let harm_read = guess
             || plain.as_ref().is_some_and(|r| {
-                let h = harm_in(&stems(&words(&r.cue)));
-                h.by_motion || h.by_touch || h.touch || h.pass
+                let cue = stems(&words(&r.cue));
+                let dismissal_stems = stems(
+                    &dismissal
+                        .unwrap_or_default()
+                        .iter()
+                        .map(|w| w.to_string())
+                        .collect::<Vec<_>>(),
+                );
+                let after_harm = stemmed.windows(2).any(|w| {
+                    harm_in(&w[..1]).any()
+                        && matches!(
+                            w[1].as_str(),
+                            "out" | "over" | "down" | "off" | "up" | "in" | "away"
+                        )
+                        && cue.contains(&w[1])
+                });
+                harm_in(&cue).any() || after_harm || cue.iter().any(|c| dismissal_stems.contains(c))
             });
-        if plain.is_some() && !guess && !(worry && harm_read) {
+        if plain.is_some() && !guess && !((worry || reassurance) && harm_read) {
             return None;
         }
+        if here.forbidden {
+            return None;
+        }
+        said.worry_by_motion |= here.worry_by_motion;
+        said.worry_by_touch |= here.worry_by_touch;
+        said.no_harm_by_motion |= here.no_harm_by_motion;
+        said.no_harm_by_touch |= here.no_harm_by_touch;
         if worry {
-            let denied = (1..clause.len()).any(|k| {
-                let before = |j: usize| clause[..k].iter().rev().nth(j).map(String::as_str);
-                let linked = matches!(before(0), Some("be" | "get" | "ever" | "easily"));
-                harmed(harm_in(std::slice::from_ref(&stemmed[k])))
-                    && (negates(before(0)) || (linked && negates(before(1))))
-            });
-            if denied {
-                return None;
-            }
-            // "The crate will topple if you race past it": the pass does the harm.
-            by_motion |= in_clause.by_motion || (in_clause.pass && !in_clause.touch);
-            harm_cue.get_or_insert_with(|| clause.join(" "));
+            worry_cue.get_or_insert_with(|| clause.join(" "));
+        } else if reassurance {
+            reassurance_cue.get_or_insert_with(|| clause.join(" "));
+        }
+        // "The crate will topple if you race past it": the pass does the harm.
+        if worry {
+            let h = harm_in(&stemmed);
+            said.worry_by_motion |= h.pass && !h.touch;
         }
     }
-    let cue = harm_cue?;
+    let (sense, cue, stated) = if let Some(cue) = worry_cue {
+        (if said.worry_by_motion { Slower } else { Away }, cue, true)
+    } else {
+        let cue = reassurance_cue?;
+        (
+            if said.no_harm_by_motion {
+                Faster
+            } else {
+                Toward
+            },
+            cue,
+            false,
+        )
+    };
     Some(LexicalReading {
-        sense: if by_motion { Slower } else { Away },
+        sense,
         strength: 1.0,
         cue,
         negated: false,
-        stated: true,
+        stated,
     })
 }
 
