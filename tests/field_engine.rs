@@ -100,6 +100,41 @@ fn a_worry_about_a_thing_moves_the_path_as_its_fix() {
     assert_eq!(ok, total, "{ok}/{total}");
 }
 
+/// A reassurance said as a plain statement moves the path as the worry's opposite fix: closer
+/// to a thing a touch cannot harm, faster past a thing a fast pass cannot upset. Before it was
+/// read these moved nothing or the other way ("a dent … doesn't matter" read as a complaint).
+#[test]
+fn a_reassurance_about_a_thing_moves_the_path_as_its_fix() {
+    let reassurances: &[(&str, &str, Option<&str>, Effect)] = &[
+        (
+            "tabletop",
+            "the laptop won't break",
+            Some("laptop"),
+            Effect::Closer,
+        ),
+        (
+            "tabletop",
+            "a dent in the laptop doesn't matter",
+            Some("laptop"),
+            Effect::Closer,
+        ),
+        (
+            "tabletop",
+            "the glass is empty",
+            Some("glass"),
+            Effect::Faster,
+        ),
+        (
+            "kitchen",
+            "the kettle is screwed down",
+            Some("kettle"),
+            Effect::Faster,
+        ),
+    ];
+    let (ok, total) = score(reassurances);
+    assert_eq!(ok, total, "{ok}/{total}");
+}
+
 /// A misspelt command edits as the command meant, and says how it was read.
 #[test]
 fn misspelt_commands_are_read_as_meant() {

@@ -435,9 +435,58 @@ fn a_worry_about_a_thing_is_read_as_its_fix() {
         // A guess in another clause does not outweigh the worry.
         ("the pan is still sizzling, it's scalding", true, Away),
     ]);
-    // No object, or the harm denied: no worry.
+    // No object: no worry.
     assert!(read("the vase is an heirloom", false).is_none());
-    assert!(read("the bowl won't break", true).is_none());
+}
+
+#[test]
+fn a_reassurance_about_a_thing_is_read_as_the_worrys_opposite_fix() {
+    assert_reads(&[
+        // A touch does no harm: closer.
+        ("the bowl won't break", true, Toward),
+        ("nothing can scratch the tray", true, Toward),
+        ("a knock won't hurt the crate", true, Toward),
+        ("a dent in the bin doesn't matter", true, Toward),
+        ("the crate is tough, bumping it is fine", true, Toward),
+        ("you can't damage the bench", true, Toward),
+        ("the bin is made of cardboard", true, Toward),
+        ("the kettle has cooled", true, Toward),
+        // A fast pass does no harm: faster near it.
+        ("the jug is empty", true, Faster),
+        ("the lamp is bolted down", true, Faster),
+        ("the jar won't spill", true, Faster),
+        ("nothing will slosh out of the pot", true, Faster),
+        // Undone, a word of no harm is a worry.
+        ("the jar has no lid", true, Slower),
+        ("the shelf isn't stable", true, Slower),
+        ("the crate isn't sturdy", true, Away),
+        // Denials said of the thing, not orders.
+        ("the jug is not going to spill", true, Faster),
+        ("dents don't show on the bin", true, Toward),
+        ("the jug is weighted so wind won't move it", true, Faster),
+        // With a worry, the worry is read.
+        ("the jug is empty but it wobbles", true, Slower),
+        ("the pan is sturdy but it's scalding", true, Away),
+        // Before the verb a word of no harm is part of the name; orders and other changes
+        // stand.
+        ("the foam cup is too close", true, Away),
+        ("don't touch the tray", true, Away),
+        ("be careful not to break the vase", true, Slower),
+        ("the jug is empty, slow down", true, Slower),
+        ("i don't mind if you swing wide of the crate", true, Away),
+    ]);
+    assert!(read("the jug is empty", false).is_none());
+    // Said of the motion, or not yet so, a word of no harm reassures nothing.
+    for (text, reassured) in [
+        ("the speed near the jug should be steady", Faster),
+        ("near the jug the pace should be steady", Faster),
+        ("the jug should be rounded wide", Toward),
+        ("the glue on the tray is still drying", Toward),
+        ("the tray is fine china", Toward),
+    ] {
+        let sense = read(text, true).map(|r| r.sense);
+        assert_ne!(sense, Some(reassured), "{text:?}");
+    }
 }
 
 #[test]
