@@ -1829,8 +1829,6 @@ struct Stemmed {
     harm_to_the_speaker: Vec<String>,
     safe_to_touch: Vec<String>,
     safe_in_a_pass: Vec<String>,
-    fragile_makeup: Vec<String>,
-    unsteady_stance: Vec<String>,
 }
 
 fn stemmed() -> &'static Stemmed {
@@ -1852,8 +1850,6 @@ fn stemmed() -> &'static Stemmed {
         harm_to_the_speaker: stem_list(HARM_TO_THE_SPEAKER),
         safe_to_touch: stem_list(SAFE_TO_TOUCH),
         safe_in_a_pass: stem_list(SAFE_IN_A_PASS),
-        fragile_makeup: stem_list(FRAGILE_MAKEUP),
-        unsteady_stance: stem_list(UNSTEADY_STANCE),
     })
 }
 
@@ -2161,69 +2157,6 @@ const SAFE_IN_A_PASS: &[&str] = &[
     "immovable",
 ];
 
-/// What a thing is made of or finished with that a touch harms, said of it after its verb ("the
-/// vase is blown glass", "the frame is gold", "the shelf was just painted", "the bowl has been
-/// mended"): a worry about it asks to keep further from the thing. Before the verb they are part
-/// of its name ("the glass vase is too close").
-const FRAGILE_MAKEUP: &[&str] = &[
-    "glass",
-    "crystal",
-    "porcelain",
-    "china",
-    "ceramic",
-    "pottery",
-    "silver",
-    "gold",
-    "diamond",
-    "silk",
-    "chalk",
-    "eggshell",
-    "sugar",
-    "ice",
-    "wax",
-    "paint",
-    "painted",
-    "varnished",
-    "lacquered",
-    "plaster",
-    "mended",
-    "repaired",
-    "taped",
-    "thin",
-];
-
-/// How a thing stands that a fast pass upsets, said of it after its verb ("the vase is
-/// top-heavy", "the cup is perched on the edge", "the tray has candles on it"): a worry about
-/// it asks to go slower near the thing.
-const UNSTEADY_STANCE: &[&str] = &[
-    "balanced",
-    "perched",
-    "teetering",
-    "tottering",
-    "precarious",
-    "precariously",
-    "wonky",
-    "rickety",
-    "tippy",
-    "propped",
-    "stacked",
-    "piled",
-    "heaped",
-    "loose",
-    "unsteady",
-    "unstable",
-    "candle",
-    "candles",
-    "flame",
-    "feather",
-    "feathers",
-    "powder",
-    "dust",
-    "ash",
-    "confetti",
-    "petals",
-];
-
 /// Words after a harm that dismiss it ("a dent doesn't matter", "bumping it is fine", "nobody
 /// cares if it gets knocked"), as spelt by [`words`].
 const HARM_DISMISSALS: &[&[&str]] = &[
@@ -2260,7 +2193,7 @@ const HARM_DISMISSALS: &[&[&str]] = &[
 const PREDICATE_MARKERS: &[&str] = &[
     "is", "are", "was", "were", "be", "been", "being", "has", "have", "had", "feels", "feel",
     "seems", "looks", "stays", "remains", "sits", "made", "got", "gets", "isnt", "arent", "wasnt",
-    "werent", "hasnt", "stands", "rests", "hangs",
+    "werent", "hasnt",
 ];
 
 /// Which kinds of word of harm, or of its absence, a run of stems holds (see [`harm_in`]).
@@ -2280,10 +2213,6 @@ struct HarmWords {
     safe_to_touch: bool,
     /// [`SAFE_IN_A_PASS`].
     safe_in_a_pass: bool,
-    /// [`FRAGILE_MAKEUP`].
-    fragile_makeup: bool,
-    /// [`UNSTEADY_STANCE`].
-    unsteady_stance: bool,
 }
 
 impl HarmWords {
@@ -2294,8 +2223,6 @@ impl HarmWords {
             || self.pass
             || self.safe_to_touch
             || self.safe_in_a_pass
-            || self.fragile_makeup
-            || self.unsteady_stance
     }
 }
 
@@ -2311,8 +2238,6 @@ fn harm_in(word_stems: &[String]) -> HarmWords {
         harm.to_the_speaker |= lists.harm_to_the_speaker.contains(s);
         harm.safe_to_touch |= lists.safe_to_touch.contains(s);
         harm.safe_in_a_pass |= lists.safe_in_a_pass.contains(s);
-        harm.fragile_makeup |= lists.fragile_makeup.contains(s);
-        harm.unsteady_stance |= lists.unsteady_stance.contains(s);
     }
     harm
 }
@@ -2335,11 +2260,9 @@ struct HarmSaid {
 /// "never" or another "not" before it may be an order ("i don't care how, just don't scratch
 /// the X") and leave the clause unread. A word of no harm said of the thing ("is sturdy", "is
 /// empty") is a reassurance, and a worry when undone ("isn't stable", "has no lid"); in its
-/// "-ing" form it says no state yet ("the glue is still drying"). What the thing is made of
-/// or how it stands, said of it ("is blown glass", "is top-heavy"), is a worry, and a
-/// reassurance undone or after a word of good manner ("well balanced", "safely stacked"). A
-/// touch is a worry only with a harm to the speaker in the command, and a reassurance only when
-/// dismissed or denied after it: "nothing may touch the X" forbids.
+/// "-ing" form it says no state yet ("the glue is still drying"). A touch is a worry only with
+/// a harm to the speaker in the command, and a reassurance only when dismissed or denied after
+/// it: "nothing may touch the X" forbids.
 fn harm_said(clauses: &[Vec<String>], speaker_harmed: bool) -> HarmSaid {
     let mut said = HarmSaid::default();
     for clause in clauses {
@@ -2408,33 +2331,9 @@ fn harm_said_in(clause: &[String], speaker_harmed: bool, said: &mut HarmSaid) {
             said.worry_by_touch |= speaker_harmed && !(denied_after || dismissed);
             said.no_harm_by_touch |= (denied_after || dismissed) && !of_the_motion;
         }
-        let undone = negates(before(at))
-            || matches!(before(0), Some("no" | "without" | "loose" | "missing"));
-        if of_the_thing {
-            // "Top-heavy" is written as two words.
-            let top_heavy = clause[k] == "heavy" && before(0) == Some("top");
-            let fragile = word.fragile_makeup;
-            let unsteady = word.unsteady_stance || top_heavy;
-            let reassured = undone
-                || matches!(
-                    before(0),
-                    Some(
-                        "well"
-                            | "nicely"
-                            | "perfectly"
-                            | "evenly"
-                            | "properly"
-                            | "safely"
-                            | "securely"
-                            | "firmly"
-                    )
-                );
-            said.worry_by_touch |= fragile && !reassured;
-            said.worry_by_motion |= unsteady && !reassured;
-            said.no_harm_by_touch |= fragile && reassured && !of_the_motion;
-            said.no_harm_by_motion |= unsteady && reassured && !of_the_motion;
-        }
         if of_the_thing && !clause[k].ends_with("ing") {
+            let undone = negates(before(at))
+                || matches!(before(0), Some("no" | "without" | "loose" | "missing"));
             said.worry_by_motion |= word.safe_in_a_pass && undone;
             said.worry_by_touch |= word.safe_to_touch && undone;
             said.no_harm_by_motion |= word.safe_in_a_pass && !undone && !of_the_motion;
@@ -2522,9 +2421,6 @@ fn worried_about_a_thing(text: &str) -> Option<LexicalReading> {
         || in_whole.by_touch
         || in_whole.safe_to_touch
         || in_whole.safe_in_a_pass
-        || in_whole.fragile_makeup
-        || in_whole.unsteady_stance
-        || whole.windows(2).any(|w| w[0] == "top" && w[1] == "heavy")
         || (in_whole.touch && dismissal_in(&whole).is_some()))
         && !(in_whole.to_the_speaker && in_whole.touch)
     {
@@ -2590,7 +2486,7 @@ fn worried_about_a_thing(text: &str) -> Option<LexicalReading> {
                     harm_in(&w[..1]).any()
                         && matches!(
                             w[1].as_str(),
-                            "out" | "over" | "down" | "off" | "up" | "in" | "away" | "high"
+                            "out" | "over" | "down" | "off" | "up" | "in" | "away"
                         )
                         && cue.contains(&w[1])
                 });
