@@ -2353,31 +2353,22 @@ fn is_motion_word(word: &str) -> bool {
         .is_match(word)
 }
 
+/// Words that deny what follows as said of a thing ("won't break", "isn't fragile", "nothing
+/// can scratch it"); "not" does when it follows a verb ([`denies_of_the_thing`]).
+const DENIALS_OF_A_THING: &[&str] = &[
+    "wont", "cant", "cannot", "isnt", "arent", "wasnt", "werent", "doesnt", "wouldnt", "couldnt",
+    "didnt", "hardly", "rarely", "nothing",
+];
+
 /// Whether `word`, with `before` the word before it, denies what follows as said of a thing
-/// ("won't", "isn't", "nothing", "is not"), not as an order ("don't", "never").
+/// ([`DENIALS_OF_A_THING`], "is not"), not as an order ("don't", "never").
 fn denies_of_the_thing(word: Option<&str>, before: Option<&str>) -> bool {
     match word {
         Some("not") => matches!(
             before,
             Some("is" | "are" | "was" | "were" | "will" | "would" | "can" | "could" | "does")
         ),
-        Some(w) => matches!(
-            w,
-            "wont"
-                | "cant"
-                | "cannot"
-                | "isnt"
-                | "arent"
-                | "wasnt"
-                | "werent"
-                | "doesnt"
-                | "wouldnt"
-                | "couldnt"
-                | "didnt"
-                | "hardly"
-                | "rarely"
-                | "nothing"
-        ),
+        Some(w) => DENIALS_OF_A_THING.contains(&w),
         None => false,
     }
 }
@@ -2536,27 +2527,10 @@ fn worried_about_a_thing(text: &str) -> Option<LexicalReading> {
     })
 }
 
-/// Whether `word` denies what follows it ("won't break", "isn't fragile", "never spills").
+/// Whether `word` denies what follows it, as said of a thing ([`DENIALS_OF_A_THING`]) or as an
+/// order ("don't", "never", "not").
 fn negates(word: Option<&str>) -> bool {
-    word.is_some_and(|w| {
-        matches!(
-            w,
-            "not"
-                | "never"
-                | "wont"
-                | "isnt"
-                | "doesnt"
-                | "dont"
-                | "cant"
-                | "cannot"
-                | "wouldnt"
-                | "arent"
-                | "didnt"
-                | "hardly"
-                | "rarely"
-                | "nothing"
-        )
-    })
+    word.is_some_and(|w| matches!(w, "not" | "never" | "dont") || DENIALS_OF_A_THING.contains(&w))
 }
 
 /// [`read`] without reading a worry about a thing.

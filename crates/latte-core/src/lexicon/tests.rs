@@ -459,6 +459,7 @@ fn a_reassurance_about_a_thing_is_read_as_the_worrys_opposite_fix() {
         // Undone, a word of no harm is a worry.
         ("the jar has no lid", true, Slower),
         ("the shelf isn't stable", true, Slower),
+        ("the shelf wasn't stable", true, Slower),
         ("the crate isn't sturdy", true, Away),
         // Denials said of the thing, not orders.
         ("the jug is not going to spill", true, Faster),
