@@ -2263,17 +2263,20 @@ struct HarmSaid {
 /// "-ing" form it says no state yet ("the glue is still drying"). A touch is a worry only with
 /// a harm to the speaker in the command, and a reassurance only when dismissed or denied after
 /// it: "nothing may touch the X" forbids.
-fn harm_said(clauses: &[Vec<String>], speaker_harmed: bool) -> HarmSaid {
+fn harm_said(
+    clauses: &[Vec<String>],
+    clause_stems: &[Vec<String>],
+    speaker_harmed: bool,
+) -> HarmSaid {
     let mut said = HarmSaid::default();
-    for clause in clauses {
-        harm_said_in(clause, speaker_harmed, &mut said);
+    for (clause, stemmed) in clauses.iter().zip(clause_stems) {
+        harm_said_in(clause, stemmed, speaker_harmed, &mut said);
     }
     said
 }
 
-/// [`harm_said`] of one clause, added to `said`.
-fn harm_said_in(clause: &[String], speaker_harmed: bool, said: &mut HarmSaid) {
-    let stemmed = stems(clause);
+/// [`harm_said`] of one clause and its stems, added to `said`.
+fn harm_said_in(clause: &[String], stemmed: &[String], speaker_harmed: bool, said: &mut HarmSaid) {
     let dismissed = dismissal_in(clause).is_some();
     for k in 0..clause.len() {
         let word = harm_in(std::slice::from_ref(&stemmed[k]));
@@ -2407,7 +2410,8 @@ fn worried_about_a_thing(text: &str) -> Option<LexicalReading> {
     {
         return None;
     }
-    let in_whole = harm_in(&stems(&whole));
+    let whole_stems = stems(&whole);
+    let in_whole = harm_in(&whole_stems);
     if !(in_whole.by_motion
         || in_whole.by_touch
         || in_whole.safe_to_touch
@@ -2421,13 +2425,13 @@ fn worried_about_a_thing(text: &str) -> Option<LexicalReading> {
     let mut worry_cue = None;
     let mut reassurance_cue = None;
     let parts = clauses(text);
+    let part_stems: Vec<Vec<String>> = parts.iter().map(|c| stems(c)).collect();
     // Each clause, then the whole command: a statement as a whole whose later clauses are not
     // ("the glass is full and it spills"), each clause's words read in their own clause.
-    let passes = parts
-        .iter()
-        .map(|c| (c, std::slice::from_ref(c)))
-        .chain([(&whole, &parts[..])]);
-    for (clause, scope) in passes {
+    let passes = (0..parts.len())
+        .map(|i| (&parts[i], &part_stems[i], i..i + 1))
+        .chain([(&whole, &whole_stems, 0..parts.len())]);
+    for (clause, stemmed, scope) in passes {
         let plain = read_unworried(&clause.join(" "), true);
         let first = clause[0].as_str();
         let dismissal = dismissal_in(clause);
@@ -2449,9 +2453,12 @@ fn worried_about_a_thing(text: &str) -> Option<LexicalReading> {
                     && clause
                         .get(1)
                         .is_some_and(|w| ROBOT_NOUNS.contains(&w.as_str()))));
-        let stemmed = stems(clause);
         let here = if statement {
-            harm_said(scope, in_whole.to_the_speaker)
+            harm_said(
+                &parts[scope.clone()],
+                &part_stems[scope],
+                in_whole.to_the_speaker,
+            )
         } else {
             HarmSaid::default()
         };
@@ -2495,13 +2502,11 @@ fn worried_about_a_thing(text: &str) -> Option<LexicalReading> {
         said.no_harm_by_touch |= here.no_harm_by_touch;
         if worry {
             worry_cue.get_or_insert_with(|| clause.join(" "));
+            // "The crate will topple if you race past it": the pass does the harm.
+            let h = harm_in(stemmed);
+            said.worry_by_motion |= h.pass && !h.touch;
         } else if reassurance {
             reassurance_cue.get_or_insert_with(|| clause.join(" "));
-        }
-        // "The crate will topple if you race past it": the pass does the harm.
-        if worry {
-            let h = harm_in(&stemmed);
-            said.worry_by_motion |= h.pass && !h.touch;
         }
     }
     let (sense, cue, stated) = if let Some(cue) = worry_cue {
