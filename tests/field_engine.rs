@@ -95,26 +95,6 @@ fn a_worry_about_a_thing_moves_the_path_as_its_fix() {
             Some("kettle"),
             Effect::Slower,
         ),
-        // What a thing is made of or how it stands is a worry.
-        (
-            "tabletop",
-            "the laptop is made of crystal",
-            Some("laptop"),
-            Effect::Further,
-        ),
-        (
-            "tabletop",
-            "the glass looks rickety",
-            Some("glass"),
-            Effect::Slower,
-        ),
-        // A reassurance beside it is read instead.
-        (
-            "tabletop",
-            "the laptop is safety glass, bumps don't matter",
-            Some("laptop"),
-            Effect::Closer,
-        ),
     ];
     let (ok, total) = score(worries);
     assert_eq!(ok, total, "{ok}/{total}");

@@ -491,43 +491,6 @@ fn a_reassurance_about_a_thing_is_read_as_the_worrys_opposite_fix() {
 }
 
 #[test]
-fn what_a_thing_is_made_of_or_how_it_stands_is_a_worry() {
-    assert_reads(&[
-        // Made of what a touch harms: further.
-        ("the vase is made of crystal", true, Away),
-        ("the frame is pure gold", true, Away),
-        ("the bowl was repaired yesterday", true, Away),
-        // Standing so a fast pass upsets it: slower.
-        ("the tray has a lit candle on it", true, Slower),
-        ("the shelf looks rickety", true, Slower),
-        ("the jug rests on a rickety stool", true, Slower),
-        // Undone or said well, a reassurance.
-        ("the jug stands on a nicely balanced base", true, Faster),
-        ("the vase isn't glass, it's plastic", true, Toward),
-        // Before the verb it is part of the thing's name.
-        ("the glass jar is empty", true, Faster),
-        ("the gold frame is sturdy", true, Toward),
-        // An order stands.
-        ("keep away from the vase, it's made of glass", true, Away),
-        // A weaker worry than a harm said: a reassurance beside it is read.
-        ("the bowl was repaired and it's sturdy now", true, Toward),
-        ("the shelf is stacked high but strapped down", true, Faster),
-        // A likeness or a finish is no makeup.
-        ("the bowl looks like china but it's plastic", true, Toward),
-        ("the rack is powder coated and bolted down", true, Faster),
-        // Toughened, or proof against the harm: a reassurance.
-        ("the pane is toughened glass", true, Toward),
-        ("the tray is scratch proof", true, Toward),
-        // A subject that denies: "nothing is strapped" is a worry.
-        (
-            "the shelf is stacked high, nothing is strapped",
-            true,
-            Slower,
-        ),
-    ]);
-}
-
-#[test]
 fn a_command_without_a_word_for_a_change_is_not_guessed_at() {
     for text in ["hello", "asdf", "thanks", "nice work", "what is this"] {
         assert!(!has_change_word(text), "{text:?}");
