@@ -1952,7 +1952,193 @@ pub fn read(text: &str, names_object: bool) -> Option<LexicalReading> {
     if names_object && let Some(worry) = worried_about_a_thing(text) {
         return Some(worry);
     }
+    let plain = read_unworried(text, names_object);
+    if let Some((time, phrase_stems)) = pressed_for_time(text) {
+        // The table's reading stands when it is of speed ("you're in a hurry by the cup" is a
+        // complaint) or an order in other words ("we're late, move left"); where its words are
+        // the time phrase's ("behind schedule", "pushed back") or it is a guess by WordNet's
+        // synonyms ("late ≈ advanced"), the phrase is read.
+        let inside = plain.as_ref().is_none_or(|r| {
+            !r.sense.is_speed()
+                && (r.cue.contains('≈')
+                    || stems(&words(&r.cue))
+                        .iter()
+                        .all(|c| phrase_stems.contains(c)))
+        });
+        if inside {
+            return Some(time);
+        }
+    }
+    plain
+}
+
+/// [`read`] apart from how pressed for time the work is ([`pressed_for_time`]): what grounding
+/// asks of a command to tell whether a change of speed is put near a thing, which a remark on
+/// the time the job has leaves as it was.
+pub fn read_apart_from_time(text: &str, names_object: bool) -> Option<LexicalReading> {
+    if names_object && let Some(worry) = worried_about_a_thing(text) {
+        return Some(worry);
+    }
     read_unworried(text, names_object)
+}
+
+/// Phrases that say how pressed for time the work is, as spelt by [`words`]: a hurry asks to
+/// go faster everywhere ("we're running late", "the client is waiting"), calm slower ("we have
+/// plenty of time", "this is a precision job").
+const TIME_PRESSURE: &[(&[&str], Sense)] = &[
+    (&["late"], Faster),
+    (&["running", "behind"], Faster),
+    (&["behind", "schedule"], Faster),
+    (&["deadline"], Faster),
+    (&["waiting"], Faster),
+    (&["waits"], Faster),
+    (&["waited"], Faster),
+    (&["ticking"], Faster),
+    (&["time", "is", "money"], Faster),
+    (&["second", "counts"], Faster),
+    (&["minute", "counts"], Faster),
+    (&["seconds", "count"], Faster),
+    (&["minutes", "count"], Faster),
+    (&["queue"], Faster),
+    (&["backlog"], Faster),
+    (&["urgent"], Faster),
+    (&["urgently"], Faster),
+    (&["asap"], Faster),
+    (&["overdue"], Faster),
+    (&["forever"], Faster),
+    (&["ages"], Faster),
+    (&["at", "this", "rate"], Faster),
+    (&["by", "now"], Faster),
+    (&["to", "catch"], Faster),
+    (&["bored"], Faster),
+    (&["boring"], Faster),
+    (&["done", "yesterday"], Faster),
+    (&["burning", "daylight"], Faster),
+    (&["out", "of", "time"], Faster),
+    (&["short", "on", "time"], Faster),
+    (&["short", "of", "time"], Faster),
+    (&["pressed", "for", "time"], Faster),
+    (&["against", "the", "clock"], Faster),
+    (&["tight", "schedule"], Faster),
+    (&["no", "rush"], Slower),
+    (&["no", "hurry"], Slower),
+    (&["plenty", "of", "time"], Slower),
+    (&["lots", "of", "time"], Slower),
+    (&["time", "to", "spare"], Slower),
+    (&["all", "the", "time", "in", "the", "world"], Slower),
+    (&["ahead", "of", "schedule"], Slower),
+    (&["ahead", "of", "time"], Slower),
+    (&["early"], Slower),
+    (&["pushed", "back"], Slower),
+    (&["postponed"], Slower),
+    (&["precision"], Slower),
+    (&["precise"], Slower),
+    (&["accuracy"], Slower),
+    (&["accurate"], Slower),
+    (&["quality", "over"], Slower),
+    (&["quality", "matters"], Slower),
+    (&["quality", "first"], Slower),
+    (&["cautious"], Slower),
+    (&["safety", "first"], Slower),
+    (&["first", "time"], Slower),
+    (&["first", "run"], Slower),
+    (&["trial", "run"], Slower),
+    (&["test", "run"], Slower),
+    (&["patience"], Slower),
+    (&["be", "patient"], Slower),
+    (&["slow", "day"], Slower),
+    (&["quiet", "day"], Slower),
+    (&["when", "it", "finishes"], Slower),
+    (&["when", "its", "done"], Slower),
+];
+
+/// Stretches of time one may have the whole of ("we have the whole afternoon", "we've got all
+/// day"): calm, after a word of having.
+const TIME_SPANS: &[&str] = &["day", "afternoon", "morning", "evening", "night", "week"];
+
+/// Words that put off a deadline: with one, a deadline is no hurry ("the deadline got pushed
+/// back").
+const POSTPONEMENTS: &[&str] = &["pushed", "postponed", "extended", "moved", "delayed"];
+
+/// Words that deny a time phrase after them in its clause ("nobody is waiting", "we don't have
+/// all day", "it's not urgent").
+const TIME_DENIALS: &[&str] = &[
+    "not", "dont", "doesnt", "didnt", "isnt", "arent", "wasnt", "never", "no", "nobody", "noone",
+    "nothing", "none", "neither", "hardly", "wont", "cant", "without",
+];
+
+/// How pressed for time a command says the work is ([`TIME_PRESSURE`], [`TIME_SPANS`]), read
+/// as faster or slower everywhere, each phrase flipped by a denial before it in its clause;
+/// with the stems of the phrases' words. `None` when no such phrase occurs or the phrases
+/// disagree.
+fn pressed_for_time(text: &str) -> Option<(LexicalReading, Vec<String>)> {
+    let whole = words(text);
+    let postponed = whole.iter().any(|w| POSTPONEMENTS.contains(&w.as_str()));
+    let mut found: Vec<(Sense, bool, Vec<String>)> = Vec::new();
+    for clause in clauses(text) {
+        let denied_before = |at: usize| {
+            clause[..at]
+                .iter()
+                .any(|w| TIME_DENIALS.contains(&w.as_str()))
+        };
+        for (phrase, sense) in TIME_PRESSURE {
+            if postponed && phrase == &["deadline"] {
+                continue;
+            }
+            for at in 0..clause.len() {
+                let here = &clause[at..];
+                if here.len() >= phrase.len() && here.iter().zip(phrase.iter()).all(|(a, b)| a == b)
+                {
+                    let denied = denied_before(at);
+                    found.push((
+                        *sense,
+                        denied,
+                        phrase.iter().map(|w| w.to_string()).collect(),
+                    ));
+                }
+            }
+        }
+        let had = |at: usize| {
+            clause[..at].iter().any(|w| {
+                matches!(
+                    w.as_str(),
+                    "have" | "has" | "got" | "weve" | "ive" | "theres"
+                )
+            })
+        };
+        for at in 1..clause.len() {
+            if matches!(clause[at - 1].as_str(), "all" | "whole")
+                && TIME_SPANS.contains(&clause[at].as_str())
+                && had(at - 1)
+            {
+                found.push((Slower, denied_before(at - 1), clause[at - 1..=at].to_vec()));
+            }
+        }
+    }
+    let senses: Vec<Sense> = found
+        .iter()
+        .map(|(sense, denied, _)| match (sense, denied) {
+            (Faster, true) => Slower,
+            (Slower, true) => Faster,
+            (sense, _) => *sense,
+        })
+        .collect();
+    let sense = *senses.first()?;
+    if senses.iter().any(|s| *s != sense) {
+        return None;
+    }
+    let phrase_words: Vec<String> = found.iter().flat_map(|(_, _, w)| w.clone()).collect();
+    let cue = found[0].2.join(" ");
+    Some((
+        LexicalReading {
+            sense,
+            strength: 1.0,
+            cue,
+            negated: found[0].1,
+            stated: true,
+        },
+        stems(&phrase_words),
+    ))
 }
 
 /// What a fast pass does to a thing, or the air and shaking it stirs ("the jug spills at the
