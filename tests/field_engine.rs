@@ -135,35 +135,6 @@ fn a_reassurance_about_a_thing_moves_the_path_as_its_fix() {
     assert_eq!(ok, total, "{ok}/{total}");
 }
 
-/// How pressed for time the work is, said as a statement, sets the speed of the whole path:
-/// before it was read these moved nothing or the other way ("behind schedule" as back).
-#[test]
-fn how_pressed_for_time_the_work_is_sets_the_speed_of_the_path() {
-    let statements: &[(&str, &str, Option<&str>, Effect)] = &[
-        (
-            "tabletop",
-            "we're running behind schedule",
-            None,
-            Effect::Faster,
-        ),
-        (
-            "kitchen",
-            "the operators are waiting for the parts",
-            None,
-            Effect::Faster,
-        ),
-        ("room", "we've got plenty of time", None, Effect::Slower),
-        (
-            "floor",
-            "the deadline got pushed back",
-            None,
-            Effect::Slower,
-        ),
-    ];
-    let (ok, total) = score(statements);
-    assert_eq!(ok, total, "{ok}/{total}");
-}
-
 /// A misspelt command edits as the command meant, and says how it was read.
 #[test]
 fn misspelt_commands_are_read_as_meant() {

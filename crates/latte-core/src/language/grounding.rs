@@ -348,7 +348,7 @@ impl Grounder {
         // A word of heed before a thing points at it too ("careful with the carving blade,
         // slow down"), not before an act ("careful with the kneading").
         let unplaced_speed = self.thesaurus.as_ref().is_some_and(|thesaurus| {
-            crate::lexicon::read_apart_from_time(command, true).is_some_and(|r| r.sense.is_speed())
+            crate::lexicon::read(command, true).is_some_and(|r| r.sense.is_speed())
                 && !crate::lexicon::places_the_change(command)
                 && !crate::lexicon::bare_phrases(command)
                     .iter()

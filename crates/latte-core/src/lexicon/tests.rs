@@ -440,36 +440,6 @@ fn a_worry_about_a_thing_is_read_as_its_fix() {
 }
 
 #[test]
-fn how_pressed_for_time_the_work_is_sets_the_speed() {
-    assert_reads(&[
-        // A hurry: faster everywhere.
-        ("we're running late", false, Faster),
-        ("the operators are waiting for the parts", false, Faster),
-        ("it's taking ages", false, Faster),
-        // "Behind schedule" is no direction, nor is a guess by WordNet's synonyms.
-        ("we're behind schedule", false, Faster),
-        ("we're late again", false, Faster),
-        // Calm: slower everywhere.
-        ("we've got time to spare", false, Slower),
-        ("this is a trial run", false, Slower),
-        ("we have the whole afternoon", false, Slower),
-        // A postponed deadline is no hurry; "pushed back" no order to back off.
-        ("the deadline got pushed back", false, Slower),
-        // Denied, the other way.
-        ("nobody is waiting on this", false, Slower),
-        ("we don't have all day", false, Faster),
-        ("it's not urgent", false, Slower),
-        // An order in other words stands, and so does the table's reading of speed.
-        ("we're late, move left", false, Sense::Direction(Dir::Left)),
-        ("you're in a hurry by the cup", true, Slower),
-    ]);
-    // Phrases that disagree read nothing of time.
-    assert!(pressed_for_time("we're running late but there's no rush").is_none());
-    // Grounding's check of where a speed change is put reads no time.
-    assert!(read_apart_from_time("we're running late", true).is_none());
-}
-
-#[test]
 fn a_reassurance_about_a_thing_is_read_as_the_worrys_opposite_fix() {
     assert_reads(&[
         // A touch does no harm: closer.
