@@ -1952,7 +1952,96 @@ pub fn read(text: &str, names_object: bool) -> Option<LexicalReading> {
     if names_object && let Some(worry) = worried_about_a_thing(text) {
         return Some(worry);
     }
+    if let Some(rest) = after_an_aspect_set_aside(text)
+        && let Some(reading) = read_unworried(&rest, names_object)
+    {
+        return Some(reading);
+    }
     read_unworried(text, names_object)
+}
+
+/// Words that open a clause setting an aspect of the motion aside ("i don't care how slow it
+/// is", "never mind the height", "don't bother slowing down"), as spelt by [`words`].
+const SETTING_ASIDE: &[&[&str]] = &[
+    &["i", "dont", "care"],
+    &["i", "couldnt", "care", "less"],
+    &["dont", "care"],
+    &["who", "cares"],
+    &["never", "mind"],
+    &["nevermind"],
+    &["forget"],
+    &["forget", "about"],
+    &["dont", "worry", "about"],
+    &["dont", "bother"],
+    &["dont", "fuss"],
+    &["skip"],
+    &["i", "dont", "mind"],
+];
+
+/// Words that end a clause saying its subject is no matter ("the speed is fine", "the height
+/// doesn't matter", "speed is not my concern").
+const NO_MATTER: &[&[&str]] = &[
+    &["is", "fine"],
+    &["are", "fine"],
+    &["is", "ok"],
+    &["is", "okay"],
+    &["is", "alright"],
+    &["doesnt", "matter"],
+    &["dont", "matter"],
+    &["is", "not", "my", "concern"],
+    &["isnt", "my", "concern"],
+    &["is", "not", "the", "issue"],
+    &["isnt", "the", "issue"],
+    &["is", "not", "the", "problem"],
+    &["isnt", "the", "problem"],
+];
+
+/// The rest of a command whose first clause sets an aspect of the motion aside: one that opens
+/// with a word of not minding and names what it sets aside ([`SETTING_ASIDE`]: "never mind the
+/// height, move left"; "never mind" alone takes back what came before), or says its subject is
+/// no matter ([`NO_MATTER`]: "the pace is fine, it just needs to sit further right"). What is
+/// set aside must be of the motion ([`names_an_aspect_of_the_motion`]): "don't worry about the
+/// vase, it's plastic" sets a thing aside and says why. `None` when the command has no such
+/// clause or nothing after it.
+fn after_an_aspect_set_aside(text: &str) -> Option<String> {
+    let parts = clauses(text);
+    let (first, rest) = parts.split_first()?;
+    if rest.is_empty() {
+        return None;
+    }
+    let after_frame = SETTING_ASIDE.iter().find_map(|frame| {
+        (first.len() > frame.len()
+            && first.iter().zip(frame.iter()).all(|(a, b)| a == b)
+            && first[frame.len()] != "it")
+            .then(|| &first[frame.len()..])
+    });
+    let subject = NO_MATTER.iter().find_map(|end| {
+        let at = first.len().checked_sub(end.len()).filter(|&at| at > 0)?;
+        first[at..]
+            .iter()
+            .zip(end.iter())
+            .all(|(a, b)| a == b)
+            .then(|| &first[..at])
+    });
+    let set_aside = after_frame.or(subject)?;
+    names_an_aspect_of_the_motion(set_aside).then(|| {
+        rest.iter()
+            .map(|clause| clause.join(" "))
+            .collect::<Vec<_>>()
+            .join(", ")
+    })
+}
+
+/// Whether `words` name an aspect of the motion: a word of the motion or a quantity
+/// ([`is_motion_word`], [`quantities`]: "the speed", "the distances"), or a change read from
+/// them alone ("how slow it is", "being careful").
+fn names_an_aspect_of_the_motion(words: &[String]) -> bool {
+    words.iter().any(|w| {
+        let singular = w.strip_suffix('s').unwrap_or(w);
+        [w.as_str(), singular]
+            .iter()
+            .any(|w| is_motion_word(w) || quantities().any(|(q, _)| q == w))
+    }) || read_unworried(&words.join(" "), true).is_some()
 }
 
 /// What a fast pass does to a thing, or the air and shaking it stirs ("the jug spills at the
