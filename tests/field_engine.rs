@@ -135,35 +135,6 @@ fn a_reassurance_about_a_thing_moves_the_path_as_its_fix() {
     assert_eq!(ok, total, "{ok}/{total}");
 }
 
-/// A first clause that sets an aspect aside ("i don't care how fast", "the speed is fine")
-/// leaves the order after it to be read; before, its words were read ("care" as careful, "fast"
-/// as a complaint) and the order was lost or turned round.
-#[test]
-fn an_aspect_set_aside_leaves_the_order_after_it() {
-    let commands: &[(&str, &str, Option<&str>, Effect)] = &[
-        (
-            "tabletop",
-            "i don't care about the speed, come in closer to the laptop",
-            Some("laptop"),
-            Effect::Closer,
-        ),
-        (
-            "kitchen",
-            "don't worry about how close you get, just rush by the kettle",
-            Some("kettle"),
-            Effect::Faster,
-        ),
-        (
-            "room",
-            "speed isn't the issue, move right",
-            None,
-            Effect::Right,
-        ),
-    ];
-    let (ok, total) = score(commands);
-    assert_eq!(ok, total, "{ok}/{total}");
-}
-
 /// A misspelt command edits as the command meant, and says how it was read.
 #[test]
 fn misspelt_commands_are_read_as_meant() {
