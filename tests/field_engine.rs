@@ -135,6 +135,34 @@ fn a_reassurance_about_a_thing_moves_the_path_as_its_fix() {
     assert_eq!(ok, total, "{ok}/{total}");
 }
 
+/// "Never mind", "i take that back" and other words of taking back said after a clause
+/// boundary leave the order after them; before, the first order was carried out.
+#[test]
+fn an_order_taken_back_in_other_words_gives_way_to_the_next() {
+    let commands: &[(&str, &str, Option<&str>, Effect)] = &[
+        (
+            "tabletop",
+            "go right, never mind, go left",
+            None,
+            Effect::Left,
+        ),
+        (
+            "kitchen",
+            "hug the kettle, i take that back, give it space",
+            Some("kettle"),
+            Effect::Further,
+        ),
+        (
+            "room",
+            "speed it up, cancel that, go slower",
+            None,
+            Effect::Slower,
+        ),
+    ];
+    let (ok, total) = score(commands);
+    assert_eq!(ok, total, "{ok}/{total}");
+}
+
 /// A misspelt command edits as the command meant, and says how it was read.
 #[test]
 fn misspelt_commands_are_read_as_meant() {

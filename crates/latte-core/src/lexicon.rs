@@ -3145,6 +3145,16 @@ const TAKING_BACK: &str = r"(?ix)^(?:
     | (?: no | wait | sorry ) \s* (?: [,—–-] | $ )
     )[\s,:;.!…—–-]*";
 
+/// Words that take back what was just said only after a clause boundary ("go left, never
+/// mind, go right", "hug the cup, i take that back, give it space"): at the command's start
+/// "never mind the height, move left" sets the height aside and takes nothing back.
+const TAKING_BACK_AFTER_A_BOUNDARY: &str = r"(?ix)^(?:
+      never \s* mind (?: \s+ that )? | cancel \s+ that | belay \s+ that | disregard \s+ that
+    | scrap \s+ that | undo \s+ that | (?: i \s+ )? take \s+ (?: that | it ) \s+ back
+    | let \s+ me \s+ rephrase (?: \s+ that )? | rewind | on \s+ reflection
+    | come \s+ to \s+ think \s+ of \s+ it | forget \s+ it | ignore \s+ me
+    | hmm+ ,? \s* no ) \b [\s,:;.!…—–-]*";
+
 /// The order meant when a speaker takes one back for another ("move away from the cup, no
 /// wait, closer to it" → "closer to it"): the text after the last words of [`TAKING_BACK`]
 /// that follow a clause boundary, when the text before them reads as an order and the text
@@ -3171,7 +3181,7 @@ fn taken_back<'a>(
             return Some(whole.into());
         }
     }
-    after_taking_back(text)
+    after_taking_back(text, false)
         .filter(|rest| read_as_said(rest, names_object).is_some())
         .map(Into::into)
 }
@@ -3187,7 +3197,7 @@ fn corrections(text: &str) -> Vec<(&str, &str, bool)> {
     let mut out: Vec<(&str, &str, bool)> = boundaries
         .filter_map(|(at, c)| {
             let after = text[at + c.len_utf8()..].trim_start();
-            let (rest, took_back) = match after_taking_back(after) {
+            let (rest, took_back) = match after_taking_back(after, true) {
                 Some(rest) => (rest, true),
                 None => (after, false),
             };
@@ -3198,14 +3208,26 @@ fn corrections(text: &str) -> Vec<(&str, &str, bool)> {
     out
 }
 
-/// The text after the words of [`TAKING_BACK`] that open `text`, if any open it and some text
-/// follows them.
-fn after_taking_back(text: &str) -> Option<&str> {
+/// The text after the words of [`TAKING_BACK`] (and, `after_a_boundary`, of
+/// [`TAKING_BACK_AFTER_A_BOUNDARY`]) that open `text`, if any open it and some text follows
+/// them.
+fn after_taking_back(text: &str, after_a_boundary: bool) -> Option<&str> {
     static MARKER: std::sync::OnceLock<regex::Regex> = std::sync::OnceLock::new();
+    static AFTER_A_BOUNDARY: std::sync::OnceLock<regex::Regex> = std::sync::OnceLock::new();
     let marker = MARKER.get_or_init(|| regex::Regex::new(TAKING_BACK).expect("valid pattern"));
+    let after_a_boundary_marker = AFTER_A_BOUNDARY
+        .get_or_init(|| regex::Regex::new(TAKING_BACK_AFTER_A_BOUNDARY).expect("valid pattern"));
     let mut rest = text.trim_start();
     let mut took_back = false;
-    while let Some(m) = marker.find(rest).filter(|m| m.end() > 0) {
+    while let Some(m) = marker
+        .find(rest)
+        .or_else(|| {
+            after_a_boundary
+                .then(|| after_a_boundary_marker.find(rest))
+                .flatten()
+        })
+        .filter(|m| m.end() > 0)
+    {
         rest = &rest[m.end()..];
         took_back = true;
     }

@@ -2170,6 +2170,31 @@ fn a_taken_back_order_gives_way_to_the_one_after() {
 }
 
 #[test]
+fn words_that_take_back_only_after_a_boundary_do_so_there() {
+    assert_reads(&[
+        ("go right, never mind, go left", false, LEFT),
+        ("hug the cup, i take that back, give it space", true, Away),
+        (
+            "keep clear of the cup, scrap that, come closer",
+            true,
+            Toward,
+        ),
+        ("move forward, i take it back, move back", false, BACK),
+        ("make it slower, hmmm no, make it quicker", false, Faster),
+        ("go down a bit, come to think of it, go up", false, UP),
+    ]);
+    // At the command's start they take nothing back: what follows is read as before.
+    assert_eq!(
+        after_taking_back("never mind the speed, move right", false),
+        None
+    );
+    assert_eq!(
+        after_taking_back("never mind, go left", true),
+        Some("go left")
+    );
+}
+
+#[test]
 fn an_order_turned_round_asks_for_its_opposite() {
     let cases: &[(&str, bool, Sense)] = &[
         ("move right — no, the other way", false, LEFT),
