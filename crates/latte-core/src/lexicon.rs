@@ -2278,6 +2278,12 @@ fn harm_said(
 /// [`harm_said`] of one clause and its stems, added to `said`.
 fn harm_said_in(clause: &[String], stemmed: &[String], speaker_harmed: bool, said: &mut HarmSaid) {
     let dismissed = dismissal_in(clause).is_some();
+    // The clause's verb, and the first word before it that names the path or its motion.
+    let verb_at = clause
+        .iter()
+        .position(|w| PREDICATE_MARKERS.contains(&w.as_str()))
+        .unwrap_or(clause.len());
+    let motion_word_at = clause[..verb_at].iter().position(|w| is_motion_word(w));
     for k in 0..clause.len() {
         let word = harm_in(std::slice::from_ref(&stemmed[k]));
         let before = |j: usize| clause[..k].iter().rev().nth(j).map(String::as_str);
@@ -2298,15 +2304,10 @@ fn harm_said_in(clause: &[String], stemmed: &[String], speaker_harmed: bool, sai
         // After the verb a word is said of the thing; before it, it is the subject, and a
         // denial after it is said of the harm ("dents don't show", "a knock won't hurt"), where
         // after "the vase is fragile" it begins an order ("… don't touch it").
-        let of_the_thing = clause[..k]
-            .iter()
-            .any(|w| PREDICATE_MARKERS.contains(&w.as_str()));
+        let of_the_thing = verb_at < k;
         // What is said of the path or its motion ("near the X the pace should be steady") is an
         // order about the motion, not a reassurance about a thing.
-        let of_the_motion = clause[..k]
-            .iter()
-            .take_while(|w| !PREDICATE_MARKERS.contains(&w.as_str()))
-            .any(|w| is_motion_word(w));
+        let of_the_motion = motion_word_at.is_some_and(|at| at < k);
         let denied_after = !of_the_thing
             && clause[k + 1..].iter().take(2).any(|w| {
                 matches!(
@@ -3215,17 +3216,15 @@ fn after_taking_back(text: &str, after_a_boundary: bool) -> Option<&str> {
     static MARKER: std::sync::OnceLock<regex::Regex> = std::sync::OnceLock::new();
     static AFTER_A_BOUNDARY: std::sync::OnceLock<regex::Regex> = std::sync::OnceLock::new();
     let marker = MARKER.get_or_init(|| regex::Regex::new(TAKING_BACK).expect("valid pattern"));
-    let after_a_boundary_marker = AFTER_A_BOUNDARY
-        .get_or_init(|| regex::Regex::new(TAKING_BACK_AFTER_A_BOUNDARY).expect("valid pattern"));
+    let boundary_marker = after_a_boundary.then(|| {
+        AFTER_A_BOUNDARY
+            .get_or_init(|| regex::Regex::new(TAKING_BACK_AFTER_A_BOUNDARY).expect("valid pattern"))
+    });
     let mut rest = text.trim_start();
     let mut took_back = false;
     while let Some(m) = marker
         .find(rest)
-        .or_else(|| {
-            after_a_boundary
-                .then(|| after_a_boundary_marker.find(rest))
-                .flatten()
-        })
+        .or_else(|| boundary_marker.and_then(|b| b.find(rest)))
         .filter(|m| m.end() > 0)
     {
         rest = &rest[m.end()..];
