@@ -163,6 +163,34 @@ fn an_order_taken_back_in_other_words_gives_way_to_the_next() {
     assert_eq!(ok, total, "{ok}/{total}");
 }
 
+/// An aspect approved, kept as it is or set aside leaves the order after it to be carried out:
+/// the word of the aspect ("speed", "slow", "height") is no order of its own.
+#[test]
+fn an_aspect_approved_or_set_aside_leaves_the_order_after_it() {
+    let commands: &[(&str, &str, Option<&str>, Effect)] = &[
+        (
+            "kitchen",
+            "i like how slowly it moves, move it to the left",
+            None,
+            Effect::Left,
+        ),
+        (
+            "tabletop",
+            "i don't mind how careful it is near the cup, just back away from it",
+            Some("cup"),
+            Effect::Further,
+        ),
+        (
+            "room",
+            "never mind the pace, the lamp is bolted down",
+            Some("lamp"),
+            Effect::Faster,
+        ),
+    ];
+    let (ok, total) = score(commands);
+    assert_eq!(ok, total, "{ok}/{total}");
+}
+
 /// A misspelt command edits as the command meant, and says how it was read.
 #[test]
 fn misspelt_commands_are_read_as_meant() {

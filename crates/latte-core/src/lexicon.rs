@@ -1952,7 +1952,163 @@ pub fn read(text: &str, names_object: bool) -> Option<LexicalReading> {
     if names_object && let Some(worry) = worried_about_a_thing(text) {
         return Some(worry);
     }
+    // The rest is read whole: "never mind the pace, the cup is bolted down" is a reassurance.
+    // A guess by WordNet's synonyms from the rest alone ("the cup is an old one": "old ≈
+    // hand-me-down") is weaker evidence than the whole command's reading.
+    if let Some(rest) = after_an_aspect_set_aside(text)
+        && let Some(reading) = read(&rest, names_object)
+        && !reading.cue.contains('≈')
+    {
+        return Some(reading);
+    }
     read_unworried(text, names_object)
+}
+
+/// Words that open a clause setting an aspect of the motion aside ("i don't care how slow it
+/// is", "never mind the height", "don't bother slowing down"), as spelt by [`words`].
+const SETTING_ASIDE: &[&[&str]] = &[
+    &["i", "dont", "care"],
+    &["i", "couldnt", "care", "less"],
+    &["dont", "care"],
+    &["who", "cares"],
+    &["never", "mind"],
+    &["nevermind"],
+    &["forget"],
+    &["forget", "about"],
+    &["dont", "worry", "about"],
+    &["dont", "bother"],
+    &["dont", "fuss"],
+    &["skip"],
+    &["i", "dont", "mind"],
+    &["ignore"],
+    // Approving it or keeping it as it is: "i'm happy with the speed, …", "don't touch the
+    // height, …"; "keep" and "leave" only with [`AS_IT_IS`] ("keep clear of the cup" is an order).
+    &["im", "happy", "with"],
+    &["i", "am", "happy", "with"],
+    &["i", "like"],
+    &["im", "fine", "with"],
+    &["im", "satisfied", "with"],
+    &["dont", "change"],
+    &["dont", "alter"],
+    &["dont", "touch"],
+];
+
+/// Words that keep what they follow as it is ("leave the speed as it is", "keep the height
+/// alone"): after "keep" or "leave" they make a clause that sets an aspect aside.
+const AS_IT_IS: &[&[&str]] = &[
+    &["as", "it", "is"],
+    &["as", "is"],
+    &["alone"],
+    &["the", "way", "it", "is"],
+    &["where", "it", "is"],
+    &["unchanged"],
+];
+
+/// Words of approval that end a clause about its subject ("the pace is spot on", "the
+/// height's perfect"): the subject is set aside as [`NO_MATTER`]'s is.
+const APPROVALS: &[&[&str]] = &[
+    &["spot", "on"],
+    &["perfect"],
+    &["great"],
+    &["just", "right"],
+    &["right"],
+];
+
+/// Words that end a clause saying its subject is no matter ("the speed is fine", "the height
+/// doesn't matter", "speed is not my concern").
+const NO_MATTER: &[&[&str]] = &[
+    &["is", "fine"],
+    &["are", "fine"],
+    &["is", "ok"],
+    &["is", "okay"],
+    &["is", "alright"],
+    &["doesnt", "matter"],
+    &["dont", "matter"],
+    &["is", "not", "my", "concern"],
+    &["isnt", "my", "concern"],
+    &["is", "not", "the", "issue"],
+    &["isnt", "the", "issue"],
+    &["is", "not", "the", "problem"],
+    &["isnt", "the", "problem"],
+];
+
+/// The rest of a command whose first clause sets an aspect of the motion aside: one that opens
+/// with a word of not minding and names what it sets aside ([`SETTING_ASIDE`]: "never mind the
+/// height, move left"; "never mind" alone takes back what came before), or says its subject is
+/// no matter ([`NO_MATTER`]: "the pace is fine, it just needs to sit further right") or
+/// approves it ([`APPROVALS`]: "the height's perfect, …"; "leave the speed as it is, …"). What is
+/// set aside must be of the motion ([`names_an_aspect_of_the_motion`]): "don't worry about the
+/// vase, it's plastic" sets a thing aside and says why. `None` when the command has no such
+/// clause or nothing after it.
+fn after_an_aspect_set_aside(text: &str) -> Option<String> {
+    let parts = clauses(text);
+    let (first, rest) = parts.split_first()?;
+    if rest.is_empty() {
+        return None;
+    }
+    let after_frame = SETTING_ASIDE.iter().find_map(|frame| {
+        (first.len() > frame.len()
+            && first.iter().zip(frame.iter()).all(|(a, b)| a == b)
+            && first[frame.len()] != "it")
+            .then(|| &first[frame.len()..])
+    });
+    let kept = ["keep", "leave"]
+        .contains(&first[0].as_str())
+        .then(|| ending_with(&first[1..], AS_IT_IS))
+        .flatten();
+    let set_aside = after_frame
+        .or(kept)
+        .or_else(|| ending_with(first, NO_MATTER))
+        .map(<[String]>::to_vec)
+        .or_else(|| approved_subject(first))?;
+    names_an_aspect_of_the_motion(&set_aside).then(|| {
+        rest.iter()
+            .map(|clause| clause.join(" "))
+            .collect::<Vec<_>>()
+            .join(", ")
+    })
+}
+
+/// The words of `clause` before one of `ends` that ends it; `None` when none does or nothing is
+/// before it.
+fn ending_with<'a>(clause: &'a [String], ends: &[&[&str]]) -> Option<&'a [String]> {
+    ends.iter().find_map(|end| {
+        let at = clause.len().checked_sub(end.len()).filter(|&at| at > 0)?;
+        clause[at..]
+            .iter()
+            .zip(end.iter())
+            .all(|(a, b)| a == b)
+            .then(|| &clause[..at])
+    })
+}
+
+/// The subject of a clause that approves it ([`APPROVALS`]): after "is" or "are" ("the pace is
+/// spot on"), or with the "is" run into it ("the height's perfect", spelt "heights perfect"),
+/// where the subject is one word of the motion or a quantity after "the", "its" or "your".
+fn approved_subject(clause: &[String]) -> Option<Vec<String>> {
+    let before = ending_with(clause, APPROVALS)?;
+    if let Some(subject) = ending_with(before, &[&["is"], &["are"]]) {
+        return Some(subject.to_vec());
+    }
+    match before {
+        [det, noun] if ["the", "its", "your"].contains(&det.as_str()) => {
+            let noun = noun.strip_suffix('s')?;
+            names_an_aspect_of_the_motion(&[noun.to_string()]).then(|| vec![noun.to_string()])
+        }
+        _ => None,
+    }
+}
+
+/// Whether `words` name an aspect of the motion: a word of the motion or a quantity
+/// ([`is_motion_word`], [`quantities`]: "the speed", "the distances"), or a change read from
+/// them alone ("how slow it is", "being careful").
+fn names_an_aspect_of_the_motion(words: &[String]) -> bool {
+    words.iter().any(|w| {
+        let singular = w.strip_suffix('s').unwrap_or(w);
+        [w.as_str(), singular]
+            .iter()
+            .any(|w| is_motion_word(w) || quantities().any(|(q, _)| q == w))
+    }) || read_unworried(&words.join(" "), true).is_some()
 }
 
 /// What a fast pass does to a thing, or the air and shaking it stirs ("the jug spills at the
@@ -2284,6 +2440,10 @@ fn harm_said_in(clause: &[String], stemmed: &[String], speaker_harmed: bool, sai
         .position(|w| PREDICATE_MARKERS.contains(&w.as_str()))
         .unwrap_or(clause.len());
     let motion_word_at = clause[..verb_at].iter().position(|w| is_motion_word(w));
+    let opens_with_nothing = matches!(
+        clause.iter().map(String::as_str).take(3).collect::<Vec<_>>()[..],
+        ["nothing", ..] | ["theres", "nothing", ..] | ["there", "is", "nothing"]
+    );
     for k in 0..clause.len() {
         let word = harm_in(std::slice::from_ref(&stemmed[k]));
         let before = |j: usize| clause[..k].iter().rev().nth(j).map(String::as_str);
@@ -2299,7 +2459,15 @@ fn harm_said_in(clause: &[String], stemmed: &[String], speaker_harmed: bool, sai
         } else {
             0
         };
-        let denied_before = denies_of_the_thing(before(at), before(at + 1));
+        // "nothing in it can spill", "there's nothing in the cup to spill": the clause's
+        // subject denies the harm however far before it, behind a modal or "to" ("nothing
+        // must touch it" forbids).
+        let nothing_said = opens_with_nothing
+            && matches!(
+                before(0),
+                Some("can" | "could" | "will" | "would" | "to" | "ever" | "get" | "be")
+            );
+        let denied_before = nothing_said || denies_of_the_thing(before(at), before(at + 1));
         let forbidden_before = !denied_before && negates(before(at));
         // After the verb a word is said of the thing; before it, it is the subject, and a
         // denial after it is said of the harm ("dents don't show", "a knock won't hurt"), where

@@ -440,6 +440,96 @@ fn a_worry_about_a_thing_is_read_as_its_fix() {
 }
 
 #[test]
+fn an_aspect_set_aside_leaves_the_order_after_it() {
+    assert_reads(&[
+        // A word of not minding that names what it sets aside.
+        (
+            "i don't care about the speed, come in closer to the cup",
+            true,
+            Toward,
+        ),
+        (
+            "don't worry about how close you get, just rush by the cup",
+            true,
+            Faster,
+        ),
+        (
+            "who cares if it's a bit close, go faster overall",
+            false,
+            Faster,
+        ),
+        ("forget going quickly, back away from the cup", true, Away),
+        (
+            "i don't mind how fast, move it left",
+            false,
+            Sense::Direction(Dir::Left),
+        ),
+        // A subject said to be no matter.
+        (
+            "speed isn't the issue, move right",
+            false,
+            Sense::Direction(Dir::Right),
+        ),
+        ("the height doesn't matter, go slower", false, Slower),
+        // Approved, or kept as it is.
+        ("i'm happy with the speed, get nearer to the cup", true, Toward),
+        (
+            "the height's perfect, go a bit faster",
+            false,
+            Faster,
+        ),
+        ("the pace is spot on, move it up", false, Sense::Direction(Dir::Up)),
+        ("leave the speed as it is, back off from the cup", true, Away),
+        ("don't touch the speed, move it left", false, Sense::Direction(Dir::Left)),
+        // The rest is read whole, a reassurance about a thing included.
+        ("never mind the pace, the cup is bolted down", true, Faster),
+    ]);
+    // A guess by WordNet's synonyms from the rest alone ("old ≈ hand-me-down") is not taken.
+    assert_ne!(
+        read("don't worry about the route, the cup is an old one", true).map(|r| r.sense),
+        Some(Sense::Direction(Dir::Down))
+    );
+    // "keep" and "leave" set nothing aside without words that keep it as it is.
+    assert_eq!(
+        after_an_aspect_set_aside("keep your distance from the cup, go slower"),
+        None
+    );
+    assert_eq!(
+        after_an_aspect_set_aside("leave more room around the cup, and slow down"),
+        None
+    );
+    // "Never mind" alone names nothing set aside; nor does a command of one clause.
+    assert_eq!(
+        after_an_aspect_set_aside("never mind, just go faster"),
+        None
+    );
+    assert_eq!(
+        after_an_aspect_set_aside("i don't care how fast it goes"),
+        None
+    );
+    // A thing set aside is no aspect of the motion: what is said of it is read.
+    assert_eq!(
+        after_an_aspect_set_aside("don't worry about the cup, it's only plastic"),
+        None
+    );
+    assert_eq!(
+        after_an_aspect_set_aside("the distances are fine, slow the whole run down").as_deref(),
+        Some("slow the whole run down")
+    );
+}
+
+#[test]
+fn nothing_as_a_clause_subject_denies_the_harm_after_it() {
+    assert_reads(&[
+        ("nothing in the cup will spill", true, Faster),
+        ("there's nothing in the cup to spill", true, Faster),
+        ("don't bother slowing for the cup, nothing in it can spill", true, Faster),
+        // Behind "must" it forbids: still a worry.
+        ("nothing must touch the cup", true, Away),
+    ]);
+}
+
+#[test]
 fn a_reassurance_about_a_thing_is_read_as_the_worrys_opposite_fix() {
     assert_reads(&[
         // A touch does no harm: closer.
