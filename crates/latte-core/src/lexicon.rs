@@ -2441,7 +2441,11 @@ fn harm_said_in(clause: &[String], stemmed: &[String], speaker_harmed: bool, sai
         .unwrap_or(clause.len());
     let motion_word_at = clause[..verb_at].iter().position(|w| is_motion_word(w));
     let opens_with_nothing = matches!(
-        clause.iter().map(String::as_str).take(3).collect::<Vec<_>>()[..],
+        clause
+            .iter()
+            .map(String::as_str)
+            .take(3)
+            .collect::<Vec<_>>()[..],
         ["nothing", ..] | ["theres", "nothing", ..] | ["there", "is", "nothing"]
     );
     for k in 0..clause.len() {

@@ -472,15 +472,27 @@ fn an_aspect_set_aside_leaves_the_order_after_it() {
         ),
         ("the height doesn't matter, go slower", false, Slower),
         // Approved, or kept as it is.
-        ("i'm happy with the speed, get nearer to the cup", true, Toward),
         (
-            "the height's perfect, go a bit faster",
-            false,
-            Faster,
+            "i'm happy with the speed, get nearer to the cup",
+            true,
+            Toward,
         ),
-        ("the pace is spot on, move it up", false, Sense::Direction(Dir::Up)),
-        ("leave the speed as it is, back off from the cup", true, Away),
-        ("don't touch the speed, move it left", false, Sense::Direction(Dir::Left)),
+        ("the height's perfect, go a bit faster", false, Faster),
+        (
+            "the pace is spot on, move it up",
+            false,
+            Sense::Direction(Dir::Up),
+        ),
+        (
+            "leave the speed as it is, back off from the cup",
+            true,
+            Away,
+        ),
+        (
+            "don't touch the speed, move it left",
+            false,
+            Sense::Direction(Dir::Left),
+        ),
         // The rest is read whole, a reassurance about a thing included.
         ("never mind the pace, the cup is bolted down", true, Faster),
     ]);
@@ -523,7 +535,11 @@ fn nothing_as_a_clause_subject_denies_the_harm_after_it() {
     assert_reads(&[
         ("nothing in the cup will spill", true, Faster),
         ("there's nothing in the cup to spill", true, Faster),
-        ("don't bother slowing for the cup, nothing in it can spill", true, Faster),
+        (
+            "don't bother slowing for the cup, nothing in it can spill",
+            true,
+            Faster,
+        ),
         // Behind "must" it forbids: still a worry.
         ("nothing must touch the cup", true, Away),
     ]);
