@@ -512,6 +512,46 @@ fn objects_are_found_by_where_they_are() {
     assert!(report["referred"].is_null(), "{report}");
 }
 
+/// A thing named by what it stands next to or beside, or by a side of another object, is the
+/// nearest one there that its noun fits; the object it is measured from, though named word for
+/// word, is not the one meant.
+#[test]
+fn objects_are_found_by_what_they_stand_beside() {
+    // Tabletop: the cup is nearest the bottle; the bottle is the only object right of the cup,
+    // the laptop the only one left of the glass.
+    let cases = [
+        (
+            "keep away from the thing next to the bottle",
+            "cup",
+            "further",
+        ),
+        (
+            "slow down near the one to the right of the cup",
+            "bottle",
+            "slower near",
+        ),
+        ("go around whatever is left of the glass", "laptop", ""),
+        // The noun names its object: what it stands by only says where.
+        (
+            "get nearer to the laptop beside the glass",
+            "laptop",
+            "closer",
+        ),
+    ];
+    for (command, want, reading) in cases {
+        let report = report_on("scenes/tabletop.ron", command);
+        assert_eq!(report["referred"].as_str(), Some(want), "{command}");
+        let understood = report["understood"].as_str().unwrap_or_default();
+        assert!(understood.starts_with(reading), "{command}: {understood}");
+    }
+    // Of two crates, the one next to the delivery van.
+    let report = report_on(
+        "assets/eval/scenes/loading-bay.ron",
+        "keep well clear of the crate by the delivery van",
+    );
+    assert_eq!(report["referred"].as_str(), Some("crate 1"), "{report}");
+}
+
 #[test]
 fn objects_no_table_lists_are_found_through_the_dictionary() {
     // WordNet (Debian's wordnet-base, in the README's apt line): a steam shovel is an excavator

@@ -670,6 +670,156 @@ fn place_key(scene: &Scene, place: Place) -> Box<dyn Fn(usize) -> f64 + '_> {
     }
 }
 
+/// How an object stands to the one a phrase measures it from: beside it, or on one side of it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Relation {
+    Beside,
+    LeftOf,
+    RightOf,
+}
+
+/// Words that place a thing against another one ("the thing next to the suitcase", "the one to
+/// the right of the cow"), longest first.
+const RELATIONS: &[(&[&str], Relation)] = &[
+    (&["right", "next", "to"], Relation::Beside),
+    (&["next", "to"], Relation::Beside),
+    (&["close", "to"], Relation::Beside),
+    (&["beside"], Relation::Beside),
+    (&["by"], Relation::Beside),
+    (&["near"], Relation::Beside),
+    (&["to", "the", "left", "of"], Relation::LeftOf),
+    (&["on", "the", "left", "of"], Relation::LeftOf),
+    (&["left", "of"], Relation::LeftOf),
+    (&["to", "the", "right", "of"], Relation::RightOf),
+    (&["on", "the", "right", "of"], Relation::RightOf),
+    (&["right", "of"], Relation::RightOf),
+];
+
+/// Words that may stand between a thing and the words that place it ("whatever is beside the
+/// sack", "the one standing next to the television").
+const BEFORE_A_RELATION: &[&str] = &["is", "s", "standing", "sitting", "lying", "placed"];
+
+/// Words that point at a thing without a determiner, as a general word ("whatever's beside the
+/// sack", spelt "whatevers"); "whoever" points at a person where the scene has one.
+const POINTERS: &[&str] = &[
+    "whatever",
+    "whatevers",
+    "whoever",
+    "whoevers",
+    "something",
+    "someone",
+    "somebody",
+];
+
+/// The object a phrase picks by what it stands beside or to one side of ("the thing next to the
+/// suitcase", "whoever is by the mailbox", "the crate next to the van", "the one to the right of
+/// the cow"), if any, and the objects it does not pick that the phrase fits or measures from.
+/// The noun must fit an object other than the one it is measured from, which its own words must
+/// name alone ("the crate" of two crates measures from nothing); among the objects the noun fits
+/// the nearest to it is meant (by the gap between their footprints), for a side among those on
+/// that side of it (left −x).
+pub fn relation_referent(scene: &Scene, command: &str) -> Option<(usize, Vec<usize>)> {
+    let lower = command.to_lowercase();
+    lower.split([',', '.', '!', '?', ';']).find_map(|clause| {
+        let w = crate::lexicon::words(clause);
+        (0..w.len()).find_map(|i| {
+            let pointer = POINTERS.contains(&w[i].as_str());
+            if pointer {
+                let person =
+                    w[i].starts_with("who") || matches!(w[i].as_str(), "someone" | "somebody");
+                let noun: &[&str] = if person && scene.objects.iter().any(|o| fits(o, "person")) {
+                    &["person"]
+                } else {
+                    &["thing"]
+                };
+                relation_after_noun(scene, noun, &w[i + 1..])
+            } else if matches!(w[i].as_str(), "the" | "that" | "this") {
+                let fits_any = |word: &str| scene.objects.iter().any(|o| fits(o, word));
+                let mut to = i + 1;
+                while to < w.len() && to < i + 4 && fits_any(&w[to]) && !starts_a_relation(&w[to..])
+                {
+                    to += 1;
+                }
+                let noun: Vec<&str> = w[i + 1..to].iter().map(String::as_str).collect();
+                (!noun.is_empty()).then(|| relation_after_noun(scene, &noun, &w[to..]))?
+            } else {
+                None
+            }
+        })
+    })
+}
+
+/// Whether `w` opens with words of a relation ([`RELATIONS`]).
+fn starts_a_relation(w: &[String]) -> bool {
+    RELATIONS.iter().any(|(p, _)| opens_with(w, p))
+}
+
+/// Whether `w` opens with `pattern`.
+fn opens_with(w: &[String], pattern: &[&str]) -> bool {
+    w.len() >= pattern.len() && pattern.iter().zip(w).all(|(p, x)| p == x)
+}
+
+/// [`relation_referent`] once the noun is read: `rest` holds the words after it.
+fn relation_after_noun(
+    scene: &Scene,
+    noun: &[&str],
+    rest: &[String],
+) -> Option<(usize, Vec<usize>)> {
+    let skip = rest
+        .iter()
+        .take_while(|x| BEFORE_A_RELATION.contains(&x.as_str()))
+        .count();
+    let rest = &rest[skip..];
+    let (pattern, relation) = RELATIONS.iter().find(|(p, _)| opens_with(rest, p))?;
+    let after = &rest[pattern.len()..];
+    let anchor_words = match after.first().map(String::as_str) {
+        Some("the" | "that" | "this") => &after[1..],
+        _ => return None,
+    };
+    // The anchor: the longest run of up to three words that together fit one object alone.
+    let anchor = (1..=anchor_words.len().min(3)).rev().find_map(|n| {
+        let words = &anchor_words[..n];
+        // "the one" fits everything and names nothing.
+        if words.iter().all(|x| is_generic(x)) {
+            return None;
+        }
+        let fitting: Vec<usize> = (0..scene.objects.len())
+            .filter(|&k| words.iter().all(|x| fits(&scene.objects[k], x)))
+            .collect();
+        match fitting.as_slice() {
+            [only] => Some(*only),
+            _ => None,
+        }
+    })?;
+    let at = |k: usize| scene.objects[k].position;
+    let candidates: Vec<usize> = (0..scene.objects.len())
+        .filter(|&k| k != anchor && noun.iter().all(|x| fits(&scene.objects[k], x)))
+        .filter(|&k| match relation {
+            Relation::Beside => true,
+            Relation::LeftOf => at(k)[0] < at(anchor)[0],
+            Relation::RightOf => at(k)[0] > at(anchor)[0],
+        })
+        .collect();
+    let gap = |k: usize| footprint_gap(&scene.objects[k], &scene.objects[anchor]);
+    let picked = *candidates
+        .iter()
+        .min_by(|a, b| gap(**a).total_cmp(&gap(**b)))?;
+    let rivals = (0..scene.objects.len())
+        .filter(|&k| {
+            k != picked && (k == anchor || noun.iter().all(|x| fits(&scene.objects[k], x)))
+        })
+        .collect();
+    Some((picked, rivals))
+}
+
+/// The gap across the floor between two objects' footprints (0 where they overlap).
+fn footprint_gap(a: &SceneObject, b: &SceneObject) -> f64 {
+    let (fa, fb) = (footprint(a), footprint(b));
+    let dx = ((a.position[0] - b.position[0]).abs() - (fa[0] + fb[0]) / 2.0).max(0.0);
+    let dy = ((a.position[1] - b.position[1]).abs() - (fa[1] + fb[1]) / 2.0).max(0.0);
+    dx.hypot(dy)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -712,6 +862,52 @@ mod tests {
         let flat = size_referent(&scene, "flattest box").unwrap();
         assert_eq!(scene.objects[flat].name, "phone");
         assert_eq!(size_referent(&scene, "red box"), None);
+    }
+
+    #[test]
+    fn what_a_thing_stands_beside_picks_it() {
+        let scene = Scene::load_default().unwrap().scene;
+        let name = |c: &str| {
+            relation_referent(&scene, c).map(|(i, rivals)| {
+                let rivals: Vec<&str> = rivals
+                    .iter()
+                    .map(|&k| scene.objects[k].name.as_str())
+                    .collect();
+                (scene.objects[i].name.clone(), rivals)
+            })
+        };
+        // The cup is nearest the bottle, which is held under it with every other thing.
+        let (picked, rivals) = name("keep away from the thing next to the bottle").unwrap();
+        assert_eq!(picked, "cup");
+        assert!(rivals.contains(&"bottle"), "{rivals:?}");
+        assert_eq!(
+            name("whoever's beside the bottle")
+                .map(|(p, _)| p)
+                .as_deref(),
+            Some("cup")
+        );
+        assert_eq!(
+            name("the one to the right of the cup")
+                .map(|(p, _)| p)
+                .as_deref(),
+            Some("bottle")
+        );
+        assert_eq!(
+            name("mind the thing on the left of the glass")
+                .map(|(p, _)| p)
+                .as_deref(),
+            Some("laptop")
+        );
+        assert_eq!(
+            name("the laptop beside the glass")
+                .map(|(p, _)| p)
+                .as_deref(),
+            Some("laptop")
+        );
+        // What it is measured from must be one object, and the noun must fit another.
+        assert_eq!(name("the thing next to the box"), None);
+        assert_eq!(name("the crate next to the cup"), None);
+        assert_eq!(name("slow down by the cup"), None);
     }
 
     #[test]

@@ -332,7 +332,11 @@ impl Grounder {
         // "the box on the left", "the nearest plant": a place among the objects of a kind picks
         // one of them; its noun alone ("box", a shape word of every box) says no more of the
         // picked one than of the others, which are held under it.
-        if let Some((picked, rivals)) = super::describe::place_referent(scene, command) {
+        // "the thing next to the suitcase", "the crate beside the van": what a thing stands by
+        // picks it, and the thing it stands by, named word for word, is held under it.
+        let placed = super::describe::relation_referent(scene, command)
+            .or_else(|| super::describe::place_referent(scene, command));
+        if let Some((picked, rivals)) = placed {
             scores[picked] = scores[picked].max(PLACE_WORD_SCORE);
             for r in rivals {
                 scores[r] = scores[r].min(PLACE_RIVAL_SCORE);
