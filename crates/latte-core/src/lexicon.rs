@@ -2510,24 +2510,12 @@ fn harm_said_in(clause: &[String], stemmed: &[String], speaker_harmed: bool, sai
         if of_the_thing && !clause[k].ends_with("ing") {
             let undone = negates(before(at))
                 || matches!(before(0), Some("no" | "without" | "loose" | "missing"));
-            let word = HarmWords {
-                safe_in_a_pass: word.safe_in_a_pass || is_fastened(&clause[k]),
-                ..word
-            };
             said.worry_by_motion |= word.safe_in_a_pass && undone;
             said.worry_by_touch |= word.safe_to_touch && undone;
             said.no_harm_by_motion |= word.safe_in_a_pass && !undone && !of_the_motion;
             said.no_harm_by_touch |= word.safe_to_touch && !undone && !of_the_motion;
         }
     }
-}
-
-/// Whether `word` says a thing is fastened in place in words [`SAFE_IN_A_PASS`] does not list:
-/// with WordNet, a form of a verb whose commonest senses are kinds of attaching or fastening
-/// ("glued", "taped", "chained", "velcroed"), as "bolted" and "clamped" are.
-fn is_fastened(word: &str) -> bool {
-    crate::language::thesaurus::Thesaurus::shared()
-        .is_some_and(|t| t.verb_form_is_a_kind_of(word, &["attach", "fasten"], 2))
 }
 
 /// Whether `word` names the path or its motion ([`KEPT_THINGS`]: "speed", "path",
@@ -2601,8 +2589,7 @@ fn worried_about_a_thing(text: &str) -> Option<LexicalReading> {
         || in_whole.by_touch
         || in_whole.safe_to_touch
         || in_whole.safe_in_a_pass
-        || (in_whole.touch && dismissal_in(&whole).is_some())
-        || whole.iter().any(|w| is_fastened(w)))
+        || (in_whole.touch && dismissal_in(&whole).is_some()))
         && !(in_whole.to_the_speaker && in_whole.touch)
     {
         return None;
@@ -2666,8 +2653,8 @@ fn worried_about_a_thing(text: &str) -> Option<LexicalReading> {
                         .map(|w| w.to_string())
                         .collect::<Vec<_>>(),
                 );
-                let after_harm = stemmed.windows(2).zip(clause.iter()).any(|(w, word)| {
-                    (harm_in(&w[..1]).any() || is_fastened(word))
+                let after_harm = stemmed.windows(2).any(|w| {
+                    harm_in(&w[..1]).any()
                         && matches!(
                             w[1].as_str(),
                             "out" | "over" | "down" | "off" | "up" | "in" | "away"

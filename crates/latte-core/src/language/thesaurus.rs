@@ -391,47 +391,6 @@ impl Thesaurus {
         out
     }
 
-    /// Whether `word` is an inflected form of a verb ("glued", "stuck"; not "tape" itself) one
-    /// of whose `senses` commonest senses is, or is a kind of, a verb sense with one of the
-    /// lemmas `kinds` in WordNet's verb hierarchy (`@` pointers): "taped" is a kind of
-    /// "attach", "welded" of "join" only.
-    pub fn verb_form_is_a_kind_of(&self, word: &str, kinds: &[&str], senses: usize) -> bool {
-        let Some((verbs, exceptions)) = self.predicate_files().get(1) else {
-            return false;
-        };
-        base_forms(word, exceptions, PREDICATE_RULES, 3)
-            .iter()
-            .filter(|form| form.as_str() != word)
-            .filter_map(|form| verbs.index.get(form))
-            .flat_map(|offsets| offsets.iter().take(senses))
-            .any(|&offset| {
-                // Up the hierarchy, breadth first; a verb's is a few steps deep.
-                let mut frontier = vec![offset];
-                let mut seen = HashSet::new();
-                while let Some(at) = frontier.pop() {
-                    if !seen.insert(at) || seen.len() > 64 {
-                        continue;
-                    }
-                    let Some((f, _)) = verbs.line(at) else {
-                        continue;
-                    };
-                    let Some((count, up)) =
-                        WordFiles::pointers(&f, |p| p[0] == "@" && p[2] == "v")
-                    else {
-                        continue;
-                    };
-                    if (0..count)
-                        .filter_map(|i| f.get(4 + 2 * i))
-                        .any(|lemma| kinds.contains(&clean_lemma(lemma).as_str()))
-                    {
-                        return true;
-                    }
-                    frontier.extend(up);
-                }
-                false
-            })
-    }
-
     /// The directory the dictionary was read from.
     pub fn dir(&self) -> &Path {
         &self.dir
