@@ -723,8 +723,7 @@ pub fn relation_referent(scene: &Scene, command: &str) -> Option<(usize, Vec<usi
     lower.split([',', '.', '!', '?', ';']).find_map(|clause| {
         let w = crate::lexicon::words(clause);
         (0..w.len()).find_map(|i| {
-            let pointer = POINTERS.contains(&w[i].as_str());
-            if pointer {
+            if POINTERS.contains(&w[i].as_str()) {
                 let person =
                     w[i].starts_with("who") || matches!(w[i].as_str(), "someone" | "somebody");
                 let noun: &[&str] = if person && scene.objects.iter().any(|o| fits(o, "person")) {
@@ -792,8 +791,9 @@ fn relation_after_noun(
         }
     })?;
     let at = |k: usize| scene.objects[k].position;
+    let fits_noun = |k: usize| noun.iter().all(|x| fits(&scene.objects[k], x));
     let candidates: Vec<usize> = (0..scene.objects.len())
-        .filter(|&k| k != anchor && noun.iter().all(|x| fits(&scene.objects[k], x)))
+        .filter(|&k| k != anchor && fits_noun(k))
         .filter(|&k| match relation {
             Relation::Beside => true,
             Relation::LeftOf => at(k)[0] < at(anchor)[0],
@@ -805,9 +805,7 @@ fn relation_after_noun(
         .iter()
         .min_by(|a, b| gap(**a).total_cmp(&gap(**b)))?;
     let rivals = (0..scene.objects.len())
-        .filter(|&k| {
-            k != picked && (k == anchor || noun.iter().all(|x| fits(&scene.objects[k], x)))
-        })
+        .filter(|&k| k != picked && (k == anchor || fits_noun(k)))
         .collect();
     Some((picked, rivals))
 }
@@ -867,47 +865,24 @@ mod tests {
     #[test]
     fn what_a_thing_stands_beside_picks_it() {
         let scene = Scene::load_default().unwrap().scene;
-        let name = |c: &str| {
-            relation_referent(&scene, c).map(|(i, rivals)| {
-                let rivals: Vec<&str> = rivals
-                    .iter()
-                    .map(|&k| scene.objects[k].name.as_str())
-                    .collect();
-                (scene.objects[i].name.clone(), rivals)
-            })
-        };
+        let name = |i: usize| scene.objects[i].name.as_str();
+        let picked = |c: &str| relation_referent(&scene, c).map(|(i, _)| name(i));
         // The cup is nearest the bottle, which is held under it with every other thing.
-        let (picked, rivals) = name("keep away from the thing next to the bottle").unwrap();
-        assert_eq!(picked, "cup");
-        assert!(rivals.contains(&"bottle"), "{rivals:?}");
+        let (cup, rivals) =
+            relation_referent(&scene, "keep away from the thing next to the bottle").unwrap();
+        assert_eq!(name(cup), "cup");
+        assert!(rivals.iter().any(|&k| name(k) == "bottle"), "{rivals:?}");
+        assert_eq!(picked("whoever's beside the bottle"), Some("cup"));
+        assert_eq!(picked("the one to the right of the cup"), Some("bottle"));
         assert_eq!(
-            name("whoever's beside the bottle")
-                .map(|(p, _)| p)
-                .as_deref(),
-            Some("cup")
-        );
-        assert_eq!(
-            name("the one to the right of the cup")
-                .map(|(p, _)| p)
-                .as_deref(),
-            Some("bottle")
-        );
-        assert_eq!(
-            name("mind the thing on the left of the glass")
-                .map(|(p, _)| p)
-                .as_deref(),
+            picked("mind the thing on the left of the glass"),
             Some("laptop")
         );
-        assert_eq!(
-            name("the laptop beside the glass")
-                .map(|(p, _)| p)
-                .as_deref(),
-            Some("laptop")
-        );
+        assert_eq!(picked("the laptop beside the glass"), Some("laptop"));
         // What it is measured from must be one object, and the noun must fit another.
-        assert_eq!(name("the thing next to the box"), None);
-        assert_eq!(name("the crate next to the cup"), None);
-        assert_eq!(name("slow down by the cup"), None);
+        assert_eq!(picked("the thing next to the box"), None);
+        assert_eq!(picked("the crate next to the cup"), None);
+        assert_eq!(picked("slow down by the cup"), None);
     }
 
     #[test]
