@@ -1102,7 +1102,7 @@ fn opens_noun_phrase(word: &str) -> bool {
 }
 
 /// Whether the words `w` begin with the run of words `run`.
-fn starts_with_run(w: &[String], run: &[&str]) -> bool {
+pub(crate) fn starts_with_run(w: &[String], run: &[&str]) -> bool {
     w.len() >= run.len() && run.iter().zip(w).all(|(a, b)| a == b)
 }
 
@@ -2047,9 +2047,7 @@ fn after_an_aspect_set_aside(text: &str) -> Option<String> {
         return None;
     }
     let after_frame = SETTING_ASIDE.iter().find_map(|frame| {
-        (first.len() > frame.len()
-            && first.iter().zip(frame.iter()).all(|(a, b)| a == b)
-            && first[frame.len()] != "it")
+        (first.len() > frame.len() && starts_with_run(first, frame) && first[frame.len()] != "it")
             .then(|| &first[frame.len()..])
     });
     let kept = ["keep", "leave"]
@@ -2092,8 +2090,8 @@ fn approved_subject(clause: &[String]) -> Option<Vec<String>> {
     }
     match before {
         [det, noun] if ["the", "its", "your"].contains(&det.as_str()) => {
-            let noun = noun.strip_suffix('s')?;
-            names_an_aspect_of_the_motion(&[noun.to_string()]).then(|| vec![noun.to_string()])
+            let subject = vec![noun.strip_suffix('s')?.to_string()];
+            names_an_aspect_of_the_motion(&subject).then_some(subject)
         }
         _ => None,
     }
@@ -2440,14 +2438,13 @@ fn harm_said_in(clause: &[String], stemmed: &[String], speaker_harmed: bool, sai
         .position(|w| PREDICATE_MARKERS.contains(&w.as_str()))
         .unwrap_or(clause.len());
     let motion_word_at = clause[..verb_at].iter().position(|w| is_motion_word(w));
-    let opens_with_nothing = matches!(
-        clause
-            .iter()
-            .map(String::as_str)
-            .take(3)
-            .collect::<Vec<_>>()[..],
-        ["nothing", ..] | ["theres", "nothing", ..] | ["there", "is", "nothing"]
-    );
+    let opens_with_nothing = [
+        &["nothing"][..],
+        &["theres", "nothing"],
+        &["there", "is", "nothing"],
+    ]
+    .iter()
+    .any(|run| starts_with_run(clause, run));
     for k in 0..clause.len() {
         let word = harm_in(std::slice::from_ref(&stemmed[k]));
         let before = |j: usize| clause[..k].iter().rev().nth(j).map(String::as_str);

@@ -750,12 +750,9 @@ pub fn relation_referent(scene: &Scene, command: &str) -> Option<(usize, Vec<usi
 
 /// Whether `w` opens with words of a relation ([`RELATIONS`]).
 fn starts_a_relation(w: &[String]) -> bool {
-    RELATIONS.iter().any(|(p, _)| opens_with(w, p))
-}
-
-/// Whether `w` opens with `pattern`.
-fn opens_with(w: &[String], pattern: &[&str]) -> bool {
-    w.len() >= pattern.len() && pattern.iter().zip(w).all(|(p, x)| p == x)
+    RELATIONS
+        .iter()
+        .any(|(p, _)| crate::lexicon::starts_with_run(w, p))
 }
 
 /// [`relation_referent`] once the noun is read: `rest` holds the words after it.
@@ -769,7 +766,9 @@ fn relation_after_noun(
         .take_while(|x| BEFORE_A_RELATION.contains(&x.as_str()))
         .count();
     let rest = &rest[skip..];
-    let (pattern, relation) = RELATIONS.iter().find(|(p, _)| opens_with(rest, p))?;
+    let (pattern, relation) = RELATIONS
+        .iter()
+        .find(|(p, _)| crate::lexicon::starts_with_run(rest, p))?;
     let after = &rest[pattern.len()..];
     let anchor_words = match after.first().map(String::as_str) {
         Some("the" | "that" | "this") => &after[1..],
