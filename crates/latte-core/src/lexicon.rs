@@ -3700,27 +3700,19 @@ fn read_by_synonyms(text: &str, names_object: bool) -> Option<LexicalReading> {
             && !(*i > 0 && is_determiner(&typed[i - 1]))
             && !is_possessed_or_foretold(text, w)
     });
-    let rare: Vec<&String> = rare.map(|(_, w)| w).collect();
-    // Every rare word's own synonyms first; the verbs they are ways of only where none reads
-    // ("skid over to larboard": "larboard" is port, and "skid" as "slide" is not asked).
-    for broader in [false, true] {
-        let mut found: Option<LexicalReading> = None;
-        for word in &rare {
-            let Some(reading) = read_as_synonym(text, word, names_object, broader) else {
-                continue;
-            };
-            match &found {
-                // Two rare words read two ways: neither is trusted.
-                Some(f) if f.sense != reading.sense => return None,
-                Some(_) => {}
-                None => found = Some(reading),
-            }
-        }
-        if found.is_some() {
-            return found;
+    let mut found: Option<LexicalReading> = None;
+    for (_, word) in rare {
+        let Some(reading) = read_as_synonym(text, word, names_object) else {
+            continue;
+        };
+        match &found {
+            // Two rare words read two ways: neither is trusted.
+            Some(f) if f.sense != reading.sense => return None,
+            Some(_) => {}
+            None => found = Some(reading),
         }
     }
-    None
+    found
 }
 
 /// Whether `word` follows a possessive ("in the crate's face": a thing, not what to do) or
@@ -3775,18 +3767,12 @@ fn reads_by_its_particle(synonym: &str) -> bool {
 }
 
 /// The reading of `text` with `word` swapped for its WordNet synonyms, sense by sense (see
-/// [`read_by_synonyms`]); with `broader`, for the verbs a sense of motion or of change is a way
-/// of, one step up, instead ("plummet" is to drop: down).
-fn read_as_synonym(
-    text: &str,
-    word: &str,
-    names_object: bool,
-    broader: bool,
-) -> Option<LexicalReading> {
+/// [`read_by_synonyms`]).
+fn read_as_synonym(text: &str, word: &str, names_object: bool) -> Option<LexicalReading> {
     let pattern = regex::Regex::new(&format!(r"(?i)\b{}\b", regex::escape(word))).ok()?;
-    // The reading of one sense's words: `Some(None)` when they disagree, `None` when none reads.
-    let read_sense = |words: &[String]| -> Option<Option<(String, LexicalReading)>> {
-        let readings: Vec<(String, LexicalReading)> = words
+    for sense in predicate_senses(word) {
+        let readings: Vec<(String, LexicalReading)> = sense
+            .words
             .iter()
             .filter(|s| {
                 s.chars()
@@ -3801,53 +3787,19 @@ fn read_as_synonym(
             .collect();
         // A phrase read by its particle alone gives no reading, but one that disagrees still
         // counts ("soar" is "soar up" as well as "zoom": not faster).
-        let (synonym, first) = readings.iter().find(|(s, _)| !reads_by_its_particle(s))?;
-        if readings.iter().any(|(_, r)| r.sense != first.sense) {
-            return Some(None);
-        }
-        Some(Some((synonym.clone(), first.clone())))
-    };
-    let senses = predicate_senses(word);
-    // Of motion or change, the commonest sense alone: a verb one step up is loose enough
-    // ("surge" is first to billow, and only in a rarer sense a way to rise).
-    let commonest_motion = senses
-        .iter()
-        .filter(|s| matches!(s.file, VERB_MOTION | VERB_CHANGE))
-        .map(|s| s.rank)
-        .min();
-    for sense in senses {
-        let (words, cue) = if broader {
-            if Some(sense.rank) != commonest_motion {
-                continue;
-            }
-            (&sense.broader, "a way to ")
-        } else {
-            (&sense.words, "")
+        let Some((synonym, first)) = readings.iter().find(|(s, _)| !reads_by_its_particle(s))
+        else {
+            continue;
         };
-        if let Some(found) = read_sense(words) {
-            let (synonym, first) = found?;
-            // With a thing after it, the verb says how to move by that thing: "encroach on the
-            // cup" is no order to go to the front, though "advance" alone is one.
-            if broader && matches!(first.sense, Sense::Direction(_)) && thing_follows(text, word) {
-                return None;
-            }
-            return Some(LexicalReading {
-                cue: format!("{word} ≈ {cue}{synonym}"),
-                ..first
-            });
+        if readings.iter().any(|(_, r)| r.sense != first.sense) {
+            return None;
         }
+        return Some(LexicalReading {
+            cue: format!("{word} ≈ {synonym}"),
+            ..first.clone()
+        });
     }
     None
-}
-
-/// Whether a preposition and a determiner follow `word` ("encroach on the cup"): what the verb
-/// is done to or by.
-fn thing_follows(text: &str, word: &str) -> bool {
-    regex::Regex::new(&format!(
-        r"(?i)\b{}\s+(?:on|onto|upon|into|at|to|toward|towards|against|over|under|past|by|near|around|round|with)\s+(?:the|a|an|that|this|your|my|our)\b",
-        regex::escape(word)
-    ))
-    .is_ok_and(|r| r.is_match(text))
 }
 
 /// Words for a part or a measure of the path that a command may say to keep as it is ("keep

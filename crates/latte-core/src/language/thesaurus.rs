@@ -169,20 +169,6 @@ impl WordFiles {
         lemmas
     }
 
-    /// The lemmas of the verb synsets that the synset at `offset` is a way of (its verb
-    /// hypernyms, `@`), in the data file's order; empty for any other part of speech.
-    fn broader(&self, offset: u32) -> Vec<String> {
-        let targets = self
-            .line(offset)
-            .and_then(|(f, _)| Self::pointers(&f, |p| p[0] == "@" && p[2] == "v"))
-            .map_or(Vec::new(), |(_, targets)| targets);
-        targets
-            .into_iter()
-            .filter_map(|t| self.synset(t).map(|(lemmas, ..)| lemmas))
-            .flatten()
-            .collect()
-    }
-
     /// The number of the lexicographer file of the synset at `offset` (its semantic class).
     fn lexicographer_file(&self, offset: u32) -> Option<u8> {
         self.line(offset)?.0.get(1)?.parse().ok()
@@ -297,11 +283,6 @@ pub struct PredicateSense {
     pub file: u8,
     /// The sense's other words, with the adjectives WordNet calls similar.
     pub words: Vec<String>,
-    /// For a verb, the words of the verbs it is a way of, one step up ("plummet": drop,
-    /// descend, fall, go down); empty for an adjective.
-    pub broader: Vec<String>,
-    /// Its place in WordNet's order of the word's senses (0: the commonest).
-    pub rank: usize,
 }
 
 pub struct Thesaurus {
@@ -375,8 +356,7 @@ impl Thesaurus {
                 return offsets
                     .iter()
                     .take(senses)
-                    .enumerate()
-                    .map(|(rank, &offset)| {
+                    .map(|&offset| {
                         let others = |lemmas: Vec<String>| {
                             let mut out: Vec<String> = Vec::new();
                             for lemma in lemmas {
@@ -389,8 +369,6 @@ impl Thesaurus {
                         PredicateSense {
                             file: files.lexicographer_file(offset).unwrap_or(u8::MAX),
                             words: others(files.lemmas_and_similar(offset)),
-                            broader: others(files.broader(offset)),
-                            rank,
                         }
                     })
                     .collect();

@@ -1819,35 +1819,6 @@ fn a_rare_word_is_read_as_the_wordnet_word_for_it_the_table_knows() {
 }
 
 #[test]
-fn a_rare_verb_with_no_synonym_the_table_knows_is_read_as_the_verb_it_is_a_way_of() {
-    // WordNet's synonyms of these are no table words ("plummet": plump); the verbs they are ways
-    // of, one step up, are ("drop", "descend", "climb").
-    assert_wordnet();
-    assert_reads(&[
-        ("plummet a bit", false, DOWN),
-        ("you can plummet the trajectory slightly", false, DOWN),
-        ("plunge a bit", false, DOWN),
-        ("clamber a little", false, UP),
-    ]);
-    assert_eq!(
-        read("plummet a bit", false).unwrap().cue,
-        "plummet ≈ a way to drop"
-    );
-    // With a thing after it the verb says how to move by it: "encroach" is a way to advance,
-    // but "encroach on the cup" is no order to go to the front.
-    let r = read("encroach on the cup", true);
-    assert!(r.as_ref().is_none_or(|r| r.sense != FRONT), "{r:?}");
-    // Only the commonest sense of motion or change: "surge" is first to billow, and a way to
-    // rise only in a rarer sense.
-    let r = read("surge onward a bit", false);
-    assert!(r.as_ref().is_none_or(|r| r.sense != UP), "{r:?}");
-    // Every rare word's own synonyms come first: "larboard" is port, and "skid" as a way to
-    // slide does not unsettle it.
-    let r = read("skid over to larboard", false).unwrap();
-    assert_eq!((r.sense, r.cue.as_str()), (LEFT, "larboard ≈ port"));
-}
-
-#[test]
 fn the_synonym_backoff_leaves_forms_of_table_words_modals_and_words_of_care_alone() {
     assert_wordnet();
     // "risen" is a form of "rise", a table word: swapped, it read as the order "rise" (up).
