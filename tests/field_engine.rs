@@ -191,6 +191,40 @@ fn an_aspect_approved_or_set_aside_leaves_the_order_after_it() {
     assert_eq!(ok, total, "{ok}/{total}");
 }
 
+/// "i don't imagine you could slow down near the cup?" asks for what it names: a negated
+/// belief before "could" is a tentative request, before "should" a prohibition.
+#[test]
+fn a_tentative_request_behind_a_negated_belief_edits_as_asked() {
+    let commands: &[(&str, &str, Option<&str>, Effect)] = &[
+        (
+            "tabletop",
+            "i don't imagine you could slow down near the cup?",
+            Some("cup"),
+            Effect::Slower,
+        ),
+        (
+            "kitchen",
+            "i don't reckon you could give the kettle a wider berth?",
+            Some("kettle"),
+            Effect::Further,
+        ),
+        (
+            "room",
+            "you couldn't shift a bit to the left, could you?",
+            None,
+            Effect::Left,
+        ),
+        (
+            "tabletop",
+            "i don't think you should zip past the glass",
+            Some("glass"),
+            Effect::Slower,
+        ),
+    ];
+    let (ok, total) = score(commands);
+    assert_eq!(ok, total, "{ok}/{total}");
+}
+
 /// A misspelt command edits as the command meant, and says how it was read.
 #[test]
 fn misspelt_commands_are_read_as_meant() {

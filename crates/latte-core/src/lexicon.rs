@@ -4289,6 +4289,44 @@ fn read_sentence(text: &str, names_object: bool) -> Option<LexicalReading> {
             return Some(r);
         }
     }
+    // "i don't think you could go a bit higher, could you?", "i don't imagine there's any way
+    // you could slow down", "i'm not sure you could keep further off": a negated belief before a
+    // modal of ability is a tentative request, and the negation stops there; before "should",
+    // "need to" it passes on, as in any clause ("i don't think you should rush").
+    static TENTATIVE: std::sync::OnceLock<regex::Regex> = std::sync::OnceLock::new();
+    let tentative = TENTATIVE.get_or_init(|| {
+        regex::Regex::new(&format!(
+            r"(?i)^{QUESTION_OPENERS}(?:(?:i|we)\s+(?:don['’]?t|do\s+not|didn['’]?t|did\s+not)\s+(?:think|imagine|reckon|expect|guess|suppose|believe|know\s+(?:if|whether))|(?:i['’]?m|i\s+am|we['’]?re|we\s+are)\s+not\s+(?:sure|certain)(?:\s+(?:if|whether))?)\s+(?:that\s+)?(?:there['’]?s\s+(?:any\s+)?way\s+)?(?:you|it|we|the\s+(?:robot|arm|drone|gripper))(?:\s+(?:could|can|might|would|will)|['’](?:d|ll))(?:\s+be\s+able\s+to)?\s+"
+        ))
+        .expect("the tentative pattern is valid")
+    });
+    // "you couldn't go a little higher, could you?": a negated modal with its own tag asks.
+    static ASKING_TAG: std::sync::OnceLock<regex::Regex> = std::sync::OnceLock::new();
+    let asking_tag = ASKING_TAG.get_or_init(|| {
+        regex::Regex::new(&format!(
+            r"(?i)^{QUESTION_OPENERS}(?:you|it|we)\s+(?:couldn['’]?t|wouldn['’]?t|can['’]?t|won['’]?t)\s+(?P<asked>.+?)[,\s]+(?:could|would|can|will)\s+(?:you|it|we)\s*\?*\s*$"
+        ))
+        .expect("the tag pattern is valid")
+    });
+    let asked = tentative.find(text).map(|m| &text[m.end()..]).or_else(|| {
+        asking_tag
+            .captures(text)
+            .and_then(|c| c.name("asked"))
+            .map(|m| m.as_str())
+    });
+    // "i don't think you could be any slower if you tried": no request but a complaint, read
+    // with its negation as before.
+    static HYPERBOLE: std::sync::OnceLock<regex::Regex> = std::sync::OnceLock::new();
+    let hyperbole = HYPERBOLE.get_or_init(|| {
+        regex::Regex::new(r"(?i)\bany\s+(?:more|less|\w+er)\b|\bif\s+(?:you|it|we)\s+tried\b")
+            .expect("the hyperbole pattern is valid")
+    });
+    if let Some(r) = asked
+        .filter(|rest| !rest.trim().is_empty() && !hyperbole.is_match(rest))
+        .and_then(|rest| read_sentence(rest, names_object))
+    {
+        return Some(r);
+    }
     // "mind if it goes higher?", "would you mind if we slowed down", "mind going a bit
     // quicker?": asking leave for what follows, no dislike of it ("mind going fast" with no
     // question is a warning).

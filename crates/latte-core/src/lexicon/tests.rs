@@ -409,6 +409,58 @@ fn assert_reads(cases: &[(&str, bool, Sense)]) {
 }
 
 #[test]
+fn a_negated_belief_before_could_asks_and_before_should_forbids() {
+    assert_reads(&[
+        // A tentative request: the negation stops at the verb of belief.
+        (
+            "i don't imagine you could slow down near the cup?",
+            true,
+            Slower,
+        ),
+        (
+            "i don't think you'd be able to lower the route a touch?",
+            false,
+            DOWN,
+        ),
+        (
+            "i'm not sure whether you could keep further from the cup",
+            true,
+            Away,
+        ),
+        (
+            "i don't know if there's any way you could go faster",
+            false,
+            Faster,
+        ),
+        // A negated modal with its own tag asks too.
+        ("you couldn't go a little higher, could you?", false, UP),
+        (
+            "you won't zip past the cup a bit faster, will you?",
+            true,
+            Faster,
+        ),
+        // Before "should", "need to", "have to" the negation is passed on.
+        ("i don't think you should rush past the cup", true, Slower),
+        (
+            "i don't believe you have to squeeze so close to the cup",
+            true,
+            Away,
+        ),
+        // "any slower", "if you tried": a complaint about what it does, not a request.
+        (
+            "i don't think you could be any slower near the cup",
+            true,
+            Faster,
+        ),
+        (
+            "i don't think you could get any closer to the cup if you tried",
+            true,
+            Away,
+        ),
+    ]);
+}
+
+#[test]
 fn a_worry_about_a_thing_is_read_as_its_fix() {
     assert_reads(&[
         // Harm by a touch: further.
