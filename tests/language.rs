@@ -477,44 +477,6 @@ fn objects_are_found_by_colour_shape_and_size_words() {
     assert_referred(&cases);
 }
 
-/// An everyday word for a man or a woman names the scene's person, though a thing's name may
-/// look more like it to the sentence encoder ("man" and "stack of tires"), and though an animal
-/// is as near a kind ("the man" in a pet shop with a parrot). An animal's word may still mean
-/// where it lives ("the fish": the aquarium).
-#[test]
-fn an_everyday_word_for_a_person_names_the_scenes_person() {
-    let cases = [
-        (
-            "assets/eval/scenes/dev-forecourt.ron",
-            "keep away from the man",
-            "attendant",
-        ),
-        (
-            "assets/eval/scenes/dev-schoolroom.ron",
-            "be careful near the lad",
-            "teacher",
-        ),
-        (
-            "assets/eval/scenes/dev-petshop.ron",
-            "keep away from the man",
-            "shop assistant",
-        ),
-        (
-            "assets/eval/scenes/dev-petshop.ron",
-            "go slower past the fish",
-            "aquarium",
-        ),
-    ];
-    for (scene, command, want) in cases {
-        let report = report_on(scene, command);
-        assert_eq!(
-            report["referred"].as_str(),
-            Some(want),
-            "{scene}: {command}"
-        );
-    }
-}
-
 /// A place among the objects a noun fits picks one of them: left / right by x, front / back by
 /// y (front is +y), nearest / farthest from the path, first / last along it; the edit is then
 /// read as asked, not as a move to that side.

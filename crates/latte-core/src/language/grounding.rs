@@ -9,7 +9,7 @@ use serde::Serialize;
 
 use super::clip::Clip;
 use super::sentence::{SentenceEncoder, cosine};
-use super::thesaurus::{Being, Relation, SPECIFIC_DEPTH, Thesaurus};
+use super::thesaurus::{Relation, SPECIFIC_DEPTH, Thesaurus};
 
 /// Softmax temperature over name similarities (calibrated on generated data; see the README).
 pub const TEXT_TEMPERATURE: f32 = 0.05;
@@ -277,10 +277,6 @@ struct WordNetScores {
     by_ancestor: Vec<f32>,
     /// Synonyms, kinds, definitions, the one object of a kind.
     rest: Vec<f32>,
-    /// Objects that are no person where a phrase is first a person ("the man": the stack of
-    /// tires): their likeness of words outweighs no WordNet evidence. (An animal's word may
-    /// well mean where it lives: "the fish", the aquarium.)
-    no_person_for_a_person_word: Vec<bool>,
 }
 
 pub struct Grounder {
@@ -452,7 +448,6 @@ impl Grounder {
             .map(|i| {
                 let outweighed = (0..names.len()).any(|j| {
                     j != i
-                        && !related.no_person_for_a_person_word[j]
                         && embedded[j] >= self.min_score
                         && embedded[j] >= embedded[i] + ANCESTOR_OUTWEIGHED_BY
                 });
@@ -486,7 +481,6 @@ impl Grounder {
         let mut out = WordNetScores {
             by_ancestor: vec![0.0; names.len()],
             rest: vec![0.0; names.len()],
-            no_person_for_a_person_word: vec![false; names.len()],
         };
         let Some(thesaurus) = &self.thesaurus else {
             return out;
@@ -505,9 +499,6 @@ impl Grounder {
                 })
                 .collect();
             for (i, r) in relations.iter().enumerate() {
-                out.no_person_for_a_person_word[i] |= r.is_some_and(|r| {
-                    r.phrase_being == Some(Being::Person) && r.name_being != Some(Being::Person)
-                });
                 let Some((by_ancestor, rest)) = r.map(|r| r.scores()) else {
                     continue;
                 };
@@ -522,15 +513,10 @@ impl Grounder {
             if let [only] = of_kind.as_slice() {
                 out.rest[*only] = out.rest[*only].max(KIND_SCORE);
             }
-            // The nearest kind through the phrase's commonest sense only; for a word for a
-            // person, among the scene's people ("the man" with a shop assistant and a parrot).
+            // The nearest kind through the phrase's commonest sense only.
             let commonest = |r: &Option<Relation>| r.and_then(|r| r.commonest);
             let similarity = |r: &Option<Relation>| commonest(r).map_or(0.0, |(s, _)| s);
-            let person = Some(Being::Person);
-            let among_people = relations.iter().flatten().any(|r| r.phrase_being == person);
-            let mut order: Vec<usize> = (0..names.len())
-                .filter(|&i| !among_people || relations[i].is_some_and(|r| r.name_being == person))
-                .collect();
+            let mut order: Vec<usize> = (0..names.len()).collect();
             order.sort_by(|&a, &b| similarity(&relations[b]).total_cmp(&similarity(&relations[a])));
             if let [first, rest @ ..] = order.as_slice()
                 && let Some((best, depth)) = commonest(&relations[*first])

@@ -62,18 +62,6 @@ pub struct Relation {
     /// A sense of the phrase is a kind the object is, specific enough to name it ("the
     /// appliance" for a freezer: a freezer is a home appliance, an appliance).
     pub names_its_kind: bool,
-    /// What living being the phrase's commonest sense of all is, if any ("the man": a person,
-    /// "the beast": an animal).
-    pub phrase_being: Option<Being>,
-    /// What living being the object's name first is, if any ("attendant", "cat"; not "stack").
-    pub name_being: Option<Being>,
-}
-
-/// A living being as WordNet files it (`noun.person`, `noun.animal`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Being {
-    Person,
-    Animal,
 }
 
 impl Relation {
@@ -109,8 +97,6 @@ struct Node {
     physical: bool,
     /// Filed under people (`noun.person`): a worker, a copycat, "a nice guy".
     person: bool,
-    /// Filed under people or animals (`noun.person`, `noun.animal`).
-    being: Option<Being>,
 }
 
 /// WordNet's lexicographer files of acts, events and times (`noun.act`, `noun.event`,
@@ -119,9 +105,6 @@ const NOT_THING_FILES: &[u8] = &[4, 11, 28];
 
 /// WordNet's lexicographer file of people (`noun.person`).
 const PEOPLE_FILE: u8 = 18;
-
-/// WordNet's lexicographer file of animals (`noun.animal`).
-const ANIMALS_FILE: u8 = 5;
 
 /// WordNet's files for one part of speech: the index (lemma → synset offsets, commonest sense
 /// first) in memory, the data file as bytes, parsed synset by synset (a synset's offset is its
@@ -534,10 +517,6 @@ impl Thesaurus {
             lineage: false,
             in_definition: false,
             names_its_kind: false,
-            phrase_being: graph.nodes[&p.ids[0]]
-                .being
-                .filter(|_| p.commonest_is_physical),
-            name_being: graph.nodes[&n.ids[0]].being,
         };
         // Each sense's ancestors once, not once per pair.
         let up_n: Vec<HashSet<u32>> = name_senses.iter().map(|&b| ancestors(&graph, b)).collect();
@@ -711,11 +690,6 @@ impl Thesaurus {
                 gloss_words,
                 physical,
                 person: lexicographer_file == PEOPLE_FILE,
-                being: match lexicographer_file {
-                    PEOPLE_FILE => Some(Being::Person),
-                    ANIMALS_FILE => Some(Being::Animal),
-                    _ => None,
-                },
             },
         );
         true
