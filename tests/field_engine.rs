@@ -225,6 +225,34 @@ fn a_tentative_request_behind_a_negated_belief_edits_as_asked() {
     assert_eq!(ok, total, "{ok}/{total}");
 }
 
+/// A near miss remarked on after the fact moves the path away from the thing: "one more inch
+/// and you'd have hit the cup" read "hit" (closer) before.
+#[test]
+fn a_near_miss_remarked_after_the_fact_moves_the_path_away() {
+    let commands: &[(&str, &str, Option<&str>, Effect)] = &[
+        (
+            "tabletop",
+            "one more inch and you'd have hit the cup",
+            Some("cup"),
+            Effect::Further,
+        ),
+        (
+            "kitchen",
+            "whoa, that was close to the kettle",
+            Some("kettle"),
+            Effect::Further,
+        ),
+        (
+            "room",
+            "i thought it was going to knock the lamp over",
+            Some("lamp"),
+            Effect::Further,
+        ),
+    ];
+    let (ok, total) = score(commands);
+    assert_eq!(ok, total, "{ok}/{total}");
+}
+
 /// A misspelt command edits as the command meant, and says how it was read.
 #[test]
 fn misspelt_commands_are_read_as_meant() {

@@ -1770,9 +1770,15 @@ const SUBJECTS: &[&[&str]] = &[
     &["that", "feels"],
     &["it", "feels"],
     &["this", "feels"],
-    // Reports of what it did: "you were within an inch of the cup".
+    // Reports of what it did: "you were within an inch of the cup", "that was close to the
+    // cup", "that pass came right up against the cup".
     &["you", "were"],
     &["it", "was"],
+    &["that", "was"],
+    &["that", "pass", "was"],
+    &["that", "pass"],
+    &["that", "run", "was"],
+    &["that", "run"],
     &["we", "were"],
     &["the", "robot", "is"],
     &["the", "robot", "was"],
@@ -4289,6 +4295,12 @@ fn read_sentence(text: &str, names_object: bool) -> Option<LexicalReading> {
             return Some(r);
         }
     }
+    // "one more inch and you'd have hit the cup", "a bit faster and it would have knocked the
+    // cup over", "i thought you were going to hit the cup": a mishap the robot only just
+    // escaped says it came too near (or, after a degree that reads, went too far that way).
+    if let Some(r) = near_miss(text, names_object) {
+        return Some(r);
+    }
     // "i don't think you could go a bit higher, could you?", "i don't imagine there's any way
     // you could slow down", "i'm not sure you could keep further off": a negated belief before a
     // modal of ability is a tentative request, and the negation stops there; before "should",
@@ -5536,6 +5548,61 @@ const COLLISIONS: &[&str] = &[
 /// Whether a word says what goes wrong ("hit", "knocked", "toppling", "overshoot").
 fn is_mishap(word: &str) -> bool {
     is_collision(word) || MISHAPS.iter().any(|m| word.starts_with(m))
+}
+
+/// The reading of a mishap only just escaped (see [`read_sentence`]): after a degree ("one
+/// more inch", "a bit closer", "a fraction faster") and "and … would have", or after "i thought
+/// you were going to" / "i thought you'd". The degree's own reading turned round, or, where it
+/// reads nothing, further from the thing.
+fn near_miss(text: &str, names_object: bool) -> Option<LexicalReading> {
+    static AFTER_A_DEGREE: std::sync::OnceLock<regex::Regex> = std::sync::OnceLock::new();
+    let after_a_degree = AFTER_A_DEGREE.get_or_init(|| {
+        regex::Regex::new(
+            r"(?i)^\s*(?P<degree>(?:(?:just|only)\s+)?(?:one|two|three|a|an|any|another|\d+)\b[^,]{0,40}?)\s*,?\s+and\s+(?:you|it|we|the\s+\w+(?:\s+\w+)?)\s*(?:['’]d|would|will|['’]ll|could|might)\s+(?:have|of)\s+(?P<what>.+)$",
+        )
+        .expect("the near-miss pattern is valid")
+    });
+    static THOUGHT: std::sync::OnceLock<regex::Regex> = std::sync::OnceLock::new();
+    let thought = THOUGHT.get_or_init(|| {
+        regex::Regex::new(
+            r"(?i)^\s*(?:(?:honestly|seriously|wow|whoa|phew|god)[,\s]+)*(?:i|we)\s+(?:really\s+)?thought\s+(?:that\s+)?(?:you|it|the\s+\w+)\s*(?:(?:were|was)\s+(?:going\s+to|gonna|about\s+to)|['’]d|would)\s+(?P<what>.+)$",
+        )
+        .expect("the near-miss pattern is valid")
+    });
+    let (degree, what) = match after_a_degree.captures(text) {
+        Some(c) => (
+            c.name("degree").map(|m| m.as_str()),
+            c.name("what")?.as_str(),
+        ),
+        None => (None, thought.captures(text)?.name("what")?.as_str()),
+    };
+    if !words(what).iter().any(|w| is_mishap(w)) {
+        return None;
+    }
+    // Only a comparative says which way it went too far ("a bit faster"); a measure says how
+    // near it came ("one more inch", not "inch along").
+    let read_degree = degree
+        .filter(|d| words(d).iter().any(|w| w.len() > 4 && w.ends_with("er")))
+        .and_then(|d| read_clause(d, names_object));
+    let r = match read_degree {
+        Some(r) => LexicalReading {
+            sense: r.sense.opposite(),
+            stated: true,
+            ..r
+        },
+        None if names_object => LexicalReading {
+            sense: Away,
+            strength: 1.0,
+            cue: String::new(),
+            negated: false,
+            stated: true,
+        },
+        None => return None,
+    };
+    Some(LexicalReading {
+        cue: format!("a near miss: {}", what.trim()),
+        ..r
+    })
 }
 
 /// Whether a word is one of [`COLLISIONS`] ("bumped", "ramming").

@@ -409,6 +409,37 @@ fn assert_reads(cases: &[(&str, bool, Sense)]) {
 }
 
 #[test]
+fn a_near_miss_remarked_after_the_fact_asks_for_room() {
+    assert_reads(&[
+        // A mishap only just escaped: further, or the degree's own change turned round.
+        (
+            "two more centimetres and you'd have smashed the cup",
+            true,
+            Away,
+        ),
+        (
+            "a bit closer and it would have knocked the cup over",
+            true,
+            Away,
+        ),
+        (
+            "a bit faster and you'd have knocked the cup over",
+            true,
+            Slower,
+        ),
+        ("i thought you'd crash into the cup", true, Away),
+        // "that was …" says what the robot did, as "it was …" does.
+        ("that was close to the cup", true, Away),
+    ]);
+    // No mishap after the degree: no near miss ("one more pass and we'd have finished").
+    let r = read("one more pass and we'd have finished the job", false);
+    assert!(
+        r.as_ref().is_none_or(|r| !r.cue.starts_with("a near miss")),
+        "{r:?}"
+    );
+}
+
+#[test]
 fn a_negated_belief_before_could_asks_and_before_should_forbids() {
     assert_reads(&[
         // A tentative request: the negation stops at the verb of belief.
