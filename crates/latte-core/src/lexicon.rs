@@ -5584,24 +5584,17 @@ fn near_miss(text: &str, names_object: bool) -> Option<LexicalReading> {
     let read_degree = degree
         .filter(|d| words(d).iter().any(|w| w.len() > 4 && w.ends_with("er")))
         .and_then(|d| read_clause(d, names_object));
-    let r = match read_degree {
-        Some(r) => LexicalReading {
-            sense: r.sense.opposite(),
-            stated: true,
-            ..r
-        },
-        None if names_object => LexicalReading {
-            sense: Away,
-            strength: 1.0,
-            cue: String::new(),
-            negated: false,
-            stated: true,
-        },
+    let (sense, strength, negated) = match read_degree {
+        Some(r) => (r.sense.opposite(), r.strength, r.negated),
+        None if names_object => (Away, 1.0, false),
         None => return None,
     };
     Some(LexicalReading {
+        sense,
+        strength,
         cue: format!("a near miss: {}", what.trim()),
-        ..r
+        negated,
+        stated: true,
     })
 }
 
