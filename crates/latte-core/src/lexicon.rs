@@ -2078,11 +2078,7 @@ fn after_an_aspect_set_aside(text: &str) -> Option<String> {
 fn ending_with<'a>(clause: &'a [String], ends: &[&[&str]]) -> Option<&'a [String]> {
     ends.iter().find_map(|end| {
         let at = clause.len().checked_sub(end.len()).filter(|&at| at > 0)?;
-        clause[at..]
-            .iter()
-            .zip(end.iter())
-            .all(|(a, b)| a == b)
-            .then(|| &clause[..at])
+        starts_with_run(&clause[at..], end).then(|| &clause[..at])
     })
 }
 
@@ -5582,7 +5578,7 @@ fn near_miss(text: &str, names_object: bool) -> Option<LexicalReading> {
     // Only a comparative says which way it went too far ("a bit faster"); a measure says how
     // near it came ("one more inch", not "inch along").
     let read_degree = degree
-        .filter(|d| words(d).iter().any(|w| w.len() > 4 && w.ends_with("er")))
+        .filter(|d| words(d).iter().any(|w| w.len() > 4 && is_comparative(w)))
         .and_then(|d| read_clause(d, names_object));
     let (sense, strength, negated) = match read_degree {
         Some(r) => (r.sense.opposite(), r.strength, r.negated),
